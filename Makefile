@@ -1,0 +1,130 @@
+# qcar: modal and frequency-domain analysis of the two-mass quarter-car.
+# Plain GNU make. `make help` lists the targets.
+
+VERSION     := 0.1.0
+SOVERSION   := 0
+PREFIX      ?= /usr/local
+DESTDIR     ?=
+BUILD       ?= build
+
+CC          ?= cc
+OPT         ?= -O2 -g
+WARN        := -std=c11 -Wall -Wextra -Wshadow -Wconversion -Wmissing-prototypes \
+               -Wstrict-prototypes -Wpedantic
+CPPFLAGS    += -Iinclude -D_POSIX_C_SOURCE=200809L -DQCAR_VERSION='"$(VERSION)"'
+CFLAGS      += $(OPT) $(WARN) -fPIC -fvisibility=hidden $(SAN)
+LDFLAGS     += $(SAN)
+DEPLIBS     := -llapacke -llapack -lblas -lfftw3 -linih -lm
+TESTLIBS    := -lcriterion
+
+LIB_SRC     := $(wildcard src/*.c)
+CLI_SRC     := $(wildcard src/cli/*.c)
+TEST_SRC    := $(wildcard tests/test_*.c)
+BENCH_SRC   := $(wildcard tests/bench/bench_*.c)
+LIB_OBJ     := $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
+CLI_OBJ     := $(CLI_SRC:src/cli/%.c=$(BUILD)/obj/cli/%.o)
+TEST_BIN    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+BENCH_BIN   := $(BENCH_SRC:tests/bench/%.c=$(BUILD)/bench/%)
+
+STATIC      := $(BUILD)/libqcar.a
+SHARED      := $(BUILD)/libqcar.so.$(VERSION)
+QCAR        := $(BUILD)/qcar
+
+.PHONY: all run test bench examples install uninstall deps clean help check-tests
+.DELETE_ON_ERROR:
+
+all: $(STATIC) $(SHARED) $(BUILD)/libqcar.so $(QCAR)
+
+help:
+	@echo 'make          build $(STATIC), $(BUILD)/libqcar.so and $(QCAR)'
+	@echo 'make run      set up dependencies, build, run the paper study into plots/out'
+	@echo 'make test     set up dependencies, build, run the whole test suite'
+	@echo 'make bench    build and run the benchmarks (figures, no pass/fail)'
+	@echo 'make install  PREFIX=$(PREFIX) DESTDIR=... install binary, libraries, headers, qcar.pc, man page, plot scripts'
+
+$(BUILD)/obj/%.o: src/%.c $(wildcard include/*.h include/qcar/*.h src/*.h) | $(BUILD)/obj/cli
+	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+
+$(BUILD)/obj/cli/%.o: src/cli/%.c $(wildcard include/*.h include/qcar/*.h src/cli/*.h) | $(BUILD)/obj/cli
+	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+
+$(BUILD)/obj/cli $(BUILD)/tests $(BUILD)/bench $(BUILD)/examples:
+	mkdir -p $@
+
+$(STATIC): $(LIB_OBJ)
+	rm -f $@
+	$(AR) rcs $@ $^
+
+$(SHARED): $(LIB_OBJ)
+	$(CC) -shared -Wl,-soname,libqcar.so.$(SOVERSION) $(LDFLAGS) -o $@ $^ $(DEPLIBS)
+
+$(BUILD)/libqcar.so: $(SHARED)
+	ln -sf libqcar.so.$(VERSION) $(BUILD)/libqcar.so.$(SOVERSION)
+	ln -sf libqcar.so.$(VERSION) $@
+
+$(QCAR): $(CLI_OBJ) $(STATIC)
+	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(DEPLIBS)
+
+# Tests may include src/ headers to reach internal routines; they link the
+# static library so those symbols resolve.
+$(BUILD)/tests/%: tests/%.c tests/testutil.h $(STATIC) | $(BUILD)/tests
+	$(CC) $(CPPFLAGS) -Isrc -DQCAR_BUILD_DIR='"$(BUILD)"' $(CFLAGS) $(LDFLAGS) -o $@ $< $(STATIC) $(TESTLIBS) $(DEPLIBS)
+
+$(BUILD)/bench/%: tests/bench/%.c $(STATIC) | $(BUILD)/bench
+	$(CC) $(CPPFLAGS) -Isrc $(CFLAGS) $(LDFLAGS) -o $@ $< $(STATIC) $(DEPLIBS)
+
+# The example is built against an installed copy, through pkg-config only,
+# so that it exercises exactly what a user of the library gets.
+STAGE := $(abspath $(BUILD))/stage
+examples: all
+	$(MAKE) --no-print-directory install DESTDIR=$(STAGE) PREFIX=/usr >/dev/null
+	mkdir -p $(BUILD)/examples
+	PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/lib/pkgconfig \
+	  sh -c '$(CC) $(WARN) $(OPT) examples/natfreq.c -o $(BUILD)/examples/natfreq \
+	    $$(pkg-config --cflags qcar) -Wl,-rpath,$(STAGE)/usr/lib $$(pkg-config --libs qcar)'
+
+deps:
+	@sh tests/deps.sh
+
+run: deps
+	@$(MAKE) --no-print-directory all
+	$(QCAR) modes
+
+test: deps
+	@$(MAKE) --no-print-directory all examples check-tests
+
+check-tests: $(TEST_BIN)
+	@sh tests/run.sh $(BUILD) $(TEST_BIN)
+
+bench: all $(BENCH_BIN)
+	@for b in $(BENCH_BIN); do echo "== $$b"; $$b || exit 1; done
+
+$(BUILD)/qcar.pc: Makefile | $(BUILD)/obj/cli
+	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include' '' \
+	  'Name: qcar' 'Description: modal and frequency-domain analysis of the quarter-car suspension' \
+	  'Version: $(VERSION)' 'Requires.private: lapacke fftw3 inih' \
+	  'Libs: -L$${libdir} -lqcar' 'Libs.private: -llapacke -llapack -lblas -lfftw3 -linih -lm' \
+	  'Cflags: -I$${includedir}' > $@
+
+install: all $(BUILD)/qcar.pc
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \
+	  $(DESTDIR)$(PREFIX)/include/qcar $(DESTDIR)$(PREFIX)/share/man/man1 \
+	  $(DESTDIR)$(PREFIX)/share/qcar/plots
+	install -m 755 $(QCAR) $(DESTDIR)$(PREFIX)/bin/qcar
+	install -m 644 $(STATIC) $(DESTDIR)$(PREFIX)/lib/libqcar.a
+	install -m 755 $(SHARED) $(DESTDIR)$(PREFIX)/lib/libqcar.so.$(VERSION)
+	ln -sf libqcar.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libqcar.so.$(SOVERSION)
+	ln -sf libqcar.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libqcar.so
+	install -m 644 include/qcar.h $(DESTDIR)$(PREFIX)/include/qcar.h
+	install -m 644 include/qcar/*.h $(DESTDIR)$(PREFIX)/include/qcar/
+	install -m 644 $(BUILD)/qcar.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/qcar.pc
+	install -m 644 doc/qcar.1 $(DESTDIR)$(PREFIX)/share/man/man1/qcar.1
+	for f in plots/*.gp; do [ -e "$$f" ] && install -m 644 "$$f" $(DESTDIR)$(PREFIX)/share/qcar/plots/ || true; done
+
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/bin/qcar $(DESTDIR)$(PREFIX)/lib/libqcar.* \
+	  $(DESTDIR)$(PREFIX)/lib/pkgconfig/qcar.pc $(DESTDIR)$(PREFIX)/share/man/man1/qcar.1
+	rm -rf $(DESTDIR)$(PREFIX)/include/qcar $(DESTDIR)$(PREFIX)/include/qcar.h $(DESTDIR)$(PREFIX)/share/qcar
+
+clean:
+	rm -rf build build-*

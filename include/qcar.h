@@ -1,0 +1,11 @@
+/* qcar.h - umbrella header of libqcar, the quarter-car analysis library.
+ * Every public name starts with qcar_ or QCAR_. */
+#ifndef QCAR_H
+#define QCAR_H
+
+#include "qcar/status.h"
+#include "qcar/model.h"
+#include "qcar/modes.h"
+#include "qcar/io.h"
+
+#endif

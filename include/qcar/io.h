@@ -1,0 +1,62 @@
+/* qcar/io.h - numbers from text, vehicle files, whole-or-nothing output files. */
+#ifndef QCAR_IO_H
+#define QCAR_IO_H
+
+#include <stdio.h>
+
+#include "status.h"
+#include "model.h"
+
+/* Parses the whole of text as a decimal floating-point number into *out.
+ * Accepted: optional sign, digits, optional fraction, optional exponent
+ * ("1520", "-0.5", "1.92e5").  Refused with QCAR_ESYNTAX: empty text,
+ * leading or trailing blanks or characters ("10kg", "1e"), hexadecimal
+ * ("0x1p3"), "nan", "inf".  QCAR_ERANGE if the value overflows a double
+ * ("1e400"); gradual underflow to a subnormal or zero is accepted.
+ * *out is untouched on failure. */
+QCAR_API qcar_status qcar_parse_number(const char *text, double *out);
+
+/* Reads an INI vehicle file: one section [vehicle] with keys m1, m2, k, c,
+ * kt (the units of qcar_vehicle), each at most once.  Keys present replace
+ * the fields of *vehicle; absent keys leave them.  Blank lines and lines
+ * starting with ';' or '#' are comments; a UTF-8 byte-order mark and CRLF
+ * line ends are accepted.  Refused: unknown sections or keys, duplicate
+ * keys, a key outside [vehicle], a line without '=', a value refused by
+ * qcar_parse_number or by the parameter's own range, a NUL byte, a line
+ * longer than QCAR_INI_MAX_LINE bytes, a file without [vehicle].
+ * Returns QCAR_EFILE (cannot open or read, or not a regular file) or
+ * QCAR_EPARSE, with err->line and err->message saying where and what;
+ * *vehicle is untouched on failure.  err may be NULL. */
+#define QCAR_INI_MAX_LINE 190
+#define QCAR_INI_MAX_SIZE (1L << 20)
+QCAR_API qcar_status qcar_vehicle_load(const char *path, qcar_vehicle *vehicle,
+                                       qcar_error *err);
+
+/* An output file written whole or not at all: data go to a temporary file
+ * beside the target, which qcar_outfile_commit flushes, closes, checks and
+ * renames over the target.  A target that exists and is not a regular file
+ * (a terminal, a pipe, /dev/null) is written directly.  Usage:
+ *
+ *     qcar_outfile *of;
+ *     if (qcar_outfile_open(path, &of) == QCAR_OK) {
+ *         fprintf(qcar_outfile_stream(of), ...);
+ *         st = qcar_outfile_commit(of);    // or qcar_outfile_abort(of)
+ *     }
+ */
+typedef struct qcar_outfile qcar_outfile;
+
+/* QCAR_EIO if the temporary file cannot be created; QCAR_ENOMEM. */
+QCAR_API qcar_status qcar_outfile_open(const char *path, qcar_outfile **out);
+/* The stream to write to; owned by of. */
+QCAR_API FILE *qcar_outfile_stream(qcar_outfile *of);
+/* Path of the temporary file (for a program that writes it itself, such as
+ * a plotter); owned by of.  Equals the target when written directly. */
+QCAR_API const char *qcar_outfile_temp_path(const qcar_outfile *of);
+/* Completes the file and frees of.  On any write, flush or close error the
+ * temporary file is removed, the target left as it was, and QCAR_EIO
+ * returned. */
+QCAR_API qcar_status qcar_outfile_commit(qcar_outfile *of);
+/* Discards the temporary file and frees of; NULL is a no-op. */
+QCAR_API void qcar_outfile_abort(qcar_outfile *of);
+
+#endif

@@ -1,0 +1,81 @@
+/* qcar/model.h - the vehicle parameters and the state-space model of
+ * equation (1):
+ *
+ *     m2 z2'' + C (z2' - z1') + K (z2 - z1)               = 0   (body)
+ *     m1 z1'' + C (z1' - z2') + K (z1 - z2) + Kt (z1 - q) = 0   (wheel)
+ *
+ * z1 is the wheel, z2 the body, q the road, all from static equilibrium,
+ * positive up.  Derivation of A, B, C, D: doc/theory.md. */
+#ifndef QCAR_MODEL_H
+#define QCAR_MODEL_H
+
+#include "status.h"
+
+/* Physical parameters, SI units. */
+typedef struct qcar_vehicle {
+	double wheel_mass_kg;     /* m1, unsprung mass */
+	double body_mass_kg;      /* m2, sprung mass */
+	double spring_n_m;        /* K, suspension spring stiffness */
+	double damping_ns_m;      /* C, shock absorber damping */
+	double tire_n_m;          /* Kt, tire stiffness */
+} qcar_vehicle;
+
+/* The paper's Table 1 vehicle: m1 45.4, m2 317.5, K 22000, C 1520, Kt 192000. */
+QCAR_API qcar_vehicle qcar_vehicle_table1(void);
+
+/* QCAR_OK when masses and stiffnesses are finite and > 0 and damping is
+ * finite and >= 0; otherwise the status naming the first bad parameter in
+ * the order m1, m2, K, C, Kt (QCAR_EWHEEL_MASS ... QCAR_ETIRE).
+ * QCAR_EINVAL if vehicle is NULL. */
+QCAR_API qcar_status qcar_vehicle_validate(const qcar_vehicle *vehicle);
+
+/* State vector order. */
+enum {
+	QCAR_X_WHEEL = 0,       /* z1,  m   */
+	QCAR_X_BODY = 1,        /* z2,  m   */
+	QCAR_X_WHEEL_VEL = 2,   /* z1', m/s */
+	QCAR_X_BODY_VEL = 3,    /* z2', m/s */
+	QCAR_NSTATE = 4
+};
+
+/* Output signals; each is y = C x + D q. */
+typedef enum qcar_signal {
+	QCAR_SIG_WHEEL = 0,     /* z1 */
+	QCAR_SIG_BODY,          /* z2 */
+	QCAR_SIG_WHEEL_VEL,     /* z1' */
+	QCAR_SIG_BODY_VEL,      /* z2' */
+	QCAR_SIG_WHEEL_ACC,     /* z1'' */
+	QCAR_SIG_BODY_ACC,      /* z2'' */
+	QCAR_SIG_TRAVEL,        /* z2 - z1, suspension working space */
+	QCAR_SIG_TIRE,          /* z1 - q, tire deflection */
+	QCAR_SIG_COUNT
+} qcar_signal;
+
+/* "wheel", "body", "wheel_vel", "body_vel", "wheel_acc", "body_acc",
+ * "travel", "tire"; NULL for a value out of range. */
+QCAR_API const char *qcar_signal_name(qcar_signal signal);
+
+/* Looks name up among the names above.  QCAR_EINVAL if unknown. */
+QCAR_API qcar_status qcar_signal_from_name(const char *name, qcar_signal *signal);
+
+/* x' = A x + B q, y_i = C[i] x + D[i] q.  Matrices are row-major. */
+typedef struct qcar_model {
+	qcar_vehicle vehicle;
+	double a[QCAR_NSTATE][QCAR_NSTATE];
+	double b[QCAR_NSTATE];
+	double c[QCAR_SIG_COUNT][QCAR_NSTATE];
+	double d[QCAR_SIG_COUNT];
+} qcar_model;
+
+/* Builds the model of vehicle into *model.  Returns the status of
+ * qcar_vehicle_validate (model untouched on failure). */
+QCAR_API qcar_status qcar_model_init(qcar_model *model, const qcar_vehicle *vehicle);
+
+/* Coefficients of the characteristic polynomial, derived by hand:
+ *   p(s) = det(M s^2 + Cd s + Ks)
+ *        = m1 m2 s^4 + C (m1 + m2) s^3 + (m1 K + m2 K + m2 Kt) s^2 + C Kt s + K Kt
+ * coef[i] multiplies s^(4 - i) (coef[0] = m1 m2).  Its roots are the poles;
+ * p(s) / (m1 m2) = det(sI - A).  QCAR_EINVAL on NULL arguments. */
+QCAR_API qcar_status qcar_model_charpoly(const qcar_vehicle *vehicle, double coef[5]);
+
+#endif

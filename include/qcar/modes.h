@@ -1,0 +1,87 @@
+/* qcar/modes.h - modal analysis of the quarter-car: poles, natural
+ * frequencies, damping ratios, mode shapes, labels and cross-checks. */
+#ifndef QCAR_MODES_H
+#define QCAR_MODES_H
+
+#include "status.h"
+#include "model.h"
+
+typedef enum qcar_mode_label {
+	QCAR_MODE_BODY = 0,     /* oscillatory, most kinetic energy in the body */
+	QCAR_MODE_WHEEL_HOP,    /* oscillatory, most kinetic energy in the wheel */
+	QCAR_MODE_REAL          /* a real (non-oscillatory) pole */
+} qcar_mode_label;
+
+/* "body", "wheel-hop", "real"; NULL when out of range. */
+QCAR_API const char *qcar_mode_label_name(qcar_mode_label label);
+
+/* One eigenvalue lambda of A and what follows from it.
+ *
+ * Labelling rule: with v the eigenvector, the kinetic energy of the mode is
+ * proportional to m1 |v_wheel|^2 + m2 |v_body|^2 (velocities are lambda
+ * times displacements); body_energy is the body's share.  An oscillatory
+ * pole (im != 0) is QCAR_MODE_BODY when body_energy >= 1/2, else
+ * QCAR_MODE_WHEEL_HOP; a real pole is QCAR_MODE_REAL.  The frequency plays
+ * no part in the label. */
+typedef struct qcar_pole {
+	int mode;               /* mode number from 1; a conjugate pair shares it */
+	qcar_mode_label label;
+	double re, im;          /* lambda, 1/s */
+	double wn_rad_s;        /* |lambda| */
+	double fn_hz;           /* wn / (2 pi) */
+	double zeta;            /* -re / |lambda| */
+	double fd_hz;           /* |im| / (2 pi), damped frequency */
+	double tau_s;           /* -1 / re, time constant (inf when re = 0) */
+	double shape_mag;       /* |v_body / v_wheel|, body amplitude per unit wheel */
+	double shape_phase_deg; /* arg(v_body / v_wheel), degrees in (-180, 180] */
+	double body_energy;     /* in [0, 1], see the labelling rule */
+	double vec_re[QCAR_NSTATE], vec_im[QCAR_NSTATE];  /* v, unit 2-norm */
+	/* ||A v - lambda v||_2 / (||A||_F ||v||_2 eps): a few units for a
+	 * backward-stable eigensolver. */
+	double eig_residual;
+	/* |p(lambda)| / (sum_i |coef_i| |lambda|^(4-i) eps), p the hand-derived
+	 * characteristic polynomial of qcar_model_charpoly. */
+	double poly_residual;
+} qcar_pole;
+
+typedef struct qcar_modes {
+	/* Sorted by wn ascending; a conjugate pair adjacent, im > 0 first. */
+	qcar_pole pole[QCAR_NSTATE];
+	int n_modes;                 /* distinct mode numbers, 2 to 4 */
+	double max_eig_residual;     /* largest over the poles */
+	double max_poly_residual;
+	/* Product of the poles against K Kt / (m1 m2) and their sum against
+	 * trace A, relative differences (identities of det and trace). */
+	double det_rel_error, trace_rel_error;
+} qcar_modes;
+
+/* Undamped modes: K phi = w^2 M phi with M = diag(m1, m2) and
+ * Ks = [[K + Kt, -K], [-K, K]], and the classical one-mass estimates. */
+typedef struct qcar_undamped {
+	double fn_hz[2];             /* ascending */
+	double shape[2];             /* phi_body / phi_wheel for each */
+	qcar_mode_label label[2];    /* by the same energy rule as qcar_pole */
+	double body_estimate_hz;     /* sqrt(K Kt / (K + Kt) / m2) / (2 pi) */
+	double wheel_estimate_hz;    /* sqrt((K + Kt) / m1) / (2 pi) */
+} qcar_undamped;
+
+/* Reusable scratch space for qcar_modes_compute; one per thread. */
+typedef struct qcar_modes_workspace qcar_modes_workspace;
+
+/* NULL when out of memory or when LAPACK's workspace query fails. */
+QCAR_API qcar_modes_workspace *qcar_modes_workspace_alloc(void);
+/* NULL is a no-op. */
+QCAR_API void qcar_modes_workspace_free(qcar_modes_workspace *ws);
+
+/* Eigenvalues and right eigenvectors of model->a (LAPACK dgeev), grouped,
+ * sorted, labelled and cross-checked into *modes.  Does not allocate.
+ * QCAR_EINVAL on NULL arguments, QCAR_ELAPACK if dgeev fails,
+ * QCAR_ENONFINITE if a result is not finite. */
+QCAR_API qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
+                                        qcar_modes_workspace *ws);
+
+/* The undamped modes (LAPACK dsygv) and the classical estimates of the
+ * vehicle of model.  QCAR_EINVAL, QCAR_ELAPACK. */
+QCAR_API qcar_status qcar_modes_undamped(const qcar_model *model, qcar_undamped *out);
+
+#endif

@@ -1,0 +1,89 @@
+/* cli.h - shared parts of the qcar program: options, errors, output, plots.
+ * The program uses only the public API of libqcar. */
+#ifndef QCAR_CLI_H
+#define QCAR_CLI_H
+
+#include <qcar.h>
+#include <stdio.h>
+
+enum { CLI_OK = 0, CLI_RUNTIME = 1, CLI_USAGE = 2, CLI_HELP = -1 };
+enum cli_format { CLI_TABLE = 0, CLI_CSV };
+
+/* A command-specific option.  arg is the metavariable shown in --help, NULL
+ * for a flag without value. */
+typedef struct cli_option {
+	const char *name;       /* long name, without "--" */
+	const char *arg;
+	const char *help;
+	int id;                 /* passed back to the command's handler */
+} cli_option;
+
+/* What every command accepts. */
+typedef struct cli_common {
+	qcar_vehicle vehicle;   /* Table 1, then --vehicle FILE, then --m1 ... */
+	int format;             /* enum cli_format */
+	const char *output;     /* -o FILE, NULL for stdout */
+	const char *plot;       /* --plot FILE, NULL for none */
+	const char *argv0;
+} cli_common;
+
+typedef struct cli_command {
+	const char *name;
+	const char *summary;       /* one line for `qcar --help` */
+	const char *description;   /* paragraph for `qcar NAME --help` */
+	const cli_option *options; /* terminated by an entry with name NULL */
+	/* Handles one of options; value is NULL for a flag.  Returns CLI_OK or
+	 * the result of cli_error. */
+	int (*on_option)(void *ctx, const cli_option *opt, const char *value);
+} cli_command;
+
+/* Parses argv[1..argc-1] (argv[0] is the command name).  Returns CLI_OK,
+ * CLI_USAGE after cli_error, or CLI_HELP after printing help to stdout. */
+int cli_parse(int argc, char **argv, const cli_command *cmd, void *ctx, cli_common *common);
+
+/* Records the one-line error "qcar: error: WHERE: WHAT" that main prints,
+ * and returns code.  The first error wins. */
+int cli_error(int code, const char *where, const char *fmt, ...)
+	__attribute__((format(printf, 3, 4)));
+/* cli_error with qcar_strerror(status); the code is CLI_USAGE for input
+ * errors (bad values, bad files) and CLI_RUNTIME for the rest. */
+int cli_status_error(qcar_status status, const char *where);
+/* Prints the recorded error, if any, to stderr. */
+void cli_report(void);
+
+/* Option values.  Each returns CLI_OK or CLI_USAGE (after cli_error naming
+ * opt and the value). */
+int cli_number(const char *opt, const char *value, double *out);       /* finite */
+int cli_positive(const char *opt, const char *value, double *out);     /* > 0 */
+int cli_nonnegative(const char *opt, const char *value, double *out);  /* >= 0 */
+int cli_count(const char *opt, const char *value, long min, long max, long *out);
+
+/* The data destination: -o FILE (whole or nothing) or stdout. */
+typedef struct cli_out {
+	qcar_outfile *file;
+	FILE *stream;
+	const char *where;
+} cli_out;
+
+int cli_out_open(cli_out *out, const char *path);  /* path NULL: stdout */
+int cli_out_close(cli_out *out);                   /* CLI_OK or CLI_RUNTIME */
+void cli_out_abort(cli_out *out);
+
+/* CSV number: %.17g, and "nan"/"inf" never (callers check finiteness). */
+void cli_csv_number(FILE *f, double x);
+
+/* plot.c, the only place that runs gnuplot.  Writes data with write_csv
+ * into a private temporary file, runs plots/SCRIPT.gp on it with the
+ * terminal chosen from the extension of out_path (.png, .svg, .pdf), checks
+ * the image and renames it over out_path.  extra are further script
+ * arguments (ARG4 ...), NULL-terminated.  Returns CLI_OK, or CLI_USAGE for
+ * an unsupported extension, CLI_RUNTIME for any failure (after cli_error). */
+int cli_plot_check_path(const char *out_path);
+int cli_plot(const char *script, const char *out_path,
+             int (*write_csv)(FILE *f, const void *data), const void *data,
+             const char *const *extra);
+
+/* Commands. */
+int cmd_modes(int argc, char **argv);
+
+#endif

@@ -1,0 +1,50 @@
+/* main.c - the qcar program: dispatch to a command, report, exit. */
+#include "cli.h"
+
+#include <string.h>
+
+static const struct {
+	const char *name;
+	int (*run)(int argc, char **argv);
+	const char *summary;
+} commands[] = {
+	{ "modes", cmd_modes, "poles, natural frequencies, damping ratios and mode shapes" },
+};
+
+static void usage(FILE *f)
+{
+	fprintf(f, "usage: qcar COMMAND [OPTIONS]\n"
+	           "       qcar --help | qcar COMMAND --help | qcar --version\n\n"
+	           "Modal and frequency-domain analysis of the two-mass quarter-car.\n\n"
+	           "commands:\n");
+	for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+		fprintf(f, "  %-8s %s\n", commands[i].name, commands[i].summary);
+	fprintf(f, "\nThe default vehicle is Table 1 of the paper; see qcar(1).\n");
+}
+
+int main(int argc, char **argv)
+{
+	int rc;
+	if (argc < 2) {
+		rc = cli_error(CLI_USAGE, "qcar", "missing command (see qcar --help)");
+	} else if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+		usage(stdout);
+		rc = CLI_OK;
+	} else if (strcmp(argv[1], "--version") == 0) {
+		printf("qcar %s\n", QCAR_VERSION);
+		rc = CLI_OK;
+	} else {
+		rc = -2;
+		for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+			if (strcmp(argv[1], commands[i].name) == 0)
+				rc = commands[i].run(argc - 1, argv + 1);
+		if (rc == -2)
+			rc = cli_error(CLI_USAGE, argv[1], "unknown command (see qcar --help)");
+	}
+	if (rc == CLI_HELP)
+		rc = CLI_OK;
+	if (rc == CLI_OK && (fflush(stdout) != 0 || ferror(stdout)))
+		rc = cli_error(CLI_RUNTIME, "stdout", "write failed");
+	cli_report();
+	return rc;
+}

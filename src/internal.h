@@ -1,0 +1,25 @@
+/* internal.h - declarations shared inside libqcar, never installed. */
+#ifndef QCAR_INTERNAL_H
+#define QCAR_INTERNAL_H
+
+#define QCAR_BUILDING 1
+#include "qcar.h"
+
+#include <stddef.h>
+
+#define QCAR_PI 3.14159265358979323846264338327950288
+#define QCAR_TWO_PI (2.0 * QCAR_PI)
+
+/* lapack.c: the only file that calls LAPACKE.  Column-major arguments.
+ * Each returns QCAR_OK, QCAR_EINVAL for bad sizes or QCAR_ELAPACK. */
+
+/* Workspace size (in doubles) dgeev needs for right eigenvectors of n x n. */
+qcar_status qcar_lapack_dgeev_lwork(int n, int *lwork);
+/* Eigenvalues (wr, wi) and right eigenvectors vr (n x n) of a (overwritten). */
+qcar_status qcar_lapack_dgeev(int n, double *a, double *wr, double *wi, double *vr,
+                              double *work, int lwork);
+/* Generalised symmetric-definite problem K phi = w M phi; eigenvalues
+ * ascending into w, eigenvectors into k, m overwritten.  n <= 8. */
+qcar_status qcar_lapack_dsygv(int n, double *k, double *m, double *w);
+
+#endif

@@ -1,0 +1,37 @@
+/* lapack.c - every call into LAPACKE goes through this file. */
+#include "internal.h"
+
+#include <lapacke.h>
+
+qcar_status qcar_lapack_dgeev_lwork(int n, int *lwork)
+{
+	if (n < 1 || !lwork)
+		return QCAR_EINVAL;
+	double query, dummy = 0.0;
+	lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', n, &dummy, n,
+	                                     &dummy, &dummy, NULL, 1, &dummy, n, &query, -1);
+	if (info != 0)
+		return QCAR_ELAPACK;
+	*lwork = (int)query;
+	return QCAR_OK;
+}
+
+qcar_status qcar_lapack_dgeev(int n, double *a, double *wr, double *wi, double *vr,
+                              double *work, int lwork)
+{
+	if (n < 1 || !a || !wr || !wi || !vr || !work)
+		return QCAR_EINVAL;
+	lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', n, a, n, wr, wi,
+	                                     NULL, 1, vr, n, work, lwork);
+	return info == 0 ? QCAR_OK : QCAR_ELAPACK;
+}
+
+qcar_status qcar_lapack_dsygv(int n, double *k, double *m, double *w)
+{
+	if (n < 1 || n > 8 || !k || !m || !w)
+		return QCAR_EINVAL;
+	double work[64];
+	lapack_int info = LAPACKE_dsygv_work(LAPACK_COL_MAJOR, 1, 'V', 'U', n, k, n, m, n,
+	                                     w, work, 64);
+	return info == 0 ? QCAR_OK : QCAR_ELAPACK;
+}

@@ -1,0 +1,222 @@
+/* modes.c - eigen-analysis of A: poles, modes, labels and residuals. */
+#include "internal.h"
+
+#include <complex.h>
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+
+struct qcar_modes_workspace {
+	int lwork;
+	double *work;
+};
+
+const char *qcar_mode_label_name(qcar_mode_label label)
+{
+	switch (label) {
+	case QCAR_MODE_BODY:      return "body";
+	case QCAR_MODE_WHEEL_HOP: return "wheel-hop";
+	case QCAR_MODE_REAL:      return "real";
+	}
+	return NULL;
+}
+
+qcar_modes_workspace *qcar_modes_workspace_alloc(void)
+{
+	qcar_modes_workspace *ws = malloc(sizeof *ws);
+	if (!ws)
+		return NULL;
+	if (qcar_lapack_dgeev_lwork(QCAR_NSTATE, &ws->lwork) != QCAR_OK || ws->lwork < 1) {
+		free(ws);
+		return NULL;
+	}
+	ws->work = malloc((size_t)ws->lwork * sizeof *ws->work);
+	if (!ws->work) {
+		free(ws);
+		return NULL;
+	}
+	return ws;
+}
+
+void qcar_modes_workspace_free(qcar_modes_workspace *ws)
+{
+	if (!ws)
+		return;
+	free(ws->work);
+	free(ws);
+}
+
+/* Body share of the kinetic energy of a mode with displacements (wheel, body). */
+static double body_energy(const qcar_vehicle *v, double complex wheel, double complex body)
+{
+	double ew = v->wheel_mass_kg * creal(wheel * conj(wheel));
+	double eb = v->body_mass_kg * creal(body * conj(body));
+	return eb + ew > 0.0 ? eb / (eb + ew) : 0.0;
+}
+
+static void fill_pole(const qcar_model *model, const double coef[5], double re, double im,
+                      const double complex vec[QCAR_NSTATE], qcar_pole *p)
+{
+	double complex lambda = CMPLX(re, im);
+	memset(p, 0, sizeof *p);
+	p->re = re;
+	p->im = im;
+	p->wn_rad_s = cabs(lambda);
+	p->fn_hz = p->wn_rad_s / QCAR_TWO_PI;
+	p->zeta = p->wn_rad_s > 0.0 ? -re / p->wn_rad_s : 0.0;
+	p->fd_hz = fabs(im) / QCAR_TWO_PI;
+	p->tau_s = re != 0.0 ? -1.0 / re : INFINITY;
+
+	/* Unit 2-norm, phase fixed so the largest component is real positive. */
+	double norm2 = 0.0, big = -1.0;
+	int ibig = 0;
+	for (int i = 0; i < QCAR_NSTATE; i++) {
+		double m = cabs(vec[i]);
+		norm2 += m * m;
+		if (m > big) {
+			big = m;
+			ibig = i;
+		}
+	}
+	double complex scale = big > 0.0 ? conj(vec[ibig]) / (big * sqrt(norm2)) : 1.0;
+	double complex v[QCAR_NSTATE];
+	for (int i = 0; i < QCAR_NSTATE; i++) {
+		v[i] = vec[i] * scale;
+		p->vec_re[i] = creal(v[i]);
+		p->vec_im[i] = cimag(v[i]);
+	}
+
+	double complex wheel = v[QCAR_X_WHEEL], body = v[QCAR_X_BODY];
+	if (cabs(wheel) > 0.0) {
+		double complex ratio = body / wheel;
+		p->shape_mag = cabs(ratio);
+		p->shape_phase_deg = carg(ratio) * (180.0 / QCAR_PI);
+	} else {
+		p->shape_mag = INFINITY;
+	}
+	p->body_energy = body_energy(&model->vehicle, wheel, body);
+	if (im == 0.0)
+		p->label = QCAR_MODE_REAL;
+	else
+		p->label = p->body_energy >= 0.5 ? QCAR_MODE_BODY : QCAR_MODE_WHEEL_HOP;
+
+	/* ||A v - lambda v|| / (||A||_F ||v|| eps), ||v|| = 1 */
+	double anorm = 0.0, r2 = 0.0;
+	for (int i = 0; i < QCAR_NSTATE; i++) {
+		double complex av = 0.0;
+		for (int j = 0; j < QCAR_NSTATE; j++) {
+			av += model->a[i][j] * v[j];
+			anorm += model->a[i][j] * model->a[i][j];
+		}
+		double complex r = av - lambda * v[i];
+		r2 += creal(r * conj(r));
+	}
+	p->eig_residual = sqrt(r2) / (sqrt(anorm) * DBL_EPSILON);
+
+	/* Horner for p(lambda) and the same sum on magnitudes for the scale. */
+	double complex pv = 0.0;
+	double ps = 0.0, mag = cabs(lambda);
+	for (int i = 0; i < 5; i++) {
+		pv = pv * lambda + coef[i];
+		ps = ps * mag + fabs(coef[i]);
+	}
+	p->poly_residual = cabs(pv) / (ps * DBL_EPSILON);
+}
+
+static int pole_order(const void *pa, const void *pb)
+{
+	const qcar_pole *a = pa, *b = pb;
+	if (a->wn_rad_s != b->wn_rad_s)
+		return a->wn_rad_s < b->wn_rad_s ? -1 : 1;
+	if (fabs(a->im) != fabs(b->im))
+		return fabs(a->im) > fabs(b->im) ? -1 : 1;
+	if (a->im != b->im)
+		return a->im > b->im ? -1 : 1;
+	return (a->re > b->re) - (a->re < b->re);
+}
+
+qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
+                               qcar_modes_workspace *ws)
+{
+	if (!model || !modes || !ws)
+		return QCAR_EINVAL;
+	enum { N = QCAR_NSTATE };
+	double a[N * N], wr[N], wi[N], vr[N * N], coef[5];
+	for (int i = 0; i < N; i++)
+		for (int j = 0; j < N; j++)
+			a[i + j * N] = model->a[i][j];   /* column-major */
+	qcar_status st = qcar_lapack_dgeev(N, a, wr, wi, vr, ws->work, ws->lwork);
+	if (st != QCAR_OK)
+		return st;
+	qcar_model_charpoly(&model->vehicle, coef);
+
+	qcar_modes out;
+	memset(&out, 0, sizeof out);
+	for (int j = 0; j < N; j++) {
+		double complex v[N];
+		if (wi[j] == 0.0) {
+			for (int i = 0; i < N; i++)
+				v[i] = vr[i + j * N];
+		} else {
+			/* dgeev stores a pair as columns j (real) and j+1 (imaginary). */
+			int base = wi[j] > 0.0 ? j : j - 1;
+			double sign = wi[j] > 0.0 ? 1.0 : -1.0;
+			for (int i = 0; i < N; i++)
+				v[i] = CMPLX(vr[i + base * N], sign * vr[i + (base + 1) * N]);
+		}
+		fill_pole(model, coef, wr[j], wi[j], v, &out.pole[j]);
+	}
+	qsort(out.pole, N, sizeof out.pole[0], pole_order);
+
+	double complex prod = 1.0;
+	double sum = 0.0, trace = 0.0;
+	for (int j = 0; j < N; j++) {
+		const qcar_pole *p = &out.pole[j];
+		if (!(isfinite(p->wn_rad_s) && isfinite(p->zeta) && isfinite(p->body_energy)))
+			return QCAR_ENONFINITE;
+		int pair_second = j > 0 && p->im < 0.0 && out.pole[j - 1].im == -p->im &&
+		                  out.pole[j - 1].re == p->re;
+		out.pole[j].mode = pair_second ? out.pole[j - 1].mode : ++out.n_modes;
+		if (p->eig_residual > out.max_eig_residual)
+			out.max_eig_residual = p->eig_residual;
+		if (p->poly_residual > out.max_poly_residual)
+			out.max_poly_residual = p->poly_residual;
+		prod *= CMPLX(p->re, p->im);
+		sum += p->re;
+		trace += model->a[j][j];
+	}
+	double det = coef[4] / coef[0];
+	out.det_rel_error = cabs(prod - det) / det;
+	out.trace_rel_error = trace != 0.0 ? fabs(sum - trace) / fabs(trace) : fabs(sum);
+	*modes = out;
+	return QCAR_OK;
+}
+
+qcar_status qcar_modes_undamped(const qcar_model *model, qcar_undamped *out)
+{
+	if (!model || !out)
+		return QCAR_EINVAL;
+	const qcar_vehicle *v = &model->vehicle;
+	const double k = v->spring_n_m, kt = v->tire_n_m;
+	/* Column-major 2 x 2, index 0 the wheel, 1 the body. */
+	double ks[4] = { k + kt, -k, -k, k };
+	double ms[4] = { v->wheel_mass_kg, 0.0, 0.0, v->body_mass_kg };
+	double w2[2];
+	qcar_status st = qcar_lapack_dsygv(2, ks, ms, w2);
+	if (st != QCAR_OK)
+		return st;
+	qcar_undamped u;
+	for (int i = 0; i < 2; i++) {
+		double wheel = ks[0 + 2 * i], body = ks[1 + 2 * i];
+		u.fn_hz[i] = sqrt(w2[i] > 0.0 ? w2[i] : 0.0) / QCAR_TWO_PI;
+		u.shape[i] = wheel != 0.0 ? body / wheel : INFINITY;
+		u.label[i] = body_energy(v, wheel, body) >= 0.5 ? QCAR_MODE_BODY
+		                                                : QCAR_MODE_WHEEL_HOP;
+	}
+	u.body_estimate_hz = sqrt(k * kt / (k + kt) / v->body_mass_kg) / QCAR_TWO_PI;
+	u.wheel_estimate_hz = sqrt((k + kt) / v->wheel_mass_kg) / QCAR_TWO_PI;
+	*out = u;
+	return QCAR_OK;
+}

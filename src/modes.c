@@ -56,14 +56,21 @@ static double body_energy(const qcar_vehicle *v, double complex wheel, double co
 	return eb + ew > 0.0 ? eb / (eb + ew) : 0.0;
 }
 
-static void fill_pole(const qcar_model *model, const double coef[5], double re, double im,
-                      const double complex vec[QCAR_NSTATE], qcar_pole *p)
+static double modulus(double complex z)
+{
+	/* Poles and vector entries are far from overflow; hypot's care is not
+	 * needed here and costs more than the rest of the bookkeeping. */
+	return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
+}
+
+static void fill_pole(const qcar_model *model, double anorm, const double coef[5], double re,
+                      double im, const double complex vec[QCAR_NSTATE], qcar_pole *p)
 {
 	double complex lambda = CMPLX(re, im);
 	memset(p, 0, sizeof *p);
 	p->re = re;
 	p->im = im;
-	p->wn_rad_s = cabs(lambda);
+	p->wn_rad_s = modulus(lambda);
 	p->fn_hz = p->wn_rad_s / QCAR_TWO_PI;
 	p->zeta = p->wn_rad_s > 0.0 ? -re / p->wn_rad_s : 0.0;
 	p->fd_hz = fabs(im) / QCAR_TWO_PI;
@@ -73,7 +80,7 @@ static void fill_pole(const qcar_model *model, const double coef[5], double re, 
 	double norm2 = 0.0, big = -1.0;
 	int ibig = 0;
 	for (int i = 0; i < QCAR_NSTATE; i++) {
-		double m = cabs(vec[i]);
+		double m = modulus(vec[i]);
 		norm2 += m * m;
 		if (m > big) {
 			big = m;
@@ -89,9 +96,9 @@ static void fill_pole(const qcar_model *model, const double coef[5], double re, 
 	}
 
 	double complex wheel = v[QCAR_X_WHEEL], body = v[QCAR_X_BODY];
-	if (cabs(wheel) > 0.0) {
+	if (modulus(wheel) > 0.0) {
 		double complex ratio = body / wheel;
-		p->shape_mag = cabs(ratio);
+		p->shape_mag = modulus(ratio);
 		p->shape_phase_deg = carg(ratio) * (180.0 / QCAR_PI);
 	} else {
 		p->shape_mag = INFINITY;
@@ -103,26 +110,24 @@ static void fill_pole(const qcar_model *model, const double coef[5], double re, 
 		p->label = p->body_energy >= 0.5 ? QCAR_MODE_BODY : QCAR_MODE_WHEEL_HOP;
 
 	/* ||A v - lambda v|| / (||A||_F ||v|| eps), ||v|| = 1 */
-	double anorm = 0.0, r2 = 0.0;
+	double r2 = 0.0;
 	for (int i = 0; i < QCAR_NSTATE; i++) {
 		double complex av = 0.0;
-		for (int j = 0; j < QCAR_NSTATE; j++) {
+		for (int j = 0; j < QCAR_NSTATE; j++)
 			av += model->a[i][j] * v[j];
-			anorm += model->a[i][j] * model->a[i][j];
-		}
 		double complex r = av - lambda * v[i];
-		r2 += creal(r * conj(r));
+		r2 += creal(r) * creal(r) + cimag(r) * cimag(r);
 	}
-	p->eig_residual = sqrt(r2) / (sqrt(anorm) * DBL_EPSILON);
+	p->eig_residual = sqrt(r2) / (anorm * DBL_EPSILON);
 
 	/* Horner for p(lambda) and the same sum on magnitudes for the scale. */
 	double complex pv = 0.0;
-	double ps = 0.0, mag = cabs(lambda);
+	double ps = 0.0, mag = p->wn_rad_s;
 	for (int i = 0; i < 5; i++) {
 		pv = pv * lambda + coef[i];
 		ps = ps * mag + fabs(coef[i]);
 	}
-	p->poly_residual = cabs(pv) / (ps * DBL_EPSILON);
+	p->poly_residual = modulus(pv) / (ps * DBL_EPSILON);
 }
 
 static int pole_order(const void *pa, const void *pb)
@@ -152,6 +157,12 @@ qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
 		return st;
 	qcar_model_charpoly(&model->vehicle, coef);
 
+	double anorm = 0.0;
+	for (int i = 0; i < N; i++)
+		for (int j = 0; j < N; j++)
+			anorm += model->a[i][j] * model->a[i][j];
+	anorm = sqrt(anorm);
+
 	qcar_modes out;
 	memset(&out, 0, sizeof out);
 	for (int j = 0; j < N; j++) {
@@ -159,16 +170,30 @@ qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
 		if (wi[j] == 0.0) {
 			for (int i = 0; i < N; i++)
 				v[i] = vr[i + j * N];
-		} else {
+		} else if (wi[j] > 0.0 && j + 1 < N) {
 			/* dgeev stores a pair as columns j (real) and j+1 (imaginary). */
-			int base = wi[j] > 0.0 ? j : j - 1;
-			double sign = wi[j] > 0.0 ? 1.0 : -1.0;
 			for (int i = 0; i < N; i++)
-				v[i] = CMPLX(vr[i + base * N], sign * vr[i + (base + 1) * N]);
+				v[i] = CMPLX(vr[i + j * N], vr[i + (j + 1) * N]);
+		} else {
+			/* The conjugate of the previous pole: everything conjugates. */
+			qcar_pole *p = &out.pole[j];
+			*p = out.pole[j - 1];
+			p->im = -p->im;
+			p->shape_phase_deg = -p->shape_phase_deg;
+			for (int i = 0; i < N; i++)
+				p->vec_im[i] = -p->vec_im[i];
+			continue;
 		}
-		fill_pole(model, coef, wr[j], wi[j], v, &out.pole[j]);
+		fill_pole(model, anorm, coef, wr[j], wi[j], v, &out.pole[j]);
 	}
-	qsort(out.pole, N, sizeof out.pole[0], pole_order);
+	/* Insertion sort: four entries, stable, no callbacks. */
+	for (int j = 1; j < N; j++) {
+		qcar_pole key = out.pole[j];
+		int i = j - 1;
+		for (; i >= 0 && pole_order(&out.pole[i], &key) > 0; i--)
+			out.pole[i + 1] = out.pole[i];
+		out.pole[i + 1] = key;
+	}
 
 	double complex prod = 1.0;
 	double sum = 0.0, trace = 0.0;

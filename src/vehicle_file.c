@@ -118,8 +118,11 @@ static int prescan(const char *buf, size_t size, reader *r, int *has_vehicle)
 				q--;
 			if (q - p == 9 && memcmp(p, "[vehicle]", 9) == 0) {
 				*has_vehicle = 1;
-			} else if (q > p && q[-1] == ']') {
+			} else if (q[-1] == ']') {
 				fail(r, "unknown section '%.*s' (expected [vehicle])", (int)(q - p), p);
+				return line;
+			} else {
+				fail(r, "expected ']' to close the section name");
 				return line;
 			}
 		}

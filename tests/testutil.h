@@ -18,6 +18,10 @@
 #endif
 #define QCAR_BIN QCAR_BUILD_DIR "/qcar"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 extern char **environ;
 
 typedef struct run_result {

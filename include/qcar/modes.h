@@ -75,8 +75,8 @@ QCAR_API void qcar_modes_workspace_free(qcar_modes_workspace *ws);
 
 /* Eigenvalues and right eigenvectors of model->a (LAPACK dgeev), grouped,
  * sorted, labelled and cross-checked into *modes.  Does not allocate.
- * QCAR_EINVAL on NULL arguments, QCAR_ELAPACK if dgeev fails,
- * QCAR_ENONFINITE if a result is not finite. */
+ * QCAR_EINVAL on NULL arguments, QCAR_ENONFINITE if A holds a NaN or an
+ * infinity or a result is not finite, QCAR_ELAPACK if dgeev fails. */
 QCAR_API qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
                                         qcar_modes_workspace *ws);
 

@@ -1,0 +1,170 @@
+/* test_cli_modes.c - `qcar modes` and the program's common behaviour, run
+ * as a user would run it. */
+#include <criterion/criterion.h>
+#include <sys/stat.h>
+
+#include "testutil.h"
+#include "qcar.h"
+
+#define RUN(...) tu_run((const char *const[]){ "qcar", __VA_ARGS__, NULL })
+
+/* Exit 2, exactly one line "qcar: error: WHERE: ..." mentioning both
+ * fragments, nothing on stdout. */
+static void usage_error(run_result r, const char *where, const char *what)
+{
+	cr_assert_eq(r.status, 2, "status %d, stderr: %s", r.status, r.err);
+	cr_assert_eq(r.out_len, 0, "stdout not empty: %s", r.out);
+	cr_assert_eq(tu_lines(r.err), 1, "stderr: %s", r.err);
+	char prefix[128];
+	snprintf(prefix, sizeof prefix, "qcar: error: %s: ", where);
+	cr_assert(strncmp(r.err, prefix, strlen(prefix)) == 0, "stderr '%s' lacks '%s'", r.err, prefix);
+	cr_assert_not_null(strstr(r.err, what), "stderr '%s' lacks '%s'", r.err, what);
+	tu_free(&r);
+}
+
+Test(cli_modes, csv_follows_the_contract)
+{
+	run_result r = RUN("modes", "--format", "csv");
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	cr_assert_eq(r.err_len, 0);
+	const char *head = "mode,label,pole_re,pole_im,wn_rad_s,fn_hz,zeta,fd_hz";
+	cr_assert(strncmp(r.out, head, strlen(head)) == 0, "header: %.80s", r.out);
+	cr_assert_eq(tu_lines(r.out), 5, "header and one row per pole");
+	/* Rows agree with the library's own result to the printed digit. */
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_model m;
+	qcar_model_init(&m, &v);
+	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
+	qcar_modes modes;
+	cr_assert_eq(qcar_modes_compute(&m, &modes, ws), QCAR_OK);
+	qcar_modes_workspace_free(ws);
+	const char *line = strchr(r.out, '\n') + 1;
+	for (int i = 0; i < 4; i++) {
+		int mode;
+		char label[16];
+		double re, im, wn, fn, zeta, fd;
+		cr_assert_eq(sscanf(line, "%d,%15[^,],%lf,%lf,%lf,%lf,%lf,%lf", &mode, label, &re, &im,
+		                    &wn, &fn, &zeta, &fd), 8, "row %d: %.80s", i, line);
+		cr_assert_eq(mode, modes.pole[i].mode);
+		cr_assert_str_eq(label, qcar_mode_label_name(modes.pole[i].label));
+		cr_assert_eq(fn, modes.pole[i].fn_hz, "%%.17g round-trips");
+		cr_assert_eq(zeta, modes.pole[i].zeta);
+		line = strchr(line, '\n') + 1;
+	}
+	tu_free(&r);
+}
+
+Test(cli_modes, table_shows_shapes_and_checks)
+{
+	run_result r = RUN("modes");
+	cr_assert_eq(r.status, 0);
+	cr_assert_not_null(strstr(r.out, "wheel-hop"));
+	cr_assert_not_null(strstr(r.out, "mode shapes"));
+	cr_assert_not_null(strstr(r.out, "undamped modes"));
+	cr_assert_not_null(strstr(r.out, "classical estimates"));
+	cr_assert_not_null(strstr(r.out, "cross-checks"));
+	tu_free(&r);
+}
+
+Test(cli_modes, vehicle_file_and_overrides)
+{
+	run_result a = RUN("modes", "--format", "csv");
+	run_result b = RUN("modes", "--format=csv", "--vehicle", "examples/paper.ini");
+	cr_assert_eq(b.status, 0, "%s", b.err);
+	cr_assert_str_eq(a.out, b.out, "Table 1 from the file equals the built-in one");
+	/* An option overrides the file wherever it stands. */
+	run_result c = RUN("modes", "--format", "csv", "--c", "150", "--vehicle", "examples/paper.ini");
+	run_result d = RUN("modes", "--format", "csv", "--c=150");
+	cr_assert_eq(c.status, 0);
+	cr_assert_str_eq(c.out, d.out);
+	cr_assert_str_neq(a.out, c.out);
+	tu_free(&a);
+	tu_free(&b);
+	tu_free(&c);
+	tu_free(&d);
+}
+
+Test(cli_modes, output_file_is_written_whole)
+{
+	char path[] = "/tmp/qcar-modes-XXXXXX";
+	int fd = mkstemp(path);
+	close(fd);
+	run_result r = RUN("modes", "--format", "csv", "-o", path);
+	cr_assert_eq(r.status, 0);
+	cr_assert_eq(r.out_len, 0, "data went to the file");
+	size_t len;
+	char *content = tu_slurp(path, &len);
+	run_result s = RUN("modes", "--format", "csv");
+	cr_assert_str_eq(content, s.out);
+	free(content);
+	tu_free(&r);
+	tu_free(&s);
+	unlink(path);
+}
+
+Test(cli_modes, bad_input_is_refused_and_touches_nothing)
+{
+	char path[] = "/tmp/qcar-modes-XXXXXX";
+	int fd = mkstemp(path);
+	cr_assert_eq(write(fd, "keep\n", 5), 5);
+	close(fd);
+	usage_error(RUN("modes", "--m1", "0", "-o", path), "--m1", "must be > 0, got '0'");
+	usage_error(RUN("modes", "-o", path, "--m2", "-3"), "--m2", "'-3'");
+	usage_error(RUN("modes", "-o", path, "--k", "10kg"), "--k", "'10kg'");
+	usage_error(RUN("modes", "-o", path, "--c", "-1"), "--c", "must be >= 0");
+	usage_error(RUN("modes", "-o", path, "--kt", "1e400"), "--kt", "out of range");
+	usage_error(RUN("modes", "-o", path, "--kt", "nan"), "--kt", "'nan'");
+	usage_error(RUN("modes", "-o", path, "--kt"), "--kt", "missing value");
+	usage_error(RUN("modes", "-o", path, "--frequency", "3"), "--frequency", "unknown option");
+	usage_error(RUN("modes", "-o", path, "--format", "json"), "--format", "'json'");
+	usage_error(RUN("modes", "-o", path, "--vehicle", "/nonexistent.ini"), "/nonexistent.ini",
+	            "cannot open");
+	usage_error(RUN("modes", "-o", path, "stray"), "modes", "'stray'");
+	usage_error(RUN("mode"), "mode", "unknown command");
+	usage_error(RUN("modes", "-o", path, "--help=yes"), "--help", "takes no value");
+	size_t len;
+	char *content = tu_slurp(path, &len);
+	cr_assert_str_eq(content, "keep\n", "output file modified by a refused run");
+	free(content);
+	unlink(path);
+	run_result r = tu_run((const char *const[]){ "qcar", NULL });
+	cr_assert_eq(r.status, 2);
+	tu_free(&r);
+}
+
+Test(cli_modes, vehicle_file_errors_name_file_and_line)
+{
+	char path[] = "/tmp/qcar-bad-XXXXXX";
+	int fd = mkstemp(path);
+	cr_assert_eq(write(fd, "[vehicle]\nm1 = 45\nspring = 3\n", 29), 29);
+	close(fd);
+	char where[64];
+	snprintf(where, sizeof where, "%s:3", path);
+	usage_error(RUN("modes", "--vehicle", path), where, "unknown key 'spring'");
+	unlink(path);
+}
+
+Test(cli_modes, help_and_version)
+{
+	run_result r = RUN("--help");
+	cr_assert_eq(r.status, 0);
+	cr_assert_not_null(strstr(r.out, "modes"));
+	tu_free(&r);
+	r = RUN("modes", "--help");
+	cr_assert_eq(r.status, 0);
+	cr_assert_not_null(strstr(r.out, "--vehicle FILE"));
+	tu_free(&r);
+	r = RUN("--version");
+	cr_assert_eq(r.status, 0);
+	cr_assert(strncmp(r.out, "qcar ", 5) == 0);
+	tu_free(&r);
+}
+
+Test(cli_modes, write_failure_is_a_runtime_error)
+{
+	run_result r = RUN("modes", "-o", "/dev/full");
+	cr_assert_eq(r.status, 1, "%s", r.err);
+	cr_assert_eq(tu_lines(r.err), 1);
+	cr_assert_not_null(strstr(r.err, "qcar: error: /dev/full: write failed"));
+	tu_free(&r);
+}

@@ -1,0 +1,262 @@
+/* test_modes.c - modal analysis against independent routes: roots of the
+ * characteristic polynomial by Durand-Kerner, the undamped biquadratic,
+ * trace and determinant identities, and the eigen-equation itself. */
+#include <criterion/criterion.h>
+#include <complex.h>
+
+#include "testutil.h"
+#include "qcar.h"
+
+static qcar_modes_workspace *ws;
+static void setup(void) { ws = qcar_modes_workspace_alloc(); cr_assert_not_null(ws); }
+static void teardown(void) { qcar_modes_workspace_free(ws); }
+TestSuite(modes, .init = setup, .fini = teardown);
+
+static qcar_modes modes_of(qcar_vehicle v)
+{
+	qcar_model m;
+	cr_assert_eq(qcar_model_init(&m, &v), QCAR_OK);
+	qcar_modes out;
+	cr_assert_eq(qcar_modes_compute(&m, &out, ws), QCAR_OK);
+	return out;
+}
+
+/* All four roots of the hand-derived quartic by the Weierstrass (Durand-
+ * Kerner) iteration, a route independent of LAPACK. */
+static void quartic_roots(const qcar_vehicle *v, double complex root[4])
+{
+	double coef[5];
+	qcar_model_charpoly(v, coef);
+	for (int i = 0; i < 4; i++)
+		root[i] = cpow(0.4 + 0.9 * I, i) * 10.0;
+	for (int it = 0; it < 2000; it++) {
+		for (int i = 0; i < 4; i++) {
+			double complex p = 0.0, d = 1.0;
+			for (int k = 0; k < 5; k++)
+				p = p * root[i] + coef[k] / coef[0];
+			for (int j = 0; j < 4; j++)
+				if (j != i)
+					d *= root[i] - root[j];
+			root[i] -= p / d;
+		}
+	}
+}
+
+static void check_against_quartic(qcar_vehicle v, double tol)
+{
+	qcar_modes m = modes_of(v);
+	double complex r[4];
+	quartic_roots(&v, r);
+	for (int i = 0; i < 4; i++) {
+		double best = INFINITY;
+		double complex lambda = CMPLX(m.pole[i].re, m.pole[i].im);
+		for (int j = 0; j < 4; j++)
+			best = fmin(best, cabs(lambda - r[j]));
+		cr_assert(best <= tol * cabs(lambda), "pole %d off the quartic's roots by %g", i,
+		          best / cabs(lambda));
+	}
+}
+
+Test(modes, table1_poles_are_roots_of_the_characteristic_polynomial)
+{
+	/* Simple, well-separated roots: agreement to ~1e-12 relative is rounding
+	 * level amplified by the conditioning of the quartic. */
+	check_against_quartic(qcar_vehicle_table1(), 1e-12);
+	qcar_vehicle soft = qcar_vehicle_table1();
+	soft.damping_ns_m = 150.0;
+	check_against_quartic(soft, 1e-12);
+}
+
+Test(modes, table1_structure_and_labels)
+{
+	qcar_modes m = modes_of(qcar_vehicle_table1());
+	cr_assert_eq(m.n_modes, 2);
+	cr_assert_eq(m.pole[0].mode, 1);
+	cr_assert_eq(m.pole[1].mode, 1);
+	cr_assert_eq(m.pole[2].mode, 2);
+	cr_assert_eq(m.pole[3].mode, 2);
+	for (int i = 0; i < 4; i += 2) {
+		cr_assert_gt(m.pole[i].im, 0.0, "positive imaginary part first");
+		cr_assert_eq(m.pole[i + 1].im, -m.pole[i].im);
+		cr_assert_eq(m.pole[i + 1].re, m.pole[i].re);
+		cr_assert_lt(m.pole[i].zeta, 1.0);
+		cr_assert_gt(m.pole[i].zeta, 0.0);
+	}
+	cr_assert_lt(m.pole[0].wn_rad_s, m.pole[2].wn_rad_s);
+	/* The label comes from the energy share computed from the vector. */
+	for (int i = 0; i < 4; i++) {
+		const qcar_pole *p = &m.pole[i];
+		const qcar_vehicle v = qcar_vehicle_table1();
+		double w2 = p->vec_re[0] * p->vec_re[0] + p->vec_im[0] * p->vec_im[0];
+		double b2 = p->vec_re[1] * p->vec_re[1] + p->vec_im[1] * p->vec_im[1];
+		double share = v.body_mass_kg * b2 / (v.body_mass_kg * b2 + v.wheel_mass_kg * w2);
+		cr_assert(fabs(share - p->body_energy) <= 16 * DBL_EPSILON);
+		cr_assert(fabs(p->shape_mag - sqrt(b2 / w2)) <= 16 * DBL_EPSILON * p->shape_mag);
+		cr_assert_eq(p->label, share >= 0.5 ? QCAR_MODE_BODY : QCAR_MODE_WHEEL_HOP);
+	}
+	cr_assert_eq(m.pole[0].label, QCAR_MODE_BODY);
+	cr_assert_eq(m.pole[2].label, QCAR_MODE_WHEEL_HOP);
+	/* Definitions: fn = wn / 2 pi, fd = wn sqrt(1 - zeta^2) / 2 pi. */
+	for (int i = 0; i < 4; i++) {
+		const qcar_pole *p = &m.pole[i];
+		cr_assert(tu_close_rel(p->fn_hz * 2 * M_PI, p->wn_rad_s, 4 * DBL_EPSILON));
+		cr_assert(tu_close_rel(p->fd_hz, p->fn_hz * sqrt(1 - p->zeta * p->zeta), 64 * DBL_EPSILON));
+		cr_assert(tu_close_rel(p->tau_s, 1.0 / (p->zeta * p->wn_rad_s), 64 * DBL_EPSILON));
+	}
+}
+
+Test(modes, eigenvectors_satisfy_the_eigen_equation)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_model model;
+	qcar_model_init(&model, &v);
+	qcar_modes m = modes_of(v);
+	double anorm = 0.0;
+	for (int i = 0; i < 4; i++)
+		for (int j = 0; j < 4; j++)
+			anorm += model.a[i][j] * model.a[i][j];
+	anorm = sqrt(anorm);
+	for (int k = 0; k < 4; k++) {
+		const qcar_pole *p = &m.pole[k];
+		double complex lambda = CMPLX(p->re, p->im), r2 = 0.0;
+		for (int i = 0; i < 4; i++) {
+			double complex av = 0.0;
+			for (int j = 0; j < 4; j++)
+				av += model.a[i][j] * CMPLX(p->vec_re[j], p->vec_im[j]);
+			double complex r = av - lambda * CMPLX(p->vec_re[i], p->vec_im[i]);
+			r2 += creal(r * conj(r));
+		}
+		/* dgeev is backward stable: residual a modest multiple of eps ||A||. */
+		cr_assert(sqrt(creal(r2)) <= 100 * DBL_EPSILON * anorm, "mode %d", k);
+		cr_assert_lt(p->eig_residual, 100.0);
+		cr_assert_lt(p->poly_residual, 100.0);
+	}
+	cr_assert_lt(m.max_eig_residual, 100.0);
+	cr_assert_lt(m.max_poly_residual, 100.0);
+}
+
+Test(modes, trace_and_determinant_identities)
+{
+	const qcar_vehicle vs[] = {
+		qcar_vehicle_table1(), { 5.0, 2000.0, 22000.0, 1520.0, 1e9 }, { 45.4, 317.5, 22000.0, 3e4, 192e3 },
+	};
+	for (size_t n = 0; n < sizeof vs / sizeof vs[0]; n++) {
+		qcar_vehicle v = vs[n];
+		qcar_modes m = modes_of(v);
+		double sum = 0.0;
+		double complex prod = 1.0;
+		for (int i = 0; i < 4; i++) {
+			sum += m.pole[i].re;
+			prod *= CMPLX(m.pole[i].re, m.pole[i].im);
+		}
+		/* trace A = -C/m1 - C/m2; det A = K Kt / (m1 m2), by hand. */
+		double trace = -v.damping_ns_m / v.wheel_mass_kg - v.damping_ns_m / v.body_mass_kg;
+		double det = v.spring_n_m * v.tire_n_m / (v.wheel_mass_kg * v.body_mass_kg);
+		double big = 0.0;
+		for (int i = 0; i < 4; i++)
+			big = fmax(big, m.pole[i].wn_rad_s);
+		cr_assert(fabs(sum - trace) <= 64 * DBL_EPSILON * big, "vehicle %zu trace", n);
+		cr_assert(cabs(prod - det) <= 1e-10 * det, "vehicle %zu det %g", n,
+		          cabs(prod - det) / det);
+	}
+}
+
+Test(modes, undamped_limit_matches_the_biquadratic)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	v.damping_ns_m = 0.0;
+	qcar_modes m = modes_of(v);
+	/* m1 m2 w^4 - (m1 K + m2 K + m2 Kt) w^2 + K Kt = 0 */
+	double a = v.wheel_mass_kg * v.body_mass_kg;
+	double b = v.wheel_mass_kg * v.spring_n_m + v.body_mass_kg * (v.spring_n_m + v.tire_n_m);
+	double c = v.spring_n_m * v.tire_n_m;
+	double disc = sqrt(b * b - 4 * a * c);
+	double w2_hi = (b + disc) / (2 * a);
+	double w2_lo = c / (a * w2_hi);   /* product of roots: no cancellation */
+	double w[2] = { sqrt(w2_lo), sqrt(w2_hi) };
+	qcar_model model;
+	qcar_model_init(&model, &v);
+	double anorm = 0.0;
+	for (int i = 0; i < 4; i++)
+		for (int j = 0; j < 4; j++)
+			anorm += model.a[i][j] * model.a[i][j];
+	anorm = sqrt(anorm);
+	for (int i = 0; i < 4; i++) {
+		const qcar_pole *p = &m.pole[i];
+		cr_assert(tu_close_rel(p->wn_rad_s, w[i / 2], 1e-13), "pole %d: %.17g vs %.17g", i,
+		          p->wn_rad_s, w[i / 2]);
+		/* zeta = 0 to rounding: the real part is at most a rounding error
+		 * of size eps ||A||. */
+		cr_assert(fabs(p->zeta) <= 16 * DBL_EPSILON * anorm / p->wn_rad_s, "zeta %g", p->zeta);
+	}
+	qcar_undamped u;
+	cr_assert_eq(qcar_modes_undamped(&model, &u), QCAR_OK);
+	for (int i = 0; i < 2; i++)
+		cr_assert(tu_close_rel(u.fn_hz[i] * 2 * M_PI, w[i], 1e-13));
+	cr_assert_eq(u.label[0], QCAR_MODE_BODY);
+	cr_assert_eq(u.label[1], QCAR_MODE_WHEEL_HOP);
+	/* Mode shape from the first row of (Ks - w^2 M) phi = 0. */
+	for (int i = 0; i < 2; i++) {
+		double ratio = (v.spring_n_m + v.tire_n_m - w[i] * w[i] * v.wheel_mass_kg) / v.spring_n_m;
+		cr_assert(tu_close_rel(u.shape[i], ratio, 1e-10), "shape %d", i);
+	}
+	cr_assert(tu_close_rel(u.body_estimate_hz * 2 * M_PI,
+	                       sqrt(v.spring_n_m * v.tire_n_m / (v.spring_n_m + v.tire_n_m) / v.body_mass_kg),
+	                       4 * DBL_EPSILON));
+	cr_assert(tu_close_rel(u.wheel_estimate_hz * 2 * M_PI,
+	                       sqrt((v.spring_n_m + v.tire_n_m) / v.wheel_mass_kg), 4 * DBL_EPSILON));
+}
+
+Test(modes, overdamped_vehicle_has_real_poles_and_no_nan)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	v.damping_ns_m = 1e6;
+	qcar_modes m = modes_of(v);
+	int real = 0;
+	for (int i = 0; i < 4; i++) {
+		const qcar_pole *p = &m.pole[i];
+		cr_assert(isfinite(p->wn_rad_s) && isfinite(p->zeta) && isfinite(p->body_energy));
+		if (p->im == 0.0) {
+			real++;
+			cr_assert_eq(p->label, QCAR_MODE_REAL);
+			cr_assert_lt(p->re, 0.0);
+			cr_assert(fabs(p->zeta - 1.0) <= 4 * DBL_EPSILON);
+			cr_assert_eq(p->fd_hz, 0.0);
+		}
+		if (i > 0)
+			cr_assert_geq(p->wn_rad_s, m.pole[i - 1].wn_rad_s, "sorted by wn");
+	}
+	cr_assert_geq(real, 2, "a very stiff damper leaves real poles");
+	cr_assert_eq(m.n_modes, real + (4 - real) / 2);
+	check_against_quartic(v, 1e-9);
+}
+
+Test(modes, label_follows_energy_not_frequency)
+{
+	/* Swap the roles: a heavy "wheel" and a light "body" on a soft tire.
+	 * The low-frequency mode then moves the wheel, and must say so. */
+	qcar_vehicle v = { 400.0, 30.0, 200000.0, 300.0, 15000.0 };
+	qcar_modes m = modes_of(v);
+	cr_assert_eq(m.pole[0].label, QCAR_MODE_WHEEL_HOP);
+	cr_assert_eq(m.pole[2].label, QCAR_MODE_BODY);
+}
+
+Test(modes, errors)
+{
+	qcar_model model;
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_model_init(&model, &v);
+	qcar_modes m;
+	qcar_undamped u;
+	cr_assert_eq(qcar_modes_compute(NULL, &m, ws), QCAR_EINVAL);
+	cr_assert_eq(qcar_modes_compute(&model, NULL, ws), QCAR_EINVAL);
+	cr_assert_eq(qcar_modes_compute(&model, &m, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_modes_undamped(NULL, &u), QCAR_EINVAL);
+	cr_assert_eq(qcar_modes_undamped(&model, NULL), QCAR_EINVAL);
+	/* A NaN in A is refused before LAPACK sees it (whose handler prints). */
+	model.a[2][0] = NAN;
+	cr_assert_eq(qcar_modes_compute(&model, &m, ws), QCAR_ENONFINITE);
+	qcar_modes_workspace_free(NULL);
+	cr_assert_str_eq(qcar_mode_label_name(QCAR_MODE_WHEEL_HOP), "wheel-hop");
+	cr_assert_null(qcar_mode_label_name((qcar_mode_label)7));
+}

@@ -1,0 +1,127 @@
+/* test_vehicle_file.c - reading [vehicle] INI files. */
+#include <criterion/criterion.h>
+#include <sys/stat.h>
+
+#include "testutil.h"
+#include "qcar.h"
+
+static char path[64];
+
+static const char *write_file(const char *content, size_t len)
+{
+	snprintf(path, sizeof path, "/tmp/qcar-ini-XXXXXX");
+	int fd = mkstemp(path);
+	cr_assert_geq(fd, 0);
+	cr_assert_eq(write(fd, content, len), (ssize_t)len);
+	close(fd);
+	return path;
+}
+
+static qcar_status load(const char *content, qcar_vehicle *v, qcar_error *err)
+{
+	write_file(content, strlen(content));
+	qcar_status st = qcar_vehicle_load(path, v, err);
+	unlink(path);
+	return st;
+}
+
+Test(vehicle_file, reads_all_keys)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_error err;
+	cr_assert_eq(load("; a test vehicle\n[vehicle]\nm1 = 40\nm2=300.5\n# comment\n"
+	                  "k = 2.1e4\nc = 0 ; undamped\nkt = 180000\n", &v, &err), QCAR_OK,
+	             "%s", err.message);
+	cr_assert_eq(v.wheel_mass_kg, 40.0);
+	cr_assert_eq(v.body_mass_kg, 300.5);
+	cr_assert_eq(v.spring_n_m, 21000.0);
+	cr_assert_eq(v.damping_ns_m, 0.0);
+	cr_assert_eq(v.tire_n_m, 180000.0);
+}
+
+Test(vehicle_file, absent_keys_keep_their_values)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	cr_assert_eq(load("[vehicle]\nc = 150\n", &v, NULL), QCAR_OK);
+	cr_assert_eq(v.damping_ns_m, 150.0);
+	cr_assert_eq(v.body_mass_kg, 317.5);
+}
+
+Test(vehicle_file, crlf_and_bom_are_accepted)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	cr_assert_eq(load("\xEF\xBB\xBF[vehicle]\r\nm1 = 50\r\nkt = 2e5\r\n", &v, NULL), QCAR_OK);
+	cr_assert_eq(v.wheel_mass_kg, 50.0);
+	cr_assert_eq(v.tire_n_m, 200000.0);
+}
+
+Test(vehicle_file, the_paper_example_is_table1)
+{
+	qcar_vehicle v = { 1, 1, 1, 1, 1 };
+	qcar_error err;
+	cr_assert_eq(qcar_vehicle_load("examples/paper.ini", &v, &err), QCAR_OK, "%s", err.message);
+	qcar_vehicle t = qcar_vehicle_table1();
+	cr_assert(memcmp(&v, &t, sizeof v) == 0);
+}
+
+static void refused(const char *content, int line, const char *fragment)
+{
+	qcar_vehicle v = qcar_vehicle_table1(), before = v;
+	qcar_error err;
+	cr_assert_eq(load(content, &v, &err), QCAR_EPARSE, "accepted: %s", content);
+	cr_assert_eq(err.line, line, "line %d for '%s' (%s)", err.line, content, err.message);
+	cr_assert_not_null(strstr(err.message, fragment), "message '%s' lacks '%s'", err.message,
+	                   fragment);
+	cr_assert(memcmp(&v, &before, sizeof v) == 0, "vehicle changed on failure");
+}
+
+Test(vehicle_file, malformed_files_name_the_line)
+{
+	refused("[vehicle]\nm1 = 45\nmass = 3\n", 3, "unknown key 'mass'");
+	refused("[vehicle]\nm1 = 45\nm1 = 46\n", 3, "duplicate key 'm1'");
+	refused("[vehicle]\nm1 45\n", 2, "expected");
+	refused("m1 = 45\n[vehicle]\n", 1, "outside");
+	refused("[vehicle]\n[road]\nm1 = 45\n", 2, "unknown section '[road]'");
+	refused("[vehicle]\nm1 = 10kg\n", 2, "'10kg'");
+	refused("[vehicle]\nm2 = -3\n", 2, "must be > 0");
+	refused("[vehicle]\nc = -1\n", 2, "must be >= 0");
+	refused("[vehicle]\nk = nan\n", 2, "'nan'");
+	refused("[vehicle]\nkt = 1e400\n", 2, "out of range");
+	refused("[vehicle]\nkt =\n", 2, "kt");
+	refused("", 0, "no [vehicle] section");
+	refused("; only a comment\n", 0, "no [vehicle] section");
+	refused("[vehicle\nm1 = 3\n", 1, "expected");
+}
+
+Test(vehicle_file, nul_bytes_and_long_lines_are_refused)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_error err;
+	write_file("[vehicle]\nm1 = 4\0 5\n", 20);
+	cr_assert_eq(qcar_vehicle_load(path, &v, &err), QCAR_EPARSE);
+	cr_assert_eq(err.line, 2);
+	cr_assert_not_null(strstr(err.message, "NUL"));
+	unlink(path);
+
+	static char big[70000];
+	memcpy(big, "[vehicle]\nm1 = 1", 16);
+	memset(big + 16, '0', sizeof big - 18);
+	big[sizeof big - 2] = '\n';
+	write_file(big, sizeof big - 1);
+	cr_assert_eq(qcar_vehicle_load(path, &v, &err), QCAR_EPARSE);
+	cr_assert_eq(err.line, 2);
+	cr_assert_not_null(strstr(err.message, "longer than"));
+	unlink(path);
+}
+
+Test(vehicle_file, unreadable_inputs)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_error err;
+	cr_assert_eq(qcar_vehicle_load("/nonexistent/qcar.ini", &v, &err), QCAR_EFILE);
+	cr_assert_not_null(strstr(err.message, "cannot open"));
+	cr_assert_eq(qcar_vehicle_load("/tmp", &v, &err), QCAR_EFILE);
+	cr_assert_not_null(strstr(err.message, "not a regular file"));
+	cr_assert_eq(qcar_vehicle_load(NULL, &v, &err), QCAR_EINVAL);
+	cr_assert_eq(qcar_vehicle_load("x", NULL, &err), QCAR_EINVAL);
+}

@@ -22,4 +22,11 @@ qcar_status qcar_lapack_dgeev(int n, double *a, double *wr, double *wi, double *
  * ascending into w, eigenvectors into k, m overwritten.  n <= 8. */
 qcar_status qcar_lapack_dsygv(int n, double *k, double *m, double *w);
 
+/* vehicle_file.c: the parser behind qcar_vehicle_load, on text already in
+ * memory (for the fuzzing harness and the tests).  buf holds size bytes and
+ * buf[size] must be '\0'.  Same results as qcar_vehicle_load, QCAR_EINVAL
+ * if buf is not terminated. */
+qcar_status qcar_vehicle_parse(const char *buf, size_t size, qcar_vehicle *vehicle,
+                               qcar_error *err);
+
 #endif

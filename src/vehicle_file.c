@@ -7,7 +7,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 enum { KEY_M1, KEY_M2, KEY_K, KEY_C, KEY_KT, KEY_COUNT };
 
@@ -132,47 +134,16 @@ static int prescan(const char *buf, size_t size, reader *r, int *has_vehicle)
 	return 0;
 }
 
-qcar_status qcar_vehicle_load(const char *path, qcar_vehicle *vehicle, qcar_error *err)
+qcar_status qcar_vehicle_parse(const char *buf, size_t size, qcar_vehicle *vehicle,
+                               qcar_error *err)
 {
 	qcar_error scratch;
 	if (!err)
 		err = &scratch;
 	err->line = 0;
 	err->message[0] = '\0';
-	if (!path || !vehicle)
+	if (!buf || !vehicle || buf[size] != '\0')
 		return QCAR_EINVAL;
-
-	FILE *f = fopen(path, "rb");
-	if (!f) {
-		snprintf(err->message, sizeof err->message, "cannot open: %s", strerror(errno));
-		return QCAR_EFILE;
-	}
-	struct stat sb;
-	if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode)) {
-		fclose(f);
-		snprintf(err->message, sizeof err->message, "not a regular file");
-		return QCAR_EFILE;
-	}
-	if (sb.st_size > QCAR_INI_MAX_SIZE) {
-		fclose(f);
-		snprintf(err->message, sizeof err->message, "larger than %ld bytes", QCAR_INI_MAX_SIZE);
-		return QCAR_EPARSE;
-	}
-	size_t size = (size_t)sb.st_size;
-	char *buf = malloc(size + 1);
-	if (!buf) {
-		fclose(f);
-		return QCAR_ENOMEM;
-	}
-	size_t got = fread(buf, 1, size, f);
-	int read_error = ferror(f) || got != size;
-	fclose(f);
-	if (read_error) {
-		free(buf);
-		snprintf(err->message, sizeof err->message, "read error");
-		return QCAR_EFILE;
-	}
-	buf[size] = '\0';
 
 	reader r;
 	memset(&r, 0, sizeof r);
@@ -191,12 +162,83 @@ qcar_status qcar_vehicle_load(const char *path, qcar_vehicle *vehicle, qcar_erro
 		else if (line < 0)
 			fail(&r, "out of memory");
 	}
-	free(buf);
 	if (r.failed) {
-		err->line = line;
+		err->line = line < 0 ? 0 : line;
 		snprintf(err->message, sizeof err->message, "%s", r.message);
 		return line < 0 ? QCAR_ENOMEM : QCAR_EPARSE;
 	}
 	*vehicle = r.vehicle;
 	return QCAR_OK;
+}
+
+qcar_status qcar_vehicle_load(const char *path, qcar_vehicle *vehicle, qcar_error *err)
+{
+	qcar_error scratch;
+	if (!err)
+		err = &scratch;
+	err->line = 0;
+	err->message[0] = '\0';
+	if (!path || !vehicle)
+		return QCAR_EINVAL;
+
+	/* O_NONBLOCK: a FIFO or device named by mistake must not hang the
+	 * open; it is refused below as not a regular file. */
+	int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+	if (fd < 0) {
+		snprintf(err->message, sizeof err->message, "cannot open: %s", strerror(errno));
+		return QCAR_EFILE;
+	}
+	struct stat sb;
+	if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
+		close(fd);
+		snprintf(err->message, sizeof err->message, "not a regular file");
+		return QCAR_EFILE;
+	}
+	if (sb.st_size > QCAR_INI_MAX_SIZE) {
+		close(fd);
+		snprintf(err->message, sizeof err->message, "larger than %ld bytes", QCAR_INI_MAX_SIZE);
+		return QCAR_EPARSE;
+	}
+	size_t size = (size_t)sb.st_size;
+	char *buf = malloc(size + 1);
+	if (!buf) {
+		close(fd);
+		return QCAR_ENOMEM;
+	}
+	/* Read to the end, whatever fstat said (a file may grow meanwhile). */
+	size_t got = 0;
+	int read_error = 0;
+	for (;;) {
+		ssize_t n = read(fd, buf + got, size - got);
+		if (n < 0 && errno == EINTR)
+			continue;
+		if (n < 0) {
+			read_error = errno;
+			break;
+		}
+		if (n == 0)
+			break;
+		got += (size_t)n;
+		if (got == size) {
+			char extra;
+			ssize_t more = read(fd, &extra, 1);
+			if (more > 0)
+				read_error = -1;   /* grew beyond the size checked */
+			break;
+		}
+	}
+	close(fd);
+	if (read_error) {
+		free(buf);
+		if (read_error > 0)
+			snprintf(err->message, sizeof err->message, "read error: %s",
+			         strerror(read_error));
+		else
+			snprintf(err->message, sizeof err->message, "changed while being read");
+		return QCAR_EFILE;
+	}
+	buf[got] = '\0';
+	qcar_status st = qcar_vehicle_parse(buf, got, vehicle, err);
+	free(buf);
+	return st;
 }

@@ -48,7 +48,9 @@ Test(outfile, commit_replaces_the_target_whole)
 	char *mid = tu_slurp(target, &len);
 	cr_assert_str_eq(mid, "old\n", "target changed before commit");
 	free(mid);
-	cr_assert_eq(entries(), 2, "the temporary sits beside the target");
+	/* The temporary sits beside the target; on Linux it has no name until
+	 * the commit (O_TMPFILE), elsewhere it is .data.csv.tmp.*. */
+	cr_assert(entries() == 1 || entries() == 2, "at most the target and one temporary");
 	cr_assert_eq(qcar_outfile_commit(of), QCAR_OK);
 	char *now = tu_slurp(target, &len);
 	cr_assert_str_eq(now, "new content\n");

@@ -34,7 +34,10 @@ QCAR_API qcar_status qcar_vehicle_load(const char *path, qcar_vehicle *vehicle,
 
 /* An output file written whole or not at all: data go to a temporary file
  * beside the target, which qcar_outfile_commit flushes, closes, checks and
- * renames over the target.  A target that exists and is not a regular file
+ * renames over the target.  On Linux the temporary is an unnamed O_TMPFILE
+ * file that gets a name only at commit (the target's, when there is no
+ * target yet), so that a process killed while writing leaves no temporary
+ * behind; elsewhere it is .NAME.tmp.PID.SALT beside the target.  A target that exists and is not a regular file
  * (a terminal, a pipe, /dev/null) is written directly.  Usage:
  *
  *     qcar_outfile *of;
@@ -50,8 +53,11 @@ QCAR_API qcar_status qcar_outfile_open(const char *path, qcar_outfile **out);
 /* The stream to write to; owned by of. */
 QCAR_API FILE *qcar_outfile_stream(qcar_outfile *of);
 /* Path of the temporary file (for a program that writes it itself, such as
- * a plotter); owned by of.  Equals the target when written directly. */
-QCAR_API const char *qcar_outfile_temp_path(const qcar_outfile *of);
+ * a plotter); owned by of.  Equals the target when written directly.  Data
+ * written to the stream are flushed first, and an unnamed temporary (see
+ * qcar_outfile_open) is given its name now.  NULL if that fails or of is
+ * NULL. */
+QCAR_API const char *qcar_outfile_temp_path(qcar_outfile *of);
 /* Completes the file and frees of.  On any write, flush or close error the
  * temporary file is removed, the target left as it was, and QCAR_EIO
  * returned. */

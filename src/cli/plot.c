@@ -134,8 +134,13 @@ int cli_plot(const char *script, const char *out_path,
 		goto done;
 	}
 
-	const char *argv[16] = { "gnuplot", "-c", script_path, csv,
-	                         qcar_outfile_temp_path(image), kinds[kind].terminal };
+	const char *image_path = qcar_outfile_temp_path(image);
+	if (!image_path) {
+		rc = cli_error(CLI_RUNTIME, out_path, "cannot create output file");
+		goto done;
+	}
+	const char *argv[16] = { "gnuplot", "-c", script_path, csv, image_path,
+	                         kinds[kind].terminal };
 	int argc = 6;
 	for (; extra && *extra && argc < 15; extra++)
 		argv[argc++] = *extra;
@@ -172,7 +177,7 @@ int cli_plot(const char *script, const char *out_path,
 		rc = cli_error(CLI_RUNTIME, "--plot", "gnuplot failed%s%s", why[0] ? ": " : "", why);
 		goto done;
 	}
-	if (!has_magic(qcar_outfile_temp_path(image), kinds[kind].magic, kinds[kind].magic_len)) {
+	if (!has_magic(image_path, kinds[kind].magic, kinds[kind].magic_len)) {
 		rc = cli_error(CLI_RUNTIME, "--plot", "gnuplot wrote no valid %s image%s%s",
 		               kinds[kind].ext + 1, why[0] ? ": " : "", why);
 		goto done;

@@ -30,7 +30,8 @@ STATIC      := $(BUILD)/libqcar.a
 SHARED      := $(BUILD)/libqcar.so.$(VERSION)
 QCAR        := $(BUILD)/qcar
 
-.PHONY: all run test bench examples install uninstall deps clean help check-tests
+.PHONY: all run test bench examples install uninstall deps clean help check-tests \
+        test-san test-valgrind test-O0 fuzz fuzz-build
 .DELETE_ON_ERROR:
 
 all: $(STATIC) $(SHARED) $(BUILD)/libqcar.so $(QCAR)
@@ -41,6 +42,10 @@ help:
 	@echo 'make test     set up dependencies, build, run the whole test suite'
 	@echo 'make bench    build and run the benchmarks (figures, no pass/fail)'
 	@echo 'make install  PREFIX=$(PREFIX) DESTDIR=... install binary, libraries, headers, qcar.pc, man page, plot scripts'
+	@echo 'make test-san       the suite under ASan+UBSan: gcc into build-san/, clang into build-san-clang/'
+	@echo 'make test-valgrind  the main commands under valgrind (memcheck)'
+	@echo 'make test-O0        -O0 and -O2 builds agree digit for digit (build-O0/)'
+	@echo 'make fuzz FUZZ_SECONDS=N  each libFuzzer harness N s (default 60), clang, ASan+UBSan'
 
 $(BUILD)/obj/%.o: src/%.c $(wildcard include/*.h include/qcar/*.h src/*.h) | $(BUILD)/obj/cli
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
@@ -67,7 +72,7 @@ $(QCAR): $(CLI_OBJ) $(STATIC)
 
 # Tests may include src/ headers to reach internal routines; they link the
 # static library so those symbols resolve.
-$(BUILD)/tests/%: tests/%.c tests/testutil.h $(STATIC) | $(BUILD)/tests
+$(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(STATIC) | $(BUILD)/tests
 	$(CC) $(CPPFLAGS) -Isrc -DQCAR_BUILD_DIR='"$(BUILD)"' $(CFLAGS) $(LDFLAGS) -o $@ $< $(STATIC) $(TESTLIBS) $(DEPLIBS)
 
 $(BUILD)/bench/%: tests/bench/%.c $(STATIC) | $(BUILD)/bench
@@ -93,8 +98,61 @@ run: deps
 test: deps
 	@$(MAKE) --no-print-directory all examples check-tests
 
-check-tests: $(TEST_BIN)
+check-tests: $(TEST_BIN) $(BUILD)/tests/libfailshim.so
 	@sh tests/run.sh $(BUILD) $(TEST_BIN)
+
+# Failure injection: preloaded by the tests to make LAPACKE, FFTW and
+# allocation fail on demand (see tests/shim/failshim.c).
+$(BUILD)/tests/libfailshim.so: tests/shim/failshim.c | $(BUILD)/tests
+	$(CC) -std=c11 -D_GNU_SOURCE -O2 -g -Wall -Wextra -fPIC -shared -o $@ $< -ldl
+
+# The whole suite with AddressSanitizer and UndefinedBehaviorSanitizer,
+# with gcc and, when installed, clang.
+SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+SANENV   := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
+            UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+test-san: deps
+	$(SANENV) $(MAKE) --no-print-directory BUILD=build-san CC=gcc SAN='$(SANFLAGS)' \
+	  OPT='-O1 -g' all check-tests
+	@if command -v clang >/dev/null 2>&1; then \
+	  $(SANENV) $(MAKE) --no-print-directory BUILD=build-san-clang CC=clang \
+	    SAN='$(SANFLAGS)' OPT='-O1 -g' all check-tests; \
+	else echo 'test-san: clang not installed, gcc run only'; fi
+
+# valgrind (memcheck) on the program's main commands; any error fails.
+VALGRIND := valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite
+test-valgrind: all
+	@sh tests/valgrind.sh $(QCAR) '$(VALGRIND)'
+
+# Determinism across optimisation levels: an -O0 build prints the same
+# digits as the -O2 build (tests/optlevels.sh).
+test-O0: all
+	@$(MAKE) --no-print-directory BUILD=build-O0 OPT='-O0 -g' build-O0/qcar
+	@sh tests/optlevels.sh $(QCAR) build-O0/qcar
+
+# libFuzzer harnesses (clang, ASan+UBSan), each run FUZZ_SECONDS on a
+# working corpus in build-fuzz/ seeded from tests/fuzz/.
+FUZZ_SECONDS ?= 60
+FUZZ_DIR     := build-fuzz
+FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+FUZZ_HARNESS := vehicle args
+fuzz-build:
+	$(MAKE) --no-print-directory BUILD=$(FUZZ_DIR) CC=clang OPT='-O1 -g' \
+	  SAN='$(FUZZ_SAN) -fsanitize=fuzzer-no-link' $(FUZZ_DIR)/libqcar.a \
+	  $(FUZZ_DIR)/obj/cli/args.o $(FUZZ_DIR)/obj/cli/plot.o
+	for h in $(FUZZ_HARNESS); do \
+	  clang $(CPPFLAGS) -Isrc -O1 -g $(WARN) $(FUZZ_SAN) -fsanitize=fuzzer \
+	    -o $(FUZZ_DIR)/fuzz_$$h tests/fuzz/fuzz_$$h.c $(FUZZ_DIR)/obj/cli/args.o \
+	    $(FUZZ_DIR)/obj/cli/plot.o $(FUZZ_DIR)/libqcar.a $(DEPLIBS) || exit 1; \
+	done
+fuzz: fuzz-build
+	for h in $(FUZZ_HARNESS); do \
+	  mkdir -p $(FUZZ_DIR)/corpus-$$h; \
+	  $(FUZZ_DIR)/fuzz_$$h -max_total_time=$(FUZZ_SECONDS) \
+	    -max_len=4096 -timeout=10 -rss_limit_mb=1024 -print_final_stats=1 \
+	    -dict=tests/fuzz/$$h.dict -artifact_prefix=$(FUZZ_DIR)/$$h- \
+	    $(FUZZ_DIR)/corpus-$$h tests/fuzz/corpus-$$h || exit 1; \
+	done
 
 bench: all $(BENCH_BIN)
 	@for b in $(BENCH_BIN); do echo "== $$b"; $$b || exit 1; done

@@ -44,6 +44,12 @@ int cli_status_error(qcar_status status, const char *where)
 	return cli_error(code, where, "%s", qcar_strerror(status));
 }
 
+void cli_error_reset(void)
+{
+	last_error.set = 0;
+	last_error.line[0] = '\0';
+}
+
 void cli_report(void)
 {
 	if (last_error.set)
@@ -286,6 +292,8 @@ int cli_out_open(cli_out *out, const char *path)
 	}
 	out->where = path;
 	qcar_status st = qcar_outfile_open(path, &out->file);
+	if (st == QCAR_ENOMEM)
+		return cli_error(CLI_RUNTIME, path, "cannot create output file: out of memory");
 	if (st != QCAR_OK)
 		return cli_error(CLI_RUNTIME, path, "cannot create output file");
 	out->stream = qcar_outfile_stream(out->file);

@@ -50,6 +50,9 @@ int cli_error(int code, const char *where, const char *fmt, ...)
 int cli_status_error(qcar_status status, const char *where);
 /* Prints the recorded error, if any, to stderr. */
 void cli_report(void);
+/* Forgets the recorded error, for a program that parses more than one
+ * command line (the fuzzing harness). */
+void cli_error_reset(void);
 
 /* Option values.  Each returns CLI_OK or CLI_USAGE (after cli_error naming
  * opt and the value). */

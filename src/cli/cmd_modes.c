@@ -121,7 +121,8 @@ int cmd_modes(int argc, char **argv)
 		return cli_status_error(st, "vehicle");
 	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
 	if (!ws)
-		return cli_error(CLI_RUNTIME, "modes", "cannot allocate the eigen-solver workspace");
+		return cli_error(CLI_RUNTIME, "modes", "cannot set up the eigen-solver workspace "
+		                 "(out of memory, or the LAPACK workspace query failed)");
 	qcar_modes modes;
 	qcar_undamped undamped;
 	st = qcar_modes_compute(&model, &modes, ws);

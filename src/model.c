@@ -106,6 +106,17 @@ qcar_status qcar_model_init(qcar_model *model, const qcar_vehicle *vehicle)
 	m.c[QCAR_SIG_TIRE][QCAR_X_WHEEL] = 1.0;
 	m.d[QCAR_SIG_TIRE] = -1.0;
 
+	/* Each parameter may be valid and their ratios still beyond a double
+	 * (m1 = 1e-310 kg makes K/m1 overflow); nothing downstream can then be
+	 * trusted. */
+	const double *all = &m.a[0][0];
+	for (size_t i = 0; i < sizeof m.a / sizeof *all; i++)
+		if (!isfinite(all[i]))
+			return QCAR_ENONFINITE;
+	for (int i = 0; i < QCAR_NSTATE; i++)
+		if (!isfinite(m.b[i]))
+			return QCAR_ENONFINITE;
+
 	*model = m;
 	return QCAR_OK;
 }

@@ -135,6 +135,26 @@ static void fill_pole(const qcar_model *model, double anorm, const double coef[5
 	p->poly_residual = modulus(pv) / (ps * DBL_EPSILON);
 }
 
+/* Everything a caller may print is finite, except what the header allows
+ * to be infinite: tau_s when re = 0, shape_mag when the wheel is at rest. */
+static int pole_finite(const qcar_pole *p)
+{
+	const double v[] = { p->re, p->im, p->wn_rad_s, p->fn_hz, p->zeta, p->fd_hz,
+	                     p->shape_phase_deg, p->body_energy, p->eig_residual,
+	                     p->poly_residual };
+	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+		if (!isfinite(v[i]))
+			return 0;
+	for (int i = 0; i < QCAR_NSTATE; i++)
+		if (!isfinite(p->vec_re[i]) || !isfinite(p->vec_im[i]))
+			return 0;
+	if (!isfinite(p->tau_s) && !(p->re == 0.0 && isinf(p->tau_s)))
+		return 0;
+	if (!isfinite(p->shape_mag) && !(isinf(p->shape_mag) && p->shape_mag > 0.0))
+		return 0;
+	return 1;
+}
+
 static int pole_order(const void *pa, const void *pb)
 {
 	const qcar_pole *a = pa, *b = pb;
@@ -160,6 +180,14 @@ qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
 	qcar_status st = qcar_lapack_dgeev(N, a, wr, wi, vr, ws->work, ws->lwork);
 	if (st != QCAR_OK)
 		return st;
+	/* C = 0: the system is conservative and its poles are exactly +-j w
+	 * (w^2 the eigenvalues of K phi = w^2 M phi, both > 0).  dgeev's real
+	 * parts are then rounding noise of order eps ||A||, of either sign, and
+	 * would give a time constant of 1e16 s or a negative damping ratio. */
+	if (model->vehicle.damping_ns_m == 0.0)
+		for (int j = 0; j < N; j++)
+			if (wi[j] != 0.0)
+				wr[j] = 0.0;
 	qcar_model_charpoly(&model->vehicle, coef);
 
 	double anorm = 0.0;
@@ -204,7 +232,7 @@ qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
 	double sum = 0.0, trace = 0.0;
 	for (int j = 0; j < N; j++) {
 		const qcar_pole *p = &out.pole[j];
-		if (!(isfinite(p->wn_rad_s) && isfinite(p->zeta) && isfinite(p->body_energy)))
+		if (!pole_finite(p))
 			return QCAR_ENONFINITE;
 		int pair_second = j > 0 && p->im < 0.0 && out.pole[j - 1].im == -p->im &&
 		                  out.pole[j - 1].re == p->re;
@@ -220,6 +248,9 @@ qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
 	double det = coef[4] / coef[0];
 	out.det_rel_error = cabs(prod - det) / det;
 	out.trace_rel_error = trace != 0.0 ? fabs(sum - trace) / fabs(trace) : fabs(sum);
+	if (!isfinite(out.det_rel_error) || !isfinite(out.trace_rel_error) ||
+	    !isfinite(out.max_eig_residual) || !isfinite(out.max_poly_residual))
+		return QCAR_ENONFINITE;
 	*modes = out;
 	return QCAR_OK;
 }
@@ -247,6 +278,11 @@ qcar_status qcar_modes_undamped(const qcar_model *model, qcar_undamped *out)
 	}
 	u.body_estimate_hz = sqrt(k * kt / (k + kt) / v->body_mass_kg) / QCAR_TWO_PI;
 	u.wheel_estimate_hz = sqrt((k + kt) / v->wheel_mass_kg) / QCAR_TWO_PI;
+	for (int i = 0; i < 2; i++)
+		if (!isfinite(u.fn_hz[i]) || isnan(u.shape[i]))
+			return QCAR_ENONFINITE;
+	if (!isfinite(u.body_estimate_hz) || !isfinite(u.wheel_estimate_hz))
+		return QCAR_ENONFINITE;
 	*out = u;
 	return QCAR_OK;
 }

@@ -68,7 +68,9 @@ typedef struct qcar_model {
 } qcar_model;
 
 /* Builds the model of vehicle into *model.  Returns the status of
- * qcar_vehicle_validate (model untouched on failure). */
+ * qcar_vehicle_validate, or QCAR_ENONFINITE when valid parameters give an
+ * entry of A or B beyond the range of a double (K/m1 overflowing, say);
+ * model untouched on failure. */
 QCAR_API qcar_status qcar_model_init(qcar_model *model, const qcar_vehicle *vehicle);
 
 /* Coefficients of the characteristic polynomial, derived by hand:

@@ -76,12 +76,17 @@ QCAR_API void qcar_modes_workspace_free(qcar_modes_workspace *ws);
 /* Eigenvalues and right eigenvectors of model->a (LAPACK dgeev), grouped,
  * sorted, labelled and cross-checked into *modes.  Does not allocate.
  * QCAR_EINVAL on NULL arguments, QCAR_ENONFINITE if A holds a NaN or an
- * infinity or a result is not finite, QCAR_ELAPACK if dgeev fails. */
+ * infinity or any result is not finite (only tau_s, when re = 0, and
+ * shape_mag, when the wheel does not move, may be +inf), QCAR_ELAPACK if
+ * dgeev fails.  When C = 0 the poles of an oscillatory pair are set exactly
+ * on the imaginary axis, where theory puts them: re = 0, zeta = 0,
+ * tau_s = +inf (dgeev's real parts are then rounding noise of either sign). */
 QCAR_API qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
                                         qcar_modes_workspace *ws);
 
 /* The undamped modes (LAPACK dsygv) and the classical estimates of the
- * vehicle of model.  QCAR_EINVAL, QCAR_ELAPACK. */
+ * vehicle of model.  QCAR_EINVAL, QCAR_ELAPACK, QCAR_ENONFINITE if a
+ * frequency or estimate is not finite (shape may be +inf: wheel at rest). */
 QCAR_API qcar_status qcar_modes_undamped(const qcar_model *model, qcar_undamped *out);
 
 #endif

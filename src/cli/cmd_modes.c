@@ -72,7 +72,7 @@ static void write_table(FILE *f, const qcar_vehicle *v, const qcar_modes *m,
 		if (isfinite(p->tau_s))
 			snprintf(tau, sizeof tau, "%.4g", p->tau_s);
 		else
-			snprintf(tau, sizeof tau, "-");
+			snprintf(tau, sizeof tau, "inf");
 		fprintf(f, "%-5d %-11s %-23s %-9.5g %-11.5g %-9.4g %-9.5g %s\n", p->mode,
 		        qcar_mode_label_name(p->label), pole, p->fn_hz, p->wn_rad_s,
 		        100.0 * p->zeta, p->fd_hz, tau);
@@ -84,15 +84,24 @@ static void write_table(FILE *f, const qcar_vehicle *v, const qcar_modes *m,
 		const qcar_pole *p = &m->pole[i];
 		if (p->im < 0.0)
 			continue;   /* the conjugate has the conjugate shape */
-		fprintf(f, "%-5d %-11s %-13.5g %-12.4g %.2f\n", p->mode,
-		        qcar_mode_label_name(p->label), p->shape_mag, p->shape_phase_deg,
+		char mag[24];
+		if (isfinite(p->shape_mag))
+			snprintf(mag, sizeof mag, "%.5g", p->shape_mag);
+		else
+			snprintf(mag, sizeof mag, "- (wheel at rest)");
+		fprintf(f, "%-5d %-11s %-13s %-12.4g %.2f\n", p->mode,
+		        qcar_mode_label_name(p->label), mag, p->shape_phase_deg,
 		        100.0 * p->body_energy);
 	}
 
 	fprintf(f, "\nundamped modes (C = 0, K phi = w^2 M phi):\n");
 	for (int i = 0; i < 2; i++)
-		fprintf(f, "  %-10s fn %-8.5g Hz  body/wheel %.5g\n", qcar_mode_label_name(u->label[i]),
-		        u->fn_hz[i], u->shape[i]);
+		if (isfinite(u->shape[i]))
+			fprintf(f, "  %-10s fn %-8.5g Hz  body/wheel %.5g\n",
+			        qcar_mode_label_name(u->label[i]), u->fn_hz[i], u->shape[i]);
+		else
+			fprintf(f, "  %-10s fn %-8.5g Hz  body/wheel - (wheel at rest)\n",
+			        qcar_mode_label_name(u->label[i]), u->fn_hz[i]);
 	fprintf(f, "classical estimates:\n"
 	           "  body       sqrt(K Kt/(K+Kt)/m2)/2pi = %.5g Hz\n"
 	           "  wheel-hop  sqrt((K+Kt)/m1)/2pi      = %.5g Hz\n",
@@ -129,6 +138,9 @@ int cmd_modes(int argc, char **argv)
 	qcar_modes_workspace_free(ws);
 	if (st == QCAR_OK)
 		st = qcar_modes_undamped(&model, &undamped);
+	if (st == QCAR_ENONFINITE)
+		return cli_error(CLI_RUNTIME, "modes", "a result is not finite in double precision "
+		                 "(parameter ratios too extreme); nothing written");
 	if (st != QCAR_OK)
 		return cli_status_error(st, "modes");
 

@@ -223,6 +223,8 @@ int cli_parse(int argc, char **argv, const cli_command *cmd, void *ctx, cli_comm
 			print_help(cmd);
 			return CLI_HELP;
 		case OPT_VEHICLE:
+			if (!*value)
+				rc = cli_error(CLI_USAGE, shown, "empty file name");
 			vehicle_file = value;
 			break;
 		case OPT_M1: case OPT_M2: case OPT_K: case OPT_KT:

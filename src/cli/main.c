@@ -39,7 +39,8 @@ int main(int argc, char **argv)
 			if (strcmp(argv[1], commands[i].name) == 0)
 				rc = commands[i].run(argc - 1, argv + 1);
 		if (rc == -2)
-			rc = cli_error(CLI_USAGE, argv[1], "unknown command (see qcar --help)");
+			rc = argv[1][0] ? cli_error(CLI_USAGE, argv[1], "unknown command (see qcar --help)")
+			                : cli_error(CLI_USAGE, "qcar", "unknown command '' (see qcar --help)");
 	}
 	if (rc == CLI_HELP)
 		rc = CLI_OK;

@@ -6,12 +6,15 @@
  * temporary name that is at once renamed over the target.  A process killed
  * while writing (SIGKILL cannot be caught) then leaves nothing behind; only a
  * kill between the link and the rename, two system calls apart, can leave a
- * temporary.  Elsewhere a named temporary .NAME.tmp.PID.SALT is created at
- * open, as before. */
+ * (complete) temporary, which the next qcar_outfile_open of the same target
+ * removes.  Elsewhere a named temporary .NAME.tmp.PID.SALT is created at
+ * open. */
 #define _GNU_SOURCE 1   /* O_TMPFILE, linkat's AT_SYMLINK_FOLLOW */
 #include "internal.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <signal.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -39,6 +42,40 @@ static void outfile_free(qcar_outfile *of)
 		free(of->temp);
 	free(of->target);
 	free(of);
+}
+
+/* Removes the temporaries .BASE.tmp.PID.* of target whose process is gone:
+ * left by a process killed between linking its file and renaming it (or,
+ * without O_TMPFILE, at any time while writing).  A process that exists, or
+ * that belongs to another user (EPERM), keeps its file.  Errors are
+ * ignored: this is housekeeping. */
+static void remove_stale(const qcar_outfile *of)
+{
+	char dirname[4096];
+	if (of->dirlen >= sizeof dirname)
+		return;
+	memcpy(dirname, of->target, of->dirlen);
+	dirname[of->dirlen] = '\0';
+	DIR *d = opendir(of->dirlen ? dirname : ".");
+	if (!d)
+		return;
+	const char *base = of->target + of->dirlen;
+	size_t blen = strlen(base);
+	struct dirent *e;
+	while ((e = readdir(d))) {
+		const char *n = e->d_name;
+		if (n[0] != '.' || strncmp(n + 1, base, blen) != 0 ||
+		    strncmp(n + 1 + blen, ".tmp.", 5) != 0)
+			continue;
+		char *end;
+		long pid = strtol(n + blen + 6, &end, 10);
+		if (end == n + blen + 6 || *end != '.' || pid <= 0 || pid == (long)getpid())
+			continue;
+		if (kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+			continue;
+		unlinkat(dirfd(d), n, 0);
+	}
+	closedir(d);
 }
 
 static void temp_name(qcar_outfile *of, unsigned long attempt)
@@ -97,6 +134,7 @@ qcar_status qcar_outfile_open(const char *path, qcar_outfile **out)
 	struct timespec now;
 	clock_gettime(CLOCK_REALTIME, &now);
 	of->salt = (unsigned long)now.tv_nsec ^ (unsigned long)(uintptr_t)of;
+	remove_stale(of);
 	int fd = -1;
 #ifdef O_TMPFILE
 	if (access("/proc/self/fd", X_OK) == 0) {

@@ -37,7 +37,9 @@ QCAR_API qcar_status qcar_vehicle_load(const char *path, qcar_vehicle *vehicle,
  * renames over the target.  On Linux the temporary is an unnamed O_TMPFILE
  * file that gets a name only at commit (the target's, when there is no
  * target yet), so that a process killed while writing leaves no temporary
- * behind; elsewhere it is .NAME.tmp.PID.SALT beside the target.  A target that exists and is not a regular file
+ * behind; elsewhere it is .NAME.tmp.PID.SALT beside the target.  Opening
+ * removes such temporaries of the same target whose process no longer
+ * exists (left by a process killed at the wrong moment).  A target that exists and is not a regular file
  * (a terminal, a pipe, /dev/null) is written directly.  Usage:
  *
  *     qcar_outfile *of;

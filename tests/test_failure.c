@@ -1,0 +1,187 @@
+/* test_failure.c - failures of the libraries and of allocation, injected
+ * by build/tests/libfailshim.so (tests/shim/failshim.c) preloaded in front
+ * of build/qcar: each must give exit 1, one error line, nothing on stdout
+ * and the -o target untouched.  Data-driven: covering a new command or a
+ * new LAPACKE/FFTW call is adding rows to the tables below. */
+#include <criterion/criterion.h>
+#include <criterion/logging.h>
+
+#include "reliability.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define UNDER_ASAN 1
+#endif
+#endif
+
+/* The shim replaces malloc, which the AddressSanitizer runtime must own;
+ * the sanitizer builds run everything else. */
+static void skip_under_asan(void)
+{
+#ifdef UNDER_ASAN
+	cr_skip_test("failure injection needs LD_PRELOAD in front of the sanitizer runtime");
+#endif
+}
+
+static char dir[64], target[128], vehicle[128], log_path[128];
+
+static void setup(void)
+{
+	snprintf(dir, sizeof dir, "/tmp/qcar-failure-XXXXXX");
+	cr_assert_not_null(mkdtemp(dir));
+	snprintf(target, sizeof target, "%s/target.csv", dir);
+	snprintf(vehicle, sizeof vehicle, "%s/car.ini", dir);
+	snprintf(log_path, sizeof log_path, "%s/injected.log", dir);
+	cr_assert_eq(rl_write(vehicle, "[vehicle]\nm1 = 40\nc = 1000\n", 27), 0);
+}
+
+static void teardown(void)
+{
+	rl_rmtree(dir);
+}
+
+TestSuite(failure, .init = setup, .fini = teardown);
+
+/* Expands "{OUT}" and "{VEHICLE}" in a NULL-terminated word list. */
+static void expand(const char *const *in, const char **out)
+{
+	int n = 0;
+	out[n++] = "qcar";
+	for (; *in; in++)
+		out[n++] = strcmp(*in, "{OUT}") == 0 ? target
+		           : strcmp(*in, "{VEHICLE}") == 0 ? vehicle : *in;
+	out[n] = NULL;
+}
+
+static int injected(void)
+{
+	size_t len;
+	char *s = tu_slurp(log_path, &len);
+	free(s);
+	unlink(log_path);
+	return s != NULL && len > 0;
+}
+
+/* One failing run: exit 1, one line "qcar: error: WHERE: ...WHAT...",
+ * nothing on stdout, target as before, no other file. */
+static void expect_clean_failure(run_result *r, const char *what_run, const char *where,
+                                 const char *what)
+{
+	cr_expect_eq(r->status, 1, "%s: status %d, stderr: %s", what_run, r->status, r->err);
+	cr_expect_eq(r->out_len, 0, "%s: stdout: %.200s", what_run, r->out);
+	cr_expect_eq(tu_lines(r->err), 1, "%s: stderr: %s", what_run, r->err);
+	cr_expect(r->err && strncmp(r->err, "qcar: error: ", 13) == 0, "%s: stderr: %s", what_run,
+	          r->err);
+	if (where) {
+		char prefix[256];
+		snprintf(prefix, sizeof prefix, "qcar: error: %s: ", where);
+		cr_expect(r->err && strncmp(r->err, prefix, strlen(prefix)) == 0,
+		          "%s: stderr '%s' does not begin '%s'", what_run, r->err, prefix);
+	}
+	if (what)
+		cr_expect(r->err && strstr(r->err, what), "%s: stderr '%s' lacks '%s'", what_run,
+		          r->err, what);
+	cr_expect(rl_target_intact(target), "%s: the target was changed", what_run);
+	/* target, vehicle file, and nothing else (the log is removed first) */
+	unlink(log_path);
+	cr_expect_eq(rl_entries(dir, NULL, NULL, 0), 2, "%s: stray files beside the target",
+	             what_run);
+}
+
+/* A library routine made to fail: QCAR_FAIL spec, the command, where and
+ * what the error line must say. */
+static const struct {
+	const char *fail;
+	const char *args[12];
+	const char *where, *what;
+} library_rows[] = {
+	/* the workspace query is dgeev's first call */
+	{ "dgeev:1", { "modes", "-o", "{OUT}", NULL }, "modes",
+	  "cannot set up the eigen-solver workspace" },
+	{ "dgeev:2", { "modes", "-o", "{OUT}", NULL }, "modes", "LAPACK routine failed" },
+	{ "dgeev", { "modes", "--format", "csv", "-o", "{OUT}", NULL }, "modes", NULL },
+	{ "dsygv", { "modes", "-o", "{OUT}", NULL }, "modes", "LAPACK routine failed" },
+	{ "dsygv", { "modes", "--format", "csv", "--vehicle", "{VEHICLE}", "-o", "{OUT}", NULL },
+	  "modes", "LAPACK routine failed" },
+	/* qcar bode, pulse, fft: add their LAPACKE routines and "fftw" here. */
+};
+
+Test(failure, library_routines)
+{
+	skip_under_asan();
+	for (size_t i = 0; i < sizeof library_rows / sizeof library_rows[0]; i++) {
+		cr_assert_eq(rl_make_target(target), 0);
+		const char *argv[16];
+		expand(library_rows[i].args, argv);
+		char fail[64], logenv[160];
+		snprintf(fail, sizeof fail, "QCAR_FAIL=%s", library_rows[i].fail);
+		snprintf(logenv, sizeof logenv, "QCAR_FAIL_LOG=%s", log_path);
+		const char *env[] = { fail, logenv, NULL };
+		rl_opts o = { .env = env, .preload_shim = 1 };
+		run_result r = rl_run(argv, &o);
+		char name[96];
+		snprintf(name, sizeof name, "row %zu (%s)", i, library_rows[i].fail);
+		cr_expect(injected(), "%s: no failure was injected", name);
+		expect_clean_failure(&r, name, library_rows[i].where, library_rows[i].what);
+		tu_free(&r);
+	}
+}
+
+/* Command lines whose every allocation is made to fail in turn. */
+static const char *const alloc_rows[][12] = {
+	{ "modes", "--format", "csv", "-o", "{OUT}", NULL },
+	{ "modes", "-o", "{OUT}", NULL },
+	{ "modes", "--format", "csv", "--vehicle", "{VEHICLE}", "-o", "{OUT}", NULL },
+	/* qcar bode, pulse, fft: add their command lines here. */
+};
+
+Test(failure, every_allocation_in_turn, .timeout = 60)
+{
+	skip_under_asan();
+	int runs = 0, failures = 0;
+	for (size_t i = 0; i < sizeof alloc_rows / sizeof alloc_rows[0]; i++) {
+		const char *argv[16];
+		expand(alloc_rows[i], argv);
+		int done = 0;
+		for (int n = 0; n < 500 && !done; n++) {
+			cr_assert_eq(rl_make_target(target), 0);
+			char after[48], logenv[160];
+			snprintf(after, sizeof after, "QCAR_FAIL_MALLOC_AFTER=%d", n);
+			snprintf(logenv, sizeof logenv, "QCAR_FAIL_LOG=%s", log_path);
+			const char *env[] = { after, logenv, NULL };
+			rl_opts o = { .env = env, .preload_shim = 1 };
+			run_result r = rl_run(argv, &o);
+			runs++;
+			char name[96];
+			snprintf(name, sizeof name, "row %zu, allocation %d failing", i, n + 1);
+			if (!injected()) {
+				/* Every allocation succeeded: a normal, complete run. */
+				cr_expect_eq(r.status, 0, "%s: status %d: %s", name, r.status, r.err);
+				cr_expect(!rl_target_intact(target), "%s: target not written", name);
+				cr_expect(n > 0, "row %zu: the program allocates nothing?", i);
+				done = 1;
+			} else {
+				failures++;
+				expect_clean_failure(&r, name, NULL, NULL);
+			}
+			tu_free(&r);
+		}
+		cr_expect(done, "row %zu: never completed", i);
+	}
+	cr_log_info("%d runs, %d with an allocation failing", runs, failures);
+}
+
+/* The shim itself: without QCAR_FAIL the program works as usual. */
+Test(failure, shim_is_transparent)
+{
+	skip_under_asan();
+	const char *argv[] = { "qcar", "modes", "--format", "csv", NULL };
+	rl_opts o = { .preload_shim = 1 };
+	run_result a = rl_run(argv, &o), b = rl_run(argv, NULL);
+	cr_assert_eq(a.status, 0, "%s", a.err);
+	cr_assert_str_eq(a.out, b.out);
+	tu_free(&a);
+	tu_free(&b);
+}

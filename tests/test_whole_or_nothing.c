@@ -1,0 +1,273 @@
+/* test_whole_or_nothing.c - output files are written whole or not at all:
+ * a full device fails cleanly, and runs killed with SIGKILL at random
+ * moments leave the target absent, as it was, or complete. */
+#include <criterion/criterion.h>
+#include <criterion/logging.h>
+#include <time.h>
+
+#include "reliability.h"
+
+static char dir[64], target[128];
+
+static void setup(void)
+{
+	snprintf(dir, sizeof dir, "/tmp/qcar-won-XXXXXX");
+	cr_assert_not_null(mkdtemp(dir));
+	snprintf(target, sizeof target, "%s/target.csv", dir);
+}
+
+static void teardown(void)
+{
+	rl_rmtree(dir);
+}
+
+TestSuite(whole_or_nothing, .init = setup, .fini = teardown);
+
+Test(whole_or_nothing, full_device_as_output_file)
+{
+	const char *argv[] = { "qcar", "modes", "--format", "csv", "-o", "/dev/full", NULL };
+	run_result r = rl_run(argv, NULL);
+	cr_expect_eq(r.status, 1, "status %d", r.status);
+	cr_expect_eq(r.out_len, 0);
+	cr_expect_str_eq(r.err, "qcar: error: /dev/full: write failed\n");
+	tu_free(&r);
+}
+
+Test(whole_or_nothing, full_device_as_stdout)
+{
+	static const char *const lines[][6] = {
+		{ "qcar", "modes", "--format", "csv", NULL },
+		{ "qcar", "modes", NULL },
+		{ "qcar", "--help", NULL },
+		{ "qcar", "modes", "--help", NULL },
+		{ "qcar", "--version", NULL },
+	};
+	for (size_t i = 0; i < sizeof lines / sizeof lines[0]; i++) {
+		rl_opts o = { .out_path = "/dev/full" };
+		run_result r = rl_run(lines[i], &o);
+		cr_expect_eq(r.status, 1, "%s %s: status %d", lines[i][1], lines[i][2] ? lines[i][2] : "",
+		             r.status);
+		cr_expect_str_eq(r.err, "qcar: error: stdout: write failed\n");
+		tu_free(&r);
+	}
+}
+
+/* Deterministic pseudo-random numbers (xorshift64*), fixed seed. */
+static unsigned long long rng_state = 0x9E3779B97F4A7C15ULL;
+static double rng_uniform(void)
+{
+	rng_state ^= rng_state >> 12;
+	rng_state ^= rng_state << 25;
+	rng_state ^= rng_state >> 27;
+	return (double)((rng_state * 2685821657736338717ULL) >> 11) / 9007199254740992.0;
+}
+
+static double now_s(void)
+{
+	struct timespec t;
+	clock_gettime(CLOCK_MONOTONIC, &t);
+	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static pid_t start(const char *const *argv)
+{
+	pid_t pid = fork();
+	if (pid == 0) {
+		int null = open("/dev/null", O_RDWR);
+		dup2(null, 0);
+		dup2(null, 1);
+		dup2(null, 2);
+		execv(QCAR_BIN, (char *const *)argv);
+		_exit(127);
+	}
+	return pid;
+}
+
+static void sleep_s(double s)
+{
+	struct timespec t = { (time_t)s, (long)((s - (double)(time_t)s) * 1e9) };
+	while (nanosleep(&t, &t) != 0 && errno == EINTR)
+		;
+}
+
+/* Runs `qcar modes --format csv -o target` and a table run and kills them
+ * at uniformly random moments within their usual run time, a few hundred
+ * times in at most about 10 s.  After each kill the target must be absent
+ * (if it was), the old content, or exactly one of the complete new
+ * contents.  The temporary is unnamed until the commit; only a kill
+ * between linking it under its temporary name and the rename, two system
+ * calls apart, can leave one, and it is then complete and the next run
+ * on the same target removes it.  Both are checked when it happens. */
+Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 60)
+{
+	const char *csv_argv[] = { QCAR_BIN, "modes", "--format", "csv", "-o", target, NULL };
+	const char *tab_argv[] = { QCAR_BIN, "modes", "-o", target, NULL };
+	const char *const *argvs[2] = { csv_argv, tab_argv };
+	char *full[2];
+	size_t full_len[2];
+	double run_time = 0.0;
+	/* The complete contents, and the usual run time (median of 5). */
+	for (int k = 0; k < 2; k++) {
+		double t[5];
+		for (int i = 0; i < 5; i++) {
+			unlink(target);
+			double t0 = now_s();
+			pid_t pid = start(argvs[k]);
+			int ws;
+			waitpid(pid, &ws, 0);
+			t[i] = now_s() - t0;
+			cr_assert(WIFEXITED(ws) && WEXITSTATUS(ws) == 0);
+		}
+		for (int i = 1; i < 5; i++)
+			for (int j = i; j > 0 && t[j - 1] > t[j]; j--) {
+				double x = t[j];
+				t[j] = t[j - 1];
+				t[j - 1] = x;
+			}
+		if (t[2] > run_time)
+			run_time = t[2];
+		full[k] = tu_slurp(target, &full_len[k]);
+		cr_assert(full[k] && full_len[k] > 0);
+	}
+
+	int runs = 0, absent = 0, old = 0, complete = 0, finished = 0, strays = 0, bad = 0;
+	double t_end = now_s() + 10.0;
+	while (runs < 400 && now_s() < t_end) {
+		int k = runs % 2;
+		int had_target = rng_uniform() < 0.5;
+		unlink(target);
+		if (had_target)
+			cr_assert_eq(rl_make_target(target), 0);
+		double delay = rng_uniform() * 1.2 * run_time;
+		pid_t pid = start(argvs[k]);
+		sleep_s(delay);
+		kill(pid, SIGKILL);
+		int ws;
+		waitpid(pid, &ws, 0);
+		runs++;
+		finished += WIFEXITED(ws);
+
+		struct stat sb;
+		if (stat(target, &sb) != 0) {
+			absent++;
+			if (had_target) {
+				bad++;
+				cr_expect_fail("run %d: the old target vanished", runs);
+			}
+		} else if (had_target && rl_target_intact(target)) {
+			old++;
+		} else {
+			size_t len;
+			char *s = tu_slurp(target, &len);
+			if (s && len == full_len[k] && memcmp(s, full[k], len) == 0) {
+				complete++;
+			} else {
+				bad++;
+				cr_expect_fail("run %d: target neither old nor complete (%zu bytes)", runs, len);
+			}
+			free(s);
+		}
+		char name[256];
+		int n = rl_entries(dir, ".target.csv.tmp.", name, sizeof name);
+		if (n > 0) {
+			strays += n;
+			char path[512];
+			snprintf(path, sizeof path, "%s/%s", dir, name);
+			size_t len;
+			char *s = tu_slurp(path, &len);
+			cr_expect(n == 1 && s && len == full_len[k] && memcmp(s, full[k], len) == 0,
+			          "run %d: %d temporaries, %s incomplete", runs, n, name);
+			free(s);
+			/* The next run on the target removes it. */
+			pid_t next = start(argvs[k]);
+			int ws2;
+			waitpid(next, &ws2, 0);
+			cr_expect_eq(rl_entries(dir, ".target.csv.tmp.", NULL, 0), 0,
+			             "run %d: the next run left the stale temporary", runs);
+			unlink(path);
+		}
+	}
+	/* A complete run leaves nothing but the target. */
+	pid_t last = start(argvs[0]);
+	int wl;
+	waitpid(last, &wl, 0);
+	cr_expect_eq(rl_entries(dir, NULL, NULL, 0), 1, "files beside the target at the end");
+	cr_log_info("%d runs killed at random (run time %.2f ms): target absent %d, old %d, "
+	            "complete %d; %d had finished; %d stray temporaries, %d bad targets",
+	            runs, 1e3 * run_time, absent, old, complete, finished, strays, bad);
+	printf("sigkill: %d runs (run time %.2f ms): absent %d, old %d, complete %d, finished %d, "
+	       "stray temporaries %d, bad %d\n", runs, 1e3 * run_time, absent, old, complete,
+	       finished, strays, bad);
+	cr_expect_geq(runs, 100, "too few runs in the time allowed");
+	cr_expect_eq(bad, 0);
+	cr_expect_leq(strays, runs / 20, "the link-rename window is hit far too often");
+	/* Some kills landed before and some after the file was complete. */
+	cr_expect_gt(old + absent, 0);
+	cr_expect_gt(complete, 0);
+	free(full[0]);
+	free(full[1]);
+}
+
+#include "qcar.h"
+
+/* A temporary of a process that no longer exists is removed at the next
+ * open of the same target; one of a live process, or of another target,
+ * stays. */
+Test(whole_or_nothing, stale_temporaries_removed_at_open)
+{
+	pid_t gone = fork();
+	if (gone == 0)
+		_exit(0);
+	waitpid(gone, NULL, 0);   /* reaped: its PID no longer exists (barring reuse) */
+	char stale[256], alive[256], other[256];
+	snprintf(stale, sizeof stale, "%s/.target.csv.tmp.%ld.1f", dir, (long)gone);
+	snprintf(alive, sizeof alive, "%s/.target.csv.tmp.%ld.2f", dir, (long)getppid());
+	snprintf(other, sizeof other, "%s/.other.csv.tmp.%ld.3f", dir, (long)gone);
+	cr_assert_eq(rl_write(stale, "x", 1), 0);
+	cr_assert_eq(rl_write(alive, "y", 1), 0);
+	cr_assert_eq(rl_write(other, "z", 1), 0);
+	qcar_outfile *of;
+	cr_assert_eq(qcar_outfile_open(target, &of), QCAR_OK);
+	fputs("data\n", qcar_outfile_stream(of));
+	cr_assert_eq(qcar_outfile_commit(of), QCAR_OK);
+	cr_expect_neq(access(stale, F_OK), 0, "the dead process's temporary is still there");
+	cr_expect_eq(access(alive, F_OK), 0, "a live process's temporary was removed");
+	cr_expect_eq(access(other, F_OK), 0, "another target's temporary was removed");
+}
+
+/* No name appears in the directory until the commit, and then the
+ * target's own; a temporary path asked for (as the plotter does) is a
+ * real file beside the target, renamed over it at commit. */
+Test(whole_or_nothing, nothing_named_before_commit)
+{
+	qcar_outfile *of;
+	cr_assert_eq(qcar_outfile_open(target, &of), QCAR_OK);
+	fputs("first\n", qcar_outfile_stream(of));
+	cr_expect_eq(rl_entries(dir, NULL, NULL, 0), 0, "a file was named before the commit");
+	cr_assert_eq(qcar_outfile_commit(of), QCAR_OK);
+	size_t len;
+	char *s = tu_slurp(target, &len);
+	cr_expect_str_eq(s, "first\n");
+	free(s);
+
+	cr_assert_eq(qcar_outfile_open(target, &of), QCAR_OK);
+	fputs("sec", qcar_outfile_stream(of));
+	const char *temp = qcar_outfile_temp_path(of);
+	cr_assert_not_null(temp);
+	cr_expect_eq(strncmp(temp, dir, strlen(dir)), 0, "temporary %s not beside the target", temp);
+	char *t = tu_slurp(temp, &len);
+	cr_expect_str_eq(t, "sec", "data written before the call are in the named file");
+	free(t);
+	fputs("ond\n", qcar_outfile_stream(of));
+	cr_assert_eq(qcar_outfile_commit(of), QCAR_OK);
+	s = tu_slurp(target, &len);
+	cr_expect_str_eq(s, "second\n");
+	free(s);
+	cr_expect_eq(rl_entries(dir, NULL, NULL, 0), 1);
+
+	/* Abort after naming: the named temporary goes too. */
+	cr_assert_eq(qcar_outfile_open(target, &of), QCAR_OK);
+	cr_assert_not_null(qcar_outfile_temp_path(of));
+	qcar_outfile_abort(of);
+	cr_expect_eq(rl_entries(dir, NULL, NULL, 0), 1);
+}

@@ -85,7 +85,7 @@ examples: all
 	$(MAKE) --no-print-directory install DESTDIR=$(STAGE) PREFIX=/usr >/dev/null
 	mkdir -p $(BUILD)/examples
 	PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/lib/pkgconfig \
-	  sh -c '$(CC) $(WARN) $(OPT) examples/natfreq.c -o $(BUILD)/examples/natfreq \
+	  sh -c '$(CC) $(WARN) $(OPT) $(SAN) examples/natfreq.c -o $(BUILD)/examples/natfreq \
 	    $$(pkg-config --cflags qcar) -Wl,-rpath,$(STAGE)/usr/lib $$(pkg-config --libs qcar)'
 
 deps:
@@ -104,7 +104,7 @@ check-tests: $(TEST_BIN) $(BUILD)/tests/libfailshim.so
 # Failure injection: preloaded by the tests to make LAPACKE, FFTW and
 # allocation fail on demand (see tests/shim/failshim.c).
 $(BUILD)/tests/libfailshim.so: tests/shim/failshim.c | $(BUILD)/tests
-	$(CC) -std=c11 -D_GNU_SOURCE -O2 -g -Wall -Wextra -fPIC -shared -o $@ $< -ldl
+	$(CC) -std=c11 -D_GNU_SOURCE -O2 -g -Wall -Wextra -fPIC -shared -o $@ $< -ldl -lm
 
 # The whole suite with AddressSanitizer and UndefinedBehaviorSanitizer,
 # with gcc and, when installed, clang.
@@ -113,10 +113,10 @@ SANENV   := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 
             UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 test-san: deps
 	$(SANENV) $(MAKE) --no-print-directory BUILD=build-san CC=gcc SAN='$(SANFLAGS)' \
-	  OPT='-O1 -g' all check-tests
+	  OPT='-O1 -g' all examples check-tests
 	@if command -v clang >/dev/null 2>&1; then \
 	  $(SANENV) $(MAKE) --no-print-directory BUILD=build-san-clang CC=clang \
-	    SAN='$(SANFLAGS)' OPT='-O1 -g' all check-tests; \
+	    SAN='$(SANFLAGS)' OPT='-O1 -g' all examples check-tests; \
 	else echo 'test-san: clang not installed, gcc run only'; fi
 
 # valgrind (memcheck) on the program's main commands; any error fails.

@@ -3,6 +3,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <fenv.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -41,8 +42,19 @@ qcar_status qcar_parse_number(const char *text, double *out)
 	if (*p != '\0')
 		return QCAR_ESYNTAX;
 
+	/* strtod raises FE_OVERFLOW (and FE_UNDERFLOW) as it sets ERANGE; a
+	 * caller running with floating-point traps enabled would die of it.
+	 * feholdexcept stops traps, fesetenv brings back the caller's
+	 * environment, flags and traps as they were: the overflow is reported
+	 * as QCAR_ERANGE instead. */
+	fenv_t env;
+	int held = feholdexcept(&env) == 0;
 	errno = 0;
 	double x = strtod(text, NULL);
+	int range = errno;
+	if (held)
+		fesetenv(&env);
+	errno = range;
 	if (errno == ERANGE && isinf(x))
 		return QCAR_ERANGE;
 	*out = x;

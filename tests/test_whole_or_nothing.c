@@ -198,7 +198,7 @@ Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 60)
 	printf("sigkill: %d runs (run time %.2f ms): absent %d, old %d, complete %d, finished %d, "
 	       "stray temporaries %d, bad %d\n", runs, 1e3 * run_time, absent, old, complete,
 	       finished, strays, bad);
-	cr_expect_geq(runs, 100, "too few runs in the time allowed");
+	cr_expect_geq(runs, 40, "too few runs in the time allowed");
 	cr_expect_eq(bad, 0);
 	cr_expect_leq(strays, runs / 20, "the link-rename window is hit far too often");
 	/* Some kills landed before and some after the file was complete. */

@@ -13,7 +13,9 @@
  * leading or trailing blanks or characters ("10kg", "1e"), hexadecimal
  * ("0x1p3"), "nan", "inf".  QCAR_ERANGE if the value overflows a double
  * ("1e400"); gradual underflow to a subnormal or zero is accepted.
- * *out is untouched on failure. */
+ * *out is untouched on failure.  No floating-point exception flag or trap
+ * results (the overflow strtod signals becomes QCAR_ERANGE), so callers
+ * may run with traps enabled. */
 QCAR_API qcar_status qcar_parse_number(const char *text, double *out);
 
 /* Reads an INI vehicle file: one section [vehicle] with keys m1, m2, k, c,

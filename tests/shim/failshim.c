@@ -15,6 +15,10 @@
  *       following ones return NULL with errno ENOMEM.  Calls from inside
  *       libc, LAPACK or the dynamic loader are never failed: only the
  *       program's own handling of a NULL is under test.
+ *   QCAR_FPTRAP=1
+ *       enables the floating-point traps FE_INVALID, FE_DIVBYZERO and
+ *       FE_OVERFLOW before main: any such exception kills the program with
+ *       SIGFPE (exit status 128 + 8 as the tests see it).
  *   QCAR_FAIL_LOG=FILE
  *       appends one line per injected failure (for the tests to check that
  *       the failure really happened).
@@ -22,6 +26,7 @@
  * Only what the tests need: not thread-safe, glibc only (__libc_malloc). */
 #include <dlfcn.h>
 #include <errno.h>
+#include <fenv.h>
 #include <fcntl.h>
 #include <link.h>
 #include <stdarg.h>
@@ -197,6 +202,9 @@ static int find_program(struct dl_phdr_info *info, size_t size, void *data)
 
 __attribute__((constructor)) static void init(void)
 {
+	const char *trap = getenv("QCAR_FPTRAP");
+	if (trap && *trap == '1')
+		feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
 	const char *n = getenv("QCAR_FAIL_MALLOC_AFTER");
 	if (n && *n) {
 		dl_iterate_phdr(find_program, NULL);

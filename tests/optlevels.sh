@@ -1,0 +1,38 @@
+#!/bin/sh
+# Determinism across optimisation levels: the -O2 build (A) and the -O0
+# build (B) must print byte-identical output, digit for digit, on every
+# row; a command is covered by adding rows.  Bound used: none, for modes
+# (identical bytes); commands whose output comes from long recurrences may
+# later need a stated relative bound, applied by a row of their own.
+a=$1
+b=$2
+dir=$(mktemp -d /tmp/qcar-optlevels-XXXXXX)
+trap 'rm -rf "$dir"' EXIT
+printf '[vehicle]\nm1 = 5\nm2 = 2000\nkt = 1e9\n' > "$dir/extreme.ini"
+failed=0
+runs=0
+while read -r args; do
+	case $args in ''|'#'*) continue ;; esac
+	args=$(printf '%s' "$args" | sed "s|{DIR}|$dir|g")
+	runs=$((runs + 1))
+	# shellcheck disable=SC2086
+	"$a" $args >"$dir/a" 2>&1; sa=$?
+	# shellcheck disable=SC2086
+	"$b" $args >"$dir/b" 2>&1; sb=$?
+	if [ "$sa" != "$sb" ] || ! cmp -s "$dir/a" "$dir/b"; then
+		echo "FAIL -O0 and -O2 differ: qcar $args"
+		diff "$dir/a" "$dir/b" | head -20
+		failed=1
+	fi
+done <<'ROWS'
+modes --format csv
+modes
+modes --format csv --c 0
+modes --format csv --c 5000
+modes --format csv --c 20000
+modes --format csv --vehicle {DIR}/extreme.ini
+modes --format csv --m1 1e-3 --m2 1e6 --k 1e-2 --kt 1e12 --c 1e-6
+ROWS
+[ "$failed" = 0 ] && echo "optlevels: $runs command lines identical at -O0 and -O2" ||
+	echo "optlevels: differences found"
+exit $failed

@@ -25,6 +25,7 @@ typedef struct rl_opts {
 	const char *out_path;     /* stdout goes there (NULL: captured) */
 	int as_nobody;            /* run as uid/gid 65534 (only when root) */
 	int preload_shim;         /* LD_PRELOAD the failure-injection shim */
+	const char *cwd;          /* run in this directory (NULL: the current one) */
 } rl_opts;
 
 /* Like tu_run, with options.  argv[0] is ignored, the list NULL-terminated. */
@@ -41,13 +42,11 @@ static inline run_result rl_run(const char *const *argv, const rl_opts *o)
 	for (; argv[n] && n < 255; n++)
 		args[n] = argv[n];
 	args[n] = NULL;
-	char preload[4096];
-	if (o && o->preload_shim) {
-		char cwd[2048];
-		if (!getcwd(cwd, sizeof cwd))
-			cwd[0] = '\0';
-		snprintf(preload, sizeof preload, "%s/%s", cwd, RL_SHIM);
-	}
+	char preload[4096], bin[4096], cwd[2048];
+	if (!getcwd(cwd, sizeof cwd))
+		cwd[0] = '\0';
+	snprintf(preload, sizeof preload, "%s/%s", cwd, RL_SHIM);
+	snprintf(bin, sizeof bin, "%s/%s", cwd, QCAR_BIN);
 	fflush(NULL);
 	pid_t pid = fork();
 	if (pid == 0) {
@@ -78,7 +77,9 @@ static inline run_result rl_run(const char *const *argv, const rl_opts *o)
 			if (setgid(65534) != 0 || setuid(65534) != 0)
 				_exit(121);
 		}
-		execv(QCAR_BIN, (char *const *)args);
+		if (o && o->cwd && chdir(o->cwd) != 0)
+			_exit(124);
+		execv(bin, (char *const *)args);
 		_exit(122);
 	}
 	if (pid > 0) {

@@ -1,0 +1,97 @@
+/* test_fuzz_regress.c - replays, in the ordinary build, every input kept
+ * under tests/fuzz/regress/ (inputs that made a harness fail once) and the
+ * seed corpora tests/fuzz/corpus-*, with the properties the harnesses
+ * check: the vehicle reader returns a status and a valid vehicle, the
+ * program given the arguments (after `qcar modes`) exits 0, 1 or 2 without
+ * a signal, with exactly one error line when it fails. */
+#include <criterion/criterion.h>
+#include <criterion/logging.h>
+
+#include "reliability.h"
+#include "internal.h"
+
+typedef void (*replay_fn)(const char *path, const char *data, size_t len);
+
+static int replay_dir(const char *dir, replay_fn fn)
+{
+	DIR *d = opendir(dir);
+	if (!d)
+		return 0;
+	int n = 0;
+	struct dirent *e;
+	while ((e = readdir(d))) {
+		if (e->d_name[0] == '.' || strcmp(e->d_name, "README") == 0)
+			continue;
+		char path[512];
+		snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+		size_t len;
+		char *data = tu_slurp(path, &len);
+		if (!data)
+			continue;
+		fn(path, data, len);
+		free(data);
+		n++;
+	}
+	closedir(d);
+	return n;
+}
+
+static void vehicle_one(const char *path, const char *data, size_t len)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_error err;
+	qcar_status st = qcar_vehicle_parse(data, len, &v, &err);
+	if (st == QCAR_OK) {
+		cr_expect_eq(qcar_vehicle_validate(&v), QCAR_OK, "%s: accepted an invalid vehicle",
+		             path);
+	} else {
+		cr_expect(st == QCAR_EPARSE || st == QCAR_ENOMEM, "%s: status %d", path, (int)st);
+		size_t n = strnlen(err.message, sizeof err.message);
+		cr_expect(n > 0 && n < sizeof err.message && err.line >= 0, "%s: message", path);
+	}
+}
+
+static void args_one(const char *path, const char *data, size_t len)
+{
+	const char *argv[80];
+	int argc = 0;
+	argv[argc++] = "qcar";
+	argv[argc++] = "modes";
+	for (size_t i = 0; i <= len && argc < 78;) {
+		argv[argc++] = data + i;
+		i += strlen(data + i) + 1;
+	}
+	if (len == 0)
+		argc = 2;
+	argv[argc] = NULL;
+	/* Outputs the arguments may name go to a scratch directory. */
+	char dir[] = "/tmp/qcar-regress-XXXXXX";
+	cr_assert_not_null(mkdtemp(dir));
+	char cwd[1024];
+	cr_assert_not_null(getcwd(cwd, sizeof cwd));
+	char bin_env[1100];
+	snprintf(bin_env, sizeof bin_env, "QCAR_PLOTS=%s/plots", cwd);
+	const char *env[] = { bin_env, NULL };
+	rl_opts o = { .env = env, .cwd = dir };
+	run_result r = rl_run(argv, &o);
+	cr_expect(r.status >= 0 && r.status <= 2, "%s: status %d (128+N is signal N)", path,
+	          r.status);
+	if (r.status != 0)
+		cr_expect_eq(tu_lines(r.err), 1, "%s: stderr: %s", path, r.err);
+	tu_free(&r);
+	rl_rmtree(dir);
+}
+
+Test(fuzz_regress, vehicle_inputs)
+{
+	int n = replay_dir("tests/fuzz/regress/vehicle", vehicle_one);
+	n += replay_dir("tests/fuzz/corpus-vehicle", vehicle_one);
+	cr_expect_gt(n, 0, "nothing replayed");
+}
+
+Test(fuzz_regress, argument_inputs)
+{
+	int n = replay_dir("tests/fuzz/regress/args", args_one);
+	n += replay_dir("tests/fuzz/corpus-args", args_one);
+	cr_expect_gt(n, 0, "nothing replayed");
+}

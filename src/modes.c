@@ -77,7 +77,7 @@ static void fill_pole(const qcar_model *model, double anorm, const double coef[5
 	p->im = im;
 	p->wn_rad_s = modulus(lambda);
 	p->fn_hz = p->wn_rad_s / QCAR_TWO_PI;
-	p->zeta = p->wn_rad_s > 0.0 ? -re / p->wn_rad_s : 0.0;
+	p->zeta = p->wn_rad_s > 0.0 && re != 0.0 ? -re / p->wn_rad_s : 0.0;   /* never -0 */
 	p->fd_hz = fabs(im) / QCAR_TWO_PI;
 	p->tau_s = re != 0.0 ? -1.0 / re : INFINITY;
 

@@ -327,5 +327,7 @@ void cli_out_abort(cli_out *out)
 
 void cli_csv_number(FILE *f, double x)
 {
+	if (x == 0.0)
+		x = 0.0;   /* no "-0": the sign of a zero is rounding history */
 	fprintf(f, "%.17g", x);
 }

@@ -126,6 +126,9 @@ int cmd_modes(int argc, char **argv)
 
 	qcar_model model;
 	qcar_status st = qcar_model_init(&model, &common.vehicle);
+	if (st == QCAR_ENONFINITE)
+		return cli_error(CLI_RUNTIME, "vehicle", "parameter ratios beyond double precision: "
+		                 "the state matrix overflows");
 	if (st != QCAR_OK)
 		return cli_status_error(st, "vehicle");
 	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();

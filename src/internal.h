@@ -5,7 +5,14 @@
 #define QCAR_BUILDING 1
 #include "qcar.h"
 
+#include <complex.h>
 #include <stddef.h>
+
+/* glibc defines CMPLX only for gcc >= 4.7 as it sees it; clang identifies
+ * itself as gcc 4.2 but has the same builtin. */
+#ifndef CMPLX
+#define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
+#endif
 
 #define QCAR_PI 3.14159265358979323846264338327950288
 #define QCAR_TWO_PI (2.0 * QCAR_PI)

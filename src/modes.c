@@ -7,12 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* glibc defines CMPLX only for gcc >= 4.7 as it sees it; clang identifies
- * itself as gcc 4.2 but has the same builtin. */
-#ifndef CMPLX
-#define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
-#endif
-
 struct qcar_modes_workspace {
 	int lwork;
 	double *work;

@@ -3,6 +3,7 @@
 #ifndef QCAR_TESTUTIL_H
 #define QCAR_TESTUTIL_H
 
+#include <complex.h>
 #include <fcntl.h>
 #include <float.h>
 #include <math.h>
@@ -17,6 +18,11 @@
 #define QCAR_BUILD_DIR "build"
 #endif
 #define QCAR_BIN QCAR_BUILD_DIR "/qcar"
+
+/* glibc hides CMPLX from clang (see src/internal.h). */
+#ifndef CMPLX
+#define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
+#endif
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

@@ -8,5 +8,6 @@
 #include "qcar/modes.h"
 #include "qcar/io.h"
 #include "qcar/sensitivity.h"
+#include "qcar/claims.h"
 
 #endif

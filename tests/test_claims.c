@@ -1,0 +1,150 @@
+/* test_claims.c - each verdict follows the numbers it is given. */
+#include <criterion/criterion.h>
+
+#include "testutil.h"
+#include "qcar.h"
+
+/* Figures of the shape a Table 1 study produces (typed from physics
+ * expectations, not from qcar's output: only the logic is under test). */
+static qcar_evidence typical(void)
+{
+	qcar_evidence e;
+	memset(&e, 0, sizeof e);
+	e.n_oscillatory = 2;
+	e.mode_fn_hz[0] = 1.3;
+	e.mode_fn_hz[1] = 10.8;
+	e.mode_label[0] = QCAR_MODE_BODY;
+	e.mode_label[1] = QCAR_MODE_WHEEL_HOP;
+	e.mode_body_energy[0] = 0.99;
+	e.mode_body_energy[1] = 0.03;
+	e.bode_body_peak_hz = 1.3;
+	e.bode_wheel_peak_hz = 10.0;
+	e.fft_body_hz = 1.3;
+	e.fft_wheel_hz = 10.5;
+	e.pulse_amplitude_m = 0.8;
+	e.pulse_start_s = 1.0;
+	e.pulse_end_s = 2.0;
+	e.body_peak_m = 1.2;
+	e.body_settle_s = 3.8;
+	e.settle_band_m = 0.016;
+	e.body_extrema_after_end = 3;
+	e.wheel_road_correlation = 0.98;
+	e.wheel_settle_s = 2.4;
+	e.wheel_vel_peak = 20.0;
+	e.body_vel_peak = 3.0;
+	e.wheel_vel_rms = 3.0;
+	e.body_vel_rms = 1.0;
+	e.n_checks = 2;
+	e.check[0].name = "a";
+	e.check[0].value = 1.0;
+	e.check[0].bound = 100.0;
+	e.check[1].name = "b";
+	e.check[1].value = 1e-12;
+	e.check[1].bound = 1e-9;
+	return e;
+}
+
+static qcar_verdict verdict(qcar_evidence e, qcar_claim_id id)
+{
+	qcar_claim c[QCAR_CLAIM_COUNT];
+	cr_assert_eq(qcar_claims_judge(&e, c), QCAR_OK);
+	cr_assert_eq(c[id].id, id);
+	cr_assert(c[id].measured[0] && c[id].criterion[0] && c[id].paper_value[0]);
+	return c[id].verdict;
+}
+
+Test(claims, typical_figures_confirm_everything)
+{
+	qcar_claim c[QCAR_CLAIM_COUNT];
+	qcar_evidence e = typical();
+	cr_assert_eq(qcar_claims_judge(&e, c), QCAR_OK);
+	const char *ids[] = { "low_high", "body_peak", "body_settle", "wheel_follows",
+	                      "wheel_faster", "model_valid" };
+	for (int i = 0; i < QCAR_CLAIM_COUNT; i++) {
+		cr_assert_str_eq(c[i].name, ids[i]);
+		cr_assert_eq(c[i].verdict, QCAR_CONFIRMED, "%s: %s / %s", c[i].name, c[i].measured,
+		             c[i].criterion);
+	}
+	cr_assert_eq(qcar_claims_judge(NULL, c), QCAR_EINVAL);
+	cr_assert_eq(qcar_claims_judge(&e, NULL), QCAR_EINVAL);
+	cr_assert_str_eq(qcar_verdict_name(QCAR_INCONCLUSIVE), "inconclusive");
+	cr_assert_null(qcar_verdict_name((qcar_verdict)9));
+}
+
+Test(claims, low_high_follows_its_three_pieces)
+{
+	qcar_evidence e = typical();
+	/* Modes trade places: the low mode is the wheel's. */
+	e.mode_label[0] = QCAR_MODE_WHEEL_HOP;
+	e.mode_label[1] = QCAR_MODE_BODY;
+	e.bode_body_peak_hz = 10.0;
+	e.bode_wheel_peak_hz = 1.3;
+	e.fft_body_hz = 10.0;
+	e.fft_wheel_hz = 1.3;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_LOW_HIGH), QCAR_REFUTED);
+	/* One piece disagrees: open. */
+	e = typical();
+	e.fft_wheel_hz = 1.4;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_LOW_HIGH), QCAR_INCONCLUSIVE);
+	/* Merged: one oscillatory mode, body and wheel peaks together. */
+	e = typical();
+	e.n_oscillatory = 1;
+	e.bode_body_peak_hz = e.bode_wheel_peak_hz = 3.6;
+	e.fft_body_hz = e.fft_wheel_hz = 3.6;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_LOW_HIGH), QCAR_REFUTED);
+	/* Missing evidence cannot confirm. */
+	e = typical();
+	e.fft_body_hz = 0.0;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_LOW_HIGH), QCAR_INCONCLUSIVE);
+}
+
+Test(claims, body_peak_thresholds)
+{
+	qcar_evidence e = typical();
+	e.body_peak_m = 1.25 * 1.09;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_BODY_PEAK), QCAR_CONFIRMED);
+	e.body_peak_m = 1.25 * 0.85;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_BODY_PEAK), QCAR_INCONCLUSIVE);
+	e.body_peak_m = 1.25 * 0.7;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_BODY_PEAK), QCAR_REFUTED);
+	e.body_peak_m = 0.79;   /* no overshoot */
+	cr_assert_eq(verdict(e, QCAR_CLAIM_BODY_PEAK), QCAR_REFUTED);
+}
+
+Test(claims, settle_follows_time_and_count)
+{
+	qcar_evidence e = typical();
+	e.body_settle_s = 4.4;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_BODY_SETTLE), QCAR_CONFIRMED);
+	e.body_extrema_after_end = 9;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_BODY_SETTLE), QCAR_INCONCLUSIVE);
+	e.body_settle_s = 6.0;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_BODY_SETTLE), QCAR_REFUTED);
+}
+
+Test(claims, wheel_claims)
+{
+	qcar_evidence e = typical();
+	e.wheel_road_correlation = 0.8;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_WHEEL_FOLLOWS), QCAR_INCONCLUSIVE);
+	e.wheel_road_correlation = 0.5;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_WHEEL_FOLLOWS), QCAR_REFUTED);
+	e = typical();
+	e.wheel_settle_s = e.pulse_end_s + 2.5;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_WHEEL_FOLLOWS), QCAR_REFUTED);
+
+	e = typical();
+	e.wheel_vel_rms = 0.5;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_WHEEL_FASTER), QCAR_INCONCLUSIVE);
+	e.wheel_vel_peak = 1.0;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_WHEEL_FASTER), QCAR_REFUTED);
+}
+
+Test(claims, model_valid_needs_every_check)
+{
+	qcar_evidence e = typical();
+	e.check[1].value = 1e-3;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_MODEL_VALID), QCAR_INCONCLUSIVE);
+	e.n_checks = 0;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_MODEL_VALID), QCAR_INCONCLUSIVE);
+}

@@ -91,9 +91,9 @@ run: deps
 	$(QCAR) modes
 
 test: deps
-	@$(MAKE) --no-print-directory all examples check-tests
+	@$(MAKE) --no-print-directory check-tests
 
-check-tests: $(TEST_BIN)
+check-tests: all examples $(TEST_BIN)
 	@sh tests/run.sh $(BUILD) $(TEST_BIN)
 
 bench: all $(BENCH_BIN)

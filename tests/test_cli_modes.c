@@ -168,3 +168,41 @@ Test(cli_modes, write_failure_is_a_runtime_error)
 	cr_assert_not_null(strstr(r.err, "qcar: error: /dev/full: write failed"));
 	tu_free(&r);
 }
+
+Test(cli_modes, pole_map_plot)
+{
+	const char *exts[] = { "png", "svg", "pdf" };
+	const char *magic[] = { "\x89PNG", "<?xml", "%PDF" };
+	for (int i = 0; i < 3; i++) {
+		char path[64];
+		snprintf(path, sizeof path, "/tmp/qcar-poles-%d.%s", (int)getpid(), exts[i]);
+		run_result r = RUN("modes", "--plot", path, "--format", "csv");
+		cr_assert_eq(r.status, 0, "%s", r.err);
+		cr_assert_gt(r.out_len, 0, "data still go to stdout");
+		size_t len;
+		char *img = tu_slurp(path, &len);
+		cr_assert_not_null(img);
+		cr_assert_gt(len, 1000);
+		cr_assert(memcmp(img, magic[i], strlen(magic[i])) == 0, "%s signature", exts[i]);
+		free(img);
+		unlink(path);
+		tu_free(&r);
+	}
+	usage_error(RUN("modes", "--plot", "/tmp/poles.gif"), "--plot", "'/tmp/poles.gif'");
+}
+
+Test(cli_modes, missing_gnuplot_keeps_the_data_and_says_how_to_install)
+{
+	char data[64], img[64];
+	snprintf(data, sizeof data, "/tmp/qcar-nognuplot-%d.csv", (int)getpid());
+	snprintf(img, sizeof img, "/tmp/qcar-nognuplot-%d.png", (int)getpid());
+	setenv("PATH", "/nonexistent", 1);   /* this test runs in its own process */
+	run_result r = RUN("modes", "-o", data, "--plot", img);
+	cr_assert_eq(r.status, 1);
+	cr_assert_eq(tu_lines(r.err), 1);
+	cr_assert_not_null(strstr(r.err, "apt-get install gnuplot-nox"), "%s", r.err);
+	cr_assert_eq(access(data, F_OK), 0, "data file written");
+	cr_assert_eq(access(img, F_OK), -1, "no image");
+	unlink(data);
+	tu_free(&r);
+}

@@ -19,7 +19,8 @@ static const cli_command modes_command = {
 	"amplitude relative to the wheel) and the label body, wheel-hop or real from\n"
 	"where the mode's kinetic energy sits.  The table also gives the undamped modes,\n"
 	"the classical one-mass estimates and the cross-checks against the hand-derived\n"
-	"characteristic polynomial.",
+	"characteristic polynomial.  --plot draws the pole map in the s-plane with lines\n"
+	"of constant damping ratio.",
 	modes_options, no_option,
 };
 
@@ -30,8 +31,9 @@ static void csv_finite(FILE *f, double x)
 		cli_csv_number(f, x);
 }
 
-static void write_csv(FILE *f, const qcar_modes *m)
+static int write_csv(FILE *f, const void *data)
 {
+	const qcar_modes *m = data;
 	fprintf(f, "mode,label,pole_re,pole_im,wn_rad_s,fn_hz,zeta,fd_hz,tau_s,"
 	           "shape_mag,shape_phase_deg,body_energy,eig_residual,poly_residual\n");
 	for (int i = 0; i < QCAR_NSTATE; i++) {
@@ -55,6 +57,7 @@ static void write_csv(FILE *f, const qcar_modes *m)
 		cli_csv_number(f, p->poly_residual);
 		fputc('\n', f);
 	}
+	return CLI_OK;
 }
 
 static void write_table(FILE *f, const qcar_vehicle *v, const qcar_modes *m,
@@ -112,8 +115,6 @@ int cmd_modes(int argc, char **argv)
 	int rc = cli_parse(argc, argv, &modes_command, NULL, &common);
 	if (rc)
 		return rc;
-	if (common.plot)
-		return cli_error(CLI_USAGE, "--plot", "qcar modes draws no plot (try qcar paper)");
 
 	qcar_model model;
 	qcar_status st = qcar_model_init(&model, &common.vehicle);
@@ -139,5 +140,8 @@ int cmd_modes(int argc, char **argv)
 		write_csv(out.stream, &modes);
 	else
 		write_table(out.stream, &common.vehicle, &modes, &undamped);
-	return cli_out_close(&out);
+	rc = cli_out_close(&out);
+	if (rc == CLI_OK && common.plot)
+		rc = cli_plot("poles", common.plot, write_csv, &modes, NULL);
+	return rc;
 }

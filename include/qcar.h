@@ -7,5 +7,6 @@
 #include "qcar/model.h"
 #include "qcar/modes.h"
 #include "qcar/io.h"
+#include "qcar/freq.h"
 
 #endif

@@ -21,5 +21,15 @@ qcar_status qcar_lapack_dgeev(int n, double *a, double *wr, double *wi, double *
 /* Generalised symmetric-definite problem K phi = w M phi; eigenvalues
  * ascending into w, eigenvectors into k, m overwritten.  n <= 8. */
 qcar_status qcar_lapack_dsygv(int n, double *k, double *m, double *w);
+/* Balancing by a diagonal similarity (dgebal, job 'S', no permutation):
+ * a is overwritten by D^-1 a D, scale receives the diagonal of D. */
+qcar_status qcar_lapack_dgebal(int n, double *a, double *scale);
+/* Hessenberg reduction a = Q H Q^T (dgehrd, dorghr): a is overwritten by H
+ * with the entries below the subdiagonal set to zero, q receives Q.
+ * n <= 8. */
+qcar_status qcar_lapack_dgehrd(int n, double *a, double *q);
+/* Solves a x = b for one right-hand side (zgesv): a (n x n) is overwritten
+ * by its LU factors, b by x; ipiv has n entries. */
+qcar_status qcar_lapack_zgesv(int n, double _Complex *a, int *ipiv, double _Complex *b);
 
 #endif

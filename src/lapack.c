@@ -35,3 +35,46 @@ qcar_status qcar_lapack_dsygv(int n, double *k, double *m, double *w)
 	                                     w, work, 64);
 	return info == 0 ? QCAR_OK : QCAR_ELAPACK;
 }
+
+qcar_status qcar_lapack_dgebal(int n, double *a, double *scale)
+{
+	if (n < 1 || !a || !scale)
+		return QCAR_EINVAL;
+	lapack_int ilo, ihi;
+	lapack_int info = LAPACKE_dgebal_work(LAPACK_COL_MAJOR, 'S', n, a, n, &ilo, &ihi, scale);
+	return info == 0 ? QCAR_OK : QCAR_ELAPACK;
+}
+
+qcar_status qcar_lapack_dgehrd(int n, double *a, double *q)
+{
+	if (n < 1 || n > 8 || !a || !q)
+		return QCAR_EINVAL;
+	double tau[8], work[512];
+	lapack_int info = LAPACKE_dgehrd_work(LAPACK_COL_MAJOR, n, 1, n, a, n, tau, work, 512);
+	if (info != 0)
+		return QCAR_ELAPACK;
+	for (int j = 0; j < n; j++)
+		for (int i = 0; i < n; i++)
+			q[i + j * n] = a[i + j * n];
+	info = LAPACKE_dorghr_work(LAPACK_COL_MAJOR, n, 1, n, q, n, tau, work, 512);
+	if (info != 0)
+		return QCAR_ELAPACK;
+	/* dgehrd leaves the reflectors below the subdiagonal. */
+	for (int j = 0; j < n; j++)
+		for (int i = j + 2; i < n; i++)
+			a[i + j * n] = 0.0;
+	return QCAR_OK;
+}
+
+qcar_status qcar_lapack_zgesv(int n, double _Complex *a, int *ipiv, double _Complex *b)
+{
+	if (n < 1 || !a || !ipiv || !b)
+		return QCAR_EINVAL;
+	lapack_int piv[16];
+	if (n > 16)
+		return QCAR_EINVAL;
+	lapack_int info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, 1, a, n, piv, b, n);
+	for (int i = 0; i < n; i++)
+		ipiv[i] = (int)piv[i];
+	return info == 0 ? QCAR_OK : QCAR_ELAPACK;
+}

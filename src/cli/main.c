@@ -9,6 +9,7 @@ static const struct {
 	const char *summary;
 } commands[] = {
 	{ "modes", cmd_modes, "poles, natural frequencies, damping ratios and mode shapes" },
+	{ "bode", cmd_bode, "frequency response to the road: magnitude, phase, resonance peaks" },
 };
 
 static void usage(FILE *f)

@@ -237,8 +237,13 @@ qcar_status qcar_freq_peaks(const qcar_vehicle *vehicle, qcar_signal sig, double
 
 	/* Extra points that split a cell holding both a sharp peak and a
 	 * nearby antiresonance, sorted ascending. */
-	double seeds[4];
+	double seeds[8];
 	int n_seeds = even_roots(t.den, seeds);
+	/* A lightly damped peak sits just below its undamped frequency. */
+	for (int i = 0, m = n_seeds; i < m; i++) {
+		seeds[n_seeds++] = seeds[i] / 1.01;
+		seeds[n_seeds++] = seeds[i] * 1.01;
+	}
 	n_seeds += even_roots(t.num, seeds + n_seeds);
 	for (int i = 1; i < n_seeds; i++)
 		for (int j = i; j > 0 && seeds[j - 1] > seeds[j]; j--) {

@@ -62,11 +62,12 @@ static int parse_outputs(bode_opts *o, const char *value)
 		qcar_signal sig;
 		if (qcar_signal_from_name(name, &sig) != QCAR_OK)
 			return cli_error(CLI_USAGE, "--outputs",
-			                 "unknown output '%s' (body, wheel, body_vel, wheel_vel, body_acc, "
-			                 "wheel_acc, travel, tire)", name);
+			                 "unknown output '%s' in '%s' (body, wheel, body_vel, wheel_vel, "
+			                 "body_acc, wheel_acc, travel, tire)", name, value);
 		for (size_t i = 0; i < n; i++)
 			if (o->out[i] == sig)
-				return cli_error(CLI_USAGE, "--outputs", "output '%s' given twice", name);
+				return cli_error(CLI_USAGE, "--outputs", "output '%s' given twice in '%s'",
+				                 name, value);
 		o->out[n++] = sig;
 		if (!p[len])
 			break;
@@ -94,17 +95,20 @@ static int parse_freq(bode_opts *o, const char *value)
 		size_t len = strcspn(p, ",");
 		if (len == 0)
 			return cli_error(CLI_USAGE, "--freq", "empty frequency in '%s'", value);
-		if (len >= sizeof item)
-			return cli_error(CLI_USAGE, "--freq", "expected a decimal number, got '%.*s'",
-			                 (int)len, p);
-		memcpy(item, p, len);
-		item[len] = '\0';
 		double x;
-		int rc = cli_positive("--freq", item, &x);
-		if (rc == CLI_OK)
-			rc = in_range("--freq", item, x);
-		if (rc)
-			return rc;
+		int bad = len >= sizeof item;
+		if (!bad) {
+			memcpy(item, p, len);
+			item[len] = '\0';
+			bad = qcar_parse_number(item, &x) != QCAR_OK;
+		}
+		if (bad)
+			return cli_error(CLI_USAGE, "--freq", "expected decimal numbers, got '%.*s' in '%s'",
+			                 (int)(len < 40 ? len : 40), p, value);
+		if (!(x >= BODE_FREQ_LO && x <= BODE_FREQ_HI))
+			return cli_error(CLI_USAGE, "--freq",
+			                 "frequencies must be between %g and %g Hz, got '%s' in '%s'",
+			                 BODE_FREQ_LO, BODE_FREQ_HI, item, value);
 		o->freq[o->n_freq++] = x;
 		p += len + (p[len] ? 1 : 0);
 	}

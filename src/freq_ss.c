@@ -52,60 +52,85 @@ qcar_status qcar_freq_ss_plan_init(qcar_freq_ss_plan *plan, const qcar_model *mo
 	return QCAR_OK;
 }
 
-/* Complex numbers as pairs of doubles: GCC's C99 complex multiply and
- * divide call library routines for their NaN and overflow rules, which
- * would dominate a 4 x 4 solve. */
-typedef struct { double re, im; } cpx;
-
-static inline cpx c_mul(cpx a, cpx b)
-{
-	return (cpx){ a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re };
-}
-static inline cpx c_sub(cpx a, cpx b) { return (cpx){ a.re - b.re, a.im - b.im }; }
-static inline cpx c_inv(cpx a)
-{
-	const double s = 1.0 / (a.re * a.re + a.im * a.im);
-	return (cpx){ a.re * s, -a.im * s };
-}
-static inline double c_norm1(cpx a) { return fabs(a.re) + fabs(a.im); }
-
 /* x = (j w I - H)^-1 b by Gaussian elimination on the Hessenberg matrix:
  * step k eliminates the one subdiagonal entry of column k, pivoting
- * between rows k and k + 1. */
-static void hess_solve(const qcar_freq_ss_plan *p, double w, cpx x[N])
+ * between rows k and k + 1.  LANES frequencies go through together, each
+ * in its own lane: the elimination is a chain of dependent divisions, and
+ * independent lanes let the processor overlap them (and the compiler
+ * vectorise them).  Complex numbers are split into real and imaginary
+ * arrays, which also keeps GCC's library calls for C99 complex multiply
+ * and divide out of the loop. */
+enum { LANES = 4 };
+
+static void hess_solve(const qcar_freq_ss_plan *p, const double w[LANES],
+                       double xr[N][LANES], double xi[N][LANES])
 {
-	cpx m[N][N], r[N];
+	double mr[N][N][LANES], mi[N][N][LANES], rr[N][LANES], ri[N][LANES];
+	double invr[N][LANES], invi[N][LANES];
 	for (int i = 0; i < N; i++) {
 		for (int j = 0; j < N; j++)
-			m[i][j] = (cpx){ -p->hess[i][j], 0.0 };
-		m[i][i].im = w;
-		r[i] = (cpx){ p->b[i], 0.0 };
-	}
-	cpx inv[N];
-	for (int k = 0; k < N - 1; k++) {
-		if (c_norm1(m[k + 1][k]) > c_norm1(m[k][k])) {
-			for (int j = k; j < N; j++) {
-				cpx t = m[k][j];
-				m[k][j] = m[k + 1][j];
-				m[k + 1][j] = t;
+			for (int l = 0; l < LANES; l++) {
+				mr[i][j][l] = -p->hess[i][j];
+				mi[i][j][l] = i == j ? w[l] : 0.0;
 			}
-			cpx t = r[k];
-			r[k] = r[k + 1];
-			r[k + 1] = t;
+		for (int l = 0; l < LANES; l++) {
+			rr[i][l] = p->b[i];
+			ri[i][l] = 0.0;
 		}
-		inv[k] = c_inv(m[k][k]);
-		const cpx l = c_mul(m[k + 1][k], inv[k]);
-		for (int j = k + 1; j < N; j++)
-			m[k + 1][j] = c_sub(m[k + 1][j], c_mul(l, m[k][j]));
-		r[k + 1] = c_sub(r[k + 1], c_mul(l, r[k]));
 	}
-	inv[N - 1] = c_inv(m[N - 1][N - 1]);
-	for (int k = N - 1; k >= 0; k--) {
-		cpx s = r[k];
-		for (int j = k + 1; j < N; j++)
-			s = c_sub(s, c_mul(m[k][j], x[j]));
-		x[k] = c_mul(s, inv[k]);
+	for (int k = 0; k < N - 1; k++) {
+		for (int l = 0; l < LANES; l++) {
+			const int swap = fabs(mr[k + 1][k][l]) + fabs(mi[k + 1][k][l]) >
+			                 fabs(mr[k][k][l]) + fabs(mi[k][k][l]);
+			for (int j = k; j < N; j++) {
+				const double ar = mr[k][j][l], ai = mi[k][j][l];
+				const double br = mr[k + 1][j][l], bi = mi[k + 1][j][l];
+				mr[k][j][l] = swap ? br : ar;
+				mi[k][j][l] = swap ? bi : ai;
+				mr[k + 1][j][l] = swap ? ar : br;
+				mi[k + 1][j][l] = swap ? ai : bi;
+			}
+			const double ar = rr[k][l], ai = ri[k][l], br = rr[k + 1][l], bi = ri[k + 1][l];
+			rr[k][l] = swap ? br : ar;
+			ri[k][l] = swap ? bi : ai;
+			rr[k + 1][l] = swap ? ar : br;
+			ri[k + 1][l] = swap ? ai : bi;
+		}
+		for (int l = 0; l < LANES; l++) {
+			const double dr = mr[k][k][l], di = mi[k][k][l];
+			const double s = 1.0 / (dr * dr + di * di);
+			invr[k][l] = dr * s;
+			invi[k][l] = -di * s;
+			/* multiplier = m[k+1][k] / m[k][k] */
+			const double er = mr[k + 1][k][l], ei = mi[k + 1][k][l];
+			const double lr = er * invr[k][l] - ei * invi[k][l];
+			const double li = er * invi[k][l] + ei * invr[k][l];
+			for (int j = k + 1; j < N; j++) {
+				mr[k + 1][j][l] -= lr * mr[k][j][l] - li * mi[k][j][l];
+				mi[k + 1][j][l] -= lr * mi[k][j][l] + li * mr[k][j][l];
+			}
+			const double tr = lr * rr[k][l] - li * ri[k][l];
+			const double ti = lr * ri[k][l] + li * rr[k][l];
+			rr[k + 1][l] -= tr;
+			ri[k + 1][l] -= ti;
+		}
 	}
+	for (int l = 0; l < LANES; l++) {
+		const double dr = mr[N - 1][N - 1][l], di = mi[N - 1][N - 1][l];
+		const double s = 1.0 / (dr * dr + di * di);
+		invr[N - 1][l] = dr * s;
+		invi[N - 1][l] = -di * s;
+	}
+	for (int k = N - 1; k >= 0; k--)
+		for (int l = 0; l < LANES; l++) {
+			double sr = rr[k][l], si = ri[k][l];
+			for (int j = k + 1; j < N; j++) {
+				sr -= mr[k][j][l] * xr[j][l] - mi[k][j][l] * xi[j][l];
+				si -= mr[k][j][l] * xi[j][l] + mi[k][j][l] * xr[j][l];
+			}
+			xr[k][l] = sr * invr[k][l] - si * invi[k][l];
+			xi[k][l] = sr * invi[k][l] + si * invr[k][l];
+		}
 }
 
 qcar_status qcar_freq_ss_eval(const qcar_freq_ss_plan *plan, const qcar_signal *sig,
@@ -124,18 +149,23 @@ qcar_status qcar_freq_ss_eval(const qcar_freq_ss_plan *plan, const qcar_signal *
 		if (!isfinite(f_hz[i]))
 			return QCAR_ERANGE;
 	int bad = 0;
-	for (size_t i = 0; i < n; i++) {
-		cpx x[N];
-		hess_solve(plan, QCAR_TWO_PI * f_hz[i], x);
+	for (size_t i0 = 0; i0 < n; i0 += LANES) {
+		const size_t m = n - i0 < LANES ? n - i0 : LANES;
+		double w[LANES], xr[N][LANES], xi[N][LANES];
+		for (size_t l = 0; l < LANES; l++)   /* a short last batch repeats its last point */
+			w[l] = QCAR_TWO_PI * f_hz[i0 + (l < m ? l : m - 1)];
+		hess_solve(plan, w, xr, xi);
 		for (size_t k = 0; k < n_sig; k++) {
 			const double *c = plan->c[sig[k]];
-			double re = plan->d[sig[k]], im = 0.0;
-			for (int j = 0; j < N; j++) {
-				re += c[j] * x[j].re;
-				im += c[j] * x[j].im;
+			for (size_t l = 0; l < m; l++) {
+				double re = plan->d[sig[k]], im = 0.0;
+				for (int j = 0; j < N; j++) {
+					re += c[j] * xr[j][l];
+					im += c[j] * xi[j][l];
+				}
+				bad |= !(isfinite(re) && isfinite(im));
+				h[k * n + i0 + l] = CMPLX(re, im);
 			}
-			bad |= !(isfinite(re) && isfinite(im));
-			h[k * n + i] = CMPLX(re, im);
 		}
 	}
 	return bad ? QCAR_ENONFINITE : QCAR_OK;

@@ -1,0 +1,164 @@
+/* bench_freq.c - cost of the frequency-response paths, in nanoseconds per
+ * frequency point per output: closed form, state space through the
+ * Hessenberg plan (one and five outputs per call), and the baseline the
+ * plan replaces, a LAPACK zgesv of (jwI - A) x = B at every frequency.
+ * Figures only; medians of several runs measured in the same process. */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "internal.h"
+
+enum { NF = 1000, RUNS = 9 };
+
+static double now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return (x > y) - (x < y);
+}
+
+static double median(double *v, int n)
+{
+	qsort(v, (size_t)n, sizeof *v, cmp);
+	return v[n / 2];
+}
+
+static double f[NF];
+static double complex h[5 * NF];
+static volatile double sink;
+
+static const qcar_signal contract[5] = { QCAR_SIG_BODY, QCAR_SIG_WHEEL, QCAR_SIG_BODY_ACC,
+                                         QCAR_SIG_TRAVEL, QCAR_SIG_TIRE };
+static qcar_vehicle vehicle;
+static qcar_model model;
+static qcar_freq_ss_plan plan;
+
+typedef void (*job)(int rep);
+
+static void closed_one(int rep)
+{
+	qcar_freq_closed(&vehicle, contract[rep % 5], f, NF, h);
+	sink += creal(h[NF / 2]);
+}
+
+static void ss_one(int rep)
+{
+	qcar_freq_ss_eval(&plan, &contract[rep % 5], 1, f, NF, h);
+	sink += creal(h[NF / 2]);
+}
+
+static void ss_five(int rep)
+{
+	(void)rep;
+	qcar_freq_ss_eval(&plan, contract, 5, f, NF, h);
+	sink += creal(h[NF / 2]);
+}
+
+static void ss_unplanned(int rep)
+{
+	qcar_freq_ss(&vehicle, contract[rep % 5], f, NF, h);
+	sink += creal(h[NF / 2]);
+}
+
+static void zgesv_one(int rep)
+{
+	const qcar_signal s = contract[rep % 5];
+	for (int i = 0; i < NF; i++) {
+		double complex m[16], x[4];
+		int ipiv[4];
+		const double w = 2.0 * QCAR_PI * f[i];
+		for (int r = 0; r < 4; r++) {
+			for (int c = 0; c < 4; c++)
+				m[r + 4 * c] = (r == c ? CMPLX(0.0, w) : 0.0) - model.a[r][c];
+			x[r] = model.b[r];
+		}
+		qcar_lapack_zgesv(4, m, ipiv, x);
+		double complex y = model.d[s];
+		for (int j = 0; j < 4; j++)
+			y += model.c[s][j] * x[j];
+		h[i] = y;
+	}
+	sink += creal(h[NF / 2]);
+}
+
+static double phase_deg[NF];
+static void phase_one(int rep)
+{
+	qcar_freq_phase(&vehicle, contract[rep % 5], f, NF, h, phase_deg);
+	sink += phase_deg[NF / 2];
+}
+
+static void peaks_one(int rep)
+{
+	qcar_peak pk[QCAR_FREQ_MAX_PEAKS];
+	size_t n;
+	qcar_freq_peaks(&vehicle, contract[rep % 5], 0.1, 100.0, NF, pk, QCAR_FREQ_MAX_PEAKS, &n);
+	sink += pk[0].f_hz;
+}
+
+/* Median over RUNS of the time per call, each run long enough (>= 20 ms). */
+static double time_per_call(job fn)
+{
+	int reps = 1;
+	for (;;) {
+		double t0 = now_s();
+		for (int r = 0; r < reps; r++)
+			fn(r);
+		if (now_s() - t0 > 0.02)
+			break;
+		reps *= 2;
+	}
+	double t[RUNS];
+	for (int k = 0; k < RUNS; k++) {
+		double t0 = now_s();
+		for (int r = 0; r < reps; r++)
+			fn(r);
+		t[k] = (now_s() - t0) / reps;
+	}
+	return median(t, RUNS);
+}
+
+int main(void)
+{
+	vehicle = qcar_vehicle_table1();
+	qcar_model_init(&model, &vehicle);
+	qcar_freq_ss_plan_init(&plan, &model);
+	qcar_freq_grid_log(0.1, 100.0, NF, f);
+	qcar_freq_closed(&vehicle, QCAR_SIG_BODY, f, NF, h);
+
+	printf("frequency response, Table 1 vehicle, %d log-spaced points 0.1-100 Hz,\n"
+	       "outputs cycled over body, wheel, body_acc, travel, tire; median of %d runs\n\n",
+	       NF, RUNS);
+	const double base = time_per_call(zgesv_one) / NF * 1e9;
+	const double closed = time_per_call(closed_one) / NF * 1e9;
+	const double ss1 = time_per_call(ss_one) / NF * 1e9;
+	const double ss5 = time_per_call(ss_five) / (5.0 * NF) * 1e9;
+	const double ssu = time_per_call(ss_unplanned) / NF * 1e9;
+	const double ph = time_per_call(phase_one) / NF * 1e9;
+	const double pk = time_per_call(peaks_one) * 1e6;
+
+	printf("%-52s %10s %12s\n", "path", "ns/point", "vs zgesv");
+	printf("%-52s %10.1f %12.2f\n", "baseline: zgesv (LAPACK) per frequency, 1 output", base, 1.0);
+	printf("%-52s %10.1f %12.2f\n", "closed form qcar_freq_closed, 1 output", closed,
+	       closed / base);
+	printf("%-52s %10.1f %12.2f\n", "state space, Hessenberg plan, 1 output per call", ss1,
+	       ss1 / base);
+	printf("%-52s %10.1f %12.2f\n", "state space, Hessenberg plan, 5 outputs (per output)",
+	       ss5, ss5 / base);
+	printf("%-52s %10.1f %12.2f\n", "state space qcar_freq_ss (plan per call), 1 output", ssu,
+	       ssu / base);
+	printf("%-52s %10.1f %12.2f\n", "unwrapped phase qcar_freq_phase, 1 output", ph, ph / base);
+	printf("\npeak search qcar_freq_peaks, %d-point grid, 1 output: %.1f us per call\n", NF, pk);
+	printf("targets (issue): closed form <= 10 ns, state space <= 150 ns per point per output\n");
+	return sink == 12345.678 ? 1 : 0;
+}

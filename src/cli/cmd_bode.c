@@ -19,7 +19,7 @@ static const cli_option bode_options[] = {
 	{ "fmax", "HZ", "highest frequency of the log grid, default 100", OPT_FMAX },
 	{ "points", "N", "number of grid frequencies, both ends included, default 1000",
 	  OPT_POINTS },
-	{ "outputs", "LIST", "comma-separated outputs, default body,wheel (see below)",
+	{ "outputs", "LIST", "comma-separated outputs, default body,wheel (names above)",
 	  OPT_OUTPUTS },
 	{ "freq", "LIST", "comma-separated frequencies in Hz for the data rows instead of the grid",
 	  OPT_FREQ },
@@ -415,8 +415,8 @@ static void write_summary(FILE *f, const bode_result *r)
 	const bode_opts *o = r->opts;
 	fprintf(f, "vehicle: m1 %g kg, m2 %g kg, K %g N/m, C %g N s/m, Kt %g N/m\n", v->wheel_mass_kg,
 	        v->body_mass_kg, v->spring_n_m, v->damping_ns_m, v->tire_n_m);
-	fprintf(f, "peak search: %ld log-spaced frequencies from %g to %g Hz, refined to %g "
-	           "relative\n\n", o->points, o->fmin, o->fmax, QCAR_FREQ_PEAK_RTOL);
+	fprintf(f, "peak search: %ld log-spaced frequencies from %g to %g Hz; peaks located to "
+	           "better than %g relative\n\n", o->points, o->fmin, o->fmax, QCAR_FREQ_PEAK_RTOL);
 
 	fprintf(f, "modes (eigenvalues of A, as qcar modes):\n");
 	fprintf(f, "  mode  label       fn (Hz)     fd (Hz)     zeta (%%)\n");

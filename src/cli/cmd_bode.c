@@ -484,8 +484,9 @@ static void write_summary(FILE *f, const bode_result *r)
 		fprintf(f, "  %-10s %-24s %-12.6g %.3g eps\n", qcar_signal_name(s), rel, r->maxrel_f[s],
 		        r->maxnorm[s] / DBL_EPSILON);
 	}
-	fprintf(f, "  (x the state vector, S the balancing scale: the solve errs at eps |S^-1 x|, so "
-	           "|dH|/|H| grows\n   where the output is small beside the state)\n");
+	fprintf(f, "  (x the state vector, S the balancing scale: the solve errs by about eps |S^-1 x| "
+	           "times the\n   condition of jwI - A, so |dH|/|H| grows where the output is small "
+	           "beside the state,\n   and both grow near a lightly damped pole)\n");
 }
 
 static void write_data_table(FILE *f, const bode_result *r)

@@ -132,7 +132,7 @@ typedef struct qcar_peak {
  * Errors: QCAR_EINVAL (NULL pointer, sig out of range, peaks NULL with
  * max_peaks > 0), vehicle errors, QCAR_ERANGE (the grid as for
  * qcar_freq_grid_log), QCAR_ENOCONVERGE (a refinement failed),
- * QCAR_ENONFINITE (|H|^2 overflowed: frequencies beyond about 1e30 Hz). */
+ * QCAR_ENONFINITE (|H|^2 overflowed: frequencies above about 1e16 Hz). */
 QCAR_API qcar_status qcar_freq_peaks(const qcar_vehicle *vehicle, qcar_signal sig,
                                      double fmin_hz, double fmax_hz, size_t grid_points,
                                      qcar_peak *peaks, size_t max_peaks, size_t *n_peaks);

@@ -7,6 +7,7 @@
 #include "qcar/model.h"
 #include "qcar/modes.h"
 #include "qcar/io.h"
+#include "qcar/freq.h"
 #include "qcar/sensitivity.h"
 #include "qcar/claims.h"
 

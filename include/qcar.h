@@ -6,6 +6,7 @@
 #include "qcar/status.h"
 #include "qcar/model.h"
 #include "qcar/modes.h"
+#include "qcar/spectrum.h"
 #include "qcar/io.h"
 
 #endif

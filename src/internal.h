@@ -22,4 +22,28 @@ qcar_status qcar_lapack_dgeev(int n, double *a, double *wr, double *wi, double *
  * ascending into w, eigenvectors into k, m overwritten.  n <= 8. */
 qcar_status qcar_lapack_dsygv(int n, double *k, double *m, double *w);
 
+/* fftw.c: the only file that calls FFTW.  Sizes are at most INT_MAX.
+ * Planning and destroying are not thread-safe (FFTW's planner is global);
+ * executing a plan is. */
+typedef struct qcar_fftw_plan qcar_fftw_plan;
+
+/* SIMD-aligned arrays of n doubles / complex doubles; NULL when out of
+ * memory or n is 0 or too large.  Freed with qcar_fftw_free (NULL: no-op). */
+double *qcar_fftw_alloc_real(size_t n);
+double _Complex *qcar_fftw_alloc_complex(size_t n);
+void qcar_fftw_free(void *p);
+/* Plan of the length-n real-to-complex DFT from in to out (n/2+1 values),
+ * unnormalised: out[k] = sum_j in[j] exp(-2 pi i j k / n).  measure selects
+ * FFTW_MEASURE (which overwrites in and out) over FFTW_ESTIMATE.
+ * QCAR_EINVAL, QCAR_EFFTW. */
+qcar_status qcar_fftw_r2c_plan(size_t n, double *in, double _Complex *out, int measure,
+                               qcar_fftw_plan **plan);
+/* Executes plan on in and out, which must have the alignment of the arrays
+ * it was made with (qcar_fftw_same_alignment); in is preserved. */
+void qcar_fftw_r2c_execute(qcar_fftw_plan *plan, double *in, double _Complex *out);
+/* Nonzero when a and b have the same SIMD alignment. */
+int qcar_fftw_same_alignment(const void *a, const void *b);
+/* NULL is a no-op. */
+void qcar_fftw_destroy(qcar_fftw_plan *plan);
+
 #endif

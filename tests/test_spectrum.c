@@ -1,0 +1,521 @@
+/* test_spectrum.c - the spectrum routine by its properties (impulse,
+ * linearity, time shift, Parseval, padding), the pulse spectrum Q(f)
+ * against the hand-summed geometric series, masking, transmissibility,
+ * comparison, decay, and every error path. */
+#include <criterion/criterion.h>
+
+#include <complex.h>
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+#include "internal.h"
+#include "testutil.h"
+
+/* Fixed-seed xorshift64*: uniform in [-1, 1). */
+static double uniform(uint64_t *s)
+{
+	*s ^= *s >> 12;
+	*s ^= *s << 25;
+	*s ^= *s >> 27;
+	uint64_t r = *s * 2685821657736338717ULL;
+	return (double)(r >> 11) * 0x1.0p-52 - 1.0;
+}
+
+static qcar_spectrum *make(size_t n, size_t nfft, double dt, qcar_window w, unsigned flags)
+{
+	qcar_spectrum *sp = NULL;
+	qcar_status st = qcar_spectrum_alloc(n, nfft, dt, w, flags, &sp);
+	cr_assert_eq(st, QCAR_OK, "alloc(%zu, %zu): %s", n, nfft, qcar_strerror(st));
+	return sp;
+}
+
+/* sqrt(sum |a - b|^2) / sqrt(sum |b|^2): FFTW's own accuracy measure. */
+static double rel_l2(const double complex *a, const double complex *b, size_t n)
+{
+	double num = 0.0, den = 0.0;
+	for (size_t k = 0; k < n; k++) {
+		double complex d = a[k] - b[k];
+		num += creal(d * conj(d));
+		den += creal(b[k] * conj(b[k]));
+	}
+	return sqrt(num / den);
+}
+
+/* The bound used for transforms of length n: FFTW's error grows like
+ * sqrt(log n) eps in the mean; 4 log2(n) eps leaves a margin for the
+ * scaling by dt and the reference computed in double. */
+static double fft_tol(size_t n)
+{
+	return 4.0 * log2((double)n) * DBL_EPSILON;
+}
+
+/* Sizes with different factorisations: powers of two, a prime, mixed,
+ * odd (no Nyquist bin). */
+static const size_t sizes[] = { 1, 2, 7, 64, 97, 360, 1001, 4096 };
+#define NSIZES (sizeof sizes / sizeof sizes[0])
+
+Test(spectrum, impulse_gives_dt_times_a_phase_ramp)
+{
+	const double dt = 0.001;
+	for (size_t s = 0; s < NSIZES; s++) {
+		size_t n = sizes[s];
+		qcar_spectrum *sp = make(n, n, dt, QCAR_WINDOW_NONE, 0);
+		size_t nb = qcar_spectrum_bins(sp);
+		cr_assert_eq(nb, n / 2 + 1);
+		double *x = calloc(n, sizeof *x);
+		double complex *X = malloc(nb * sizeof *X), *ref = malloc(nb * sizeof *ref);
+		size_t at = n / 3;
+		x[at] = 1.0;
+		cr_assert_eq(qcar_spectrum_execute(sp, x, X), QCAR_OK);
+		for (size_t k = 0; k < nb; k++) {
+			double ph = -QCAR_TWO_PI * (double)((k * at) % n) / (double)n;
+			ref[k] = dt * CMPLX(cos(ph), sin(ph));
+		}
+		double e = n > 1 ? rel_l2(X, ref, nb) : cabs(X[0] - ref[0]) / dt;
+		cr_expect_leq(e, fft_tol(n < 2 ? 2 : n), "n=%zu: error %g", n, e);
+		free(x);
+		free(X);
+		free(ref);
+		qcar_spectrum_free(sp);
+	}
+}
+
+Test(spectrum, linearity)
+{
+	uint64_t seed = 0x9e3779b97f4a7c15ULL;
+	for (size_t s = 0; s < NSIZES; s++) {
+		size_t n = sizes[s];
+		qcar_spectrum *sp = make(n, n, 0.01, QCAR_WINDOW_NONE, 0);
+		size_t nb = qcar_spectrum_bins(sp);
+		double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y), *z = malloc(n * sizeof *z);
+		double complex *X = malloc(nb * sizeof *X), *Y = malloc(nb * sizeof *Y),
+		               *Z = malloc(nb * sizeof *Z), *ref = malloc(nb * sizeof *ref);
+		double a = uniform(&seed), b = uniform(&seed);
+		for (size_t i = 0; i < n; i++) {
+			x[i] = uniform(&seed);
+			y[i] = uniform(&seed);
+			z[i] = a * x[i] + b * y[i];
+		}
+		qcar_spectrum_execute(sp, x, X);
+		qcar_spectrum_execute(sp, y, Y);
+		qcar_spectrum_execute(sp, z, Z);
+		for (size_t k = 0; k < nb; k++)
+			ref[k] = a * X[k] + b * Y[k];
+		double e = rel_l2(Z, ref, nb);
+		cr_expect_leq(e, fft_tol(n < 2 ? 2 : n) * 2.0, "n=%zu: error %g", n, e);
+		free(x); free(y); free(z); free(X); free(Y); free(Z); free(ref);
+		qcar_spectrum_free(sp);
+	}
+}
+
+Test(spectrum, circular_time_shift_multiplies_by_a_phase)
+{
+	uint64_t seed = 42;
+	for (size_t s = 0; s < NSIZES; s++) {
+		size_t n = sizes[s], shift = n / 5 + 1;
+		qcar_spectrum *sp = make(n, n, 0.5, QCAR_WINDOW_NONE, 0);
+		size_t nb = qcar_spectrum_bins(sp);
+		double *x = malloc(n * sizeof *x), *xs = malloc(n * sizeof *xs);
+		double complex *X = malloc(nb * sizeof *X), *XS = malloc(nb * sizeof *XS),
+		               *ref = malloc(nb * sizeof *ref);
+		for (size_t i = 0; i < n; i++)
+			x[i] = uniform(&seed);
+		for (size_t i = 0; i < n; i++)
+			xs[(i + shift) % n] = x[i];
+		qcar_spectrum_execute(sp, x, X);
+		qcar_spectrum_execute(sp, xs, XS);
+		for (size_t k = 0; k < nb; k++) {
+			double ph = -QCAR_TWO_PI * (double)((k * shift) % n) / (double)n;
+			ref[k] = X[k] * CMPLX(cos(ph), sin(ph));
+		}
+		double e = rel_l2(XS, ref, nb);
+		cr_expect_leq(e, fft_tol(n < 2 ? 2 : n) * 2.0, "n=%zu: error %g", n, e);
+		free(x); free(xs); free(X); free(XS); free(ref);
+		qcar_spectrum_free(sp);
+	}
+}
+
+/* dt sum x^2 = df (|X_0|^2 + 2 sum_{0<k<N/2} |X_k|^2 + |X_{N/2}|^2 [N even]). */
+static double parseval_error(size_t n, size_t nfft, uint64_t *seed)
+{
+	const double dt = 0.001;
+	qcar_spectrum *sp = make(n, nfft, dt, QCAR_WINDOW_NONE, 0);
+	size_t nb = qcar_spectrum_bins(sp);
+	double *x = malloc(n * sizeof *x);
+	double complex *X = malloc(nb * sizeof *X);
+	double energy = 0.0;
+	for (size_t i = 0; i < n; i++) {
+		x[i] = uniform(seed);
+		energy += x[i] * x[i];
+	}
+	energy *= dt;
+	qcar_spectrum_execute(sp, x, X);
+	double spec = 0.0;
+	for (size_t k = 0; k < nb; k++) {
+		double w = (k == 0 || (nfft % 2 == 0 && k == nfft / 2)) ? 1.0 : 2.0;
+		spec += w * creal(X[k] * conj(X[k]));
+	}
+	spec *= qcar_spectrum_df_hz(sp);
+	free(x);
+	free(X);
+	qcar_spectrum_free(sp);
+	return fabs(spec - energy) / energy;
+}
+
+Test(spectrum, parseval_to_rounding)
+{
+	uint64_t seed = 7;
+	for (size_t s = 0; s < NSIZES; s++) {
+		size_t n = sizes[s];
+		double e = parseval_error(n, n, &seed);
+		cr_expect_leq(e, fft_tol(n < 2 ? 2 : n), "n=%zu: error %g", n, e);
+		/* Zero padding changes neither side. */
+		e = parseval_error(n, 3 * n + 1, &seed);
+		cr_expect_leq(e, fft_tol(3 * n + 1), "n=%zu padded: error %g", n, e);
+	}
+}
+
+Test(spectrum, zero_padding_interpolates_between_the_unpadded_bins)
+{
+	uint64_t seed = 11;
+	const size_t n = 1001, pad = 4;
+	qcar_spectrum *sp = make(n, n, 0.01, QCAR_WINDOW_NONE, 0);
+	qcar_spectrum *pp = make(n, pad * n, 0.01, QCAR_WINDOW_NONE, 0);
+	cr_assert_eq(qcar_spectrum_bins(pp), pad * n / 2 + 1);
+	double *x = malloc(n * sizeof *x);
+	double complex *X = malloc(qcar_spectrum_bins(sp) * sizeof *X);
+	double complex *P = malloc(qcar_spectrum_bins(pp) * sizeof *P);
+	double complex *sub = malloc(qcar_spectrum_bins(sp) * sizeof *sub);
+	for (size_t i = 0; i < n; i++)
+		x[i] = uniform(&seed);
+	qcar_spectrum_execute(sp, x, X);
+	qcar_spectrum_execute(pp, x, P);
+	for (size_t k = 0; k < qcar_spectrum_bins(sp); k++)
+		sub[k] = P[pad * k];
+	double e = rel_l2(sub, X, qcar_spectrum_bins(sp));
+	cr_expect_leq(e, fft_tol(pad * n) * 2.0, "error %g", e);
+	cr_expect_float_eq(qcar_spectrum_df_hz(pp), 1.0 / ((double)(pad * n) * 0.01), 4 * DBL_EPSILON);
+	/* Executing again gives the same bits (plans are deterministic and the
+	 * padding stays zero). */
+	double complex *again = malloc(qcar_spectrum_bins(pp) * sizeof *again);
+	qcar_spectrum_execute(pp, x, again);
+	cr_expect(memcmp(again, P, qcar_spectrum_bins(pp) * sizeof *P) == 0);
+	free(x); free(X); free(P); free(sub); free(again);
+	qcar_spectrum_free(sp);
+	qcar_spectrum_free(pp);
+}
+
+Test(spectrum, unaligned_arrays_take_the_copying_path)
+{
+	uint64_t seed = 3;
+	const size_t n = 256, nb = n / 2 + 1;
+	qcar_spectrum *sp = make(n, n, 1.0, QCAR_WINDOW_NONE, 0);
+	double *xbuf = malloc((n + 1) * sizeof *xbuf);
+	double complex *Xa = malloc(nb * sizeof *Xa);
+	double complex *Xbuf = malloc((nb + 1) * sizeof *Xbuf);
+	for (size_t i = 0; i <= n; i++)
+		xbuf[i] = uniform(&seed);
+	/* xbuf + 1 is only 8-byte aligned: copied into the plan's buffer. */
+	double *x = malloc(n * sizeof *x);
+	memcpy(x, xbuf + 1, n * sizeof *x);
+	qcar_spectrum_execute(sp, x, Xa);
+	qcar_spectrum_execute(sp, xbuf + 1, Xbuf + 1);
+	cr_expect(memcmp(Xa, Xbuf + 1, nb * sizeof *Xa) == 0);
+	free(xbuf); free(x); free(Xa); free(Xbuf);
+	qcar_spectrum_free(sp);
+}
+
+Test(spectrum, measure_plan_agrees_with_estimate_plan)
+{
+	uint64_t seed = 5;
+	const size_t n = 4096, nb = n / 2 + 1;
+	qcar_spectrum *e = make(n, n, 1e-3, QCAR_WINDOW_NONE, 0);
+	qcar_spectrum *m = make(n, n, 1e-3, QCAR_WINDOW_NONE, QCAR_SPECTRUM_MEASURE);
+	double *x = malloc(n * sizeof *x);
+	double complex *A = malloc(nb * sizeof *A), *B = malloc(nb * sizeof *B);
+	for (size_t i = 0; i < n; i++)
+		x[i] = uniform(&seed);
+	qcar_spectrum_execute(e, x, A);
+	qcar_spectrum_execute(m, x, B);
+	cr_expect_leq(rel_l2(B, A, nb), 2.0 * fft_tol(n));
+	free(x); free(A); free(B);
+	qcar_spectrum_free(e);
+	qcar_spectrum_free(m);
+}
+
+Test(spectrum, frequencies_are_k_over_n_dt)
+{
+	qcar_spectrum *sp = make(5001, 5001, 0.001, QCAR_WINDOW_NONE, 0);
+	size_t nb = qcar_spectrum_bins(sp);
+	cr_assert_eq(nb, 2501);
+	double *f = malloc(nb * sizeof *f);
+	cr_assert_eq(qcar_spectrum_frequencies(sp, f), QCAR_OK);
+	cr_expect_eq(f[0], 0.0);
+	for (size_t k = 0; k < nb; k++)
+		cr_expect(tu_close_rel(f[k], (double)k / 5.001, 2 * DBL_EPSILON), "bin %zu", k);
+	free(f);
+	qcar_spectrum_free(sp);
+}
+
+Test(spectrum, hann_window_keeps_the_mean_and_zeroes_the_ends)
+{
+	const size_t n = 1000;
+	const double dt = 0.002;
+	qcar_spectrum *sp = make(n, n, dt, QCAR_WINDOW_HANN, 0);
+	double *x = malloc(n * sizeof *x);
+	double complex *X = malloc((n / 2 + 1) * sizeof *X);
+	for (size_t i = 0; i < n; i++)
+		x[i] = 3.0;
+	qcar_spectrum_execute(sp, x, X);
+	/* Gain-corrected: the transform at 0 is dt sum x. */
+	cr_expect(tu_close_rel(creal(X[0]), 3.0 * (double)n * dt, 64 * DBL_EPSILON), "%.17g",
+	          creal(X[0]));
+	/* Only the ends carry weight: an impulse at sample 0 disappears. */
+	for (size_t i = 0; i < n; i++)
+		x[i] = 0.0;
+	x[0] = 1.0;
+	qcar_spectrum_execute(sp, x, X);
+	cr_expect_eq(cabs(X[1]), 0.0);
+	free(x);
+	free(X);
+	qcar_spectrum_free(sp);
+}
+
+/* Samples of the pulse A on [t0, t0 + w), t0 = n0 dt, w = m dt. */
+static void sampled_pulse(double *x, size_t n, size_t n0, size_t m, double a)
+{
+	for (size_t i = 0; i < n; i++)
+		x[i] = (i >= n0 && i < n0 + m) ? a : 0.0;
+}
+
+Test(spectrum, pulse_spectrum_formula_and_its_limit_at_zero)
+{
+	const double a = 0.8, t0 = 1.0, w = 1.0;
+	double f[] = { 0.0, 1e-12, 1e-6, 0.3, 1.0, 2.5, 19.7, 250.0 };
+	double complex q[8];
+	cr_assert_eq(qcar_pulse_spectrum(a, t0, w, f, 8, q), QCAR_OK);
+	cr_expect_eq(creal(q[0]), a * w);
+	cr_expect_eq(cimag(q[0]), 0.0);
+	/* Near 0: Q = A w (1 - j pi f (2 t0 + w) + O(f^2)). */
+	cr_expect(tu_close_rel(creal(q[1]), a * w, 4 * DBL_EPSILON));
+	cr_expect(tu_close_rel(cimag(q[2]), -a * w * QCAR_PI * 1e-6 * (2 * t0 + w), 1e-10));
+	/* Away from 0, the definition itself (no cancellation there). */
+	for (int i = 3; i < 8; i++) {
+		double complex jw = CMPLX(0.0, QCAR_TWO_PI * f[i]);
+		double complex def = a * (cexp(-jw * t0) - cexp(-jw * (t0 + w))) / jw;
+		cr_expect_leq(cabs(q[i] - def), 64 * DBL_EPSILON * a * w, "f=%g: %g", f[i],
+		              cabs(q[i] - def));
+	}
+	/* Nulls at multiples of 1/w. */
+	cr_expect_leq(cabs(q[4]), 4 * DBL_EPSILON * a * w);
+}
+
+/* dt DFT of the sampled pulse is a geometric series whose sum is
+ * Q(f) (pi f dt / sin(pi f dt)) exp(j pi f dt): the samples are the pulse
+ * displaced by half a sample and seen through the Dirichlet kernel. */
+Test(spectrum, sampled_pulse_against_q_of_f)
+{
+	const double a = 0.8, t0 = 1.0, w = 1.0, dt = 0.001;
+	const size_t n = 5001, n0 = 1000, m = 1000;
+	qcar_spectrum *sp = make(n, n, dt, QCAR_WINDOW_NONE, 0);
+	size_t nb = qcar_spectrum_bins(sp);
+	double *x = malloc(n * sizeof *x), *f = malloc(nb * sizeof *f);
+	double complex *X = malloc(nb * sizeof *X), *Q = malloc(nb * sizeof *Q);
+	unsigned char *mask = malloc(nb);
+	sampled_pulse(x, n, n0, m, a);
+	qcar_spectrum_execute(sp, x, X);
+	qcar_spectrum_frequencies(sp, f);
+	cr_assert_eq(qcar_pulse_spectrum(a, t0, w, f, nb, Q), QCAR_OK);
+	double worst = 0.0;
+	for (size_t k = 1; k < nb; k++) {
+		double th = QCAR_PI * f[k] * dt;
+		double complex ref = Q[k] * (th / sin(th)) * CMPLX(cos(th), sin(th));
+		worst = fmax(worst, cabs(X[k] - ref));
+	}
+	/* Absolute, on the scale A w of the spectrum: rounding of a sum of
+	 * 1000 terms through the FFT. */
+	cr_expect_leq(worst, 64 * log2((double)n) * DBL_EPSILON * a * w, "worst %g", worst);
+	cr_expect(tu_close_rel(creal(X[0]), a * w, 1000 * DBL_EPSILON));
+
+	/* Magnitudes up to 20 Hz, off the nulls: within (pi f dt)^2 / 6 + rounding. */
+	cr_assert_eq(qcar_spectrum_mask(X, nb, 0.01, mask, NULL), QCAR_OK);
+	qcar_spectrum_error err;
+	cr_assert_eq(qcar_spectrum_compare(X, Q, f, mask, nb, 20.0, &err), QCAR_OK);
+	double bound = pow(QCAR_PI * 20.0 * dt, 2) / 6.0 * 1.01;
+	cr_expect_leq(err.max_rel, bound, "%g > %g at %g Hz", err.max_rel, bound, err.f_at_max_hz);
+	/* 101 bins up to 20 Hz (df = 1 / 5.001 Hz), the 20 next to the nulls
+	 * and 2 more near 19 and 20 Hz below 1 % of the peak. */
+	cr_expect_geq(err.n_compared, 75, "%zu", err.n_compared);
+	free(x); free(f); free(X); free(Q); free(mask);
+	qcar_spectrum_free(sp);
+}
+
+Test(spectrum, mask_marks_the_nulls_of_the_pulse)
+{
+	/* Unit pulse of 1 s: nulls at 1, 2, 3 Hz; bins every 0.05 Hz. */
+	const size_t nb = 81;
+	double f[81];
+	double complex q[81];
+	unsigned char mask[81];
+	for (size_t k = 0; k < nb; k++)
+		f[k] = 0.05 * (double)k;
+	qcar_pulse_spectrum(1.0, 0.0, 1.0, f, nb, q);
+	size_t count = 99;
+	cr_assert_eq(qcar_spectrum_mask(q, nb, 0.05, mask, &count), QCAR_OK);
+	/* |sinc(f)| < 0.05 exactly at f = 1, 2, 3, 4 and at 2.95 .. 3.05,
+	 * 3.9 .. 4.0 (hand-evaluated: |sin(pi f)| / (pi f) < 0.05). */
+	size_t expect = 0;
+	for (size_t k = 0; k < nb; k++) {
+		double s = fabs(sin(QCAR_PI * f[k]) / (QCAR_PI * f[k]));
+		int m = k > 0 && s < 0.05;
+		cr_expect_eq(mask[k], m, "bin %zu (%g Hz)", k, f[k]);
+		expect += (size_t)m;
+	}
+	cr_expect_eq(count, expect);
+	cr_expect(mask[20] && mask[40] && mask[60] && mask[80]);
+	cr_expect(!mask[0] && !mask[10] && !mask[30]);
+	cr_expect_eq(qcar_spectrum_mask(q, nb, 0.0, mask, &count), QCAR_OK);
+	cr_expect_eq(count, 0);
+}
+
+Test(spectrum, transmissibility_divides_unmasked_bins_only)
+{
+	double complex y[4] = { 2.0, CMPLX(0, 3), 5.0, 1.0 };
+	double complex q[4] = { 1.0, CMPLX(0, 1), 0.0, 2.0 };
+	unsigned char mask[4] = { 0, 0, 1, 0 };
+	double complex h[4];
+	cr_assert_eq(qcar_spectrum_transmissibility(y, q, mask, 4, h), QCAR_OK);
+	cr_expect(h[0] == 2.0 && h[1] == 3.0 && h[2] == 0.0 && h[3] == 0.5);
+	mask[2] = 0;
+	cr_expect_eq(qcar_spectrum_transmissibility(y, q, mask, 4, h), QCAR_ENONFINITE);
+	cr_expect_eq(qcar_spectrum_transmissibility(NULL, q, mask, 4, h), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_transmissibility(y, q, mask, 0, h), QCAR_EINVAL);
+}
+
+Test(spectrum, compare_reports_the_worst_bin_in_band)
+{
+	double f[5] = { 0, 1, 2, 3, 4 };
+	double complex ref[5] = { 1, 2, 0, 4, 1 };
+	double complex x[5] = { 1.1, 2, 7, 3, 100 };
+	unsigned char mask[5] = { 0, 0, 0, 1, 0 };
+	qcar_spectrum_error e;
+	cr_assert_eq(qcar_spectrum_compare(x, ref, f, mask, 5, 3.5, &e), QCAR_OK);
+	/* bin 2 has ref 0 (skipped), bin 3 masked, bin 4 out of band. */
+	cr_expect_eq(e.n_compared, 2);
+	cr_expect_eq(e.bin_at_max, 0);
+	cr_expect(tu_close_rel(e.max_rel, 0.1, 4 * DBL_EPSILON));
+	cr_assert_eq(qcar_spectrum_compare(x, ref, f, NULL, 5, 10.0, &e), QCAR_OK);
+	cr_expect_eq(e.n_compared, 4);
+	cr_expect_eq(e.bin_at_max, 4);
+	cr_expect_eq(qcar_spectrum_compare(x, ref, f, mask, 5, NAN, &e), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_compare(x, NULL, f, mask, 5, 1.0, &e), QCAR_EINVAL);
+}
+
+Test(spectrum, decay_flags_a_record_that_has_not_decayed)
+{
+	const size_t n = 5001;
+	const double dt = 0.001, tau = 0.5;
+	double *y = malloc(n * sizeof *y);
+	qcar_decay d;
+	/* exp(-t / tau) sin(2 pi 3 t): decayed to exp(-10) by t = 5. */
+	for (size_t i = 0; i < n; i++) {
+		double t = (double)i * dt;
+		y[i] = exp(-t / tau) * sin(QCAR_TWO_PI * 3.0 * t);
+	}
+	cr_assert_eq(qcar_spectrum_decay(y, n, dt, QCAR_DECAY_END_FRACTION, tau, &d), QCAR_OK);
+	cr_expect_leq(d.end_peak, exp(-4.5 / tau));
+	/* The sine peaks within a third of a second. */
+	cr_expect_geq(d.end_peak, exp(-(4.5 + 1.0 / 3.0) / tau));
+	cr_expect(tu_close_rel(d.tail_estimate, d.end_peak * tau, DBL_EPSILON));
+	/* The true tail integral of the envelope, tau exp(-5 / tau), is below
+	 * the estimate. */
+	cr_expect_geq(d.tail_estimate, tau * exp(-5.0 / tau));
+	cr_expect_lt(d.truncation, QCAR_TRUNCATION_TOL);
+	/* Ten times slower decay: still about 40 % of the peak at the end. */
+	for (size_t i = 0; i < n; i++) {
+		double t = (double)i * dt;
+		y[i] = exp(-t / (10 * tau)) * sin(QCAR_TWO_PI * 3.0 * t);
+	}
+	cr_assert_eq(qcar_spectrum_decay(y, n, dt, QCAR_DECAY_END_FRACTION, 10 * tau, &d),
+	             QCAR_OK);
+	cr_expect_gt(d.end_ratio, 0.35);
+	cr_expect_gt(d.truncation, QCAR_TRUNCATION_TOL);
+	/* A zero signal has nothing to truncate. */
+	for (size_t i = 0; i < n; i++)
+		y[i] = 0.0;
+	cr_assert_eq(qcar_spectrum_decay(y, n, dt, 0.1, tau, &d), QCAR_OK);
+	cr_expect(d.peak == 0.0 && d.truncation == 0.0 && d.end_ratio == 0.0);
+	free(y);
+}
+
+Test(spectrum, window_names)
+{
+	qcar_window w = QCAR_WINDOW_NONE;
+	cr_expect_eq(qcar_window_from_name("hann", &w), QCAR_OK);
+	cr_expect_eq(w, QCAR_WINDOW_HANN);
+	cr_expect_eq(qcar_window_from_name("none", &w), QCAR_OK);
+	cr_expect_eq(w, QCAR_WINDOW_NONE);
+	cr_expect_eq(qcar_window_from_name("hamming", &w), QCAR_EINVAL);
+	cr_expect_eq(qcar_window_from_name(NULL, &w), QCAR_EINVAL);
+	cr_expect_str_eq(qcar_window_name(QCAR_WINDOW_HANN), "hann");
+	cr_expect_null(qcar_window_name(QCAR_WINDOW_COUNT));
+}
+
+Test(spectrum, bad_arguments_are_refused)
+{
+	qcar_spectrum *sp = (qcar_spectrum *)&sp;   /* must be reset to NULL */
+	cr_expect_eq(qcar_spectrum_alloc(0, 8, 1.0, QCAR_WINDOW_NONE, 0, &sp), QCAR_EINVAL);
+	cr_expect_null(sp);
+	cr_expect_eq(qcar_spectrum_alloc(8, 7, 1.0, QCAR_WINDOW_NONE, 0, &sp), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_alloc(8, 8, 0.0, QCAR_WINDOW_NONE, 0, &sp), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_alloc(8, 8, NAN, QCAR_WINDOW_NONE, 0, &sp), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_alloc(8, 8, INFINITY, QCAR_WINDOW_NONE, 0, &sp), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_alloc(8, 8, 1.0, QCAR_WINDOW_COUNT, 0, &sp), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_alloc(8, 8, 1.0, QCAR_WINDOW_NONE, 2u, &sp), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_alloc(8, 8, 1.0, QCAR_WINDOW_NONE, 0, NULL), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_alloc(8, QCAR_SPECTRUM_MAX_LENGTH + 1, 1.0, QCAR_WINDOW_NONE,
+	                                 0, &sp), QCAR_ERANGE);
+	cr_expect_null(sp);
+
+	sp = make(8, 8, 1.0, QCAR_WINDOW_NONE, 0);
+	double x[8] = { 0 }, f[5];
+	double complex X[5];
+	cr_expect_eq(qcar_spectrum_execute(sp, NULL, X), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_execute(sp, x, NULL), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_execute(NULL, x, X), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_frequencies(sp, NULL), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_frequencies(NULL, f), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_bins(NULL), 0);
+	cr_expect_eq(qcar_spectrum_df_hz(NULL), 0.0);
+	qcar_spectrum_free(sp);
+	qcar_spectrum_free(NULL);
+
+	double complex q[2];
+	double fr[2] = { 0.0, NAN };
+	cr_expect_eq(qcar_pulse_spectrum(1.0, 0.0, 0.0, fr, 1, q), QCAR_EINVAL);
+	cr_expect_eq(qcar_pulse_spectrum(1.0, 0.0, -1.0, fr, 1, q), QCAR_EINVAL);
+	cr_expect_eq(qcar_pulse_spectrum(NAN, 0.0, 1.0, fr, 1, q), QCAR_EINVAL);
+	cr_expect_eq(qcar_pulse_spectrum(1.0, INFINITY, 1.0, fr, 1, q), QCAR_EINVAL);
+	cr_expect_eq(qcar_pulse_spectrum(1.0, 0.0, 1.0, fr, 2, q), QCAR_EINVAL);
+	cr_expect_eq(qcar_pulse_spectrum(1.0, 0.0, 1.0, NULL, 1, q), QCAR_EINVAL);
+	cr_expect_eq(qcar_pulse_spectrum(1.0, 0.0, 1.0, NULL, 0, NULL), QCAR_OK);
+
+	unsigned char m[2];
+	cr_expect_eq(qcar_spectrum_mask(q, 1, -0.1, m, NULL), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_mask(q, 1, 1.5, m, NULL), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_mask(q, 1, NAN, m, NULL), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_mask(q, 0, 0.1, m, NULL), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_mask(NULL, 1, 0.1, m, NULL), QCAR_EINVAL);
+
+	qcar_decay d;
+	cr_expect_eq(qcar_spectrum_decay(x, 8, 1.0, 0.0, 1.0, &d), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_decay(x, 8, 1.0, 1.5, 1.0, &d), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_decay(x, 8, 1.0, 0.1, -1.0, &d), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_decay(x, 8, 1.0, 0.1, INFINITY, &d), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_decay(x, 8, 0.0, 0.1, 1.0, &d), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_decay(x, 0, 1.0, 0.1, 1.0, &d), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_decay(NULL, 8, 1.0, 0.1, 1.0, &d), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_decay(x, 8, 1.0, 0.1, 1.0, NULL), QCAR_EINVAL);
+}

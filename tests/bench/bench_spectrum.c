@@ -1,0 +1,118 @@
+/* bench_spectrum.c - the spectrum step of qcar fft (qcar_spectrum_execute:
+ * copy, FFTW r2c, scaling by dt) on 2^20 samples against a bare FFTW r2c of
+ * the same size, same run, same planner flags.  Figures only; medians. */
+#include <complex.h>
+#include <fftw3.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <qcar.h>
+
+enum { N = 1 << 20, RUNS = 21 };
+
+static double now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int by_value(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return (x > y) - (x < y);
+}
+
+static double median(double *v, int n)
+{
+	qsort(v, (size_t)n, sizeof *v, by_value);
+	return v[n / 2];
+}
+
+/* A decaying two-mode response, like the body and wheel records. */
+static void fill(double *x)
+{
+	for (size_t i = 0; i < N; i++) {
+		double t = (double)i * 1e-5;
+		x[i] = exp(-2.0 * t) * sin(7.75 * t) + 0.1 * exp(-17.0 * t) * sin(65.5 * t);
+	}
+}
+
+static double sink;   /* keeps the results alive */
+
+static void bench(const char *label, unsigned fftw_flags, unsigned qcar_flags)
+{
+	double t_bare[RUNS], t_qcar[RUNS], t_bare_once[RUNS], t_qcar_once[RUNS];
+	double *in = fftw_alloc_real(N);
+	fftw_complex *out = fftw_alloc_complex(N / 2 + 1);
+	double *x = malloc(N * sizeof *x);
+	double complex *X = malloc((N / 2 + 1) * sizeof *X);
+	if (!in || !out || !x || !X) {
+		fprintf(stderr, "bench_spectrum: out of memory\n");
+		exit(1);
+	}
+
+	fftw_plan p = fftw_plan_dft_r2c_1d(N, in, out, fftw_flags);
+	qcar_spectrum *sp = NULL;
+	if (!p || qcar_spectrum_alloc(N, N, 1e-5, QCAR_WINDOW_NONE, qcar_flags, &sp) != QCAR_OK) {
+		fprintf(stderr, "bench_spectrum: planning failed\n");
+		exit(1);
+	}
+	fill(in);
+	fill(x);
+	for (int r = 0; r < RUNS; r++) {
+		double t0 = now_s();
+		fftw_execute(p);
+		double t1 = now_s();
+		qcar_spectrum_execute(sp, x, X);
+		double t2 = now_s();
+		t_bare[r] = t1 - t0;
+		t_qcar[r] = t2 - t1;
+		sink += creal(out[1]) + creal(X[1]);
+	}
+	fftw_destroy_plan(p);
+	qcar_spectrum_free(sp);
+
+	/* One-shot, as the command runs it: plan, execute, destroy. */
+	for (int r = 0; r < RUNS && fftw_flags == FFTW_ESTIMATE; r++) {
+		double t0 = now_s();
+		/* FFTW_ESTIMATE leaves in as filled. */
+		fftw_plan q = fftw_plan_dft_r2c_1d(N, in, out, fftw_flags);
+		fftw_execute(q);
+		fftw_destroy_plan(q);
+		double t1 = now_s();
+		qcar_spectrum *s = NULL;
+		qcar_spectrum_alloc(N, N, 1e-5, QCAR_WINDOW_NONE, qcar_flags, &s);
+		qcar_spectrum_execute(s, x, X);
+		qcar_spectrum_free(s);
+		double t2 = now_s();
+		t_bare_once[r] = t1 - t0;
+		t_qcar_once[r] = t2 - t1;
+		sink += creal(out[2]) + creal(X[2]);
+	}
+
+	double b = median(t_bare, RUNS), q = median(t_qcar, RUNS);
+	printf("%-8s execute: bare fftw r2c %8.3f ms   qcar_spectrum_execute %8.3f ms   ratio %.3f\n",
+	       label, 1e3 * b, 1e3 * q, q / b);
+	if (fftw_flags == FFTW_ESTIMATE) {
+		double bo = median(t_bare_once, RUNS), qo = median(t_qcar_once, RUNS);
+		printf("%-8s one-shot (plan + run + free): bare %8.3f ms   qcar %8.3f ms   ratio %.3f\n",
+		       label, 1e3 * bo, 1e3 * qo, qo / bo);
+	}
+	fftw_free(in);
+	fftw_free(out);
+	free(x);
+	free(X);
+}
+
+int main(void)
+{
+	printf("bench_spectrum: n = 2^20 = %d real samples, %d runs, medians\n", N, RUNS);
+	bench("estimate", FFTW_ESTIMATE, 0);
+	bench("measure", FFTW_MEASURE, QCAR_SPECTRUM_MEASURE);
+	printf("(target: execute ratio within 1.5; sink %g)\n", sink);
+	return 0;
+}

@@ -7,5 +7,8 @@
 #include "qcar/model.h"
 #include "qcar/modes.h"
 #include "qcar/io.h"
+#include "qcar/expm.h"
+#include "qcar/dopri.h"
+#include "qcar/sim.h"
 
 #endif

@@ -35,3 +35,22 @@ qcar_status qcar_lapack_dsygv(int n, double *k, double *m, double *w)
 	                                     w, work, 64);
 	return info == 0 ? QCAR_OK : QCAR_ELAPACK;
 }
+
+qcar_status qcar_lapack_dgesv(int n, int nrhs, double *a, int *ipiv, double *b)
+{
+	if (n < 1 || nrhs < 1 || !a || !ipiv || !b)
+		return QCAR_EINVAL;
+	lapack_int info = LAPACKE_dgesv_work(LAPACK_COL_MAJOR, n, nrhs, a, n, ipiv, b, n);
+	return info == 0 ? QCAR_OK : QCAR_ELAPACK;
+}
+
+qcar_status qcar_lapack_zgesv(int n, int nrhs, double _Complex *a, int *ipiv,
+                              double _Complex *b)
+{
+	if (n < 1 || nrhs < 1 || !a || !ipiv || !b)
+		return QCAR_EINVAL;
+	lapack_int info = LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, nrhs,
+	                                     (lapack_complex_double *)a, n, ipiv,
+	                                     (lapack_complex_double *)b, n);
+	return info == 0 ? QCAR_OK : QCAR_ELAPACK;
+}

@@ -8,5 +8,8 @@
 #include "qcar/modes.h"
 #include "qcar/spectrum.h"
 #include "qcar/io.h"
+#include "qcar/expm.h"
+#include "qcar/dopri.h"
+#include "qcar/sim.h"
 
 #endif

@@ -69,7 +69,7 @@ static int half_power(const magnitudes *m, const double *f_hz, size_t k, double 
 }
 
 /* Inserts p into peaks[0 .. *count-1], sorted by mag descending, capped at cap. */
-static void keep_largest(qcar_peak *peaks, size_t cap, size_t *count, const qcar_peak *p)
+static void keep_largest(qcar_spectrum_peak *peaks, size_t cap, size_t *count, const qcar_spectrum_peak *p)
 {
 	size_t pos = *count;
 	while (pos > 0 && peaks[pos - 1].mag < p->mag)
@@ -83,7 +83,7 @@ static void keep_largest(qcar_peak *peaks, size_t cap, size_t *count, const qcar
 		(*count)++;
 }
 
-static void find_peaks(const magnitudes *m, const double *f_hz, qcar_peak *peaks, size_t cap,
+static void find_peaks(const magnitudes *m, const double *f_hz, qcar_spectrum_peak *peaks, size_t cap,
                        size_t *n_found)
 {
 	*n_found = 0;
@@ -97,7 +97,7 @@ static void find_peaks(const magnitudes *m, const double *f_hz, qcar_peak *peaks
 		if (!(isfinite(b) && b > 0.0 && b > ml && b >= mh))
 			continue;
 
-		qcar_peak p;
+		qcar_spectrum_peak p;
 		memset(&p, 0, sizeof p);
 		p.bin = k;
 		p.f_hz = f_hz[k];
@@ -131,7 +131,7 @@ static void find_peaks(const magnitudes *m, const double *f_hz, qcar_peak *peaks
 }
 
 qcar_status qcar_identify_peaks(const double *f_hz, const double *mag,
-                                const unsigned char *masked, size_t n, qcar_peak *peaks,
+                                const unsigned char *masked, size_t n, qcar_spectrum_peak *peaks,
                                 size_t max_peaks, size_t *n_found)
 {
 	if (!f_hz || !mag || !n_found || (max_peaks > 0 && !peaks) || n < 3)
@@ -158,7 +158,7 @@ qcar_status qcar_identify_modes(const double *f_hz, const double complex *h_body
 
 	for (int s = 0; s < 2; s++) {
 		magnitudes m = { NULL, h[s], masked, n };
-		qcar_peak cand[CANDIDATES];
+		qcar_spectrum_peak cand[CANDIDATES];
 		size_t n_cand;
 		find_peaks(&m, f_hz, cand, CANDIDATES, &n_cand);
 		for (size_t i = 0; i < n_cand; i++) {

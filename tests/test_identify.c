@@ -22,7 +22,7 @@ Test(identify, gaussian_peak_is_located_exactly)
 		f[k] = df * k;
 		mag[k] = 2.5 * exp(-pow((f[k] - f0) / s, 2));
 	}
-	qcar_peak p[4];
+	qcar_spectrum_peak p[4];
 	size_t n = 99;
 	cr_assert_eq(qcar_identify_peaks(f, mag, NULL, N, p, 4, &n), QCAR_OK);
 	cr_assert_eq(n, 1);
@@ -66,7 +66,7 @@ Test(identify, one_degree_of_freedom_resonance)
 		double z = zetas[i];
 		double df = fn * z / 20.0;   /* 40 bins across the half-power band */
 		sdof(fn, z, df, N, f, mag);
-		qcar_peak p;
+		qcar_spectrum_peak p;
 		size_t n;
 		cr_assert_eq(qcar_identify_peaks(f, mag, NULL, N, &p, 1, &n), QCAR_OK);
 		cr_assert_eq(n, 1, "zeta %g", z);
@@ -95,7 +95,7 @@ Test(identify, masked_bins_are_stepped_over)
 	double f[N], mag[N], clean[N];
 	unsigned char mask[N] = { 0 };
 	sdof(5.0, 0.05, 0.025, N, f, clean);
-	qcar_peak ref, p;
+	qcar_spectrum_peak ref, p;
 	size_t n;
 	cr_assert_eq(qcar_identify_peaks(f, clean, NULL, N, &ref, 1, &n), QCAR_OK);
 	/* Spoil bins on the way down to the half-power points, as the nulls
@@ -118,7 +118,7 @@ Test(identify, masked_bins_are_stepped_over)
 	cr_expect_leq(fabs(p.f_lo_hz - ref.f_lo_hz), 0.025);
 	cr_expect_leq(fabs(p.f_hi_hz - ref.f_hi_hz), 0.025);
 	/* Unmasked, the spike is the largest peak. */
-	qcar_peak two[2];
+	qcar_spectrum_peak two[2];
 	cr_assert_eq(qcar_identify_peaks(f, mag, NULL, N, two, 2, &n), QCAR_OK);
 	cr_expect_geq(two[0].mag, 1e3);
 }
@@ -127,7 +127,7 @@ Test(identify, shoulders_and_monotonic_curves_are_not_peaks)
 {
 	enum { N = 100 };
 	double f[N], mag[N];
-	qcar_peak p[2];
+	qcar_spectrum_peak p[2];
 	size_t n = 9;
 	for (int k = 0; k < N; k++) {
 		f[k] = k;
@@ -156,7 +156,7 @@ Test(identify, the_largest_peaks_first)
 		mag[k] = 1e-3 + 1.0 * exp(-pow((k - 40) / 4.0, 2)) + 3.0 * exp(-pow((k - 150) / 4.0, 2)) +
 		         2.0 * exp(-pow((k - 250) / 4.0, 2));
 	}
-	qcar_peak p[2];
+	qcar_spectrum_peak p[2];
 	size_t n;
 	cr_assert_eq(qcar_identify_peaks(f, mag, NULL, N, p, 2, &n), QCAR_OK);
 	cr_assert_eq(n, 2);
@@ -168,7 +168,7 @@ Test(identify, bad_arguments_are_refused)
 {
 	double f[3] = { 0, 1, 2 }, m[3] = { 0, 1, 0 };
 	double complex h[3] = { 0 };
-	qcar_peak p;
+	qcar_spectrum_peak p;
 	qcar_identified_mode modes[QCAR_NSTATE / 2];
 	size_t n;
 	cr_expect_eq(qcar_identify_peaks(f, m, NULL, 2, &p, 1, &n), QCAR_EINVAL);

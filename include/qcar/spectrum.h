@@ -23,6 +23,7 @@
 #include "status.h"
 #include "model.h"
 #include "modes.h"
+#include "sim.h"
 
 typedef enum qcar_window {
 	QCAR_WINDOW_NONE = 0,   /* rectangular: the record as it is */
@@ -157,6 +158,42 @@ typedef struct qcar_decay {
 QCAR_API qcar_status qcar_spectrum_decay(const double *y, size_t n, double dt_s,
                                          double end_fraction, double tau_s, qcar_decay *out);
 
+/* What limits the agreement between the spectrum of a record and the
+ * analytic one.  For a record y[k] = y(k dt), k = 0 .. N-1, of the
+ * zero-order-hold discretisation dm driven from rest by the sampled input
+ * q[k], with q = 0 from sample N-1 on (the input ends inside the record),
+ * the record's spectrum is exactly, with z = exp(j 2 pi f dt),
+ *
+ *     dt DFT(y)(f) = H_d(z) Qs(f) - T(f),
+ *     H_d(z) = C (z I - Phi)^-1 Gamma0 + D,        discrete transmissibility
+ *     Qs(f)  = dt DFT(q)(f),                        the sampled input's spectrum
+ *     T(f)   = dt z^-(N-1) C (z I - Phi)^-1 Phi x[N-1],
+ *
+ * T the transform of the free response after the record.  So the error
+ * against H(j 2 pi f) Q(f) splits into sampling (H_d Qs - H Q: aliasing
+ * and the pulse's edges on the grid of dt) and truncation (-T).  The
+ * identity is exact when the input's jumps lie on the grid (as
+ * qcar_sim_plan_run then computes exactly); off the grid it is an
+ * estimate.  Both functions solve one 4 x 4 complex system per frequency
+ * (LAPACK zgesv) and do not allocate. */
+
+/* h[i] = H_d(exp(j 2 pi f_hz[i] dt)) for signal sig of dm (hold must be
+ * QCAR_HOLD_ZERO).  QCAR_EINVAL for NULL pointers, a bad signal, a
+ * first-order hold or an f not finite; QCAR_ELAPACK when z is an
+ * eigenvalue of Phi (a pole on the unit circle, e.g. C = 0 at f = 0). */
+QCAR_API qcar_status qcar_spectrum_discrete_frf(const qcar_discrete *dm, qcar_signal sig,
+                                                const double *f_hz, size_t n,
+                                                double complex *h);
+
+/* tail[i] = T(f_hz[i]) for signal sig of dm, the record's last sample
+ * being number last_index with state x_last (wheel, body, wheel velocity,
+ * body velocity: the first QCAR_NSTATE signals of the run).  Meaningful
+ * for a stable model (|eigenvalues of Phi| < 1).  Errors as
+ * qcar_spectrum_discrete_frf. */
+QCAR_API qcar_status qcar_spectrum_tail(const qcar_discrete *dm, qcar_signal sig,
+                                        const double x_last[QCAR_NSTATE], size_t last_index,
+                                        const double *f_hz, size_t n, double complex *tail);
+
 /* A resonance peak of a transmissibility magnitude.  The maximum is found
  * on the bins and refined by a parabola through the logarithms of the
  * magnitudes at the bin and its two neighbours (exact for a Gaussian
@@ -169,7 +206,7 @@ QCAR_API qcar_status qcar_spectrum_decay(const double *y, size_t n, double dt_s,
  * with one side only, |f_side - f_peak| / f_peak.  A maximum with no
  * half-power point on either side (less than 3 dB of prominence) is not a
  * peak. */
-typedef struct qcar_peak {
+typedef struct qcar_spectrum_peak {
 	size_t bin;            /* bin of the maximum */
 	double f_hz;           /* interpolated frequency of the maximum */
 	double mag;            /* interpolated maximum */
@@ -177,7 +214,7 @@ typedef struct qcar_peak {
 	double f_hi_hz;        /* upper half-power frequency, 0 when none */
 	double zeta;           /* half-power damping ratio */
 	int sides;             /* half-power points found: 1 or 2 */
-} qcar_peak;
+} qcar_spectrum_peak;
 
 /* Peaks of mag (n values at the equally spaced, increasing frequencies
  * f_hz), skipping bins with masked[k] != 0 (masked may be NULL), the
@@ -185,7 +222,7 @@ typedef struct qcar_peak {
  * *n_found.  QCAR_EINVAL for NULL pointers or n < 3. */
 QCAR_API qcar_status qcar_identify_peaks(const double *f_hz, const double *mag,
                                          const unsigned char *masked, size_t n,
-                                         qcar_peak *peaks, size_t max_peaks, size_t *n_found);
+                                         qcar_spectrum_peak *peaks, size_t max_peaks, size_t *n_found);
 
 /* A vibration mode read off the empirical transmissibilities of body and
  * wheel.  Each peak of either is assigned to the mass that moves more at
@@ -195,7 +232,7 @@ QCAR_API qcar_status qcar_identify_peaks(const double *f_hz, const double *mag,
  * magnitude (both transmissibilities are 1 at f = 0) and the
  * QCAR_NSTATE / 2 largest returned in ascending frequency. */
 typedef struct qcar_identified_mode {
-	qcar_peak peak;
+	qcar_spectrum_peak peak;
 	qcar_signal source;        /* QCAR_SIG_BODY or QCAR_SIG_WHEEL */
 	double body_wheel_ratio;   /* |H_body / H_wheel| at the peak bin */
 	qcar_mode_label label;     /* QCAR_MODE_BODY when the ratio is >= 1, else

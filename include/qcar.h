@@ -11,5 +11,6 @@
 #include "qcar/expm.h"
 #include "qcar/dopri.h"
 #include "qcar/sim.h"
+#include "qcar/freq.h"
 
 #endif

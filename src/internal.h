@@ -21,6 +21,13 @@ qcar_status qcar_lapack_dgeev(int n, double *a, double *wr, double *wi, double *
 /* Generalised symmetric-definite problem K phi = w M phi; eigenvalues
  * ascending into w, eigenvectors into k, m overwritten.  n <= 8. */
 qcar_status qcar_lapack_dsygv(int n, double *k, double *m, double *w);
+/* Balancing by a diagonal similarity (dgebal, job 'S', no permutation):
+ * a is overwritten by D^-1 a D, scale receives the diagonal of D. */
+qcar_status qcar_lapack_dgebal(int n, double *a, double *scale);
+/* Hessenberg reduction a = Q H Q^T (dgehrd, dorghr): a is overwritten by H
+ * with the entries below the subdiagonal set to zero, q receives Q.
+ * n <= 8. */
+qcar_status qcar_lapack_dgehrd(int n, double *a, double *q);
 /* Solves a x = b by LU with partial pivoting: a (n x n) is overwritten by
  * its factors, b (n x nrhs) by x, ipiv gets n pivots.  QCAR_ELAPACK when a
  * is exactly singular. */

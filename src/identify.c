@@ -102,15 +102,19 @@ static void find_peaks(const magnitudes *m, const double *f_hz, qcar_spectrum_pe
 		p.bin = k;
 		p.f_hz = f_hz[k];
 		p.mag = b;
-		if (lo + 1 == k && hi == k + 1 && ml > 0.0 && mh > 0.0) {
-			double la = log(ml), lb = log(b), lc = log(mh);
-			double denom = la - 2.0 * lb + lc;
-			if (denom < 0.0) {
-				double delta = 0.5 * (la - lc) / denom;
-				delta = fmax(-0.5, fmin(0.5, delta));
-				double df = delta < 0.0 ? f_hz[k] - f_hz[lo] : f_hz[hi] - f_hz[k];
-				p.f_hz = f_hz[k] + delta * df;
-				p.mag = exp(lb - 0.25 * (la - lc) * delta);
+		if (ml > 0.0 && mh > 0.0) {
+			/* Parabola through the logs at the bin and its nearest usable
+			 * neighbours (equally spaced unless a neighbour is masked). */
+			double x0 = f_hz[lo] - f_hz[k], x2 = f_hz[hi] - f_hz[k];
+			double y0 = log(ml) - log(b), y2 = log(mh) - log(b);
+			/* y = a x^2 + c x through (x0, y0), (0, 0), (x2, y2). */
+			double a = (y0 / x0 - y2 / x2) / (x0 - x2);
+			double c = y0 / x0 - a * x0;
+			if (a < 0.0) {
+				double x = -c / (2.0 * a);
+				x = fmax(0.5 * x0, fmin(0.5 * x2, x));
+				p.f_hz = f_hz[k] + x;
+				p.mag = b * exp(a * x * x + c * x);
 			}
 		}
 		int has_lo = half_power(m, f_hz, k, p.mag, -1, &p.f_lo_hz);
@@ -162,6 +166,8 @@ qcar_status qcar_identify_modes(const double *f_hz, const double complex *h_body
 		size_t n_cand;
 		find_peaks(&m, f_hz, cand, CANDIDATES, &n_cand);
 		for (size_t i = 0; i < n_cand; i++) {
+			if (cand[i].sides != 2)
+				continue;
 			size_t k = cand[i].bin;
 			double body = cabs(h_body[k]), wheel = cabs(h_wheel[k]);
 			int body_moves_more = body >= wheel;

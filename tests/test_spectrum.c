@@ -519,3 +519,132 @@ Test(spectrum, bad_arguments_are_refused)
 	cr_expect_eq(qcar_spectrum_decay(NULL, 8, 1.0, 0.1, 1.0, &d), QCAR_EINVAL);
 	cr_expect_eq(qcar_spectrum_decay(x, 8, 1.0, 0.1, 1.0, NULL), QCAR_EINVAL);
 }
+
+/* ---- The split of the record's error, on the simulated pulse response ---- */
+
+typedef struct record {
+	qcar_sim_plan plan;
+	size_t n;
+	double *q, *y, *body;
+} record;
+
+static void simulate(record *r, const qcar_vehicle *v, double dt, double duration)
+{
+	qcar_model model;
+	cr_assert_eq(qcar_model_init(&model, v), QCAR_OK);
+	qcar_input in = qcar_input_paper();
+	cr_assert_eq(qcar_sim_plan_init(&r->plan, &model, &in, dt, duration, NULL), QCAR_OK);
+	r->n = qcar_sim_plan_samples(&r->plan);
+	r->q = malloc(r->n * sizeof *r->q);
+	r->y = malloc(r->n * QCAR_SIG_COUNT * sizeof *r->y);
+	r->body = malloc(r->n * sizeof *r->body);
+	cr_assert_eq(qcar_sim_plan_run(&r->plan, r->q, r->y), QCAR_OK);
+	for (size_t k = 0; k < r->n; k++)
+		r->body[k] = r->y[k * QCAR_SIG_COUNT + QCAR_SIG_BODY];
+}
+
+static void record_free(record *r)
+{
+	free(r->q);
+	free(r->y);
+	free(r->body);
+}
+
+/* dt DFT(y) = H_d Qs - T holds to rounding, padded or not, decayed or not. */
+static void check_split(const qcar_vehicle *v, double duration, size_t pad, double *trunc_rel)
+{
+	record r;
+	simulate(&r, v, 0.001, duration);
+	qcar_spectrum *sp = make(r.n, pad * r.n, 0.001, QCAR_WINDOW_NONE, 0);
+	size_t nb = qcar_spectrum_bins(sp);
+	double *f = malloc(nb * sizeof *f);
+	double complex *X = malloc(nb * sizeof *X), *Qs = malloc(nb * sizeof *Qs),
+	               *Hd = malloc(nb * sizeof *Hd), *T = malloc(nb * sizeof *T);
+	qcar_spectrum_frequencies(sp, f);
+	qcar_spectrum_execute(sp, r.body, X);
+	qcar_spectrum_execute(sp, r.q, Qs);
+	cr_assert_eq(qcar_spectrum_discrete_frf(&r.plan.disc, QCAR_SIG_BODY, f, nb, Hd), QCAR_OK);
+	const double *x_last = r.y + (r.n - 1) * QCAR_SIG_COUNT;
+	cr_assert_eq(qcar_spectrum_tail(&r.plan.disc, QCAR_SIG_BODY, x_last, r.n - 1, f, nb, T),
+	             QCAR_OK);
+	double worst = 0.0, scale = 0.0, tmax = 0.0;
+	for (size_t k = 0; k < nb; k++) {
+		worst = fmax(worst, cabs(X[k] - (Hd[k] * Qs[k] - T[k])));
+		scale = fmax(scale, cabs(X[k]));
+		tmax = fmax(tmax, cabs(T[k]));
+	}
+	/* The recursion's rounding over n steps, about n eps relative. */
+	double tol = 4.0 * (double)r.n * DBL_EPSILON;
+	cr_expect_leq(worst / scale, tol, "duration %g pad %zu: %g", duration, pad, worst / scale);
+	*trunc_rel = tmax / scale;
+	free(f); free(X); free(Qs); free(Hd); free(T);
+	qcar_spectrum_free(sp);
+	record_free(&r);
+}
+
+Test(spectrum, record_spectrum_splits_into_sampling_and_truncation_exactly)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	double t1, t2, t3;
+	check_split(&v, 5.0, 1, &t1);
+	check_split(&v, 5.0, 4, &t2);
+	/* Lightly damped: the record is far from decayed, T is large. */
+	v.damping_ns_m = 100.0;
+	check_split(&v, 5.0, 1, &t3);
+	cr_expect_lt(t1, 1e-2, "%g", t1);
+	cr_expect_gt(t3, 0.3, "%g", t3);
+}
+
+/* The sampled response is y(k dt) exactly, so by Poisson's formula
+ * H_d Qs - H Q = sum_{m != 0} Y(f + m / dt): images of |Y| ~ |H(1 kHz) Q(1 kHz)|,
+ * about 1e-11 m s against |Y| > 1e-5 m s on the unmasked bins below 20 Hz.
+ * Bound stated: 1e-6 relative, against the hand-derived closed form. */
+Test(spectrum, discrete_transmissibility_times_sampled_pulse_matches_h_q)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	record r;
+	simulate(&r, &v, 0.001, 5.0);
+	qcar_spectrum *sp = make(r.n, r.n, 0.001, QCAR_WINDOW_NONE, 0);
+	size_t nb = qcar_spectrum_bins(sp);
+	double *f = malloc(nb * sizeof *f);
+	double complex *Qs = malloc(nb * sizeof *Qs), *Q = malloc(nb * sizeof *Q),
+	               *Hd = malloc(nb * sizeof *Hd), *H = malloc(nb * sizeof *H);
+	unsigned char *mask = malloc(nb);
+	qcar_spectrum_frequencies(sp, f);
+	qcar_spectrum_execute(sp, r.q, Qs);
+	qcar_pulse_spectrum(0.8, 1.0, 1.0, f, nb, Q);
+	qcar_spectrum_mask(Qs, nb, 0.01, mask, NULL);
+	cr_assert_eq(qcar_spectrum_discrete_frf(&r.plan.disc, QCAR_SIG_BODY, f, nb, Hd), QCAR_OK);
+	cr_assert_eq(qcar_freq_closed(&v, QCAR_SIG_BODY, f, nb, H), QCAR_OK);
+	double worst = 0.0;
+	for (size_t k = 0; k < nb && f[k] <= 20.0; k++) {
+		if (mask[k])
+			continue;
+		double complex y = H[k] * Q[k];
+		worst = fmax(worst, cabs(Hd[k] * Qs[k] - y) / cabs(y));
+	}
+	cr_expect_leq(worst, 1e-6, "%g", worst);
+	free(f); free(Qs); free(Q); free(Hd); free(H); free(mask);
+	qcar_spectrum_free(sp);
+	record_free(&r);
+}
+
+Test(spectrum, split_refuses_bad_arguments)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_model model;
+	qcar_model_init(&model, &v);
+	qcar_discrete dz, df;
+	cr_assert_eq(qcar_discrete_init(&dz, &model, 0.001, QCAR_HOLD_ZERO), QCAR_OK);
+	cr_assert_eq(qcar_discrete_init(&df, &model, 0.001, QCAR_HOLD_FIRST), QCAR_OK);
+	double f[2] = { 1.0, NAN }, x[QCAR_NSTATE] = { 0 };
+	double complex h[2];
+	cr_expect_eq(qcar_spectrum_discrete_frf(&df, QCAR_SIG_BODY, f, 1, h), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_frf(&dz, QCAR_SIG_COUNT, f, 1, h), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_frf(&dz, QCAR_SIG_BODY, f, 2, h), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_frf(NULL, QCAR_SIG_BODY, f, 1, h), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_frf(&dz, QCAR_SIG_BODY, f, 1, NULL), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_tail(&dz, QCAR_SIG_BODY, NULL, 10, f, 1, h), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_tail(&df, QCAR_SIG_BODY, x, 10, f, 1, h), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_tail(&dz, QCAR_SIG_BODY, x, 10, f, 2, h), QCAR_EINVAL);
+}

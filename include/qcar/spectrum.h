@@ -195,17 +195,17 @@ QCAR_API qcar_status qcar_spectrum_tail(const qcar_discrete *dm, qcar_signal sig
                                         const double *f_hz, size_t n, double complex *tail);
 
 /* A resonance peak of a transmissibility magnitude.  The maximum is found
- * on the bins and refined by a parabola through the logarithms of the
- * magnitudes at the bin and its two neighbours (exact for a Gaussian
- * peak, and within a small fraction of a bin for a resonance sampled
- * finer than its bandwidth).  The half-power frequencies are where the
- * magnitude falls to mag / sqrt(2), linear in log magnitude between bins,
- * looked for on each side until the magnitude rises above the peak again
- * (then that side has none); masked bins are stepped over.  The damping
- * ratio is the half-power estimate zeta = (f_hi - f_lo) / (2 f_peak), or,
- * with one side only, |f_side - f_peak| / f_peak.  A maximum with no
- * half-power point on either side (less than 3 dB of prominence) is not a
- * peak. */
+ * on the bins and refined by the vertex of the parabola through the
+ * logarithms of the magnitudes at the bin and its nearest unmasked
+ * neighbours, kept within half-way to them (exact for a Gaussian peak;
+ * within a small fraction of a bin for a resonance sampled finer than its
+ * bandwidth).  The half-power frequencies are where the magnitude falls
+ * to mag / sqrt(2), linear in log magnitude between bins, looked for on
+ * each side until the magnitude rises above the peak again (then that
+ * side has none); masked bins are stepped over.  The damping ratio is the
+ * half-power estimate zeta = (f_hi - f_lo) / (2 f_peak), or, with one
+ * side only, |f_side - f_peak| / f_peak.  A maximum with no half-power
+ * point on either side (less than 3 dB of prominence) is not a peak. */
 typedef struct qcar_spectrum_peak {
 	size_t bin;            /* bin of the maximum */
 	double f_hz;           /* interpolated frequency of the maximum */
@@ -225,7 +225,9 @@ QCAR_API qcar_status qcar_identify_peaks(const double *f_hz, const double *mag,
                                          qcar_spectrum_peak *peaks, size_t max_peaks, size_t *n_found);
 
 /* A vibration mode read off the empirical transmissibilities of body and
- * wheel.  Each peak of either is assigned to the mass that moves more at
+ * wheel.  Only peaks with both half-power points count (a maximum whose
+ * flank climbs to a higher peak is a ripple on that peak, as next to the
+ * masked nulls of the pulse).  Each peak of either is assigned to the mass that moves more at
  * its frequency: a peak of |H_body| is kept when |H_body| >= |H_wheel|
  * there, a peak of |H_wheel| when |H_wheel| > |H_body|; so each mode is
  * read where its resonance is clearest.  The kept peaks are ranked by

@@ -86,5 +86,6 @@ int cli_plot(const char *script, const char *out_path,
 /* Commands. */
 int cmd_modes(int argc, char **argv);
 int cmd_bode(int argc, char **argv);
+int cmd_fft(int argc, char **argv);
 
 #endif

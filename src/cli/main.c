@@ -10,6 +10,7 @@ static const struct {
 } commands[] = {
 	{ "modes", cmd_modes, "poles, natural frequencies, damping ratios and mode shapes" },
 	{ "bode", cmd_bode, "frequency response to the road: magnitude, phase, resonance peaks" },
+	{ "fft", cmd_fft, "spectra of the pulse response against H Q; modes from the FFT" },
 };
 
 static void usage(FILE *f)

@@ -560,14 +560,22 @@ int cmd_fft(int argc, char **argv)
 		write_table(out.stream, &r);
 	rc = cli_out_close(&out);
 	if (rc == CLI_OK && common.plot) {
-		char arg[4][32];
+		char arg[5][128];
 		const qcar_pole *body = eigen_pole(&r.modes, QCAR_MODE_BODY);
 		const qcar_pole *wheel = eigen_pole(&r.modes, QCAR_MODE_WHEEL_HOP);
+		double id[4] = { 0.0, 0.0, 0.0, 0.0 };
+		for (size_t i = 0; i < r.n_found; i++) {
+			int at = r.found[i].label == QCAR_MODE_BODY ? 0 : 2;
+			id[at] = r.found[i].peak.f_hz;
+			id[at + 1] = r.found[i].peak.mag;
+		}
 		snprintf(arg[0], sizeof arg[0], "%.6g", body ? body->fn_hz : 0.0);
 		snprintf(arg[1], sizeof arg[1], "%.6g", wheel ? wheel->fn_hz : 0.0);
 		snprintf(arg[2], sizeof arg[2], "%.6g", o.band);
 		snprintf(arg[3], sizeof arg[3], "%.6g", 1.0 / (2.0 * o.dt));
-		const char *extra[] = { arg[0], arg[1], arg[2], arg[3], NULL };
+		/* gnuplot takes at most nine script arguments: one word list. */
+		snprintf(arg[4], sizeof arg[4], "%.6g %.6g %.6g %.6g", id[0], id[1], id[2], id[3]);
+		const char *extra[] = { arg[0], arg[1], arg[2], arg[3], arg[4], NULL };
 		rc = cli_plot("fft", common.plot, write_csv, &r, extra);
 	}
 done:

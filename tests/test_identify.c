@@ -274,3 +274,118 @@ Test(identify, table1_vehicle_from_exact_transmissibility)
 	qcar_vehicle v = qcar_vehicle_table1();
 	identify_exact(&v, 0.002, 0.05, 0.20, 0.20);
 }
+
+/* ---- From the simulated pulse response, as qcar fft does it ---------- */
+
+typedef struct pipeline {
+	qcar_identified_mode found[QCAR_NSTATE / 2];
+	size_t n_found;
+	qcar_decay decay_body;
+	qcar_modes modes;
+} pipeline;
+
+static void from_simulation(const qcar_vehicle *v, double duration, size_t pad, pipeline *out)
+{
+	const double dt = 0.001;
+	qcar_model model;
+	cr_assert_eq(qcar_model_init(&model, v), QCAR_OK);
+	qcar_input in = qcar_input_paper();
+	qcar_sim_plan plan;
+	cr_assert_eq(qcar_sim_plan_init(&plan, &model, &in, dt, duration, NULL), QCAR_OK);
+	size_t n = qcar_sim_plan_samples(&plan);
+	double *q = malloc(n * sizeof *q), *y = malloc(n * QCAR_SIG_COUNT * sizeof *y);
+	double *body = malloc(n * sizeof *body), *wheel = malloc(n * sizeof *wheel);
+	cr_assert_eq(qcar_sim_plan_run(&plan, q, y), QCAR_OK);
+	for (size_t k = 0; k < n; k++) {
+		body[k] = y[k * QCAR_SIG_COUNT + QCAR_SIG_BODY];
+		wheel[k] = y[k * QCAR_SIG_COUNT + QCAR_SIG_WHEEL];
+	}
+	qcar_spectrum *sp;
+	cr_assert_eq(qcar_spectrum_alloc(n, pad * n, dt, QCAR_WINDOW_NONE, 0, &sp), QCAR_OK);
+	size_t nb = qcar_spectrum_bins(sp);
+	double *f = malloc(nb * sizeof *f);
+	double complex *Q = malloc(nb * sizeof *Q), *B = malloc(nb * sizeof *B),
+	               *W = malloc(nb * sizeof *W), *hb = malloc(nb * sizeof *hb),
+	               *hw = malloc(nb * sizeof *hw);
+	unsigned char *mask = malloc(nb);
+	qcar_spectrum_frequencies(sp, f);
+	qcar_spectrum_execute(sp, q, Q);
+	qcar_spectrum_execute(sp, body, B);
+	qcar_spectrum_execute(sp, wheel, W);
+	cr_assert_eq(qcar_spectrum_mask(Q, nb, 0.01, mask, NULL), QCAR_OK);
+	cr_assert_eq(qcar_spectrum_transmissibility(B, Q, mask, nb, hb), QCAR_OK);
+	cr_assert_eq(qcar_spectrum_transmissibility(W, Q, mask, nb, hw), QCAR_OK);
+	size_t band = 0;
+	while (band < nb && f[band] <= 20.0)
+		band++;
+	cr_assert_eq(qcar_identify_modes(f, hb, hw, mask, band, out->found, &out->n_found),
+	             QCAR_OK);
+	eigen(v, &out->modes);
+	double tau = 0.0;
+	for (int i = 0; i < QCAR_NSTATE; i++)
+		tau = fmax(tau, out->modes.pole[i].tau_s);
+	cr_assert_eq(qcar_spectrum_decay(body, n, dt, QCAR_DECAY_END_FRACTION, tau,
+	                                 &out->decay_body), QCAR_OK);
+	free(q); free(y); free(body); free(wheel); free(f); free(Q); free(B); free(W);
+	free(hb); free(hw); free(mask);
+	qcar_spectrum_free(sp);
+}
+
+static void expect_modes(const pipeline *p, double f_tol, double zeta_tol)
+{
+	cr_assert_eq(p->n_found, 2);
+	const qcar_mode_label want[2] = { QCAR_MODE_BODY, QCAR_MODE_WHEEL_HOP };
+	for (int i = 0; i < 2; i++) {
+		const qcar_identified_mode *m = &p->found[i];
+		cr_expect_eq(m->label, want[i], "mode %d", i);
+		const qcar_pole *e = eigen_pole(&p->modes, want[i]);
+		cr_assert_not_null(e);
+		cr_expect(tu_close_rel(m->peak.f_hz, e->fd_hz, f_tol), "%s: %g vs fd %g Hz",
+		          qcar_mode_label_name(want[i]), m->peak.f_hz, e->fd_hz);
+		cr_expect(tu_close_rel(m->peak.zeta, e->zeta, zeta_tol), "%s: zeta %g vs %g",
+		          qcar_mode_label_name(want[i]), m->peak.zeta, e->zeta);
+	}
+}
+
+/* The paper's experiment, padded 8 times for the peak picking: the same
+ * bounds as on the exact transmissibility (the method, not the FFT, limits
+ * them at zeta = 0.25). */
+Test(identify, table1_modes_from_the_simulated_pulse)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	pipeline p;
+	from_simulation(&v, 5.0, 8, &p);
+	cr_expect_lt(p.decay_body.truncation, QCAR_TRUNCATION_TOL);
+	expect_modes(&p, 0.05, 0.20);
+	/* From the simulation alone: the body moves at the low, the wheel at the
+	 * high frequency. */
+	cr_expect_gt(p.found[0].body_wheel_ratio, 1.0);
+	cr_expect_lt(p.found[1].body_wheel_ratio, 1.0);
+	cr_expect_lt(p.found[0].peak.f_hz, p.found[1].peak.f_hz);
+}
+
+/* Light damping, C = 100 N s/m (zeta 1.6 %): the body's time constant is
+ * 7.9 s, so a 60 s record has decayed; 1 % in frequency and 15 % in
+ * damping (the half-power band of the wheel-hop mode spans the pulse's
+ * null at 11 Hz, whose masked bins the crossing search steps over). */
+Test(identify, lightly_damped_modes_from_the_simulated_pulse)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	v.damping_ns_m = 100.0;
+	pipeline p;
+	from_simulation(&v, 60.0, 2, &p);
+	cr_expect_lt(p.decay_body.truncation, QCAR_TRUNCATION_TOL, "%g", p.decay_body.truncation);
+	expect_modes(&p, 0.01, 0.15);
+}
+
+/* The same vehicle over the paper's 5 s: the record is cut while the body
+ * still rings at half its peak; the decay check says so. */
+Test(identify, undecayed_record_is_flagged)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	v.damping_ns_m = 100.0;
+	pipeline p;
+	from_simulation(&v, 5.0, 1, &p);
+	cr_expect_gt(p.decay_body.truncation, QCAR_TRUNCATION_TOL, "%g", p.decay_body.truncation);
+	cr_expect_gt(p.decay_body.end_ratio, 0.3, "%g", p.decay_body.end_ratio);
+}

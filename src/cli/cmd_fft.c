@@ -163,6 +163,9 @@ static int input_error(const fft_opts *o, qcar_status st, const char *field)
 			return cli_error(CLI_USAGE, opt, "must be below the duration, got '%s'", text);
 		if (strcmp(field, "duration") == 0 && st == QCAR_ERANGE)
 			return cli_error(CLI_USAGE, opt, "too many samples for dt, got '%s'", text);
+		if (strcmp(field, "dt") == 0)
+			return cli_error(CLI_USAGE, opt, "must be > 0 and at most the duration, got '%s'",
+			                 text);
 		return cli_error(CLI_USAGE, opt, "%s, got '%s'", qcar_strerror(st), text);
 	}
 	return cli_status_error(st, "pulse");

@@ -440,10 +440,16 @@ static void write_table(FILE *f, const fft_result *r)
 		        qcar_mode_label_name(m->label), qcar_signal_name(m->source), m->peak.f_hz,
 		        m->peak.zeta, m->body_wheel_ratio);
 		if (p) {
-			char pct[16];
+			char pct[16], zpct[16];
 			snprintf(pct, sizeof pct, "%+.2f %%", 100.0 * (m->peak.f_hz - p->fd_hz) / p->fd_hz);
-			fprintf(f, "%-9.5g %-9.5g %-7.4f %-10s %+.1f %%\n", p->fn_hz, p->fd_hz, p->zeta, pct,
-			        100.0 * (m->peak.zeta - p->zeta) / p->zeta);
+			/* An undamped vehicle's zeta is rounding: no relative difference. */
+			if (p->zeta > 1e-6)
+				snprintf(zpct, sizeof zpct, "%+.1f %%",
+				         100.0 * (m->peak.zeta - p->zeta) / p->zeta);
+			else
+				snprintf(zpct, sizeof zpct, "-");
+			fprintf(f, "%-9.5g %-9.5g %-7.4f %-10s %s\n", p->fn_hz, p->fd_hz, fabs(p->zeta), pct,
+			        zpct);
 		} else
 			fprintf(f, "-\n");
 	}

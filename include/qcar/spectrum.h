@@ -78,8 +78,9 @@ QCAR_API qcar_status qcar_spectrum_frequencies(const qcar_spectrum *sp, double *
  * qcar_spectrum_bins(sp) bins, x the n_samples samples; w the window and
  * g = N / sum_n w[n] its coherent-gain correction (w = g = 1 for none).
  * x is not modified; X is caller-owned.  Does not allocate.  With no
- * window and n_fft = n_samples, x and X of the alignment malloc gives are
- * transformed in place without a copy.  QCAR_EINVAL on NULL. */
+ * window and n_fft = n_samples, arrays with the SIMD alignment of FFTW's
+ * own buffers are transformed without a copy; others are copied into
+ * them first (the result is the same).  QCAR_EINVAL on NULL. */
 QCAR_API qcar_status qcar_spectrum_execute(qcar_spectrum *sp, const double *x,
                                            double complex *X);
 

@@ -43,13 +43,15 @@ static void fill(double *x)
 
 static double sink;   /* keeps the results alive */
 
-static void bench(const char *label, unsigned fftw_flags, unsigned qcar_flags)
+/* aligned: the caller's arrays come from fftw_malloc, so qcar_spectrum_execute
+ * can hand them to FFTW without a copy; otherwise malloc's. */
+static void bench(const char *label, unsigned fftw_flags, unsigned qcar_flags, int aligned)
 {
 	double t_bare[RUNS], t_qcar[RUNS], t_bare_once[RUNS], t_qcar_once[RUNS];
 	double *in = fftw_alloc_real(N);
 	fftw_complex *out = fftw_alloc_complex(N / 2 + 1);
-	double *x = malloc(N * sizeof *x);
-	double complex *X = malloc((N / 2 + 1) * sizeof *X);
+	double *x = aligned ? fftw_alloc_real(N) : malloc(N * sizeof *x);
+	double complex *X = aligned ? fftw_alloc_complex(N / 2 + 1) : malloc((N / 2 + 1) * sizeof *X);
 	if (!in || !out || !x || !X) {
 		fprintf(stderr, "bench_spectrum: out of memory\n");
 		exit(1);
@@ -77,7 +79,8 @@ static void bench(const char *label, unsigned fftw_flags, unsigned qcar_flags)
 	qcar_spectrum_free(sp);
 
 	/* One-shot, as the command runs it: plan, execute, destroy. */
-	for (int r = 0; r < RUNS && fftw_flags == FFTW_ESTIMATE; r++) {
+	int one_shot = fftw_flags == FFTW_ESTIMATE && !aligned;
+	for (int r = 0; r < RUNS && one_shot; r++) {
 		double t0 = now_s();
 		/* FFTW_ESTIMATE leaves in as filled. */
 		fftw_plan q = fftw_plan_dft_r2c_1d(N, in, out, fftw_flags);
@@ -97,22 +100,28 @@ static void bench(const char *label, unsigned fftw_flags, unsigned qcar_flags)
 	double b = median(t_bare, RUNS), q = median(t_qcar, RUNS);
 	printf("%-8s execute: bare fftw r2c %8.3f ms   qcar_spectrum_execute %8.3f ms   ratio %.3f\n",
 	       label, 1e3 * b, 1e3 * q, q / b);
-	if (fftw_flags == FFTW_ESTIMATE) {
+	if (one_shot) {
 		double bo = median(t_bare_once, RUNS), qo = median(t_qcar_once, RUNS);
 		printf("%-8s one-shot (plan + run + free): bare %8.3f ms   qcar %8.3f ms   ratio %.3f\n",
 		       label, 1e3 * bo, 1e3 * qo, qo / bo);
 	}
 	fftw_free(in);
 	fftw_free(out);
-	free(x);
-	free(X);
+	if (aligned) {
+		fftw_free(x);
+		fftw_free(X);
+	} else {
+		free(x);
+		free(X);
+	}
 }
 
 int main(void)
 {
 	printf("bench_spectrum: n = 2^20 = %d real samples, %d runs, medians\n", N, RUNS);
-	bench("estimate", FFTW_ESTIMATE, 0);
-	bench("measure", FFTW_MEASURE, QCAR_SPECTRUM_MEASURE);
+	bench("estimate", FFTW_ESTIMATE, 0, 0);
+	bench("aligned", FFTW_ESTIMATE, 0, 1);
+	bench("measure", FFTW_MEASURE, QCAR_SPECTRUM_MEASURE, 0);
 	printf("(target: execute ratio within 1.5; sink %g)\n", sink);
 	return 0;
 }

@@ -212,7 +212,7 @@ QCAR_API qcar_status qcar_sim_check_dopri(const qcar_sim_plan *plan, double rtol
 #define QCAR_SUMMARY_EXTREMA 32
 
 /* Figures of one signal over the samples k = 0 .. N.  "After the end"
- * means t_k > input_end_s; the final value is the signal's static value
+ * means t_k >= input_end_s (to 1e-9 dt); the final value is the signal's static value
  * for q = final_q (wheel = body = final_q, the rest 0). */
 typedef struct qcar_signal_summary {
 	double peak;              /* the sample of largest |y|, signed (first if tied) */
@@ -246,7 +246,8 @@ typedef struct qcar_sim_summary {
 	int input_ends;           /* 0 for sine */
 	double final_q;
 	qcar_signal_summary signal[QCAR_SIG_COUNT];
-	/* RMS over the samples with start <= t_k < input_end_s of (y - q) / |a|,
+	/* RMS over the samples with start <= t_k < input_end_s (samples: from
+	 * t = 0; step: none) of (y - q) / |a|,
 	 * for the wheel and the body: how closely each follows the road while
 	 * the input acts (0 = exactly).  0 when a = 0 or no sample. */
 	double wheel_follow_rms, body_follow_rms;

@@ -85,5 +85,6 @@ int cli_plot(const char *script, const char *out_path,
 
 /* Commands. */
 int cmd_modes(int argc, char **argv);
+int cmd_pulse(int argc, char **argv);
 
 #endif

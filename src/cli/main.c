@@ -9,6 +9,7 @@ static const struct {
 	const char *summary;
 } commands[] = {
 	{ "modes", cmd_modes, "poles, natural frequencies, damping ratios and mode shapes" },
+	{ "pulse", cmd_pulse, "time response to a road pulse, step, bump, sine or profile" },
 };
 
 static void usage(FILE *f)

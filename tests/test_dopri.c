@@ -1,0 +1,167 @@
+/* test_dopri.c - the Dormand-Prince integrator on problems with known
+ * solutions, its stopping at t_end, and its errors. */
+#include <criterion/criterion.h>
+
+#include <float.h>
+#include <math.h>
+
+#include "internal.h"
+
+static qcar_status decay(void *ctx, double t, const double *x, double *dx)
+{
+	(void)ctx; (void)t;
+	dx[0] = -x[0];
+	return QCAR_OK;
+}
+
+static qcar_status oscillator(void *ctx, double t, const double *x, double *dx)
+{
+	const double w = *(const double *)ctx;
+	(void)t;
+	dx[0] = x[1];
+	dx[1] = -w * w * x[0];
+	return QCAR_OK;
+}
+
+Test(dopri, exponential_decay_within_tolerance)
+{
+	const double tols[] = { 1e-6, 1e-9, 1e-12 };
+	for (int i = 0; i < 3; i++) {
+		qcar_dopri d;
+		cr_assert_eq(qcar_dopri_init(&d, 1, decay, NULL, tols[i], 0.0), QCAR_OK);
+		double t = 0.0, x = 1.0;
+		cr_assert_eq(qcar_dopri_advance(&d, &t, 5.0, &x), QCAR_OK);
+		cr_expect_eq(t, 5.0);
+		/* A global error of a few tens of the per-step tolerance over 5 time
+		 * constants is what error-per-step control gives; bound: 100 rtol. */
+		cr_expect(fabs(x - exp(-5.0)) <= 100 * tols[i] * exp(-5.0), "rtol %g: rel %g",
+		          tols[i], fabs(x - exp(-5.0)) / exp(-5.0));
+		cr_expect_gt(d.steps, 0);
+		qcar_dopri_free(&d);
+	}
+}
+
+Test(dopri, harmonic_oscillator_over_ten_periods)
+{
+	double w = 2.0 * QCAR_PI * 3.0;   /* 3 Hz */
+	qcar_dopri d;
+	const double rtol = 1e-10, atol = 1e-12;
+	cr_assert_eq(qcar_dopri_init(&d, 2, oscillator, &w, rtol, atol), QCAR_OK);
+	double t = 0.0, x[2] = { 1.0, 0.0 }, worst = 0.0;
+	/* Stop at 100 output points; each stop must land exactly. */
+	for (int k = 1; k <= 100; k++) {
+		double te = k * (10.0 / 3.0) / 100.0;
+		cr_assert_eq(qcar_dopri_advance(&d, &t, te, x), QCAR_OK);
+		cr_assert_eq(t, te);
+		worst = fmax(worst, fabs(x[0] - cos(w * te)));
+		worst = fmax(worst, fabs(x[1] + w * sin(w * te)) / w);
+	}
+	/* Ten periods of phase error, each step within rtol: bound 1000 rtol. */
+	cr_expect(worst <= 1000 * rtol, "worst %g", worst);
+	qcar_dopri_free(&d);
+}
+
+Test(dopri, fifth_order_convergence)
+{
+	/* Error-per-step control makes the global error roughly proportional
+	 * to the tolerance: tightening it 1000 times shrinks the error by a
+	 * factor between 100 and 10000. */
+	double err[2];
+	const double tol[2] = { 1e-5, 1e-8 };
+	double w = 1.0;
+	for (int i = 0; i < 2; i++) {
+		qcar_dopri d;
+		cr_assert_eq(qcar_dopri_init(&d, 2, oscillator, &w, tol[i], tol[i]), QCAR_OK);
+		double t = 0.0, x[2] = { 1.0, 0.0 };
+		cr_assert_eq(qcar_dopri_advance(&d, &t, 20.0, x), QCAR_OK);
+		err[i] = hypot(x[0] - cos(20.0), x[1] + sin(20.0));
+		qcar_dopri_free(&d);
+	}
+	cr_expect(err[0] / err[1] > 100 && err[0] / err[1] < 1e4, "ratio %g", err[0] / err[1]);
+}
+
+typedef struct jump_ctx {
+	double t_jump;
+	long late;   /* evaluations beyond the allowed end */
+	double t_limit;
+} jump_ctx;
+
+static qcar_status step_input(void *vctx, double t, const double *x, double *dx)
+{
+	jump_ctx *c = vctx;
+	if (t > c->t_limit)
+		c->late++;
+	dx[0] = (t < c->t_jump ? 1.0 : 0.0) - x[0];
+	return QCAR_OK;
+}
+
+Test(dopri, never_evaluates_beyond_t_end)
+{
+	/* x' = 1 - x up to t = 1, integrated to exactly 1: x = 1 - e^-1. */
+	jump_ctx c = { 1.0, 0, 1.0 };
+	qcar_dopri d;
+	cr_assert_eq(qcar_dopri_init(&d, 1, step_input, &c, 1e-10, 1e-12), QCAR_OK);
+	double t = 0.0, x = 0.0;
+	cr_assert_eq(qcar_dopri_advance(&d, &t, 1.0, &x), QCAR_OK);
+	cr_expect_eq(c.late, 0);
+	cr_expect(fabs(x - (1.0 - exp(-1.0))) <= 1e-8, "%g", x - (1.0 - exp(-1.0)));
+	qcar_dopri_free(&d);
+}
+
+static qcar_status fails(void *ctx, double t, const double *x, double *dx)
+{
+	(void)ctx; (void)x;
+	dx[0] = 0.0;
+	return t > 0.5 ? QCAR_EIO : QCAR_OK;
+}
+
+static qcar_status makes_nan(void *ctx, double t, const double *x, double *dx)
+{
+	(void)ctx; (void)t; (void)x;
+	dx[0] = NAN;
+	return QCAR_OK;
+}
+
+static qcar_status blows_up(void *ctx, double t, const double *x, double *dx)
+{
+	(void)ctx; (void)t;
+	dx[0] = x[0] * x[0];   /* x = 1 / (1 - t): infinite at t = 1 */
+	return QCAR_OK;
+}
+
+Test(dopri, errors)
+{
+	qcar_dopri d;
+	cr_expect_eq(qcar_dopri_init(NULL, 1, decay, NULL, 1e-6, 0), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_init(&d, 0, decay, NULL, 1e-6, 0), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_init(&d, 1, NULL, NULL, 1e-6, 0), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_init(&d, 1, decay, NULL, 0.0, 0), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_init(&d, 1, decay, NULL, 1e-6, -1.0), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_init(&d, 1, decay, NULL, NAN, 0), QCAR_EINVAL);
+
+	cr_assert_eq(qcar_dopri_init(&d, 1, decay, NULL, 1e-6, 0), QCAR_OK);
+	double t = 1.0, x = 1.0;
+	cr_expect_eq(qcar_dopri_advance(&d, &t, 0.5, &x), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_advance(&d, &t, NAN, &x), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_advance(&d, &t, 1.0, &x), QCAR_OK);   /* empty interval */
+	qcar_dopri_free(&d);
+	qcar_dopri_free(&d);   /* second free is a no-op */
+	qcar_dopri_free(NULL);
+
+	cr_assert_eq(qcar_dopri_init(&d, 1, fails, NULL, 1e-6, 0), QCAR_OK);
+	t = 0.0;
+	cr_expect_eq(qcar_dopri_advance(&d, &t, 1.0, &x), QCAR_EIO);
+	qcar_dopri_free(&d);
+
+	cr_assert_eq(qcar_dopri_init(&d, 1, makes_nan, NULL, 1e-6, 0), QCAR_OK);
+	t = 0.0;
+	cr_expect_eq(qcar_dopri_advance(&d, &t, 1.0, &x), QCAR_ENONFINITE);
+	qcar_dopri_free(&d);
+
+	cr_assert_eq(qcar_dopri_init(&d, 1, blows_up, NULL, 1e-6, 1e-6), QCAR_OK);
+	t = 0.0;
+	x = 1.0;
+	qcar_status st = qcar_dopri_advance(&d, &t, 2.0, &x);
+	cr_expect(st == QCAR_ENOCONVERGE, "status %d", st);
+	qcar_dopri_free(&d);
+}

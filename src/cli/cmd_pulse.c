@@ -210,6 +210,21 @@ static int read_profile(const char *path, profile *pr)
 			}
 			q = nq;
 		}
+		/* Times from 0 with the spacing of the first two, to 1e-6 of it. */
+		if (n == 0 && tv != 0.0) {
+			rc = file_error(path, lineno, "first time must be 0, got '%s'", line);
+			break;
+		}
+		if (n == 1 && !(tv > 0.0)) {
+			rc = file_error(path, lineno, "times must increase, got '%s'", line);
+			break;
+		}
+		if (n >= 2 && fabs(tv - (double)n * t[1]) > 1e-6 * t[1]) {
+			char v[96];
+			snprintf(v, sizeof v, "t = %.10g where %.10g was expected", tv, (double)n * t[1]);
+			rc = file_error(path, lineno, "times are not uniformly spaced: %s", v);
+			break;
+		}
 		t[n] = tv;
 		q[n] = qv;
 		n++;
@@ -219,21 +234,7 @@ static int read_profile(const char *path, profile *pr)
 	fclose(f);
 	if (rc == CLI_OK && n < 2)
 		rc = file_error(path, 0, "needs at least two rows t,q%s", "");
-	if (rc == CLI_OK && t[0] != 0.0) {
-		char v[64];
-		snprintf(v, sizeof v, "%.17g", t[0]);
-		rc = file_error(path, 2 - (lineno > 0 ? 1 : 0), "first time must be 0, got %s", v);
-	}
-	double h = rc == CLI_OK ? t[1] - t[0] : 0.0;
-	if (rc == CLI_OK && !(h > 0.0))
-		rc = file_error(path, 0, "times must increase, spacing %s", "<= 0");
-	for (size_t i = 1; rc == CLI_OK && i < n; i++) {
-		if (fabs(t[i] - (double)i * h) > 1e-6 * h) {
-			char v[96];
-			snprintf(v, sizeof v, "t = %.17g where %.17g was expected", t[i], (double)i * h);
-			rc = file_error(path, 0, "times are not uniformly spaced: %s", v);
-		}
-	}
+	double h = rc == CLI_OK ? t[1] : 0.0;
 	free(t);
 	if (rc != CLI_OK) {
 		free(q);
@@ -294,15 +295,17 @@ static int check_combination(const pulse_args *a)
 	if (a->input_file) {
 		for (int i = 0; i < 6; i++)
 			if (a->given[shaped[i]])
-				return cli_error(CLI_USAGE, names[i], "not with --input-file (the file "
-				                 "gives q and its spacing gives dt)");
+				return cli_error(CLI_USAGE, names[i], "'%s' not with --input-file (the "
+				                 "file gives q, its spacing dt)", a->text[shaped[i]]);
 		return CLI_OK;
 	}
 	qcar_input_kind k = a->input.kind;
 	if (a->given[OPT_FREQUENCY] && k != QCAR_INPUT_SINE)
-		return cli_error(CLI_USAGE, "--frequency", "applies to --input sine only");
+		return cli_error(CLI_USAGE, "--frequency", "applies to --input sine only, got '%s'",
+		                 a->text[OPT_FREQUENCY]);
 	if (a->given[OPT_WIDTH] && k != QCAR_INPUT_PULSE && k != QCAR_INPUT_BUMP)
-		return cli_error(CLI_USAGE, "--width", "applies to --input pulse and bump only");
+		return cli_error(CLI_USAGE, "--width", "applies to --input pulse and bump only, got '%s'",
+		                 a->text[OPT_WIDTH]);
 	return CLI_OK;
 }
 

@@ -1,0 +1,258 @@
+/* test_cli_pulse.c - `qcar pulse` run as a program: CSV shape and values by
+ * properties, the table, the input file round trip, the plot, and every
+ * bad-input path (exit 2, one stderr line naming the option, no output). */
+#include <criterion/criterion.h>
+
+#include <sys/stat.h>
+
+#include "testutil.h"
+
+#define RUN(...) tu_run((const char *const[]){ "qcar", "pulse", __VA_ARGS__, NULL })
+
+static int exists(const char *path)
+{
+	struct stat sb;
+	return stat(path, &sb) == 0;
+}
+
+/* The numbers of one CSV line, up to max; returns how many. */
+static int parse_row(const char *line, double *v, int max)
+{
+	int n = 0;
+	const char *p = line;
+	while (n < max && *p && *p != '\n') {
+		char *end;
+		v[n++] = strtod(p, &end);
+		p = end;
+		if (*p == ',')
+			p++;
+	}
+	return n;
+}
+
+Test(cli_pulse, default_csv_has_the_contract_columns_and_rows)
+{
+	run_result r = RUN("--format", "csv");
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	cr_expect_eq(r.err_len, 0);
+	const char *hdr = "t,q,wheel,body,wheel_vel,body_vel,wheel_acc,body_acc\n";
+	cr_assert(strncmp(r.out, hdr, strlen(hdr)) == 0);
+	cr_expect_eq(tu_lines(r.out), 5002);   /* header + t = 0 .. 5 s at 1 ms */
+	/* Rows: t = k dt, q the paper's pulse, all finite. */
+	const char *p = strchr(r.out, '\n') + 1;
+	int k = 0;
+	double peak_body = 0.0;
+	while (*p) {
+		double v[9];
+		cr_assert_eq(parse_row(p, v, 9), 8, "row %d", k);
+		cr_assert(fabs(v[0] - k * 0.001) <= 1e-12, "t at row %d", k);
+		cr_assert_eq(v[1], k >= 1000 && k < 2000 ? 0.8 : 0.0, "q at row %d", k);
+		for (int i = 0; i < 8; i++)
+			cr_assert(isfinite(v[i]));
+		if (k < 1000)
+			cr_assert_eq(v[3], 0.0);   /* at rest before the pulse */
+		peak_body = fmax(peak_body, v[3]);
+		p = strchr(p, '\n') + 1;
+		k++;
+	}
+	cr_expect_eq(k, 5001);
+	cr_expect_gt(peak_body, 0.8);   /* the body overshoots the road */
+	tu_free(&r);
+}
+
+Test(cli_pulse, extra_columns_are_travel_and_tire)
+{
+	run_result r = RUN("--format", "csv", "--extra", "travel,tire", "--duration", "2.5");
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	cr_assert(strncmp(r.out, "t,q,wheel,body,wheel_vel,body_vel,wheel_acc,body_acc,travel,tire\n",
+	                  65) == 0);
+	const char *p = strchr(r.out, '\n') + 1;
+	int rows = 0;
+	while (*p) {
+		double v[11];
+		cr_assert_eq(parse_row(p, v, 11), 10);
+		/* travel = body - wheel, tire = wheel - q: %.17g round-trips. */
+		cr_assert(fabs(v[8] - (v[3] - v[2])) <= 4 * DBL_EPSILON);
+		cr_assert(fabs(v[9] - (v[2] - v[1])) <= 4 * DBL_EPSILON);
+		p = strchr(p, '\n') + 1;
+		rows++;
+	}
+	cr_expect_eq(rows, 2501);
+	tu_free(&r);
+}
+
+Test(cli_pulse, table_reports_summary_and_both_cross_checks)
+{
+	run_result r = RUN("--dt", "0.002");
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	cr_expect(strstr(r.out, "pulse of 0.8 m from 1 s to 2 s"));
+	cr_expect(strstr(r.out, "peak over the amplitude"));
+	cr_expect(strstr(r.out, "settled at (s)"));
+	cr_expect(strstr(r.out, "analytic modal solution"));
+	cr_expect(strstr(r.out, "Dormand-Prince 5(4)"));
+	cr_expect(strstr(r.out, "velocities: wheel peak"));
+	tu_free(&r);
+	r = RUN("--input", "bump", "--width", "0.5", "--no-check");
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	cr_expect(strstr(r.out, "half-sine bump"));
+	cr_expect(strstr(r.out, "first-order-hold"));
+	cr_expect(strstr(r.out, "skipped"));
+	tu_free(&r);
+	r = RUN("--input", "sine", "--frequency", "1.5", "--duration", "2");
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	cr_expect(strstr(r.out, "not available for this input"));
+	tu_free(&r);
+	r = RUN("--input", "step", "--start", "0", "--format", "csv", "--duration", "1");
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	cr_expect(strstr(r.out, "\n0,0.80000000000000004,0,0,0,0,"));   /* q = a from t = 0 */
+	tu_free(&r);
+}
+
+Test(cli_pulse, input_file_round_trip_is_bit_exact)
+{
+	/* The bump's own samples, fed back as a profile, give the same run:
+	 * both are FOH on the same numbers (%.17g round-trips). */
+	run_result a = RUN("--input", "bump", "--width", "0.7", "--format", "csv");
+	cr_assert_eq(a.status, 0, "%s", a.err);
+	char path[] = "/tmp/qcar-test-profile-XXXXXX";
+	int fd = mkstemp(path);
+	FILE *f = fdopen(fd, "w");
+	fputs("t,q\n", f);
+	for (const char *p = strchr(a.out, '\n') + 1; *p; p = strchr(p, '\n') + 1) {
+		const char *c2 = strchr(strchr(p, ',') + 1, ',');
+		fprintf(f, "%.*s\n", (int)(c2 - p), p);
+	}
+	fclose(f);
+	run_result b = tu_run((const char *const[]){ "qcar", "pulse", "--input-file", path,
+	                                             "--format", "csv", NULL });
+	cr_assert_eq(b.status, 0, "%s", b.err);
+	cr_expect_eq(a.out_len, b.out_len);
+	cr_expect(strcmp(a.out, b.out) == 0);
+	tu_free(&b);
+	/* --duration may shorten the profile's span, not lengthen it. */
+	b = tu_run((const char *const[]){ "qcar", "pulse", "--input-file", path, "--duration", "2",
+	                                  "--format", "csv", NULL });
+	cr_expect_eq(b.status, 0);
+	cr_expect_eq(tu_lines(b.out), 2002);
+	tu_free(&b);
+	b = tu_run((const char *const[]){ "qcar", "pulse", "--input-file", path, "--duration", "6",
+	                                  NULL });
+	cr_expect_eq(b.status, 2);
+	cr_expect(strstr(b.err, "--duration"));
+	tu_free(&b);
+	unlink(path);
+	tu_free(&a);
+}
+
+Test(cli_pulse, output_file_and_plot)
+{
+	char dir[] = "/tmp/qcar-test-pulse-XXXXXX";
+	cr_assert(mkdtemp(dir));
+	char csv[128], png[128];
+	snprintf(csv, sizeof csv, "%s/out.csv", dir);
+	snprintf(png, sizeof png, "%s/fig4.png", dir);
+	run_result r = RUN("--format", "csv", "-o", csv, "--plot", png, "--duration", "3");
+	if (r.status == 1 && strstr(r.err, "gnuplot not found")) {
+		cr_log_warn("gnuplot missing: plot not tested");
+	} else {
+		cr_assert_eq(r.status, 0, "%s", r.err);
+		cr_expect_eq(r.out_len, 0);
+		size_t n;
+		char *img = tu_slurp(png, &n);
+		cr_expect(img && n > 1000 && memcmp(img, "\x89PNG", 4) == 0);
+		free(img);
+		char *data = tu_slurp(csv, &n);
+		cr_expect(data && tu_lines(data) == 3002);
+		free(data);
+	}
+	tu_free(&r);
+	unlink(csv);
+	unlink(png);
+	rmdir(dir);
+}
+
+/* Exit 2, one stderr line starting "qcar: error: WHERE:", nothing on
+ * stdout, and the -o file not created. */
+static void expect_usage(const char *where, const char *const *args)
+{
+	char out[] = "/tmp/qcar-test-bad-XXXXXX";
+	cr_assert(mkdtemp(out));
+	char file[64];
+	snprintf(file, sizeof file, "%s/o.csv", out);
+	const char *argv[32] = { "qcar", "pulse", "-o", file };
+	int n = 4;
+	for (; *args; args++)
+		argv[n++] = *args;
+	argv[n] = NULL;
+	run_result r = tu_run(argv);
+	cr_expect_eq(r.status, 2, "%s: status %d (%s)", where, r.status, r.err);
+	cr_expect_eq(r.out_len, 0, "%s: stdout", where);
+	cr_expect_eq(tu_lines(r.err), 1, "%s: %s", where, r.err);
+	char prefix[128];
+	snprintf(prefix, sizeof prefix, "qcar: error: %s", where);
+	cr_expect(strncmp(r.err, prefix, strlen(prefix)) == 0, "want %s, got %s", prefix, r.err);
+	cr_expect(!exists(file), "%s: output file created", where);
+	tu_free(&r);
+	rmdir(out);
+}
+
+#define BAD(where, ...) expect_usage(where, (const char *const[]){ __VA_ARGS__, NULL })
+
+Test(cli_pulse, bad_input_names_the_option)
+{
+	BAD("--dt", "--dt", "0");
+	BAD("--dt", "--dt", "-0.001");
+	BAD("--dt", "--dt", "nan");
+	BAD("--dt", "--dt", "6");                    /* dt > duration */
+	BAD("--duration", "--duration", "inf");
+	BAD("--duration", "--duration", "1e7");      /* 10^10 steps > 10^9 */
+	BAD("--duration", "--duration", "1e400");
+	BAD("--width", "--width", "0");
+	BAD("--width", "--width", "4.5");            /* ends after 5 s */
+	BAD("--start", "--start", "-1");
+	BAD("--start", "--start", "5");              /* outside the window */
+	BAD("--amplitude", "--amplitude", "abc");
+	BAD("--amplitude", "--amplitude", "0x10");
+	BAD("--input", "--input", "ramp");
+	BAD("--input", "--input", "samples");
+	BAD("--frequency", "--frequency", "2");      /* not a sine */
+	BAD("--frequency", "--input", "sine", "--frequency", "600");   /* > Nyquist */
+	BAD("--width", "--input", "step", "--width", "1");
+	BAD("--extra", "--extra", "travel,wheel");
+	BAD("--extra", "--extra", "speed");
+	BAD("--plot", "--plot", "fig.jpg");
+	BAD("--no-check", "--no-check=1");
+	BAD("--m2", "--m2", "0");
+}
+
+static void write_file(const char *path, const char *text)
+{
+	FILE *f = fopen(path, "w");
+	cr_assert(f);
+	fputs(text, f);
+	fclose(f);
+}
+
+Test(cli_pulse, bad_input_file_names_file_and_line)
+{
+	char path[] = "/tmp/qcar-test-prof-XXXXXX";
+	close(mkstemp(path));
+	write_file(path, "t,q\n0,0\n0.1,0\n0.25,1\n0.3,0\n");
+	char where[96];
+	snprintf(where, sizeof where, "%s:4: times are not uniformly spaced", path);
+	BAD(where, "--input-file", path);
+	write_file(path, "t,q\n0,0\n0.1,zero\n");
+	snprintf(where, sizeof where, "%s:3: expected two numbers", path);
+	BAD(where, "--input-file", path);
+	write_file(path, "0.5,0\n0.6,0\n0.7,0\n");
+	snprintf(where, sizeof where, "%s:", path);
+	BAD(where, "--input-file", path);
+	write_file(path, "t,q\n0,0\n");
+	BAD(where, "--input-file", path);
+	write_file(path, "t,q\n0,0\n0.1,1\n0.2,2\n");
+	BAD("--dt", "--input-file", path, "--dt", "0.1");
+	BAD("--amplitude", "--input-file", path, "--amplitude", "1");
+	unlink(path);
+	snprintf(where, sizeof where, "%s: cannot open", path);
+	BAD(where, "--input-file", path);
+}

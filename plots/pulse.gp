@@ -13,19 +13,36 @@ set grid lt 1 lw 1 lc rgb "#e4e4e4"
 set border lw 1.2
 set tics nomirror out
 set xtics mirror
-set key top right box opaque samplen 2.5 spacing 1.2
-set lmargin 12
-set rmargin 4
+# Keys outside the panels never hide a curve; fixed margins keep the two
+# time axes aligned.
+set key outside right top box samplen 2.5 spacing 1.2 width 1
+set lmargin at screen 0.085
+set rmargin at screen 0.80
+
+# The body's peak (largest |z2|), marked on the displacement panel.
+stats data using 4 nooutput
+use_min = abs(STATS_min) > abs(STATS_max)
+body_peak = use_min ? STATS_min : STATS_max
+peak_row = use_min ? STATS_index_min : STATS_index_max
+stats data every ::peak_row::peak_row using 1 nooutput
+body_peak_t = STATS_min
 
 set multiplot layout 2,1 title title font ",15"
 
+set title "displacements" offset 0,-0.6
 set ylabel "displacement (m)"
 set xlabel "time t (s)"
 set format y "%.2f"
-plot data using 1:2 with lines lw 2.5 lc rgb "#777777" dt 2 title "road q", \
-     ''   using 1:3 with lines lw 2 lc rgb "#d95f02" title "wheel z_1", \
-     ''   using 1:4 with lines lw 2.5 lc rgb "#1b5e9e" title "body z_2"
+set label 1 sprintf("body peak %.3f m at %.3f s", body_peak, body_peak_t) \
+    at body_peak_t, body_peak offset 1.5,(use_min ? -0.9 : 0.6) left front
+set object 1 circle at body_peak_t, body_peak size char 0.35 fc rgb "#1b5e9e" fs solid front
+plot data using 1:3 with lines lw 1.5 lc rgb "#d95f02" title "wheel z_1", \
+     ''   using 1:4 with lines lw 2.5 lc rgb "#1b5e9e" title "body z_2", \
+     ''   using 1:2 with lines lw 2 lc rgb "#444444" dt (6,4) title "road q"
+unset label 1
+unset object 1
 
+set title "velocities" offset 0,-0.6
 set ylabel "velocity (m/s)"
 set format y "%g"
 plot data using 1:5 with lines lw 1.5 lc rgb "#d95f02" title "wheel dz_1/dt", \

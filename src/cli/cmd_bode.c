@@ -19,7 +19,7 @@ static const cli_option bode_options[] = {
 	{ "fmax", "HZ", "highest frequency of the log grid, default 100", OPT_FMAX },
 	{ "points", "N", "number of grid frequencies, both ends included, default 1000",
 	  OPT_POINTS },
-	{ "outputs", "LIST", "comma-separated outputs, default body,wheel (see below)",
+	{ "outputs", "LIST", "comma-separated outputs, default body,wheel (names above)",
 	  OPT_OUTPUTS },
 	{ "freq", "LIST", "comma-separated frequencies in Hz for the data rows instead of the grid",
 	  OPT_FREQ },
@@ -62,11 +62,12 @@ static int parse_outputs(bode_opts *o, const char *value)
 		qcar_signal sig;
 		if (qcar_signal_from_name(name, &sig) != QCAR_OK)
 			return cli_error(CLI_USAGE, "--outputs",
-			                 "unknown output '%s' (body, wheel, body_vel, wheel_vel, body_acc, "
-			                 "wheel_acc, travel, tire)", name);
+			                 "unknown output '%s' in '%s' (body, wheel, body_vel, wheel_vel, "
+			                 "body_acc, wheel_acc, travel, tire)", name, value);
 		for (size_t i = 0; i < n; i++)
 			if (o->out[i] == sig)
-				return cli_error(CLI_USAGE, "--outputs", "output '%s' given twice", name);
+				return cli_error(CLI_USAGE, "--outputs", "output '%s' given twice in '%s'",
+				                 name, value);
 		o->out[n++] = sig;
 		if (!p[len])
 			break;
@@ -94,17 +95,20 @@ static int parse_freq(bode_opts *o, const char *value)
 		size_t len = strcspn(p, ",");
 		if (len == 0)
 			return cli_error(CLI_USAGE, "--freq", "empty frequency in '%s'", value);
-		if (len >= sizeof item)
-			return cli_error(CLI_USAGE, "--freq", "expected a decimal number, got '%.*s'",
-			                 (int)len, p);
-		memcpy(item, p, len);
-		item[len] = '\0';
 		double x;
-		int rc = cli_positive("--freq", item, &x);
-		if (rc == CLI_OK)
-			rc = in_range("--freq", item, x);
-		if (rc)
-			return rc;
+		int bad = len >= sizeof item;
+		if (!bad) {
+			memcpy(item, p, len);
+			item[len] = '\0';
+			bad = qcar_parse_number(item, &x) != QCAR_OK;
+		}
+		if (bad)
+			return cli_error(CLI_USAGE, "--freq", "expected decimal numbers, got '%.*s' in '%s'",
+			                 (int)(len < 40 ? len : 40), p, value);
+		if (!(x >= BODE_FREQ_LO && x <= BODE_FREQ_HI))
+			return cli_error(CLI_USAGE, "--freq",
+			                 "frequencies must be between %g and %g Hz, got '%s' in '%s'",
+			                 BODE_FREQ_LO, BODE_FREQ_HI, item, value);
 		o->freq[o->n_freq++] = x;
 		p += len + (p[len] ? 1 : 0);
 	}
@@ -411,8 +415,8 @@ static void write_summary(FILE *f, const bode_result *r)
 	const bode_opts *o = r->opts;
 	fprintf(f, "vehicle: m1 %g kg, m2 %g kg, K %g N/m, C %g N s/m, Kt %g N/m\n", v->wheel_mass_kg,
 	        v->body_mass_kg, v->spring_n_m, v->damping_ns_m, v->tire_n_m);
-	fprintf(f, "peak search: %ld log-spaced frequencies from %g to %g Hz, refined to %g "
-	           "relative\n\n", o->points, o->fmin, o->fmax, QCAR_FREQ_PEAK_RTOL);
+	fprintf(f, "peak search: %ld log-spaced frequencies from %g to %g Hz; peaks located to "
+	           "better than %g relative\n\n", o->points, o->fmin, o->fmax, QCAR_FREQ_PEAK_RTOL);
 
 	fprintf(f, "modes (eigenvalues of A, as qcar modes):\n");
 	fprintf(f, "  mode  label       fn (Hz)     fd (Hz)     zeta (%%)\n");
@@ -480,8 +484,9 @@ static void write_summary(FILE *f, const bode_result *r)
 		fprintf(f, "  %-10s %-24s %-12.6g %.3g eps\n", qcar_signal_name(s), rel, r->maxrel_f[s],
 		        r->maxnorm[s] / DBL_EPSILON);
 	}
-	fprintf(f, "  (x the state vector, S the balancing scale: the solve errs at eps |S^-1 x|, so "
-	           "|dH|/|H| grows\n   where the output is small beside the state)\n");
+	fprintf(f, "  (x the state vector, S the balancing scale: the solve errs by about eps |S^-1 x| "
+	           "times the\n   condition of jwI - A, so |dH|/|H| grows where the output is small "
+	           "beside the state,\n   and both grow near a lightly damped pole)\n");
 }
 
 static void write_data_table(FILE *f, const bode_result *r)

@@ -10,6 +10,7 @@ static const struct {
 } commands[] = {
 	{ "modes", cmd_modes, "poles, natural frequencies, damping ratios and mode shapes" },
 	{ "bode", cmd_bode, "frequency response to the road: magnitude, phase, resonance peaks" },
+	{ "pulse", cmd_pulse, "time response to a road pulse, step, bump, sine or profile" },
 	{ "fft", cmd_fft, "spectra of the pulse response against H Q; modes from the FFT" },
 };
 

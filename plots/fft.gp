@@ -27,9 +27,13 @@ fmax = STATS_max
 # The first bin above 0 sets the left end (log axis).
 stats ARG1 using (column("f_hz") > 0 ? column("f_hz") : NaN) nooutput
 f_lo = STATS_min < 0.1 ? 0.1 : STATS_min
-# Twice the compared band: beyond, the lobes of Q(f) are too dense to read.
-f_hi = nyquist < 2*band ? nyquist : 2*band
+# Twice the compared band: beyond, the lobes of Q(f) are too dense to read;
+# at least a decade and a half above the first bin; never past the last.
+f_hi = 2*band
+if (f_hi < 30*f_lo) { f_hi = 30*f_lo }
+if (f_hi > nyquist) { f_hi = nyquist }
 if (f_hi > fmax) { f_hi = fmax }
+inside(f) = (f >= f_lo && f <= f_hi)
 stats ARG1 using "q_analytic" nooutput
 ymax = STATS_max
 
@@ -42,17 +46,26 @@ set grid xtics mxtics ytics lc rgb "#dddddd"
 set format y "10^{%T}"
 set mxtics 10
 
-# The modal frequencies and the band of the comparison.
-set arrow 1 from fn_body, graph 0 to fn_body, graph 1 nohead lc rgb "#1f5fbf" dt 2 lw 1.5
-set arrow 2 from fn_wheel, graph 0 to fn_wheel, graph 1 nohead lc rgb "#d0502a" dt 2 lw 1.5
-set label 1 sprintf("body mode, fn %.3g Hz", fn_body) at fn_body, graph 0.95 \
-    left offset 0.6,0 tc rgb "#1f5fbf" font ",10"
-set label 2 sprintf("wheel-hop mode, fn %.3g Hz", fn_wheel) at fn_wheel, graph 0.95 \
-    right offset -0.6,0 tc rgb "#d0502a" font ",10"
-if (band < f_hi) {
-    set arrow 3 from band, graph 0 to band, graph 1 nohead lc rgb "#888888" dt 3 lw 1.5
+set xtics ("0.01" 0.01, "0.02" 0.02, "0.05" 0.05, "0.1" 0.1, "0.2" 0.2, "0.5" 0.5, \
+           "1" 1, "2" 2, "5" 5, "10" 10, "20" 20, "50" 50, "100" 100, "200" 200, "500" 500, \
+           "1000" 1000, "2000" 2000, "5000" 5000)
+
+# The modal frequencies and the band of the comparison, where inside the axes.
+if (inside(fn_body)) {
+    set arrow 1 from fn_body, graph 0 to fn_body, graph 1 nohead lc rgb "#1f5fbf" dt 2 lw 1.5
+    set label 1 sprintf("body mode, fn %.3g Hz", fn_body) at fn_body, graph 0.95 \
+        left offset 0.6,0 tc rgb "#1f5fbf" font ",10"
 }
-band_title = sprintf("end of the compared band, %g Hz", band)
+if (inside(fn_wheel)) {
+    set arrow 2 from fn_wheel, graph 0 to fn_wheel, graph 1 nohead lc rgb "#d0502a" dt 2 lw 1.5
+    set label 2 sprintf("wheel-hop mode, fn %.3g Hz", fn_wheel) at fn_wheel, graph 0.95 \
+        right offset -0.6,0 tc rgb "#d0502a" font ",10"
+}
+band_title = ""
+if (inside(band)) {
+    set arrow 3 from band, graph 0 to band, graph 1 nohead lc rgb "#888888" dt 3 lw 1.5
+    band_title = sprintf("end of the compared band, %g Hz", band)
+}
 
 set ylabel "|X(f)|  (m s)"
 set yrange [ymax*1e-7:ymax*3]
@@ -70,12 +83,12 @@ unset label 2
 set xlabel "frequency  f  (Hz)"
 set ylabel "transmissibility |H(f)|  (m/m)"
 # The peaks read off the FFT.
-if (f_body_id > 0) {
+if (f_body_id > 0 && inside(f_body_id)) {
     set label 4 "" at f_body_id, h_body_id point pt 8 ps 2.2 lw 2 lc rgb "#0b2f6b" front
     set label 5 sprintf("peak %.3g Hz", f_body_id) at f_body_id, h_body_id \
         center offset 0,1.6 tc rgb "#0b2f6b" font ",10" front
 }
-if (f_wheel_id > 0) {
+if (f_wheel_id > 0 && inside(f_wheel_id)) {
     set label 6 "" at f_wheel_id, h_wheel_id point pt 8 ps 2.2 lw 2 lc rgb "#7a2410" front
     set label 7 sprintf("peak %.3g Hz", f_wheel_id) at f_wheel_id, h_wheel_id \
         center offset 0,1.6 tc rgb "#7a2410" font ",10" front

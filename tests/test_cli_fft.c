@@ -277,3 +277,18 @@ Test(cli_fft, help)
 	cr_expect_eq(r.err_len, 0);
 	tu_free(&r);
 }
+
+/* FFTW_MEASURE may pick another algorithm: the same bins, values within
+ * rounding of the FFT (checked on the road spectrum at f = 0). */
+Test(cli_fft, measure_flag)
+{
+	const char *argv[] = { "qcar", "fft", "--measure", "--format", "csv", NULL };
+	run_result r = tu_run(argv);
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	row *rows;
+	size_t n = parse_csv(r.out, &rows);
+	cr_expect_eq(n, 2501);
+	cr_expect(tu_close_rel(rows[0].v[QF], 0.8, 1e3 * DBL_EPSILON));
+	free(rows);
+	tu_free(&r);
+}

@@ -65,9 +65,9 @@ QCAR_API qcar_status qcar_spectrum_alloc(size_t n_samples, size_t n_fft, double 
 /* NULL is a no-op. */
 QCAR_API void qcar_spectrum_free(qcar_spectrum *sp);
 
-/* Number of one-sided bins, n_fft / 2 + 1. */
+/* Number of one-sided bins, n_fft / 2 + 1; 0 for NULL. */
 QCAR_API size_t qcar_spectrum_bins(const qcar_spectrum *sp);
-/* Bin spacing 1 / (n_fft dt), Hz. */
+/* Bin spacing 1 / (n_fft dt), Hz; 0 for NULL. */
 QCAR_API double qcar_spectrum_df_hz(const qcar_spectrum *sp);
 
 /* f_hz[k] = k / (n_fft dt) for the qcar_spectrum_bins(sp) bins.

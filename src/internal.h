@@ -35,6 +35,11 @@ qcar_status qcar_lapack_zgesv(int n, int nrhs, double _Complex *a, int *ipiv,
 qcar_status qcar_expm_core(int n, const double *a, double *out, qcar_expm_info *info,
                            double *scratch, int *ipiv);
 
+/* discretize.c: Ps(tau), the state after tau from rest under q = sin(w s)
+ * (the exact part-step of a sinusoid that starts inside a step). */
+qcar_status qcar_discrete_sine_part(const qcar_model *model, double tau_s, double omega_rad_s,
+                                    double psin[QCAR_NSTATE]);
+
 /* sim.c: accumulating a qcar_sim_check over samples (begin, add per
  * sample k with the exact and the other QCAR_SIG_COUNT outputs, end). */
 void qcar_sim_check_begin(qcar_sim_check *c);

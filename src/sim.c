@@ -53,8 +53,9 @@ double qcar_input_value(const qcar_input *in, double t, double dt_s)
 	case QCAR_INPUT_PULSE:
 		return t >= t0 && t < t0 + in->width_s ? a : 0.0;
 	case QCAR_INPUT_BUMP:
-		return t >= t0 && t <= t0 + in->width_s ? a * sin(QCAR_PI * (t - t0) / in->width_s)
-		                                       : 0.0;
+		/* sin(pi) would round to 1e-16, not 0: the end is excluded. */
+		return t >= t0 && t < t0 + in->width_s ? a * sin(QCAR_PI * (t - t0) / in->width_s)
+		                                      : 0.0;
 	case QCAR_INPUT_SINE:
 		return t >= t0 ? a * sin(QCAR_TWO_PI * in->frequency_hz * (t - t0)) : 0.0;
 	case QCAR_INPUT_SAMPLES: {
@@ -118,11 +119,13 @@ qcar_status qcar_input_validate(const qcar_input *in, double dt, double duration
 			return bad(QCAR_EINVAL, "width", field);
 		if (in->start_s + in->width_s > duration * (1.0 + 1e-12))
 			return bad(QCAR_ERANGE, "width", field);
+		if (in->kind == QCAR_INPUT_BUMP && in->width_s < 2.0 * dt)
+			return bad(QCAR_ERANGE, "width", field);
 	}
 	if (in->kind == QCAR_INPUT_SINE) {
 		if (!isfinite(in->frequency_hz) || !(in->frequency_hz > 0.0))
 			return bad(QCAR_EINVAL, "frequency", field);
-		if (in->frequency_hz > 0.5 / dt)
+		if (!(QCAR_TWO_PI * in->frequency_hz * dt < QCAR_PI))
 			return bad(QCAR_ERANGE, "frequency", field);
 	}
 	return QCAR_OK;
@@ -144,12 +147,39 @@ static qcar_status add_jump(qcar_sim_plan *p, double te, double size)
 	p->jump_on_grid[j] = 0;
 	p->jump_index[j] = k + 1;
 	p->jump_time_s[j] = te;
-	double after = (double)(k + 1) * p->dt_s - te;
+	/* The hold took q before the edge for the whole step; the part after
+	 * it, of length tau, adds G0(tau) times the jump. */
+	double tau = (double)(k + 1) * p->dt_s - te;
 	qcar_discrete part;
-	qcar_status st = qcar_discrete_init(&part, &p->model, after, QCAR_HOLD_ZERO);
+	qcar_status st = qcar_discrete_init(&part, &p->model, tau, QCAR_HOLD_ZERO);
 	if (st != QCAR_OK)
 		return st;
-	memcpy(p->jump_gamma[j], part.gamma0, sizeof part.gamma0);
+	int f = p->n_fixes++;
+	p->fix_index[f] = k + 1;
+	for (int i = 0; i < QCAR_NSTATE; i++)
+		p->fix_state[f][i] = part.gamma0[i] * size;
+	return QCAR_OK;
+}
+
+/* Where a sinusoid of amplitude a starts (or, for the bump, ends: it goes
+ * on as a sinusoid through zero) inside a step: the hold read the samples
+ * as one sinusoid over the whole step.  With tau the part after the edge,
+ * the exact part is a Ps(tau), the hold gave gamma1 a sin(w tau); add the
+ * difference.  Nothing to do on the grid. */
+static qcar_status add_sine_edge(qcar_sim_plan *p, double te, double a, double omega)
+{
+	double r = te / p->dt_s, kr = nearbyint(r);
+	if (fabs(r - kr) <= grid_snap)
+		return QCAR_OK;
+	size_t k = (size_t)floor(r);
+	double tau = (double)(k + 1) * p->dt_s - te, ps[QCAR_NSTATE];
+	qcar_status st = qcar_discrete_sine_part(&p->model, tau, omega, ps);
+	if (st != QCAR_OK)
+		return st;
+	int f = p->n_fixes++;
+	p->fix_index[f] = k + 1;
+	for (int i = 0; i < QCAR_NSTATE; i++)
+		p->fix_state[f][i] = a * (ps[i] - p->disc.gamma1[i] * sin(omega * tau));
 	return QCAR_OK;
 }
 
@@ -174,12 +204,18 @@ qcar_status qcar_sim_plan_init(qcar_sim_plan *plan, const qcar_model *model,
 	p.duration_s = duration_s;
 	p.steps = count_steps(dt_s, duration_s);
 	const qcar_input_kind kind = input->kind;
-	const int zoh = kind == QCAR_INPUT_STEP || kind == QCAR_INPUT_PULSE;
-	st = qcar_discrete_init(&p.disc, model, dt_s, zoh ? QCAR_HOLD_ZERO : QCAR_HOLD_FIRST);
+	const double a = input->amplitude_m, t0 = input->start_s, w = input->width_s;
+	const double omega = kind == QCAR_INPUT_BUMP ? QCAR_PI / w
+	                                             : QCAR_TWO_PI * input->frequency_hz;
+	if (kind == QCAR_INPUT_STEP || kind == QCAR_INPUT_PULSE)
+		st = qcar_discrete_init(&p.disc, model, dt_s, QCAR_HOLD_ZERO);
+	else if (kind == QCAR_INPUT_SAMPLES)
+		st = qcar_discrete_init(&p.disc, model, dt_s, QCAR_HOLD_FIRST);
+	else
+		st = qcar_discrete_init_sine(&p.disc, model, dt_s, omega);
 	if (st != QCAR_OK)
 		return st;
 
-	const double a = input->amplitude_m, t0 = input->start_s, w = input->width_s;
 	p.input_ends = 1;
 	switch (kind) {
 	case QCAR_INPUT_STEP:
@@ -198,12 +234,16 @@ qcar_status qcar_sim_plan_init(qcar_sim_plan *plan, const qcar_model *model,
 		p.break_time_s[0] = t0;
 		p.break_time_s[1] = t0 + w;
 		p.input_end_s = t0 + w;
+		st = add_sine_edge(&p, t0, a, omega);
+		if (st == QCAR_OK)
+			st = add_sine_edge(&p, t0 + w, a, omega);
 		break;
 	case QCAR_INPUT_SINE:
 		p.n_breaks = 1;
 		p.break_time_s[0] = t0;
 		p.input_ends = 0;
 		p.input_end_s = duration_s;
+		st = add_sine_edge(&p, t0, a, omega);
 		break;
 	case QCAR_INPUT_SAMPLES: {
 		const double *s = input->samples;
@@ -355,22 +395,20 @@ static qcar_status drive(const qcar_sim_plan *p, double *q_out, double *y_out,
 	size_t k0 = 0;
 	while (k0 < total) {
 		size_t count = total - k0 < QCAR_SIM_BLOCK ? total - k0 : QCAR_SIM_BLOCK;
-		/* End a block at the step that holds an off-grid jump, so the
+		/* End a block at the step that holds an off-grid edge, so the
 		 * part-step correction can be added before the next row. */
-		for (int j = 0; j < p->n_jumps; j++) {
-			if (p->jump_on_grid[j])
-				continue;
-			size_t e = p->jump_index[j] - 1;
+		for (int j = 0; j < p->n_fixes; j++) {
+			size_t e = p->fix_index[j] - 1;
 			if (e >= k0 && e < k0 + count)
 				count = e - k0 + 1;
 		}
 		fill_input(p, k0, count, qbuf);
 		double *y = y_out ? y_out + k0 * S : ybuf;
 		advance(&p->disc, x, qbuf, count, y);
-		for (int j = 0; j < p->n_jumps; j++)
-			if (!p->jump_on_grid[j] && p->jump_index[j] == k0 + count)
+		for (int j = 0; j < p->n_fixes; j++)
+			if (p->fix_index[j] == k0 + count)
 				for (int i = 0; i < QCAR_NSTATE; i++)
-					x[i] += p->jump_gamma[j][i] * p->jump_size[j];
+					x[i] += p->fix_state[j][i];
 		if (q_out)
 			memcpy(q_out + k0, qbuf, count * sizeof *qbuf);
 		if (sink) {

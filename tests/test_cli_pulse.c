@@ -95,7 +95,7 @@ Test(cli_pulse, table_reports_summary_and_both_cross_checks)
 	r = RUN("--input", "bump", "--width", "0.5", "--no-check");
 	cr_assert_eq(r.status, 0, "%s", r.err);
 	cr_expect(strstr(r.out, "half-sine bump"));
-	cr_expect(strstr(r.out, "first-order-hold"));
+	cr_expect(strstr(r.out, "sinusoidal-hold"));
 	cr_expect(strstr(r.out, "skipped"));
 	tu_free(&r);
 	r = RUN("--input", "sine", "--frequency", "1.5", "--duration", "2");
@@ -108,40 +108,60 @@ Test(cli_pulse, table_reports_summary_and_both_cross_checks)
 	tu_free(&r);
 }
 
-Test(cli_pulse, input_file_round_trip_is_bit_exact)
+/* All numbers of a CSV body (after the header) into v; returns the count. */
+static size_t csv_numbers(const char *text, double *v, size_t max)
 {
-	/* The bump's own samples, fed back as a profile, give the same run:
-	 * both are FOH on the same numbers (%.17g round-trips). */
-	run_result a = RUN("--input", "bump", "--width", "0.7", "--format", "csv");
-	cr_assert_eq(a.status, 0, "%s", a.err);
+	size_t n = 0;
+	for (const char *p = strchr(text, '\n') + 1; *p && n < max; p = strchr(p, '\n') + 1)
+		n += (size_t)parse_row(p, v + n, 12);
+	return n;
+}
+
+Test(cli_pulse, input_file_profile_matches_the_same_road_as_a_step)
+{
+	/* A profile that stays at 0.3 m from t = 0 is, read as linear between
+	 * samples, the step of 0.3 m at t = 0: two exact runs by different
+	 * holds (first-order and zero-order), equal to rounding. */
 	char path[] = "/tmp/qcar-test-profile-XXXXXX";
 	int fd = mkstemp(path);
 	FILE *f = fdopen(fd, "w");
-	fputs("t,q\n", f);
-	for (const char *p = strchr(a.out, '\n') + 1; *p; p = strchr(p, '\n') + 1) {
-		const char *c2 = strchr(strchr(p, ',') + 1, ',');
-		fprintf(f, "%.*s\n", (int)(c2 - p), p);
-	}
+	fputs("t,q\n# a level road 0.3 m up\n", f);
+	for (int k = 0; k <= 3000; k++)
+		fprintf(f, "%.17g,0.3\n", k * 0.001);
 	fclose(f);
-	run_result b = tu_run((const char *const[]){ "qcar", "pulse", "--input-file", path,
+	run_result a = tu_run((const char *const[]){ "qcar", "pulse", "--input-file", path,
 	                                             "--format", "csv", NULL });
+	run_result b = RUN("--input", "step", "--start", "0", "--amplitude", "0.3", "--duration",
+	                   "3", "--format", "csv");
+	cr_assert_eq(a.status, 0, "%s", a.err);
 	cr_assert_eq(b.status, 0, "%s", b.err);
-	cr_expect_eq(a.out_len, b.out_len);
-	cr_expect(strcmp(a.out, b.out) == 0);
+	cr_expect_eq(tu_lines(a.out), 3002);
+	static double va[3001 * 8], vb[3001 * 8];
+	size_t na = csv_numbers(a.out, va, 3001 * 8), nb = csv_numbers(b.out, vb, 3001 * 8);
+	cr_assert_eq(na, nb);
+	cr_assert_eq(na, 3001 * 8);
+	double peak[8] = { 0 }, diff[8] = { 0 };
+	for (size_t i = 0; i < na; i++) {
+		peak[i % 8] = fmax(peak[i % 8], fabs(vb[i]));
+		diff[i % 8] = fmax(diff[i % 8], fabs(va[i] - vb[i]));
+	}
+	/* Bound: steps * eps of each column's peak (stable recursions). */
+	for (int c = 1; c < 8; c++)
+		cr_expect(diff[c] <= 3000 * DBL_EPSILON * peak[c], "column %d: %g", c, diff[c]);
+	tu_free(&a);
 	tu_free(&b);
 	/* --duration may shorten the profile's span, not lengthen it. */
-	b = tu_run((const char *const[]){ "qcar", "pulse", "--input-file", path, "--duration", "2",
-	                                  "--format", "csv", NULL });
-	cr_expect_eq(b.status, 0);
-	cr_expect_eq(tu_lines(b.out), 2002);
-	tu_free(&b);
-	b = tu_run((const char *const[]){ "qcar", "pulse", "--input-file", path, "--duration", "6",
+	run_result c = tu_run((const char *const[]){ "qcar", "pulse", "--input-file", path,
+	                                             "--duration", "2", "--format", "csv", NULL });
+	cr_expect_eq(c.status, 0);
+	cr_expect_eq(tu_lines(c.out), 2002);
+	tu_free(&c);
+	c = tu_run((const char *const[]){ "qcar", "pulse", "--input-file", path, "--duration", "6",
 	                                  NULL });
-	cr_expect_eq(b.status, 2);
-	cr_expect(strstr(b.err, "--duration"));
-	tu_free(&b);
+	cr_expect_eq(c.status, 2);
+	cr_expect(strstr(c.err, "--duration"));
+	tu_free(&c);
 	unlink(path);
-	tu_free(&a);
 }
 
 Test(cli_pulse, output_file_and_plot)
@@ -216,8 +236,9 @@ Test(cli_pulse, bad_input_names_the_option)
 	BAD("--input", "--input", "ramp");
 	BAD("--input", "--input", "samples");
 	BAD("--frequency", "--frequency", "2");      /* not a sine */
-	BAD("--frequency", "--input", "sine", "--frequency", "600");   /* > Nyquist */
+	BAD("--frequency", "--input", "sine", "--frequency", "500");   /* = Nyquist */
 	BAD("--width", "--input", "step", "--width", "1");
+	BAD("--width", "--input", "bump", "--width", "0.0015");   /* < 2 dt */
 	BAD("--extra", "--extra", "travel,wheel");
 	BAD("--extra", "--extra", "speed");
 	BAD("--plot", "--plot", "fig.jpg");

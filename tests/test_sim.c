@@ -4,6 +4,7 @@
  * every input check. */
 #include <criterion/criterion.h>
 
+#include <complex.h>
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -177,25 +178,97 @@ Test(sim, exact_matches_dormand_prince_within_its_tolerance)
 	}
 }
 
-Test(sim, first_order_hold_is_second_order_for_a_bump)
+Test(sim, sine_hold_matches_its_closed_form)
 {
-	/* FOH on samples of a smooth input: error ~ dt^2; halving dt divides
-	 * the difference from the integrator by about 4 (between 3 and 5). */
-	qcar_input in = qcar_input_paper();
-	in.kind = QCAR_INPUT_BUMP;
-	in.width_s = 0.5;
-	double diff[2];
-	const double dts[2] = { 0.002, 0.001 };
-	for (int i = 0; i < 2; i++) {
-		qcar_sim_plan p;
-		cr_assert_eq(qcar_sim_plan_init(&p, &model, &in, dts[i], 3.0, NULL), QCAR_OK);
-		cr_expect_eq(p.disc.hold, QCAR_HOLD_FIRST);
-		qcar_sim_check c;
-		cr_assert_eq(qcar_sim_check_dopri(&p, 1e-12, 1e-14, &c), QCAR_OK);
-		diff[i] = c.max_disp_diff;
+	/* The response over one step to e^{j w s}:
+	 *   Pc + j Ps = (j w I - A)^-1 (e^{j w dt} I - phi) B,
+	 * and the hold's coefficients follow from Pc and Ps. */
+	const double cases[][2] = { { 0.001, 2 * QCAR_PI * 1.0 }, { 0.01, 2 * QCAR_PI * 13.0 },
+	                            { 0.002, QCAR_PI / 0.5 } };
+	for (int c = 0; c < 3; c++) {
+		double dt = cases[c][0], w = cases[c][1];
+		qcar_discrete d;
+		cr_assert_eq(qcar_discrete_init_sine(&d, &model, dt, w), QCAR_OK);
+		cr_expect_eq(d.hold, QCAR_HOLD_SINE);
+		cr_expect_eq(d.omega_rad_s, w);
+		double complex m[16], rhs[4];
+		int ipiv[4];
+		for (int i = 0; i < 4; i++) {
+			double complex pb = 0;
+			for (int j = 0; j < 4; j++) {
+				m[i + 4 * j] = (i == j ? CMPLX(0, w) : 0) - model.a[i][j];
+				pb += d.phi[i][j] * model.b[j];
+			}
+			rhs[i] = cexp(CMPLX(0, w * dt)) * model.b[i] - pb;
+		}
+		cr_assert_eq(qcar_lapack_zgesv(4, 1, m, ipiv, rhs), QCAR_OK);
+		const double sw = sin(w * dt), cw = cos(w * dt);
+		double scale = 0, dg0 = 0, dg1 = 0;
+		for (int i = 0; i < 4; i++) {
+			double pc = creal(rhs[i]), ps = cimag(rhs[i]);
+			scale = fmax(scale, fmax(fabs(pc), fabs(ps)) / sw);
+			dg1 = fmax(dg1, fabs(d.gamma1[i] - ps / sw));
+			dg0 = fmax(dg0, fabs(d.gamma0[i] - (pc - ps * cw / sw)));
+		}
+		/* (j w I - A) is as well conditioned as A; bound 1e6 eps. */
+		cr_expect(dg0 <= 1e6 * EPS * scale && dg1 <= 1e6 * EPS * scale, "case %d: %g %g eps",
+		          c, dg0 / scale / EPS, dg1 / scale / EPS);
 	}
-	cr_expect(diff[0] / diff[1] > 3.0 && diff[0] / diff[1] < 5.0, "%g / %g", diff[0], diff[1]);
-	cr_expect(diff[1] <= 1e-5 * in.amplitude_m, "%g", diff[1]);
+	qcar_discrete d;
+	cr_expect_eq(qcar_discrete_init_sine(&d, &model, 0.001, 0.0), QCAR_EINVAL);
+	cr_expect_eq(qcar_discrete_init_sine(&d, &model, 0.001, QCAR_PI / 0.001), QCAR_EINVAL);
+	cr_expect_eq(qcar_discrete_init_sine(&d, &model, 0.001, NAN), QCAR_EINVAL);
+	cr_expect_eq(qcar_discrete_init_sine(NULL, &model, 0.001, 1.0), QCAR_EINVAL);
+	cr_expect_eq(qcar_discrete_init(&d, &model, 0.001, QCAR_HOLD_SINE), QCAR_EINVAL);
+}
+
+Test(sim, bump_and_sine_are_exact)
+{
+	/* Against the integrator at tight tolerance: the difference is the
+	 * integrator's (a first-order hold would leave ~4e-6 m here). */
+	const struct { qcar_input_kind kind; double start, width, f; } cases[] = {
+		{ QCAR_INPUT_BUMP, 1.0, 0.5, 0 },
+		{ QCAR_INPUT_BUMP, 1.0004, 0.5003, 0 },   /* both edges off the grid */
+		{ QCAR_INPUT_SINE, 0.5, 0, 3.0 },
+		{ QCAR_INPUT_SINE, 0.5007, 0, 3.0 },
+	};
+	for (int c = 0; c < 4; c++) {
+		qcar_input in = qcar_input_paper();
+		in.kind = cases[c].kind;
+		in.start_s = cases[c].start;
+		in.width_s = cases[c].width;
+		in.frequency_hz = cases[c].f;
+		qcar_sim_plan p;
+		cr_assert_eq(qcar_sim_plan_init(&p, &model, &in, 0.001, 3.0, NULL), QCAR_OK);
+		cr_expect_eq(p.disc.hold, QCAR_HOLD_SINE);
+		qcar_sim_check chk;
+		const double rtol = 1e-12;
+		cr_assert_eq(qcar_sim_check_dopri(&p, rtol, 1e-14, &chk), QCAR_OK);
+		cr_expect(chk.max_disp_diff <= 1000 * rtol * in.amplitude_m, "case %d: %g m", c,
+		          chk.max_disp_diff);
+	}
+}
+
+Test(sim, sine_runs_at_two_steps_agree_to_rounding)
+{
+	/* Both runs are exact, so they agree at the common instants. */
+	qcar_input in = qcar_input_paper();
+	in.kind = QCAR_INPUT_SINE;
+	in.frequency_hz = 7.0;
+	in.start_s = 0.25;
+	double *q1, *y1, *q2, *y2;
+	size_t n = run(&in, 0.002, 4.0, &q1, &y1);
+	run(&in, 0.001, 4.0, &q2, &y2);
+	for (int s = 0; s < S; s++) {
+		double d = 0.0, peak = 0.0;
+		for (size_t k = 0; k < n; k++) {
+			d = fmax(d, fabs(y1[AT(k, s)] - y2[AT(2 * k, s)]));
+			peak = fmax(peak, fabs(y2[AT(2 * k, s)]));
+		}
+		cr_expect(d <= 2.0 * (double)n * EPS * peak, "%s: %g eps",
+		          qcar_signal_name((qcar_signal)s), d / peak / EPS);
+	}
+	free(q1); free(y1); free(q2); free(y2);
 }
 
 Test(sim, first_order_hold_is_exact_for_piecewise_linear_samples)
@@ -439,8 +512,10 @@ Test(sim, every_input_check)
 	expect_bad(in, 0.001, 5.0, QCAR_EINVAL, "width");
 	in = ok; in.kind = QCAR_INPUT_SINE; in.frequency_hz = 0.0;
 	expect_bad(in, 0.001, 5.0, QCAR_EINVAL, "frequency");
-	in.frequency_hz = 501.0;
+	in.frequency_hz = 500.0;                   /* the Nyquist frequency itself */
 	expect_bad(in, 0.001, 5.0, QCAR_ERANGE, "frequency");
+	in = ok; in.kind = QCAR_INPUT_BUMP; in.width_s = 0.0019;   /* < 2 dt */
+	expect_bad(in, 0.001, 5.0, QCAR_ERANGE, "width");
 	in = ok; in.kind = (qcar_input_kind)42;
 	expect_bad(in, 0.001, 5.0, QCAR_EINVAL, "kind");
 	double s[3] = { 0, 1, NAN };

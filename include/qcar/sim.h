@@ -66,8 +66,9 @@ QCAR_API double qcar_input_value(const qcar_input *input, double t, double dt_s)
  *   pulse or bump: width not finite or <= 0: QCAR_EINVAL ("width"),
  *     start + width > duration (the input must end inside the window):
  *     QCAR_ERANGE ("width");
- *   sine: frequency <= 0 QCAR_EINVAL, or above the Nyquist 1 / (2 dt):
- *     QCAR_ERANGE ("frequency");
+ *   bump: width < 2 dt: QCAR_ERANGE ("width");
+ *   sine: frequency <= 0 QCAR_EINVAL, or at or above the Nyquist
+ *     frequency 1 / (2 dt): QCAR_ERANGE ("frequency");
  *   samples: NULL or fewer than steps + 1, or one not finite: QCAR_EINVAL. */
 QCAR_API qcar_status qcar_input_validate(const qcar_input *input, double dt_s,
                                          double duration_s, const char **field);
@@ -76,7 +77,9 @@ QCAR_API qcar_status qcar_input_validate(const qcar_input *input, double dt_s,
 
 typedef enum qcar_hold {
 	QCAR_HOLD_ZERO = 0,   /* q constant over each step (exact for steps, pulses) */
-	QCAR_HOLD_FIRST       /* q linear over each step (exact for piecewise-linear q) */
+	QCAR_HOLD_FIRST,      /* q linear over each step (exact for piecewise-linear q) */
+	QCAR_HOLD_SINE        /* q a sinusoid of angular frequency w over each step
+	                       * (exact for sine and half-sine bump inputs) */
 } qcar_hold;
 
 /* x_{k+1} = phi x_k + gamma0 q_k + gamma1 q_{k+1}, y_k = C x_k + D q_k:
@@ -85,11 +88,17 @@ typedef enum qcar_hold {
  *   ZOH: expm([[A, B], [0, 0]] dt) = [[phi, G0], [0, 1]], gamma0 = G0;
  *   FOH: expm([[A, B, 0], [0, 0, 1/dt], [0, 0, 0]] dt)
  *        = [[phi, G0, G1], [0, 1, 1], [0, 0, 1]],
- *        gamma0 = G0 - G1, gamma1 = G1.
+ *        gamma0 = G0 - G1, gamma1 = G1;
+ *   sinusoidal, q(t_k + s) = a sin(theta_k + w s):
+ *        expm([[A, B, 0], [0, 0, w], [0, -w, 0]] dt) = [[phi, Pc, Ps], ...],
+ *        Pc, Ps the responses to cos(w s) and sin(w s) over the step, and
+ *        a cos(theta_k) recovered from q_k and q_{k+1}:
+ *        gamma0 = Pc - Ps cos(w dt) / sin(w dt), gamma1 = Ps / sin(w dt).
  * c and d are the model's output rows. */
 typedef struct qcar_discrete {
 	double dt_s;
 	qcar_hold hold;
+	double omega_rad_s;                     /* w of QCAR_HOLD_SINE, else 0 */
 	double phi[QCAR_NSTATE][QCAR_NSTATE];   /* e^{A dt}, row-major */
 	double gamma0[QCAR_NSTATE];             /* multiplies q_k, m -> state units */
 	double gamma1[QCAR_NSTATE];             /* multiplies q_{k+1}; 0 for ZOH */
@@ -98,21 +107,29 @@ typedef struct qcar_discrete {
 	qcar_expm_info expm;                    /* how the exponential went */
 } qcar_discrete;
 
-/* Discretises model for step dt_s (finite, > 0) and hold.  Does not
- * allocate.  QCAR_EINVAL for bad arguments, or the status of the
+/* Discretises model for step dt_s (finite, > 0) and hold ZERO or FIRST.
+ * Does not allocate.  QCAR_EINVAL for bad arguments (also for
+ * QCAR_HOLD_SINE: use qcar_discrete_init_sine), or the status of the
  * exponential (QCAR_ENONFINITE, QCAR_ELAPACK). */
 QCAR_API qcar_status qcar_discrete_init(qcar_discrete *dm, const qcar_model *model,
                                         double dt_s, qcar_hold hold);
+
+/* The sinusoidal hold for angular frequency omega_rad_s, finite, with
+ * 0 < omega dt < pi (more than two samples per period; the coefficients
+ * grow like 1 / sin(omega dt) towards the Nyquist limit).  Errors as
+ * qcar_discrete_init; QCAR_EINVAL for omega out of range. */
+QCAR_API qcar_status qcar_discrete_init_sine(qcar_discrete *dm, const qcar_model *model,
+                                             double dt_s, double omega_rad_s);
 
 /* ---- Simulation ------------------------------------------------------- */
 
 /* Everything a run needs, prepared once and reused: built by
  * qcar_sim_plan_init, read-only afterwards, no heap memory (nothing to
- * free), shareable between threads.  Step and pulse use ZOH; an edge that
- * falls between grid points (farther than 1e-9 dt from one) is integrated
- * exactly by one extra exponential for the part-step after it.  Bump, sine
- * and samples use FOH on the samples q(t_k): exact for samples (which mean
- * a piecewise-linear q), second order in dt for bump and sine. */
+ * free), shareable between threads.  Every input is simulated exactly (to
+ * rounding): step and pulse by ZOH, bump and sine by the sinusoidal hold,
+ * samples by FOH (they mean a piecewise-linear q).  An edge that falls
+ * between grid points (farther than 1e-9 dt from one) is integrated
+ * exactly by one extra exponential for the part-step after it. */
 typedef struct qcar_sim_plan {
 	qcar_model model;
 	qcar_input input;
@@ -129,11 +146,15 @@ typedef struct qcar_sim_plan {
 	double jump_size[2];
 	size_t jump_index[2];
 	int jump_on_grid[2];
-	double jump_gamma[2][QCAR_NSTATE];
 	/* Times where q or its slope breaks (bump and sine), for the
 	 * integrator; step and pulse use the jumps. */
 	int n_breaks;
 	double break_time_s[2];
+	/* Off-grid edges: after the step into sample fix_index, x gains
+	 * fix_state (the exact part-step minus what the hold assumed). */
+	int n_fixes;
+	size_t fix_index[2];
+	double fix_state[2][QCAR_NSTATE];
 	double input_end_s;         /* as in qcar_sim_summary */
 	int input_ends;
 	double final_q;

@@ -22,7 +22,7 @@ enum {
 };
 
 static const cli_option pulse_options[] = {
-	{ "input", "step|pulse|bump|sine", "road input shape, default pulse", OPT_INPUT },
+	{ "input", "KIND", "road input: step, pulse, bump or sine; default pulse", OPT_INPUT },
 	{ "amplitude", "M", "height of step or pulse, peak of bump or sine, default 0.8",
 	  OPT_AMPLITUDE },
 	{ "width", "S", "pulse width or bump length, default 1", OPT_WIDTH },
@@ -43,9 +43,10 @@ static const cli_command pulse_command = {
 	"Simulates equation (1) for a road input q(t), by default the paper's pulse of\n"
 	"0.8 m from t = 1 s to 2 s over 5 s.  The run is exact to rounding: each time\n"
 	"step applies the matrix exponential of the model (zero-order hold for step and\n"
-	"pulse, first-order hold for bump, sine and profiles).  Samples at t = 0, dt,\n"
-	"2 dt, ... up to and including duration; at most 10^9 steps.  CSV columns: t, q,\n"
-	"wheel, body, wheel_vel, body_vel, wheel_acc, body_acc (m, m/s, m/s^2), then\n"
+	"pulse, a sinusoidal hold for bump and sine, first-order hold for profiles,\n"
+	"which are read as linear between samples).  Samples at t = 0, dt, 2 dt, ...\n"
+	"up to and including duration; at most 10^9 steps.  CSV columns: t, q, wheel,\n"
+	"body, wheel_vel, body_vel, wheel_acc, body_acc (m, m/s, m/s^2), then the\n"
 	"--extra ones.  The table gives the summary (peaks, overshoot, settling into a\n"
 	"band of 2 % of the amplitude, extrema after the input ends, velocity levels)\n"
 	"and the largest differences from the analytic modal solution and from an\n"
@@ -268,6 +269,9 @@ static int plan_error(const pulse_args *a, qcar_status st, const char *field)
 		return cli_error(CLI_USAGE, "--start",
 		                 "the input must start inside the window [0, %g) s, got '%s'",
 		                 a->duration, a->text[OPT_START] ? a->text[OPT_START] : "1");
+	if (strcmp(field, "width") == 0 && in->width_s < 2.0 * a->dt)
+		return cli_error(CLI_USAGE, "--width", "a bump needs at least 2 dt = %g s, got '%s'",
+		                 2.0 * a->dt, a->text[OPT_WIDTH]);
 	if (strcmp(field, "width") == 0)
 		return cli_error(CLI_USAGE, "--width",
 		                 "the %s from %g s to %g s ends after the duration %g s",
@@ -275,7 +279,7 @@ static int plan_error(const pulse_args *a, qcar_status st, const char *field)
 		                 in->start_s + in->width_s, a->duration);
 	if (strcmp(field, "frequency") == 0)
 		return cli_error(CLI_USAGE, "--frequency",
-		                 "above the Nyquist frequency 1/(2 dt) = %g Hz, got '%s'",
+		                 "must be below the Nyquist frequency 1/(2 dt) = %g Hz, got '%s'",
 		                 0.5 / a->dt, a->text[OPT_FREQUENCY]);
 	if (strcmp(field, "samples") == 0)
 		return cli_error(CLI_USAGE, a->input_file ? a->input_file : "--input-file",
@@ -430,7 +434,9 @@ static void write_table(FILE *f, const qcar_vehicle *v, const qcar_sim_plan *p,
 	fprintf(f, "\nrun: 0 to %.10g s at dt %.10g s, %zu samples; exact %s discretisation "
 	           "(Pade degree %d, %d squarings)\n",
 	        (double)p->steps * p->dt_s, p->dt_s, qcar_sim_plan_samples(p),
-	        p->disc.hold == QCAR_HOLD_ZERO ? "zero-order-hold" : "first-order-hold",
+	        p->disc.hold == QCAR_HOLD_ZERO    ? "zero-order-hold"
+	        : p->disc.hold == QCAR_HOLD_FIRST ? "first-order-hold"
+	                                          : "sinusoidal-hold",
 	        p->disc.expm.degree, p->disc.expm.squarings);
 	fprintf(f, "vehicle: m1 %g kg, m2 %g kg, K %g N/m, C %g N s/m, Kt %g N/m\n\n",
 	        v->wheel_mass_kg, v->body_mass_kg, v->spring_n_m, v->damping_ns_m, v->tire_n_m);

@@ -110,7 +110,7 @@ int main(void)
 	struct { const char *name; qcar_input_kind kind; double dt, dur; int reps; } cases[] = {
 		{ "paper pulse, 5001 samples", QCAR_INPUT_PULSE, 0.001, 5.0, 200 },
 		{ "pulse, 10^6 samples", QCAR_INPUT_PULSE, 0.0001, 100.0, 2 },
-		{ "sine (FOH, sin per sample), 10^6", QCAR_INPUT_SINE, 0.0001, 100.0, 2 },
+		{ "sine (sin per sample), 10^6", QCAR_INPUT_SINE, 0.0001, 100.0, 2 },
 	};
 	for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
 		qcar_input in = paper;

@@ -446,11 +446,12 @@ void qcar_sim_check_add(qcar_sim_check *c, size_t k, const double *exact, const 
 {
 	for (int s = 0; s < QCAR_SIG_COUNT; s++) {
 		double d = fabs(other[s] - exact[s]);
-		if (!(d <= c->max_diff[s]))
-			c->max_diff[s] = d;   /* NaN sticks */
+		if (!(d <= c->max_diff[s]) && !isnan(c->max_diff[s])) {
+			c->max_diff[s] = d;   /* a NaN, once in, stays */
+			c->max_diff_step[s] = k;
+		}
 		if (fabs(exact[s]) > c->max_abs[s])
 			c->max_abs[s] = fabs(exact[s]);
-		(void)k;
 	}
 }
 
@@ -460,11 +461,12 @@ void qcar_sim_check_end(qcar_sim_check *c)
 	c->worst_signal = 0;
 	for (int s = 0; s < QCAR_SIG_COUNT; s++) {
 		double r = c->max_abs[s] > 0.0 ? c->max_diff[s] / c->max_abs[s] : c->max_diff[s];
-		if (!(r <= c->max_rel_diff)) {
+		if (!(r <= c->max_rel_diff) && !isnan(c->max_rel_diff)) {
 			c->max_rel_diff = r;
 			c->worst_signal = s;
 		}
 	}
+	c->worst_step = c->max_diff_step[c->worst_signal];
 	c->max_disp_diff = fmax(c->max_diff[QCAR_SIG_WHEEL], c->max_diff[QCAR_SIG_BODY]);
 }
 

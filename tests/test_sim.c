@@ -135,6 +135,9 @@ static void expect_modal(const qcar_input *in, double dt, double dur)
 	          qcar_input_kind_name(in->kind), dt, c.max_rel_diff, bound,
 	          qcar_signal_name((qcar_signal)c.worst_signal));
 	cr_expect_eq(c.steps, 0);
+	cr_expect(c.worst_step <= p.steps);
+	cr_expect_eq(c.worst_step, c.max_diff_step[c.worst_signal]);
+	cr_expect_gt(c.max_abs[QCAR_SIG_BODY], 0.0);
 }
 
 Test(sim, exact_matches_the_modal_solution_to_rounding)

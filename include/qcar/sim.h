@@ -1,5 +1,5 @@
 /* qcar/sim.h - time response of the quarter-car to a road input q(t):
- * exact discretisation (zero- and first-order hold), simulation into arrays
+ * exact discretisation (zero-order, first-order, sinusoidal hold), simulation into arrays
  * or streamed in blocks, two independent cross-checks (the modal analytic
  * solution and a Dormand-Prince integrator), and the summary the paper
  * discusses (peaks, overshoot, settling, extrema, velocities).
@@ -18,7 +18,7 @@
 typedef enum qcar_input_kind {
 	QCAR_INPUT_STEP = 0,  /* q = a for t >= start, else 0 */
 	QCAR_INPUT_PULSE,     /* q = a for start <= t < start + width, else 0 */
-	QCAR_INPUT_BUMP,      /* q = a sin(pi (t - start) / width) on [start, start + width] */
+	QCAR_INPUT_BUMP,      /* q = a sin(pi (t - start) / width) on [start, start + width) */
 	QCAR_INPUT_SINE,      /* q = a sin(2 pi f (t - start)) for t >= start, else 0 */
 	QCAR_INPUT_SAMPLES    /* q given at t = k dt, linear in between */
 } qcar_input_kind;
@@ -37,7 +37,7 @@ typedef struct qcar_input {
 	double width_s;         /* pulse width, bump length (pulse and bump) */
 	double frequency_hz;    /* f (sine) */
 	const double *samples;  /* samples: q_k, m, at t = k dt; not owned, must outlive */
-	size_t n_samples;       /* the plan; at least steps + 1 of them */
+	size_t n_samples;       /* how many; at least steps + 1 */
 } qcar_input;
 
 /* The paper's input: a pulse of 0.8 m from t = 1 s to 2 s. */
@@ -61,7 +61,7 @@ QCAR_API double qcar_input_value(const qcar_input *input, double t, double dt_s)
  * "duration", "amplitude", "start", "width", "frequency", "samples", "kind":
  *   dt, duration not finite or <= 0, or dt > duration: QCAR_EINVAL;
  *   duration / dt + 1 > QCAR_SIM_MAX_STEPS: QCAR_ERANGE ("duration");
- *   amplitude or frequency not finite: QCAR_EINVAL;
+ *   amplitude not finite: QCAR_EINVAL;
  *   start not finite, < 0, or >= duration: QCAR_EINVAL ("start");
  *   pulse or bump: width not finite or <= 0: QCAR_EINVAL ("width"),
  *     start + width > duration (the input must end inside the window):
@@ -138,9 +138,7 @@ typedef struct qcar_sim_plan {
 	qcar_discrete disc;
 	/* Step and pulse: the jumps of q (1 or 2), at jump_time_s (snapped to
 	 * the grid point within 1e-9 dt when there is one), by jump_size m;
-	 * jump_index is the first k with t_k >= jump_time_s.  When off the grid,
-	 * the jump lies inside step (t_k, t_{k+1}) with k = jump_index - 1 and
-	 * jump_gamma is G0 of the part-step after it. */
+	 * jump_index is the first k with t_k >= jump_time_s. */
 	int n_jumps;
 	double jump_time_s[2];
 	double jump_size[2];
@@ -198,11 +196,12 @@ QCAR_API qcar_status qcar_sim_plan_stream(const qcar_sim_plan *plan, qcar_sim_si
 /* How a second method compares with the exact run, over all samples. */
 typedef struct qcar_sim_check {
 	double max_diff[QCAR_SIG_COUNT];   /* max_k |y_other - y_exact|, signal units */
+	size_t max_diff_step[QCAR_SIG_COUNT];   /* the (first) k where it occurs */
 	double max_abs[QCAR_SIG_COUNT];    /* max_k |y_exact|, for scale */
 	double max_rel_diff;               /* max over signals of max_diff / max_abs */
 	double max_disp_diff;              /* largest max_diff of wheel and body, m */
 	int worst_signal;                  /* where max_rel_diff was found */
-	size_t worst_step;
+	size_t worst_step;                 /* max_diff_step of worst_signal */
 	long steps, rejected, evaluations; /* Dormand-Prince counters, 0 for modal */
 } qcar_sim_check;
 
@@ -217,8 +216,8 @@ QCAR_API qcar_status qcar_sim_check_modal(const qcar_sim_plan *plan, qcar_sim_ch
 
 /* The same instants from Dormand-Prince 5(4) on x' = A x + B q(t) with the
  * continuous q(t) of the input, tolerances rtol and atol (as in
- * qcar_dopri_init), stopping at every sample and at every input edge so
- * that no step straddles a discontinuity.  Statuses of qcar_dopri_init and
+ * qcar_dopri_init), stopping at every sample and at every input edge or
+ * kink so that no step straddles a discontinuity.  Statuses of qcar_dopri_init and
  * qcar_dopri_advance. */
 QCAR_API qcar_status qcar_sim_check_dopri(const qcar_sim_plan *plan, double rtol,
                                           double atol, qcar_sim_check *out);
@@ -233,8 +232,8 @@ QCAR_API qcar_status qcar_sim_check_dopri(const qcar_sim_plan *plan, double rtol
 #define QCAR_SUMMARY_EXTREMA 32
 
 /* Figures of one signal over the samples k = 0 .. N.  "After the end"
- * means t_k >= input_end_s (to 1e-9 dt); the final value is the signal's static value
- * for q = final_q (wheel = body = final_q, the rest 0). */
+ * means t_k >= input_end_s (to 1e-9 dt); the final value is the signal's
+ * static value for q = final_q (wheel = body = final_q, the rest 0). */
 typedef struct qcar_signal_summary {
 	double peak;              /* the sample of largest |y|, signed (first if tied) */
 	double peak_time_s;
@@ -250,7 +249,7 @@ typedef struct qcar_signal_summary {
 	int settled;              /* inside the band at the last sample */
 	/* Time from which |y - final| <= band at every later sample, taken as the
 	 * first sample after the last one outside the band (input_end_s if none
-	 * after the end is outside); duration when not settled. */
+	 * after the end is outside); the last sample's time when not settled. */
 	double settle_time_s;
 	/* Strict local extrema of the samples after the end (a plateau of equal
 	 * samples counts once, at its first sample), and of those the ones

@@ -11,6 +11,7 @@ typedef struct modal_ctx {
 	double complex lambda[QCAR_NSTATE];
 	double complex cv[QCAR_NSTATE][QCAR_NSTATE];   /* c_i v_i: [mode][state] */
 	qcar_sim_check *check;
+	double *y_out;     /* NULL, or where the modal outputs go */
 } modal_ctx;
 
 /* The state at tau >= 0 after a unit step at tau = 0, from rest:
@@ -56,14 +57,14 @@ static qcar_status modal_sink(void *vctx, size_t k0, size_t count, const double 
 			other[s] = v;
 		}
 		qcar_sim_check_add(c->check, k, y + i * QCAR_SIG_COUNT, other);
+		if (c->y_out)
+			memcpy(c->y_out + k * QCAR_SIG_COUNT, other, sizeof other);
 	}
 	return QCAR_OK;
 }
 
-qcar_status qcar_sim_check_modal(const qcar_sim_plan *plan, qcar_sim_check *out)
+static qcar_status modal(const qcar_sim_plan *plan, double *y_out, qcar_sim_check *out)
 {
-	if (!plan || !out)
-		return QCAR_EINVAL;
 	if (plan->input.kind != QCAR_INPUT_STEP && plan->input.kind != QCAR_INPUT_PULSE)
 		return QCAR_EINVAL;
 	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
@@ -95,9 +96,25 @@ qcar_status qcar_sim_check_modal(const qcar_sim_plan *plan, qcar_sim_check *out)
 	qcar_sim_check chk;
 	qcar_sim_check_begin(&chk);
 	c.check = &chk;
+	c.y_out = y_out;
 	if ((st = qcar_sim_plan_stream(plan, modal_sink, &c)) != QCAR_OK)
 		return st;
 	qcar_sim_check_end(&chk);
-	*out = chk;
+	if (out)
+		*out = chk;
 	return QCAR_OK;
+}
+
+qcar_status qcar_sim_check_modal(const qcar_sim_plan *plan, qcar_sim_check *out)
+{
+	if (!plan || !out)
+		return QCAR_EINVAL;
+	return modal(plan, NULL, out);
+}
+
+qcar_status qcar_sim_modal_run(const qcar_sim_plan *plan, double *y, qcar_sim_check *check)
+{
+	if (!plan || !y)
+		return QCAR_EINVAL;
+	return modal(plan, y, check);
 }

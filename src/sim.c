@@ -479,7 +479,7 @@ typedef struct dp_ctx {
 	qcar_dopri dp;
 	double t, x[QCAR_NSTATE];
 	qcar_sim_check *check;
-	qcar_status st;
+	double *y_out;
 } dp_ctx;
 
 static qcar_status dp_rhs(void *vctx, double t, const double *x, double *dx)
@@ -550,15 +550,15 @@ static qcar_status dp_sink(void *vctx, size_t k0, size_t count, const double *q,
 			other[s] = v;
 		}
 		qcar_sim_check_add(c->check, k, y + i * QCAR_SIG_COUNT, other);
+		if (c->y_out)
+			memcpy(c->y_out + k * QCAR_SIG_COUNT, other, sizeof other);
 	}
 	return QCAR_OK;
 }
 
-qcar_status qcar_sim_check_dopri(const qcar_sim_plan *plan, double rtol, double atol,
-                                 qcar_sim_check *out)
+static qcar_status dopri(const qcar_sim_plan *plan, double rtol, double atol, double *y_out,
+                         qcar_sim_check *out)
 {
-	if (!plan || !out)
-		return QCAR_EINVAL;
 	dp_ctx c;
 	memset(&c, 0, sizeof c);
 	c.plan = plan;
@@ -567,6 +567,7 @@ qcar_status qcar_sim_check_dopri(const qcar_sim_plan *plan, double rtol, double 
 	qcar_sim_check chk;
 	qcar_sim_check_begin(&chk);
 	c.check = &chk;
+	c.y_out = y_out;
 	qcar_status st = qcar_dopri_init(&c.dp, QCAR_NSTATE, dp_rhs, &c, rtol, atol);
 	if (st != QCAR_OK)
 		return st;
@@ -578,6 +579,23 @@ qcar_status qcar_sim_check_dopri(const qcar_sim_plan *plan, double rtol, double 
 	if (st != QCAR_OK)
 		return st;
 	qcar_sim_check_end(&chk);
-	*out = chk;
+	if (out)
+		*out = chk;
 	return QCAR_OK;
+}
+
+qcar_status qcar_sim_check_dopri(const qcar_sim_plan *plan, double rtol, double atol,
+                                 qcar_sim_check *out)
+{
+	if (!plan || !out)
+		return QCAR_EINVAL;
+	return dopri(plan, rtol, atol, NULL, out);
+}
+
+qcar_status qcar_sim_dopri_run(const qcar_sim_plan *plan, double rtol, double atol, double *y,
+                               qcar_sim_check *check)
+{
+	if (!plan || !y)
+		return QCAR_EINVAL;
+	return dopri(plan, rtol, atol, y, check);
 }

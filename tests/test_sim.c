@@ -163,6 +163,32 @@ Test(sim, exact_matches_the_modal_solution_to_rounding)
 	model = saved;
 }
 
+Test(sim, modal_and_integrator_runs_fill_arrays_consistent_with_their_checks)
+{
+	qcar_input in = qcar_input_paper();
+	double *q, *y;
+	size_t n = run(&in, 0.001, 5.0, &q, &y);
+	qcar_sim_plan p;
+	cr_assert_eq(qcar_sim_plan_init(&p, &model, &in, 0.001, 5.0, NULL), QCAR_OK);
+	double *ym = malloc(n * S * sizeof *ym), *yd = malloc(n * S * sizeof *yd);
+	qcar_sim_check cm, cd;
+	cr_assert_eq(qcar_sim_modal_run(&p, ym, &cm), QCAR_OK);
+	cr_assert_eq(qcar_sim_dopri_run(&p, 1e-10, 1e-12, yd, &cd), QCAR_OK);
+	for (int s = 0; s < S; s++) {
+		double dm = 0, dd = 0;
+		for (size_t k = 0; k < n; k++) {
+			dm = fmax(dm, fabs(ym[AT(k, s)] - y[AT(k, s)]));
+			dd = fmax(dd, fabs(yd[AT(k, s)] - y[AT(k, s)]));
+		}
+		cr_expect_eq(dm, cm.max_diff[s]);
+		cr_expect_eq(dd, cd.max_diff[s]);
+	}
+	cr_expect_eq(qcar_sim_modal_run(&p, ym, NULL), QCAR_OK);
+	cr_expect_eq(qcar_sim_modal_run(&p, NULL, NULL), QCAR_EINVAL);
+	cr_expect_eq(qcar_sim_dopri_run(NULL, 1e-10, 1e-12, yd, NULL), QCAR_EINVAL);
+	free(q); free(y); free(ym); free(yd);
+}
+
 Test(sim, exact_matches_dormand_prince_within_its_tolerance)
 {
 	const qcar_input_kind kinds[] = { QCAR_INPUT_PULSE, QCAR_INPUT_STEP };

@@ -214,6 +214,13 @@ typedef struct qcar_sim_check {
  * QCAR_ENOMEM.  Writes nothing but *out; allocates a modes workspace. */
 QCAR_API qcar_status qcar_sim_check_modal(const qcar_sim_plan *plan, qcar_sim_check *out);
 
+/* The modal solution itself at the plan's instants, into y laid out as in
+ * qcar_sim_plan_run (q is the plan's); check (may be NULL) receives the
+ * comparison of qcar_sim_check_modal.  Errors as there; QCAR_EINVAL for
+ * NULL plan or y. */
+QCAR_API qcar_status qcar_sim_modal_run(const qcar_sim_plan *plan, double *y,
+                                        qcar_sim_check *check);
+
 /* The same instants from Dormand-Prince 5(4) on x' = A x + B q(t) with the
  * continuous q(t) of the input, tolerances rtol and atol (as in
  * qcar_dopri_init), stopping at every sample and at every input edge or
@@ -221,6 +228,12 @@ QCAR_API qcar_status qcar_sim_check_modal(const qcar_sim_plan *plan, qcar_sim_ch
  * qcar_dopri_advance. */
 QCAR_API qcar_status qcar_sim_check_dopri(const qcar_sim_plan *plan, double rtol,
                                           double atol, qcar_sim_check *out);
+
+/* The integrator's solution itself at the plan's instants, into y laid out
+ * as in qcar_sim_plan_run; check (may be NULL) as qcar_sim_check_dopri.
+ * Errors as there; QCAR_EINVAL for NULL plan or y. */
+QCAR_API qcar_status qcar_sim_dopri_run(const qcar_sim_plan *plan, double rtol, double atol,
+                                        double *y, qcar_sim_check *check);
 
 /* ---- Summary ---------------------------------------------------------- */
 

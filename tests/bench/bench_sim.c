@@ -124,7 +124,7 @@ int main(void)
 
 	printf("* one step at a time from the discrete model, q precomputed (no sin)\n");
 	printf("\none-off costs (microseconds per call, median of %d)\n", RUNS);
-	double te[RUNS], tz[RUNS], tf[RUNS], tpl[RUNS];
+	double te[RUNS], tz[RUNS], tf[RUNS], tsn[RUNS], tpl[RUNS];
 	qcar_expm_workspace *ws = qcar_expm_workspace_alloc(4);
 	double a[16], e[16];
 	for (int i = 0; i < 4; i++)
@@ -146,16 +146,21 @@ int main(void)
 		for (int i = 0; i < CALLS; i++)
 			qcar_sim_plan_init(&p, &m, &paper, 0.001, 5.0, NULL);
 		double t4 = now_s();
+		for (int i = 0; i < CALLS; i++)
+			qcar_discrete_init_sine(&d, &m, 0.001, 6.283185307179586);
+		double t5 = now_s();
 		sink_guard += e[0] + d.phi[0][0];
 		te[r] = (t1 - t0) / CALLS * 1e6;
 		tz[r] = (t2 - t1) / CALLS * 1e6;
 		tf[r] = (t3 - t2) / CALLS * 1e6;
 		tpl[r] = (t4 - t3) / CALLS * 1e6;
+		tsn[r] = (t5 - t4) / CALLS * 1e6;
 	}
 	qcar_expm_workspace_free(ws);
 	printf("  expm of A dt (4 x 4)                 %8.3f\n", median(te, RUNS));
 	printf("  ZOH discretisation (5 x 5 expm)      %8.3f\n", median(tz, RUNS));
 	printf("  FOH discretisation (6 x 6 expm)      %8.3f\n", median(tf, RUNS));
+	printf("  sinusoidal hold (6 x 6 expm)         %8.3f\n", median(tsn, RUNS));
 	printf("  plan for the paper's pulse           %8.3f\n", median(tpl, RUNS));
 
 	printf("\ncross-checks on the paper's pulse (ns per sample, median of %d)\n", RUNS);

@@ -1,5 +1,5 @@
 /* qcar/sim.h - time response of the quarter-car to a road input q(t):
- * exact discretisation (zero- and first-order hold), simulation into arrays
+ * exact discretisation (zero-order, first-order, sinusoidal hold), simulation into arrays
  * or streamed in blocks, two independent cross-checks (the modal analytic
  * solution and a Dormand-Prince integrator), and the summary the paper
  * discusses (peaks, overshoot, settling, extrema, velocities).
@@ -18,7 +18,7 @@
 typedef enum qcar_input_kind {
 	QCAR_INPUT_STEP = 0,  /* q = a for t >= start, else 0 */
 	QCAR_INPUT_PULSE,     /* q = a for start <= t < start + width, else 0 */
-	QCAR_INPUT_BUMP,      /* q = a sin(pi (t - start) / width) on [start, start + width] */
+	QCAR_INPUT_BUMP,      /* q = a sin(pi (t - start) / width) on [start, start + width) */
 	QCAR_INPUT_SINE,      /* q = a sin(2 pi f (t - start)) for t >= start, else 0 */
 	QCAR_INPUT_SAMPLES    /* q given at t = k dt, linear in between */
 } qcar_input_kind;
@@ -37,7 +37,7 @@ typedef struct qcar_input {
 	double width_s;         /* pulse width, bump length (pulse and bump) */
 	double frequency_hz;    /* f (sine) */
 	const double *samples;  /* samples: q_k, m, at t = k dt; not owned, must outlive */
-	size_t n_samples;       /* the plan; at least steps + 1 of them */
+	size_t n_samples;       /* how many; at least steps + 1 */
 } qcar_input;
 
 /* The paper's input: a pulse of 0.8 m from t = 1 s to 2 s. */
@@ -61,13 +61,14 @@ QCAR_API double qcar_input_value(const qcar_input *input, double t, double dt_s)
  * "duration", "amplitude", "start", "width", "frequency", "samples", "kind":
  *   dt, duration not finite or <= 0, or dt > duration: QCAR_EINVAL;
  *   duration / dt + 1 > QCAR_SIM_MAX_STEPS: QCAR_ERANGE ("duration");
- *   amplitude or frequency not finite: QCAR_EINVAL;
+ *   amplitude not finite: QCAR_EINVAL;
  *   start not finite, < 0, or >= duration: QCAR_EINVAL ("start");
  *   pulse or bump: width not finite or <= 0: QCAR_EINVAL ("width"),
  *     start + width > duration (the input must end inside the window):
  *     QCAR_ERANGE ("width");
- *   sine: frequency <= 0 QCAR_EINVAL, or above the Nyquist 1 / (2 dt):
- *     QCAR_ERANGE ("frequency");
+ *   bump: width < 2 dt: QCAR_ERANGE ("width");
+ *   sine: frequency <= 0 QCAR_EINVAL, or at or above the Nyquist
+ *     frequency 1 / (2 dt): QCAR_ERANGE ("frequency");
  *   samples: NULL or fewer than steps + 1, or one not finite: QCAR_EINVAL. */
 QCAR_API qcar_status qcar_input_validate(const qcar_input *input, double dt_s,
                                          double duration_s, const char **field);
@@ -76,7 +77,9 @@ QCAR_API qcar_status qcar_input_validate(const qcar_input *input, double dt_s,
 
 typedef enum qcar_hold {
 	QCAR_HOLD_ZERO = 0,   /* q constant over each step (exact for steps, pulses) */
-	QCAR_HOLD_FIRST       /* q linear over each step (exact for piecewise-linear q) */
+	QCAR_HOLD_FIRST,      /* q linear over each step (exact for piecewise-linear q) */
+	QCAR_HOLD_SINE        /* q a sinusoid of angular frequency w over each step
+	                       * (exact for sine and half-sine bump inputs) */
 } qcar_hold;
 
 /* x_{k+1} = phi x_k + gamma0 q_k + gamma1 q_{k+1}, y_k = C x_k + D q_k:
@@ -85,11 +88,17 @@ typedef enum qcar_hold {
  *   ZOH: expm([[A, B], [0, 0]] dt) = [[phi, G0], [0, 1]], gamma0 = G0;
  *   FOH: expm([[A, B, 0], [0, 0, 1/dt], [0, 0, 0]] dt)
  *        = [[phi, G0, G1], [0, 1, 1], [0, 0, 1]],
- *        gamma0 = G0 - G1, gamma1 = G1.
+ *        gamma0 = G0 - G1, gamma1 = G1;
+ *   sinusoidal, q(t_k + s) = a sin(theta_k + w s):
+ *        expm([[A, B, 0], [0, 0, w], [0, -w, 0]] dt) = [[phi, Pc, Ps], ...],
+ *        Pc, Ps the responses to cos(w s) and sin(w s) over the step, and
+ *        a cos(theta_k) recovered from q_k and q_{k+1}:
+ *        gamma0 = Pc - Ps cos(w dt) / sin(w dt), gamma1 = Ps / sin(w dt).
  * c and d are the model's output rows. */
 typedef struct qcar_discrete {
 	double dt_s;
 	qcar_hold hold;
+	double omega_rad_s;                     /* w of QCAR_HOLD_SINE, else 0 */
 	double phi[QCAR_NSTATE][QCAR_NSTATE];   /* e^{A dt}, row-major */
 	double gamma0[QCAR_NSTATE];             /* multiplies q_k, m -> state units */
 	double gamma1[QCAR_NSTATE];             /* multiplies q_{k+1}; 0 for ZOH */
@@ -98,21 +107,29 @@ typedef struct qcar_discrete {
 	qcar_expm_info expm;                    /* how the exponential went */
 } qcar_discrete;
 
-/* Discretises model for step dt_s (finite, > 0) and hold.  Does not
- * allocate.  QCAR_EINVAL for bad arguments, or the status of the
+/* Discretises model for step dt_s (finite, > 0) and hold ZERO or FIRST.
+ * Does not allocate.  QCAR_EINVAL for bad arguments (also for
+ * QCAR_HOLD_SINE: use qcar_discrete_init_sine), or the status of the
  * exponential (QCAR_ENONFINITE, QCAR_ELAPACK). */
 QCAR_API qcar_status qcar_discrete_init(qcar_discrete *dm, const qcar_model *model,
                                         double dt_s, qcar_hold hold);
+
+/* The sinusoidal hold for angular frequency omega_rad_s, finite, with
+ * 0 < omega dt < pi (more than two samples per period; the coefficients
+ * grow like 1 / sin(omega dt) towards the Nyquist limit).  Errors as
+ * qcar_discrete_init; QCAR_EINVAL for omega out of range. */
+QCAR_API qcar_status qcar_discrete_init_sine(qcar_discrete *dm, const qcar_model *model,
+                                             double dt_s, double omega_rad_s);
 
 /* ---- Simulation ------------------------------------------------------- */
 
 /* Everything a run needs, prepared once and reused: built by
  * qcar_sim_plan_init, read-only afterwards, no heap memory (nothing to
- * free), shareable between threads.  Step and pulse use ZOH; an edge that
- * falls between grid points (farther than 1e-9 dt from one) is integrated
- * exactly by one extra exponential for the part-step after it.  Bump, sine
- * and samples use FOH on the samples q(t_k): exact for samples (which mean
- * a piecewise-linear q), second order in dt for bump and sine. */
+ * free), shareable between threads.  Every input is simulated exactly (to
+ * rounding): step and pulse by ZOH, bump and sine by the sinusoidal hold,
+ * samples by FOH (they mean a piecewise-linear q).  An edge that falls
+ * between grid points (farther than 1e-9 dt from one) is integrated
+ * exactly by one extra exponential for the part-step after it. */
 typedef struct qcar_sim_plan {
 	qcar_model model;
 	qcar_input input;
@@ -121,19 +138,21 @@ typedef struct qcar_sim_plan {
 	qcar_discrete disc;
 	/* Step and pulse: the jumps of q (1 or 2), at jump_time_s (snapped to
 	 * the grid point within 1e-9 dt when there is one), by jump_size m;
-	 * jump_index is the first k with t_k >= jump_time_s.  When off the grid,
-	 * the jump lies inside step (t_k, t_{k+1}) with k = jump_index - 1 and
-	 * jump_gamma is G0 of the part-step after it. */
+	 * jump_index is the first k with t_k >= jump_time_s. */
 	int n_jumps;
 	double jump_time_s[2];
 	double jump_size[2];
 	size_t jump_index[2];
 	int jump_on_grid[2];
-	double jump_gamma[2][QCAR_NSTATE];
 	/* Times where q or its slope breaks (bump and sine), for the
 	 * integrator; step and pulse use the jumps. */
 	int n_breaks;
 	double break_time_s[2];
+	/* Off-grid edges: after the step into sample fix_index, x gains
+	 * fix_state (the exact part-step minus what the hold assumed). */
+	int n_fixes;
+	size_t fix_index[2];
+	double fix_state[2][QCAR_NSTATE];
 	double input_end_s;         /* as in qcar_sim_summary */
 	int input_ends;
 	double final_q;
@@ -177,11 +196,12 @@ QCAR_API qcar_status qcar_sim_plan_stream(const qcar_sim_plan *plan, qcar_sim_si
 /* How a second method compares with the exact run, over all samples. */
 typedef struct qcar_sim_check {
 	double max_diff[QCAR_SIG_COUNT];   /* max_k |y_other - y_exact|, signal units */
+	size_t max_diff_step[QCAR_SIG_COUNT];   /* the (first) k where it occurs */
 	double max_abs[QCAR_SIG_COUNT];    /* max_k |y_exact|, for scale */
 	double max_rel_diff;               /* max over signals of max_diff / max_abs */
 	double max_disp_diff;              /* largest max_diff of wheel and body, m */
 	int worst_signal;                  /* where max_rel_diff was found */
-	size_t worst_step;
+	size_t worst_step;                 /* max_diff_step of worst_signal */
 	long steps, rejected, evaluations; /* Dormand-Prince counters, 0 for modal */
 } qcar_sim_check;
 
@@ -194,13 +214,26 @@ typedef struct qcar_sim_check {
  * QCAR_ENOMEM.  Writes nothing but *out; allocates a modes workspace. */
 QCAR_API qcar_status qcar_sim_check_modal(const qcar_sim_plan *plan, qcar_sim_check *out);
 
+/* The modal solution itself at the plan's instants, into y laid out as in
+ * qcar_sim_plan_run (q is the plan's); check (may be NULL) receives the
+ * comparison of qcar_sim_check_modal.  Errors as there; QCAR_EINVAL for
+ * NULL plan or y. */
+QCAR_API qcar_status qcar_sim_modal_run(const qcar_sim_plan *plan, double *y,
+                                        qcar_sim_check *check);
+
 /* The same instants from Dormand-Prince 5(4) on x' = A x + B q(t) with the
  * continuous q(t) of the input, tolerances rtol and atol (as in
- * qcar_dopri_init), stopping at every sample and at every input edge so
- * that no step straddles a discontinuity.  Statuses of qcar_dopri_init and
+ * qcar_dopri_init), stopping at every sample and at every input edge or
+ * kink so that no step straddles a discontinuity.  Statuses of qcar_dopri_init and
  * qcar_dopri_advance. */
 QCAR_API qcar_status qcar_sim_check_dopri(const qcar_sim_plan *plan, double rtol,
                                           double atol, qcar_sim_check *out);
+
+/* The integrator's solution itself at the plan's instants, into y laid out
+ * as in qcar_sim_plan_run; check (may be NULL) as qcar_sim_check_dopri.
+ * Errors as there; QCAR_EINVAL for NULL plan or y. */
+QCAR_API qcar_status qcar_sim_dopri_run(const qcar_sim_plan *plan, double rtol, double atol,
+                                        double *y, qcar_sim_check *check);
 
 /* ---- Summary ---------------------------------------------------------- */
 
@@ -212,8 +245,8 @@ QCAR_API qcar_status qcar_sim_check_dopri(const qcar_sim_plan *plan, double rtol
 #define QCAR_SUMMARY_EXTREMA 32
 
 /* Figures of one signal over the samples k = 0 .. N.  "After the end"
- * means t_k >= input_end_s (to 1e-9 dt); the final value is the signal's static value
- * for q = final_q (wheel = body = final_q, the rest 0). */
+ * means t_k >= input_end_s (to 1e-9 dt); the final value is the signal's
+ * static value for q = final_q (wheel = body = final_q, the rest 0). */
 typedef struct qcar_signal_summary {
 	double peak;              /* the sample of largest |y|, signed (first if tied) */
 	double peak_time_s;
@@ -229,7 +262,7 @@ typedef struct qcar_signal_summary {
 	int settled;              /* inside the band at the last sample */
 	/* Time from which |y - final| <= band at every later sample, taken as the
 	 * first sample after the last one outside the band (input_end_s if none
-	 * after the end is outside); duration when not settled. */
+	 * after the end is outside); the last sample's time when not settled. */
 	double settle_time_s;
 	/* Strict local extrema of the samples after the end (a plateau of equal
 	 * samples counts once, at its first sample), and of those the ones

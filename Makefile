@@ -96,9 +96,9 @@ run: deps
 	$(QCAR) modes
 
 test: deps
-	@$(MAKE) --no-print-directory all examples check-tests
+	@$(MAKE) --no-print-directory check-tests
 
-check-tests: $(TEST_BIN) $(BUILD)/tests/libfailshim.so
+check-tests: all examples $(TEST_BIN) $(BUILD)/tests/libfailshim.so
 	@sh tests/run.sh $(BUILD) $(TEST_BIN)
 
 # Failure injection: preloaded by the tests to make LAPACKE, FFTW and

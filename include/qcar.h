@@ -6,6 +6,13 @@
 #include "qcar/status.h"
 #include "qcar/model.h"
 #include "qcar/modes.h"
+#include "qcar/spectrum.h"
 #include "qcar/io.h"
+#include "qcar/expm.h"
+#include "qcar/dopri.h"
+#include "qcar/sim.h"
+#include "qcar/freq.h"
+#include "qcar/sensitivity.h"
+#include "qcar/claims.h"
 
 #endif

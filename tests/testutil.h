@@ -3,8 +3,20 @@
 #ifndef QCAR_TESTUTIL_H
 #define QCAR_TESTUTIL_H
 
-#include <complex.h>
 #include <fcntl.h>
+#include <complex.h>
+
+/* C11's CMPLX where the C library does not provide it (glibc with clang). */
+#ifndef CMPLX
+static inline double complex qcar_cmplx_(double re, double im)
+{
+	double complex z;
+	((double *)&z)[0] = re;   /* C11 6.2.5: a complex is an array of two reals */
+	((double *)&z)[1] = im;
+	return z;
+}
+#define CMPLX(re, im) qcar_cmplx_((re), (im))
+#endif
 #include <float.h>
 #include <math.h>
 #include <spawn.h>
@@ -18,11 +30,6 @@
 #define QCAR_BUILD_DIR "build"
 #endif
 #define QCAR_BIN QCAR_BUILD_DIR "/qcar"
-
-/* glibc hides CMPLX from clang (see src/internal.h). */
-#ifndef CMPLX
-#define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
-#endif
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

@@ -239,6 +239,22 @@ static int compute(bode_result *r, const bode_opts *o, const qcar_vehicle *v)
 	qcar_modes_workspace_free(ws);
 	if (st != QCAR_OK)
 		return cli_status_error(st, "modes");
+	/* C = 0: |H| is infinite at the undamped natural frequencies.  At a
+	 * frequency within sqrt(eps) of one the value computed is set by
+	 * rounding, not by the vehicle: say so instead of printing 300 dB. */
+	if (v->damping_ns_m == 0.0) {
+		qcar_undamped u;
+		st = qcar_modes_undamped(&model, &u);
+		if (st != QCAR_OK)
+			return cli_status_error(st, "modes");
+		for (size_t i = 0; i < n; i++)
+			for (int j = 0; j < 2; j++)
+				if (fabs(r->f[i] - u.fn_hz[j]) <= 1.5e-8 * u.fn_hz[j])
+					return cli_error(CLI_RUNTIME, "bode",
+					                 "|H| is unbounded at %.17g Hz, the undamped %s "
+					                 "natural frequency (C = 0)",
+					                 r->f[i], qcar_mode_label_name(u.label[j]));
+	}
 
 	qcar_freq_ss_plan plan;
 	st = qcar_freq_ss_plan_init(&plan, &model);

@@ -51,7 +51,13 @@ static int on_option(void *ctx, const cli_option *opt, const char *value)
 	switch (opt->id) {
 	case OPT_AMPLITUDE:
 		o->text[OPT_AMPLITUDE] = value;
-		return cli_number("--amplitude", value, &o->amplitude);
+		if (cli_number("--amplitude", value, &o->amplitude))
+			return CLI_USAGE;
+		/* A zero input has a zero spectrum: no transmissibility to show. */
+		if (o->amplitude == 0.0)
+			return cli_error(CLI_USAGE, "--amplitude", "must not be 0 (a zero input has "
+			                 "no spectrum to compare), got '%s'", value);
+		return CLI_OK;
 	case OPT_WIDTH:
 		o->text[OPT_WIDTH] = value;
 		return cli_positive("--width", value, &o->width);

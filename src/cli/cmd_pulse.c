@@ -3,9 +3,12 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 /* Integrator tolerances of the Dormand-Prince cross-check. */
 #define PULSE_RTOL 1e-10
@@ -161,9 +164,21 @@ static int file_error(const char *path, long line, const char *fmt, const char *
 static int read_profile(const char *path, profile *pr)
 {
 	memset(pr, 0, sizeof *pr);
-	FILE *f = fopen(path, "r");
-	if (!f)
+	/* O_NONBLOCK: a FIFO or device named by mistake must not hang the
+	 * open; only a regular file is read. */
+	int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+	if (fd < 0)
 		return file_error(path, 0, "cannot open: %s", strerror(errno));
+	struct stat sb;
+	if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
+		close(fd);
+		return file_error(path, 0, "not a regular file%s", "");
+	}
+	FILE *f = fdopen(fd, "r");
+	if (!f) {
+		close(fd);
+		return file_error(path, 0, "cannot open: %s", strerror(errno));
+	}
 	char line[PULSE_FILE_MAX_LINE + 2];
 	size_t cap = 0, n = 0;
 	double *t = NULL, *q = NULL;

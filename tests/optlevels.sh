@@ -1,9 +1,11 @@
 #!/bin/sh
 # Determinism across optimisation levels: the -O2 build (A) and the -O0
 # build (B) must print byte-identical output, digit for digit, on every
-# row; a command is covered by adding rows.  Bound used: none, for modes
-# (identical bytes); commands whose output comes from long recurrences may
-# later need a stated relative bound, applied by a row of their own.
+# row; a command is covered by adding rows.  Bound used: none -- every row,
+# modes, bode, pulse and fft alike, must agree byte for byte (gcc 12 on
+# x86-64 contracts no a*b+c into an FMA at either level, and FFTW plans
+# with FFTW_ESTIMATE are the same in both).  Should a future command need
+# a tolerance, give it a row of its own with the bound stated here.
 a=$1
 b=$2
 dir=$(mktemp -d /tmp/qcar-optlevels-XXXXXX)
@@ -32,6 +34,15 @@ modes --format csv --c 5000
 modes --format csv --c 20000
 modes --format csv --vehicle {DIR}/extreme.ini
 modes --format csv --m1 1e-3 --m2 1e6 --k 1e-2 --kt 1e12 --c 1e-6
+bode --format csv
+bode --format csv --outputs body,wheel,body_acc,travel,tire --points 3000
+bode --peaks --format csv
+bode --format csv --c 0 --fmin 0.5 --fmax 20
+pulse --format csv
+pulse --format csv --input step --c 0 --duration 20
+pulse --format csv --input sine --frequency 11 --extra travel,tire
+fft --format csv
+fft --format csv --window hann --pad 4
 ROWS
 [ "$failed" = 0 ] && echo "optlevels: $runs command lines identical at -O0 and -O2" ||
 	echo "optlevels: differences found"

@@ -10,7 +10,12 @@ static const char *const rows[][10] = {
 	{ "qcar", "modes", NULL },
 	{ "qcar", "modes", "--format", "csv", "--c", "0", NULL },
 	{ "qcar", "modes", "--format", "csv", "--m1", "5", "--m2", "2000", NULL },
-	/* qcar bode, pulse, fft: add their command lines here. */
+	{ "qcar", "bode", "--format", "csv", NULL },
+	{ "qcar", "bode", "--peaks", "--format", "csv", NULL },
+	{ "qcar", "pulse", "--format", "csv", NULL },
+	{ "qcar", "pulse", NULL },
+	{ "qcar", "fft", "--format", "csv", NULL },
+	{ "qcar", "fft", NULL },
 };
 
 Test(determinism, same_command_same_bytes)

@@ -105,7 +105,30 @@ static const struct {
 	{ "dsygv", { "modes", "-o", "{OUT}", NULL }, "modes", "LAPACK routine failed" },
 	{ "dsygv", { "modes", "--format", "csv", "--vehicle", "{VEHICLE}", "-o", "{OUT}", NULL },
 	  "modes", "LAPACK routine failed" },
-	/* qcar bode, pulse, fft: add their LAPACKE routines and "fftw" here. */
+	{ "dgeev:1", { "bode", "-o", "{OUT}", NULL }, "bode",
+	  "cannot set up the eigen-solver workspace" },
+	{ "dgeev:2", { "bode", "--format", "csv", "-o", "{OUT}", NULL }, "modes",
+	  "LAPACK routine failed" },
+	{ "dgebal", { "bode", "-o", "{OUT}", NULL }, "state space", "LAPACK routine failed" },
+	{ "dgehrd", { "bode", "--peaks", "-o", "{OUT}", NULL }, "state space",
+	  "LAPACK routine failed" },
+	{ "dorghr", { "bode", "--freq", "1,2", "-o", "{OUT}", NULL }, "state space",
+	  "LAPACK routine failed" },
+	{ "dgesv", { "pulse", "--format", "csv", "-o", "{OUT}", NULL }, "pulse",
+	  "LAPACK routine failed" },
+	{ "dgesv", { "pulse", "--input", "step", "--no-check", "-o", "{OUT}", NULL }, "pulse",
+	  "LAPACK routine failed" },
+	{ "dgeev:1", { "fft", "-o", "{OUT}", NULL }, "fft", NULL },
+	{ "dgeev:2", { "fft", "--format", "csv", "-o", "{OUT}", NULL }, "fft",
+	  "LAPACK routine failed" },
+	{ "dgesv", { "fft", "-o", "{OUT}", NULL }, "fft", "LAPACK routine failed" },
+	{ "zgesv", { "fft", "--format", "csv", "-o", "{OUT}", NULL }, "fft",
+	  "LAPACK routine failed" },
+	{ "fftw", { "fft", "--format", "csv", "-o", "{OUT}", NULL }, "fft",
+	  "FFTW could not plan the transform" },
+	{ "fftw", { "fft", "--window", "hann", "--pad", "2", "-o", "{OUT}", NULL }, "fft",
+	  "FFTW could not plan the transform" },
+	{ "fftw_alloc", { "fft", "-o", "{OUT}", NULL }, "fft", "out of memory" },
 };
 
 Test(failure, library_routines)
@@ -113,7 +136,7 @@ Test(failure, library_routines)
 	skip_under_asan();
 	for (size_t i = 0; i < sizeof library_rows / sizeof library_rows[0]; i++) {
 		cr_assert_eq(rl_make_target(target), 0);
-		const char *argv[16];
+		const char *argv[24];
 		expand(library_rows[i].args, argv);
 		char fail[64], logenv[160];
 		snprintf(fail, sizeof fail, "QCAR_FAIL=%s", library_rows[i].fail);
@@ -130,11 +153,18 @@ Test(failure, library_routines)
 }
 
 /* Command lines whose every allocation is made to fail in turn. */
-static const char *const alloc_rows[][12] = {
+static const char *const alloc_rows[][16] = {
 	{ "modes", "--format", "csv", "-o", "{OUT}", NULL },
 	{ "modes", "-o", "{OUT}", NULL },
 	{ "modes", "--format", "csv", "--vehicle", "{VEHICLE}", "-o", "{OUT}", NULL },
-	/* qcar bode, pulse, fft: add their command lines here. */
+	{ "bode", "--format", "csv", "--points", "50", "-o", "{OUT}", NULL },
+	{ "bode", "--peaks", "--points", "50", "--outputs", "body,travel", "-o", "{OUT}", NULL },
+	{ "bode", "--freq", "1,2,3", "-o", "{OUT}", NULL },
+	{ "pulse", "--format", "csv", "--duration", "1", "--dt", "0.01", "--start", "0.2", "--width", "0.5", "-o",
+	  "{OUT}", NULL },
+	{ "pulse", "--duration", "1", "--dt", "0.01", "--start", "0.2", "--width", "0.5", "-o", "{OUT}", NULL },
+	{ "fft", "--format", "csv", "--duration", "2", "--dt", "0.01", "--start", "0.5",
+	  "--width", "0.5", "-o", "{OUT}", NULL },
 };
 
 Test(failure, every_allocation_in_turn, .timeout = 60)
@@ -142,7 +172,7 @@ Test(failure, every_allocation_in_turn, .timeout = 60)
 	skip_under_asan();
 	int runs = 0, failures = 0;
 	for (size_t i = 0; i < sizeof alloc_rows / sizeof alloc_rows[0]; i++) {
-		const char *argv[16];
+		const char *argv[24];
 		expand(alloc_rows[i], argv);
 		int done = 0;
 		for (int n = 0; n < 500 && !done; n++) {

@@ -110,7 +110,7 @@ Test(fptrap, program_on_the_normal_cases)
 	cr_skip_test("the shim cannot be preloaded in front of the sanitizer runtime");
 #endif
 #endif
-	static const char *const rows[][12] = {
+	static const char *const rows[][14] = {
 		{ "qcar", "modes", NULL },
 		{ "qcar", "modes", "--format", "csv", NULL },
 		{ "qcar", "modes", "--c", "0", NULL },
@@ -119,7 +119,18 @@ Test(fptrap, program_on_the_normal_cases)
 		{ "qcar", "modes", "--m1", "5", "--m2", "2000", "--kt", "1e9", NULL },
 		{ "qcar", "modes", "--m1", "1e400", NULL },     /* refused, exit 2 */
 		{ "qcar", "modes", "--help", NULL },
-		/* qcar bode, pulse, fft: add their normal command lines here. */
+		{ "qcar", "bode", NULL },
+		{ "qcar", "bode", "--format", "csv", "--outputs", "body,wheel,body_acc,travel,tire",
+		  NULL },
+		{ "qcar", "bode", "--peaks", NULL },
+		{ "qcar", "bode", "--c", "0", "--peaks", NULL },
+		{ "qcar", "bode", "--m1", "5", "--m2", "2000", "--kt", "1e9", "--peaks", NULL },
+		{ "qcar", "pulse", NULL },
+		{ "qcar", "pulse", "--format", "csv", "--input", "step", NULL },
+		{ "qcar", "pulse", "--input", "bump", "--c", "0", NULL },
+		{ "qcar", "pulse", "--input", "sine", "--c", "200000", NULL },
+		{ "qcar", "fft", NULL },
+		{ "qcar", "fft", "--window", "hann", "--pad", "2", NULL },
 	};
 	static const char *const env[] = { "QCAR_FPTRAP=1", NULL };
 	for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {

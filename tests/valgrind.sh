@@ -38,6 +38,18 @@ done <<'ROWS'
 1 modes -o /dev/full
 1 modes --m1 1e-310
 2 bogus
+0 bode --points 200
+0 bode --format csv --points 200 --outputs body,travel -o {DIR}/bode.csv
+0 bode --peaks --points 200
+0 bode --freq 1,2,3 -o {DIR}/freq.txt
+2 bode --fmin 10 --fmax 1
+1 bode --c 0 --freq 1.2539235276611322
+0 pulse --duration 2 --dt 0.01
+0 pulse --format csv --input bump --width 0.3 -o {DIR}/pulse.csv
+2 pulse --dt 0
+0 fft --duration 2 --dt 0.01 --start 0.5 --width 0.5
+0 fft --format csv --window hann --pad 2 -o {DIR}/fft.csv
+2 fft --amplitude 0
 ROWS
 [ "$failed" = 0 ] && echo "valgrind: $runs runs clean" || echo "valgrind: errors found"
 exit $failed

@@ -234,7 +234,8 @@ static int compute(bode_result *r, const bode_opts *o, const qcar_vehicle *v)
 		return cli_status_error(st, "vehicle");
 	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
 	if (!ws)
-		return cli_error(CLI_RUNTIME, "bode", "cannot allocate the eigen-solver workspace");
+		return cli_error(CLI_RUNTIME, "bode", "cannot set up the eigen-solver workspace "
+		                 "(out of memory, or the LAPACK workspace query failed)");
 	st = qcar_modes_compute(&model, &r->modes, ws);
 	qcar_modes_workspace_free(ws);
 	if (st != QCAR_OK)
@@ -643,10 +644,9 @@ int cmd_bode(int argc, char **argv)
 		goto done;
 
 	/* The summary is for people: on stdout in table format, and alone
-	 * there when the data go to a file. */
+	 * there when the data go to a file -- printed once the file (and the
+	 * plot) are complete, so that a failure leaves stdout empty. */
 	cli_out out;
-	if (common.format == CLI_TABLE && common.output && !o.peaks_only)
-		write_summary(stdout, &r);
 	rc = cli_out_open(&out, common.output);
 	if (rc)
 		goto done;
@@ -667,6 +667,8 @@ int cmd_bode(int argc, char **argv)
 	rc = cli_out_close(&out);
 	if (!rc && common.plot)
 		rc = plot(&r, common.plot);
+	if (!rc && common.format == CLI_TABLE && common.output && !o.peaks_only)
+		write_summary(stdout, &r);
 done:
 	free(grid);
 	free(o.freq);

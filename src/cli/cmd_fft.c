@@ -174,7 +174,7 @@ static int input_error(const fft_opts *o, qcar_status st, const char *field)
 			                 text);
 		return cli_error(CLI_USAGE, opt, "%s, got '%s'", qcar_strerror(st), text);
 	}
-	return cli_status_error(st, "pulse");
+	return cli_status_error(st, "fft");
 }
 
 static int all_finite(const double complex *x, size_t n)
@@ -347,9 +347,10 @@ done:
 	return st;
 }
 
-static int write_csv(FILE *f, const void *data)
+/* The CSV rows; a write error shows in ferror(f), reported by the caller
+ * (cli_out_close names the output file, write_csv the plot data). */
+static void write_rows(FILE *f, const fft_result *r)
 {
-	const fft_result *r = data;
 	fprintf(f, "f_hz,q_fft,q_analytic,body_fft,body_analytic,wheel_fft,wheel_analytic,"
 	           "body_frf,body_frf_analytic,wheel_frf,wheel_frf_analytic,masked\n");
 	for (size_t k = 0; k < r->n_bins; k++) {
@@ -373,6 +374,11 @@ static int write_csv(FILE *f, const void *data)
 		cli_csv_number(f, cabs(r->h_wheel[k]));
 		fprintf(f, ",%d\n", r->masked[k] ? 1 : 0);
 	}
+}
+
+static int write_csv(FILE *f, const void *data)
+{
+	write_rows(f, data);
 	return ferror(f) ? cli_error(CLI_RUNTIME, "--plot", "cannot write the plot data") : CLI_OK;
 }
 
@@ -534,7 +540,7 @@ int cmd_fft(int argc, char **argv)
 	qcar_sim_plan plan;
 	st = qcar_sim_plan_init(&plan, &model, &input, o.dt, o.duration, &field);
 	if (st != QCAR_OK)
-		return field ? input_error(&o, st, field) : cli_status_error(st, "pulse");
+		return field ? input_error(&o, st, field) : cli_status_error(st, "fft");
 
 	fft_result r;
 	memset(&r, 0, sizeof r);
@@ -570,7 +576,7 @@ int cmd_fft(int argc, char **argv)
 	if (rc)
 		goto done;
 	if (common.format == CLI_CSV)
-		write_csv(out.stream, &r);
+		write_rows(out.stream, &r);
 	else
 		write_table(out.stream, &r);
 	rc = cli_out_close(&out);

@@ -4,8 +4,9 @@
  *
  *   QCAR_FAIL=NAME[:N][,NAME[:N]...]
  *       NAME is a LAPACKE routine without prefix and suffix (dgeev for
- *       LAPACKE_dgeev_work, dsygv for LAPACKE_dsygv_work, ...) or "fftw" for
- *       every FFTW planner.  Without :N every call fails; with :N only the
+ *       LAPACKE_dgeev_work, dsygv, dgebal, dgehrd, dorghr, dgesv, zgesv,
+ *       dgetrf, zgetrf), "fftw" for every FFTW planner or "fftw_alloc" for
+ *       fftw_malloc, fftw_alloc_real and fftw_alloc_complex.  Without :N every call fails; with :N only the
  *       N-th call (1-based) does.  A failing LAPACKE call returns info = 1
  *       (the algorithm failed) and leaves its outputs untouched; a failing
  *       planner returns NULL, as FFTW does when it cannot plan.
@@ -136,6 +137,21 @@ LAPACKE_SHIM(LAPACKE_zgesv_work, "zgesv",
               lapack_int *ipiv, void *b, lapack_int ldb),
              (layout, n, nrhs, a, lda, ipiv, b, ldb))
 
+LAPACKE_SHIM(LAPACKE_dgebal_work, "dgebal",
+             (int layout, char job, lapack_int n, double *a, lapack_int lda, lapack_int *ilo,
+              lapack_int *ihi, double *scale),
+             (layout, job, n, a, lda, ilo, ihi, scale))
+
+LAPACKE_SHIM(LAPACKE_dgehrd_work, "dgehrd",
+             (int layout, lapack_int n, lapack_int ilo, lapack_int ihi, double *a,
+              lapack_int lda, double *tau, double *work, lapack_int lwork),
+             (layout, n, ilo, ihi, a, lda, tau, work, lwork))
+
+LAPACKE_SHIM(LAPACKE_dorghr_work, "dorghr",
+             (int layout, lapack_int n, lapack_int ilo, lapack_int ihi, double *a,
+              lapack_int lda, const double *tau, double *work, lapack_int lwork),
+             (layout, n, ilo, ihi, a, lda, tau, work, lwork))
+
 LAPACKE_SHIM(LAPACKE_dgetrf_work, "dgetrf",
              (int layout, lapack_int m, lapack_int n, double *a, lapack_int lda,
               lapack_int *ipiv),
@@ -178,6 +194,24 @@ FFTW_SHIM(fftw_plan_many_dft_r2c,
           (int rank, const int *n, int howmany, double *in, const int *inembed, int istride,
            int idist, void *out, const int *onembed, int ostride, int odist, unsigned flags),
           (rank, n, howmany, in, inembed, istride, idist, out, onembed, ostride, odist, flags))
+
+/* FFTW's own allocators (QCAR_FAIL=fftw_alloc): NULL as from malloc. */
+#define FFTW_ALLOC_SHIM(name)                                                 \
+	void *name(size_t n);                                                 \
+	void *name(size_t n)                                                  \
+	{                                                                     \
+		static unsigned long calls;                                   \
+		static void *(*real)(size_t);                                 \
+		if (should_fail("fftw_alloc", &calls))                        \
+			return NULL;                                          \
+		if (!real)                                                    \
+			*(void **)&real = next(#name);                        \
+		return real(n);                                               \
+	}
+
+FFTW_ALLOC_SHIM(fftw_alloc_real)
+FFTW_ALLOC_SHIM(fftw_alloc_complex)
+FFTW_ALLOC_SHIM(fftw_malloc)
 
 /* ---- allocation ---- */
 

@@ -90,42 +90,52 @@ static void sleep_s(double s)
 		;
 }
 
-/* Runs `qcar modes --format csv -o target` and a table run and kills them
- * at uniformly random moments within their usual run time, a few hundred
- * times in at most about 10 s.  After each kill the target must be absent
- * (if it was), the old content, or exactly one of the complete new
- * contents.  The temporary is unnamed until the commit; only a kill
- * between linking it under its temporary name and the rename, two system
- * calls apart, can leave one, and it is then complete and the next run
- * on the same target removes it.  Both are checked when it happens. */
-Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 60)
+/* Command lines killed at random moments; {OUT} is the target.  A command
+ * is covered by adding a row.  The bode row writes about 1.7 MB, so many
+ * kills land while the data are being written. */
+static const char *const kill_rows[][12] = {
+	{ "modes", "--format", "csv", "-o", "{OUT}", NULL },
+	{ "modes", "-o", "{OUT}", NULL },
+	{ "bode", "--format", "csv", "--points", "20000", "-o", "{OUT}", NULL },
+	{ "pulse", "--format", "csv", "--duration", "2", "-o", "{OUT}", NULL },
+	{ "fft", "--format", "csv", "--duration", "2", "--start", "0.5", "--width", "0.5", "-o",
+	  "{OUT}", NULL },
+};
+#define N_KILL_ROWS (sizeof kill_rows / sizeof kill_rows[0])
+
+/* Runs each row and kills it at uniformly random moments within its usual
+ * run time (fixed seed), a few hundred times in at most about 10 s.  After
+ * each kill the target must be absent (if it was), the old content, or
+ * exactly the complete new content.  The temporary is unnamed until the
+ * commit; only a kill between linking it under its temporary name and the
+ * rename, two system calls apart, can leave one, and it is then complete
+ * and the next run on the same target removes it.  Both are checked when
+ * it happens. */
+Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 90)
 {
-	const char *csv_argv[] = { QCAR_BIN, "modes", "--format", "csv", "-o", target, NULL };
-	const char *tab_argv[] = { QCAR_BIN, "modes", "-o", target, NULL };
-	const char *const *argvs[2] = { csv_argv, tab_argv };
-	char *full[2];
-	size_t full_len[2];
-	double run_time = 0.0;
-	/* The complete contents, and the usual run time (median of 5). */
-	for (int k = 0; k < 2; k++) {
-		double t[5];
-		for (int i = 0; i < 5; i++) {
+	const char *argvs[N_KILL_ROWS][14];
+	char *full[N_KILL_ROWS];
+	size_t full_len[N_KILL_ROWS];
+	double run_time[N_KILL_ROWS];
+	/* The complete contents, and the usual run time (median of 3). */
+	for (size_t k = 0; k < N_KILL_ROWS; k++) {
+		argvs[k][0] = QCAR_BIN;
+		int n = 0;
+		for (; n < 12 && kill_rows[k][n]; n++)
+			argvs[k][n + 1] = strcmp(kill_rows[k][n], "{OUT}") == 0 ? target : kill_rows[k][n];
+		argvs[k][n + 1] = NULL;
+		double t[3];
+		for (int i = 0; i < 3; i++) {
 			unlink(target);
 			double t0 = now_s();
 			pid_t pid = start(argvs[k]);
 			int ws;
 			waitpid(pid, &ws, 0);
 			t[i] = now_s() - t0;
-			cr_assert(WIFEXITED(ws) && WEXITSTATUS(ws) == 0);
+			cr_assert(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "row %zu does not run", k);
 		}
-		for (int i = 1; i < 5; i++)
-			for (int j = i; j > 0 && t[j - 1] > t[j]; j--) {
-				double x = t[j];
-				t[j] = t[j - 1];
-				t[j - 1] = x;
-			}
-		if (t[2] > run_time)
-			run_time = t[2];
+		double lo = fmin(t[0], fmin(t[1], t[2])), hi = fmax(t[0], fmax(t[1], t[2]));
+		run_time[k] = t[0] + t[1] + t[2] - lo - hi;
 		full[k] = tu_slurp(target, &full_len[k]);
 		cr_assert(full[k] && full_len[k] > 0);
 	}
@@ -133,12 +143,12 @@ Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 60)
 	int runs = 0, absent = 0, old = 0, complete = 0, finished = 0, strays = 0, bad = 0;
 	double t_end = now_s() + 10.0;
 	while (runs < 400 && now_s() < t_end) {
-		int k = runs % 2;
+		size_t k = (size_t)runs % N_KILL_ROWS;
 		int had_target = rng_uniform() < 0.5;
 		unlink(target);
 		if (had_target)
 			cr_assert_eq(rl_make_target(target), 0);
-		double delay = rng_uniform() * 1.2 * run_time;
+		double delay = rng_uniform() * 1.2 * run_time[k];
 		pid_t pid = start(argvs[k]);
 		sleep_s(delay);
 		kill(pid, SIGKILL);
@@ -163,7 +173,8 @@ Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 60)
 				complete++;
 			} else {
 				bad++;
-				cr_expect_fail("run %d: target neither old nor complete (%zu bytes)", runs, len);
+				cr_expect_fail("run %d (row %zu): target neither old nor complete (%zu bytes)",
+				               runs, k, len);
 			}
 			free(s);
 		}
@@ -192,20 +203,19 @@ Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 60)
 	int wl;
 	waitpid(last, &wl, 0);
 	cr_expect_eq(rl_entries(dir, NULL, NULL, 0), 1, "files beside the target at the end");
-	cr_log_info("%d runs killed at random (run time %.2f ms): target absent %d, old %d, "
-	            "complete %d; %d had finished; %d stray temporaries, %d bad targets",
-	            runs, 1e3 * run_time, absent, old, complete, finished, strays, bad);
-	printf("sigkill: %d runs (run time %.2f ms): absent %d, old %d, complete %d, finished %d, "
-	       "stray temporaries %d, bad %d\n", runs, 1e3 * run_time, absent, old, complete,
-	       finished, strays, bad);
+	printf("sigkill: %d runs over %zu command lines: absent %d, old %d, complete %d, "
+	       "finished %d, stray temporaries %d (removed by the next run), bad %d\n", runs,
+	       N_KILL_ROWS, absent, old, complete, finished, strays, bad);
+	cr_log_info("sigkill: %d runs, absent %d, old %d, complete %d, finished %d, strays %d, "
+	            "bad %d", runs, absent, old, complete, finished, strays, bad);
 	cr_expect_geq(runs, 40, "too few runs in the time allowed");
 	cr_expect_eq(bad, 0);
 	cr_expect_leq(strays, runs / 20, "the link-rename window is hit far too often");
 	/* Some kills landed before and some after the file was complete. */
 	cr_expect_gt(old + absent, 0);
 	cr_expect_gt(complete, 0);
-	free(full[0]);
-	free(full[1]);
+	for (size_t k = 0; k < N_KILL_ROWS; k++)
+		free(full[k]);
 }
 
 #include "qcar.h"

@@ -3,6 +3,8 @@
  * QCAR_ENONFINITE and the program exits 1 saying why. */
 #include <criterion/criterion.h>
 
+#include <strings.h>
+
 #include "reliability.h"
 #include "qcar.h"
 
@@ -76,13 +78,30 @@ Test(numeric_edges, extreme_grid_never_gives_nan_or_inf)
 	cr_expect_gt(refused, 0);
 }
 
+/* 1 if a field of the output is a NaN or an infinity as printf writes
+ * them ("nan", "-nan", "inf", "-inf", any case).  Fields are separated by
+ * blanks, commas and parentheses.  In a table (not CSV) the word "inf"
+ * alone is allowed: it is how the table says infinite. */
 static int has_nan_or_inf(const char *s)
 {
-	for (const char *p = s; *p; p++) {
-		if (strncmp(p, "nan", 3) == 0 || strncmp(p, "NAN", 3) == 0)
+	/* CSV: a header line of names and commas, no blanks. */
+	size_t head = strcspn(s, "\n");
+	int csv = memchr(s, ',', head) != NULL && memchr(s, ' ', head) == NULL;
+	const char *p = s;
+	while (*p) {
+		while (*p && strchr(" ,\t\n()", *p))
+			p++;
+		const char *start = p;
+		while (*p && !strchr(" ,\t\n()", *p))
+			p++;
+		size_t n = (size_t)(p - start);
+		const char *w = start;
+		if (n && (*w == '-' || *w == '+'))
+			w++, n--;
+		if (n == 3 && (strncasecmp(w, "nan", 3) == 0 ||
+		               (strncasecmp(w, "inf", 3) == 0 && (csv || w != start))))
 			return 1;
-		if (strncmp(p, "inf", 3) == 0 && strncmp(p, "inf\n", 4) != 0 &&
-		    strncmp(p, "inf ", 4) != 0)
+		if (n == 8 && strncasecmp(w, "infinity", 8) == 0)
 			return 1;
 	}
 	return 0;
@@ -178,4 +197,64 @@ Test(numeric_edges, overflow_fails_saying_why)
 		cr_expect(strstr(r.err, "double precision") != NULL, "row %zu: %s", i, r.err);
 		tu_free(&r);
 	}
+}
+
+/* Edge vehicles and long runs through every command: exit 0 and no NaN or
+ * infinity in the output, or exit 1 with one line saying why.  A command
+ * is covered by adding rows. */
+Test(numeric_edges, no_nan_or_inf_reaches_any_output, .timeout = 60)
+{
+	static const char *const rows[][16] = {
+		{ "modes", "--format", "csv", "--c", "200000", NULL },
+		{ "modes", "--m1", "5", "--m2", "2000", "--kt", "1e9", NULL },
+		{ "bode", "--format", "csv", "--c", "0", "--points", "2000", NULL },
+		{ "bode", "--peaks", "--c", "0", NULL },
+		{ "bode", "--format", "csv", "--c", "200000", "--outputs", "body,wheel,travel,tire",
+		  NULL },
+		{ "bode", "--format", "csv", "--m1", "5", "--m2", "2000", "--kt", "1e9", "--fmax",
+		  "1e4", NULL },
+		{ "bode", "--peaks", "--format", "csv", "--m1", "5", "--m2", "2000", "--kt", "1e9",
+		  NULL },
+		{ "bode", "--format", "csv", "--fmin", "1e-6", "--fmax", "1e9", "--points", "500",
+		  "--outputs", "body,body_acc,tire", NULL },
+		{ "pulse", "--format", "csv", "--duration", "20000", "--dt", "0.1", NULL },
+		{ "pulse", "--format", "csv", "--c", "0", "--duration", "200", "--dt", "0.01", NULL },
+		{ "pulse", "--format", "csv", "--input", "sine", "--c", "0", "--frequency",
+		  "1.2539235276611322", "--duration", "50", "--dt", "0.01", NULL },
+		{ "pulse", "--format", "csv", "--m1", "5", "--m2", "2000", "--kt", "1e9", NULL },
+		{ "pulse", "--format", "csv", "--c", "200000", "--input", "step", NULL },
+		{ "pulse", "--format", "csv", "--amplitude", "1e300", NULL },
+		{ "pulse", "--format", "csv", "--amplitude", "1e-320", NULL },
+		{ "fft", "--format", "csv", "--c", "0", NULL },
+		{ "fft", "--format", "csv", "--c", "200000", NULL },
+		{ "fft", "--format", "csv", "--m1", "5", "--m2", "2000", "--kt", "1e9", NULL },
+		{ "fft", "--format", "csv", "--amplitude", "1e-300", "--window", "hann", NULL },
+		{ "fft", "--format", "csv", "--amplitude", "1e300", NULL },
+	};
+	/* The detector itself. */
+	cr_assert(has_nan_or_inf("a,b\n1,-nan\n") && has_nan_or_inf("a,b\n1,inf\n") &&
+	          has_nan_or_inf("x y\n1 -inf\n") && has_nan_or_inf("x y\n(nan)\n"));
+	cr_assert(!has_nan_or_inf("x y\ntau inf\n") && !has_nan_or_inf("resonance info\n"));
+	int ok = 0, refused = 0;
+	for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {
+		const char *argv[18] = { "qcar" };
+		int n = 0;
+		for (; rows[i][n]; n++)
+			argv[n + 1] = rows[i][n];
+		argv[n + 1] = NULL;
+		run_result r = rl_run(argv, NULL);
+		if (r.status == 0) {
+			ok++;
+			cr_expect(!has_nan_or_inf(r.out), "row %zu (%s): NaN or Inf in the output", i,
+			          rows[i][0]);
+		} else {
+			refused++;
+			cr_expect_eq(r.status, 1, "row %zu (%s): status %d: %s", i, rows[i][0], r.status,
+			             r.err);
+			cr_expect_eq(r.out_len, 0, "row %zu: stdout not empty", i);
+			cr_expect_eq(tu_lines(r.err), 1, "row %zu: %s", i, r.err);
+		}
+		tu_free(&r);
+	}
+	cr_log_info("%d rows ran clean, %d failed saying why", ok, refused);
 }

@@ -8,6 +8,7 @@
 #include <math.h>
 
 #include "qcar.h"
+#include "testutil.h"   /* CMPLX for clang */
 
 #define TWO_PI (2.0 * 3.14159265358979323846)
 #define EPS DBL_EPSILON

@@ -440,7 +440,7 @@ static void write_table(FILE *f, const qcar_vehicle *v, const qcar_sim_plan *p,
 {
 	int cols[QCAR_SIG_COUNT], ncols = 0;
 	for (int i = 0; i < N_BASE; i++)
-		cols[ncols++] = base_columns[i];
+		cols[ncols++] = (int)base_columns[i];
 	for (int i = 0; i < a->n_extra; i++)
 		cols[ncols++] = a->extra[i];
 

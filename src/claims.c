@@ -97,46 +97,48 @@ static void judge_body_peak(const qcar_evidence *e, qcar_claim *c)
 static void judge_body_settle(const qcar_evidence *e, qcar_claim *c)
 {
 	double dt = fabs(e->body_settle_s - QCAR_PAPER_SETTLE_S);
-	int dn = abs(e->body_extrema_after_end - QCAR_PAPER_OSCILLATIONS);
+	double osc = e->body_extrema_after_end / 2.0;
+	double dn = fabs(osc - QCAR_PAPER_OSCILLATIONS);
 	if (dt <= QCAR_CLAIM_SETTLE_TOL_S && dn <= QCAR_CLAIM_OSC_TOL)
 		c->verdict = QCAR_CONFIRMED;
-	else if (dt > QCAR_CLAIM_SETTLE_REFUTE_S)
+	else if (dt > QCAR_CLAIM_SETTLE_REFUTE_S || dn > QCAR_CLAIM_OSC_REFUTE)
 		c->verdict = QCAR_REFUTED;
 	else
 		c->verdict = QCAR_INCONCLUSIVE;
 	snprintf(c->paper_value, sizeof c->paper_value, "about %d oscillations, flat by %.1f s",
 	         QCAR_PAPER_OSCILLATIONS, QCAR_PAPER_SETTLE_S);
 	snprintf(c->measured, sizeof c->measured,
-	         "%d extrema after the pulse ends; within the band from %.3g s", e->body_extrema_after_end,
-	         e->body_settle_s);
+	         "%.3g oscillations (%d extrema) after the pulse ends; flat from %.3g s",
+	         osc, e->body_extrema_after_end, e->body_settle_s);
 	snprintf(c->criterion, sizeof c->criterion,
-	         "band +-%.3g m; confirmed if settled within %.1f s of %.1f s and %d +- %d extrema; "
-	         "refuted if more than %.1f s off",
-	         e->settle_band_m, QCAR_CLAIM_SETTLE_TOL_S, QCAR_PAPER_SETTLE_S,
-	         QCAR_PAPER_OSCILLATIONS, QCAR_CLAIM_OSC_TOL, QCAR_CLAIM_SETTLE_REFUTE_S);
+	         "flat = within +-%.3g m to the end; oscillation = 2 extrema outside the band; "
+	         "confirmed within %.1f s and %.0f oscillation, refuted beyond %.1f s or %.0f",
+	         e->settle_band_m, QCAR_CLAIM_SETTLE_TOL_S, QCAR_CLAIM_OSC_TOL,
+	         QCAR_CLAIM_SETTLE_REFUTE_S, QCAR_CLAIM_OSC_REFUTE);
 }
 
 static void judge_wheel_follows(const qcar_evidence *e, qcar_claim *c)
 {
-	double after = e->wheel_settle_s - e->pulse_end_s;
-	if (after < 0.0)
-		after = 0.0;
-	double r = e->wheel_road_correlation;
-	if (r >= QCAR_CLAIM_CORR_MIN && after <= QCAR_CLAIM_WHEEL_SETTLE_S)
+	double wheel_after = fmax(e->wheel_settle_s - e->pulse_end_s, 0.0);
+	double body_after = fmax(e->body_settle_s - e->pulse_end_s, 0.0);
+	int follows = e->wheel_follow_rms <= QCAR_CLAIM_FOLLOW_RATIO * e->body_follow_rms;
+	int fast = wheel_after <= QCAR_CLAIM_FOLLOW_RATIO * body_after;
+	if (follows && fast)
 		c->verdict = QCAR_CONFIRMED;
-	else if (r < QCAR_CLAIM_CORR_REFUTE || after > QCAR_CLAIM_WHEEL_SETTLE_REFUTE_S)
+	else if (e->wheel_follow_rms >= e->body_follow_rms || wheel_after >= body_after)
 		c->verdict = QCAR_REFUTED;
 	else
 		c->verdict = QCAR_INCONCLUSIVE;
 	snprintf(c->paper_value, sizeof c->paper_value, "wheel like the road, decays fast after %.3g s",
 	         e->pulse_end_s);
 	snprintf(c->measured, sizeof c->measured,
-	         "correlation wheel/road %.4f; settled %.3g s after the pulse ends", r, after);
+	         "RMS |z - q|/a in the pulse: wheel %.3g, body %.3g; settled %.3g s (wheel) and "
+	         "%.3g s (body) after it", e->wheel_follow_rms, e->body_follow_rms, wheel_after,
+	         body_after);
 	snprintf(c->criterion, sizeof c->criterion,
-	         "band +-%.3g m; confirmed if correlation >= %.2f and settled within %.1f s; "
-	         "refuted if < %.2f or beyond %.1f s",
-	         e->settle_band_m, QCAR_CLAIM_CORR_MIN, QCAR_CLAIM_WHEEL_SETTLE_S,
-	         QCAR_CLAIM_CORR_REFUTE, QCAR_CLAIM_WHEEL_SETTLE_REFUTE_S);
+	         "band +-%.3g m; confirmed if the wheel's deviation and settling time are both at "
+	         "most %.0f%% of the body's, refuted if either is no better than the body's",
+	         e->settle_band_m, 100 * QCAR_CLAIM_FOLLOW_RATIO);
 }
 
 static void judge_wheel_faster(const qcar_evidence *e, qcar_claim *c)
@@ -155,26 +157,30 @@ static void judge_wheel_faster(const qcar_evidence *e, qcar_claim *c)
 
 static void judge_model_valid(const qcar_evidence *e, qcar_claim *c)
 {
-	int failed = 0;
-	size_t n = 0;
-	c->measured[0] = '\0';
+	int failed = 0, worst = -1;
+	double worst_ratio = 0.0;
 	for (int i = 0; i < e->n_checks && i < 8; i++) {
-		int ok = e->check[i].value <= e->check[i].bound;
-		failed += !ok;
-		int w = snprintf(c->measured + n, sizeof c->measured - n, "%s%s %.2g", i ? "; " : "",
-		                 e->check[i].name, e->check[i].value);
-		if (w > 0 && (size_t)w < sizeof c->measured - n)
-			n += (size_t)w;
+		double ratio = e->check[i].value / e->check[i].bound;
+		failed += !(e->check[i].value <= e->check[i].bound);
+		if (worst < 0 || !(ratio <= worst_ratio)) {
+			worst = i;
+			worst_ratio = ratio;
+		}
 	}
-	if (e->n_checks == 0)
+	if (worst < 0)
 		snprintf(c->measured, sizeof c->measured, "no cross-check was run");
+	else
+		snprintf(c->measured, sizeof c->measured,
+		         "%d of %d cross-checks within bounds; closest to its bound: %s, %.3g (bound %.3g)",
+		         e->n_checks - failed, e->n_checks, e->check[worst].name, e->check[worst].value,
+		         e->check[worst].bound);
 	/* A failed check says our numbers disagree, not that the model is
 	 * wrong: it leaves the claim open rather than refuting it. */
 	c->verdict = e->n_checks > 0 && failed == 0 ? QCAR_CONFIRMED : QCAR_INCONCLUSIVE;
 	snprintf(c->paper_value, sizeof c->paper_value, "feasible, effective, reliable");
 	snprintf(c->criterion, sizeof c->criterion,
-	         "%d of %d cross-checks within their bounds (see the cross-check table); "
-	         "confirmed only if all are", e->n_checks - failed, e->n_checks);
+	         "confirmed only if every result agrees with its independent route within the "
+	         "stated bound; a failed check leaves the claim inconclusive");
 }
 
 qcar_status qcar_claims_judge(const qcar_evidence *e, qcar_claim out[QCAR_CLAIM_COUNT])

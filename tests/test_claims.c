@@ -27,8 +27,9 @@ static qcar_evidence typical(void)
 	e.body_peak_m = 1.2;
 	e.body_settle_s = 3.8;
 	e.settle_band_m = 0.016;
-	e.body_extrema_after_end = 3;
-	e.wheel_road_correlation = 0.98;
+	e.body_extrema_after_end = 7;
+	e.wheel_follow_rms = 0.1;
+	e.body_follow_rms = 0.4;
 	e.wheel_settle_s = 2.4;
 	e.wheel_vel_peak = 20.0;
 	e.body_vel_peak = 3.0;
@@ -116,8 +117,11 @@ Test(claims, settle_follows_time_and_count)
 	qcar_evidence e = typical();
 	e.body_settle_s = 4.4;
 	cr_assert_eq(verdict(e, QCAR_CLAIM_BODY_SETTLE), QCAR_CONFIRMED);
-	e.body_extrema_after_end = 9;
+	e.body_extrema_after_end = 11;   /* 5.5 oscillations */
 	cr_assert_eq(verdict(e, QCAR_CLAIM_BODY_SETTLE), QCAR_INCONCLUSIVE);
+	e.body_extrema_after_end = 2;    /* 1 oscillation */
+	cr_assert_eq(verdict(e, QCAR_CLAIM_BODY_SETTLE), QCAR_REFUTED);
+	e = typical();
 	e.body_settle_s = 6.0;
 	cr_assert_eq(verdict(e, QCAR_CLAIM_BODY_SETTLE), QCAR_REFUTED);
 }
@@ -125,12 +129,12 @@ Test(claims, settle_follows_time_and_count)
 Test(claims, wheel_claims)
 {
 	qcar_evidence e = typical();
-	e.wheel_road_correlation = 0.8;
+	e.wheel_follow_rms = 0.3;   /* better than the body, not by half */
 	cr_assert_eq(verdict(e, QCAR_CLAIM_WHEEL_FOLLOWS), QCAR_INCONCLUSIVE);
-	e.wheel_road_correlation = 0.5;
+	e.wheel_follow_rms = 0.45;  /* worse than the body */
 	cr_assert_eq(verdict(e, QCAR_CLAIM_WHEEL_FOLLOWS), QCAR_REFUTED);
 	e = typical();
-	e.wheel_settle_s = e.pulse_end_s + 2.5;
+	e.wheel_settle_s = e.body_settle_s + 0.1;   /* slower than the body */
 	cr_assert_eq(verdict(e, QCAR_CLAIM_WHEEL_FOLLOWS), QCAR_REFUTED);
 
 	e = typical();

@@ -51,7 +51,9 @@ typedef struct qcar_evidence {
 	double body_settle_s;        /* time after which |body| stays within the band */
 	double settle_band_m;        /* the band: a fraction of the amplitude */
 	int body_extrema_after_end;  /* extrema of the body after the pulse ends, outside the band */
-	double wheel_road_correlation;  /* correlation of wheel and road over the window */
+	/* RMS of (z - q) / amplitude while the pulse acts: how closely each
+	 * mass follows the road (0 = exactly). */
+	double wheel_follow_rms, body_follow_rms;
 	double wheel_settle_s;       /* as body_settle_s, for the wheel */
 	double wheel_vel_peak, body_vel_peak;   /* max |z1'|, max |z2'| */
 	double wheel_vel_rms, body_vel_rms;
@@ -74,16 +76,18 @@ typedef struct qcar_evidence {
 /* body_peak: confirmed within 10 % of the paper's figure, refuted beyond 25 %. */
 #define QCAR_CLAIM_PEAK_TOL 0.10
 #define QCAR_CLAIM_PEAK_REFUTE 0.25
-/* body_settle: confirmed within 0.5 s of 4.0 s and 4 +- 2 extrema; refuted beyond 1.5 s. */
+/* body_settle: an oscillation is a pair of extrema outside the band after
+ * the pulse ends.  Confirmed within 0.5 s of 4.0 s and 4 +- 1
+ * oscillations; refuted beyond 1.5 s or 4 +- 2. */
 #define QCAR_CLAIM_SETTLE_TOL_S 0.5
 #define QCAR_CLAIM_SETTLE_REFUTE_S 1.5
-#define QCAR_CLAIM_OSC_TOL 2
-/* wheel_follows: correlation at least 0.9 and settled within 1 s of the
- * pulse end; refuted below 0.7 or beyond 2 s. */
-#define QCAR_CLAIM_CORR_MIN 0.9
-#define QCAR_CLAIM_CORR_REFUTE 0.7
-#define QCAR_CLAIM_WHEEL_SETTLE_S 1.0
-#define QCAR_CLAIM_WHEEL_SETTLE_REFUTE_S 2.0
+#define QCAR_CLAIM_OSC_TOL 1.0
+#define QCAR_CLAIM_OSC_REFUTE 2.0
+/* wheel_follows, judged against the body: confirmed when the wheel's RMS
+ * deviation from the road is at most half the body's and it settles after
+ * the pulse in at most half the body's time; refuted when it does no better
+ * than the body on either. */
+#define QCAR_CLAIM_FOLLOW_RATIO 0.5
 
 typedef struct qcar_claim {
 	qcar_claim_id id;

@@ -83,10 +83,25 @@ int cli_plot(const char *script, const char *out_path,
              int (*write_csv)(FILE *f, const void *data), const void *data,
              const char *const *extra);
 
+/* The figures of `qcar fft` with its defaults (the paper's pulse), for
+ * `qcar paper`: index 0 the road q, 1 the body, 2 the wheel. */
+typedef struct cli_fft_figures {
+	double band_hz;
+	double max_rel[3];       /* largest |dt DFT| vs |H Q| difference up to the band */
+	double f_at_max_hz[3];
+	const char *limit[3];    /* what limits it (static text) */
+	int truncated;
+	size_t n_found;
+	qcar_identified_mode found[QCAR_NSTATE / 2];
+} cli_fft_figures;
+
+int cli_fft_study(const qcar_vehicle *vehicle, cli_fft_figures *out);
+
 /* Commands. */
 int cmd_modes(int argc, char **argv);
 int cmd_bode(int argc, char **argv);
 int cmd_pulse(int argc, char **argv);
 int cmd_fft(int argc, char **argv);
+int cmd_paper(int argc, char **argv);
 
 #endif

@@ -483,68 +483,68 @@ static void write_table(FILE *f, const fft_result *r)
 	}
 }
 
-int cmd_fft(int argc, char **argv)
+static void fft_defaults(fft_opts *o)
 {
-	fft_opts o;
-	memset(&o, 0, sizeof o);
-	o.amplitude = 0.8;
-	o.width = 1.0;
-	o.start = 1.0;
-	o.duration = 5.0;
-	o.dt = 0.001;
-	o.pad = 1;
-	o.window = QCAR_WINDOW_NONE;
-	o.band = FFT_DEFAULT_BAND_HZ;
-	o.mask = FFT_DEFAULT_MASK;
-	cli_common common;
-	int rc = cli_parse(argc, argv, &fft_command, &o, &common);
-	if (rc)
-		return rc;
+	memset(o, 0, sizeof *o);
+	o->amplitude = 0.8;
+	o->width = 1.0;
+	o->start = 1.0;
+	o->duration = 5.0;
+	o->dt = 0.001;
+	o->pad = 1;
+	o->window = QCAR_WINDOW_NONE;
+	o->band = FFT_DEFAULT_BAND_HZ;
+	o->mask = FFT_DEFAULT_MASK;
+}
 
+/* Simulates the pulse of o on vehicle v and computes everything into *r
+ * (to be released with result_free, also on failure). */
+static int run_study(const fft_opts *o, const qcar_vehicle *v, fft_result *r)
+{
+	memset(r, 0, sizeof *r);
+	r->opts = o;
+	r->vehicle = *v;
 	qcar_model model;
-	qcar_status st = qcar_model_init(&model, &common.vehicle);
+	qcar_status st = qcar_model_init(&model, v);
 	if (st != QCAR_OK)
 		return cli_status_error(st, "vehicle");
 	qcar_input input = qcar_input_paper();
-	input.amplitude_m = o.amplitude;
-	input.start_s = o.start;
-	input.width_s = o.width;
+	input.amplitude_m = o->amplitude;
+	input.start_s = o->start;
+	input.width_s = o->width;
 	const char *field = NULL;
-	st = qcar_input_validate(&input, o.dt, o.duration, &field);
+	st = qcar_input_validate(&input, o->dt, o->duration, &field);
 	if (st != QCAR_OK)
-		return input_error(&o, st, field);
+		return input_error(o, st, field);
 	/* Samples, checked before the plan is made so that nothing large is
 	 * attempted: duration / dt + 1, as the simulation counts them. */
-	double samples = floor(o.duration / o.dt + 1e-9) + 1.0;
+	double samples = floor(o->duration / o->dt + 1e-9) + 1.0;
 	if (samples > (double)FFT_MAX_POINTS)
 		return cli_error(CLI_USAGE, "--dt", "%.0f samples exceed the limit of %ld (about "
 		                 "0.4 GB); raise dt or shorten the duration, got '%s'", samples,
-		                 FFT_MAX_POINTS, o.text[OPT_DT] ? o.text[OPT_DT] : "0.001");
-	if (samples * (double)o.pad > (double)FFT_MAX_POINTS)
+		                 FFT_MAX_POINTS, o->text[OPT_DT] ? o->text[OPT_DT] : "0.001");
+	if (samples * (double)o->pad > (double)FFT_MAX_POINTS)
 		return cli_error(CLI_USAGE, "--pad", "%.0f samples x %ld exceed the limit of %ld "
-		                 "points (about 0.4 GB), got '%ld'", samples, o.pad, FFT_MAX_POINTS,
-		                 o.pad);
+		                 "points (about 0.4 GB), got '%ld'", samples, o->pad, FFT_MAX_POINTS,
+		                 o->pad);
 
 	qcar_sim_plan plan;
-	st = qcar_sim_plan_init(&plan, &model, &input, o.dt, o.duration, &field);
+	st = qcar_sim_plan_init(&plan, &model, &input, o->dt, o->duration, &field);
 	if (st != QCAR_OK)
-		return field ? input_error(&o, st, field) : cli_status_error(st, "pulse");
+		return field ? input_error(o, st, field) : cli_status_error(st, "pulse");
 
-	fft_result r;
-	memset(&r, 0, sizeof r);
-	r.opts = &o;
-	r.vehicle = common.vehicle;
-	r.n_samples = qcar_sim_plan_samples(&plan);
-	r.n_fft = r.n_samples * (size_t)o.pad;
-	r.n_bins = r.n_fft / 2 + 1;
-	const size_t nb = r.n_bins;
-	double *q = malloc(r.n_samples * sizeof *q);
-	double *y = malloc(r.n_samples * QCAR_SIG_COUNT * sizeof *y);
-	r.f_hz = malloc(nb * sizeof *r.f_hz);
-	r.masked = malloc(nb);
-	double complex **arrays[] = { &r.q_fft, &r.body_fft, &r.wheel_fft, &r.q_an, &r.h_body,
-	                              &r.h_wheel, &r.body_est, &r.wheel_est };
-	int ok = q && y && r.f_hz && r.masked;
+	r->n_samples = qcar_sim_plan_samples(&plan);
+	r->n_fft = r->n_samples * (size_t)o->pad;
+	r->n_bins = r->n_fft / 2 + 1;
+	const size_t nb = r->n_bins;
+	int rc = CLI_OK;
+	double *q = malloc(r->n_samples * sizeof *q);
+	double *y = malloc(r->n_samples * QCAR_SIG_COUNT * sizeof *y);
+	r->f_hz = malloc(nb * sizeof *r->f_hz);
+	r->masked = malloc(nb);
+	double complex **arrays[] = { &r->q_fft, &r->body_fft, &r->wheel_fft, &r->q_an, &r->h_body,
+	                              &r->h_wheel, &r->body_est, &r->wheel_est };
+	int ok = q && y && r->f_hz && r->masked;
 	for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++)
 		ok &= (*arrays[i] = malloc(nb * sizeof **arrays[i])) != NULL;
 	if (!ok) {
@@ -553,11 +553,49 @@ int cmd_fft(int argc, char **argv)
 	}
 	st = qcar_sim_plan_run(&plan, q, y);
 	if (st == QCAR_OK)
-		st = compute(&r, &plan, q, y);
-	if (st != QCAR_OK) {
+		st = compute(r, &plan, q, y);
+	if (st != QCAR_OK)
 		rc = cli_error(CLI_RUNTIME, "fft", "%s", qcar_strerror(st));
-		goto done;
+done:
+	free(q);
+	free(y);
+	return rc;
+}
+
+int cli_fft_study(const qcar_vehicle *v, cli_fft_figures *out)
+{
+	fft_opts o;
+	fft_defaults(&o);
+	fft_result r;
+	int rc = run_study(&o, v, &r);
+	if (rc == CLI_OK) {
+		memset(out, 0, sizeof *out);
+		out->band_hz = o.band;
+		for (int s = 0; s < 3; s++) {
+			out->max_rel[s] = r.err[s].max_rel;
+			out->f_at_max_hz[s] = r.err[s].f_at_max_hz;
+			out->limit[s] = limit_name(&r, s);
+		}
+		out->truncated = r.truncated;
+		out->n_found = r.n_found;
+		memcpy(out->found, r.found, sizeof out->found);
 	}
+	result_free(&r);
+	return rc;
+}
+
+int cmd_fft(int argc, char **argv)
+{
+	fft_opts o;
+	fft_defaults(&o);
+	cli_common common;
+	int rc = cli_parse(argc, argv, &fft_command, &o, &common);
+	if (rc)
+		return rc;
+	fft_result r;
+	rc = run_study(&o, &common.vehicle, &r);
+	if (rc)
+		goto done;
 
 	cli_out out;
 	rc = cli_out_open(&out, common.output);
@@ -588,8 +626,6 @@ int cmd_fft(int argc, char **argv)
 		rc = cli_plot("fft", common.plot, write_csv, &r, extra);
 	}
 done:
-	free(q);
-	free(y);
 	result_free(&r);
 	return rc;
 }

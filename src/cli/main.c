@@ -12,6 +12,7 @@ static const struct {
 	{ "bode", cmd_bode, "frequency response to the road: magnitude, phase, resonance peaks" },
 	{ "pulse", cmd_pulse, "time response to a road pulse, step, bump, sine or profile" },
 	{ "fft", cmd_fft, "spectra of the pulse response against H Q; modes from the FFT" },
+	{ "paper", cmd_paper, "the paper's study on one vehicle, with its claims checked" },
 };
 
 static void usage(FILE *f)

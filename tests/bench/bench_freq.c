@@ -159,6 +159,6 @@ int main(void)
 	       ssu / base);
 	printf("%-52s %10.1f %12.2f\n", "unwrapped phase qcar_freq_phase, 1 output", ph, ph / base);
 	printf("\npeak search qcar_freq_peaks, %d-point grid, 1 output: %.1f us per call\n", NF, pk);
-	printf("targets (issue): closed form <= 10 ns, state space <= 150 ns per point per output\n");
+	printf("targets: closed form <= 10 ns, state space <= 150 ns per point per output\n");
 	return sink == 12345.678 ? 1 : 0;
 }

@@ -88,7 +88,7 @@ deps:
 
 run: deps
 	@$(MAKE) --no-print-directory all
-	$(QCAR) modes
+	$(QCAR) paper --outdir plots/out
 
 test: deps
 	@$(MAKE) --no-print-directory check-tests

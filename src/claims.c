@@ -24,11 +24,13 @@ static int separation_vote(double body_side_hz, double wheel_side_hz)
 	return wheel_side_hz >= QCAR_CLAIM_SEPARATION * body_side_hz ? 1 : -1;
 }
 
+/* Confirmed only when every piece supports; refuted when none supports and
+ * at least two contradict; anything else is open. */
 static qcar_verdict from_votes(int support, int against, int missing)
 {
 	if (against == 0 && missing == 0)
 		return QCAR_CONFIRMED;
-	if (support == 0 && missing == 0)
+	if (support == 0 && against >= 2)
 		return QCAR_REFUTED;
 	return QCAR_INCONCLUSIVE;
 }
@@ -69,7 +71,8 @@ static void judge_low_high(const qcar_evidence *e, qcar_claim *c)
 	snprintf(c->criterion, sizeof c->criterion,
 	         "3 independent pieces (mode shapes, Bode peaks, FFT of pulse responses): %d "
 	         "support, %d contradict, %d missing; support = wheel-side frequency >= %.1fx "
-	         "body-side and, for shapes, low mode labelled body",
+	         "body-side and, for shapes, low mode labelled body; confirmed if all 3 support, "
+	         "refuted if none does and 2 or more contradict",
 	         support, against, missing, QCAR_CLAIM_SEPARATION);
 }
 

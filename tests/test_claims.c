@@ -93,9 +93,15 @@ Test(claims, low_high_follows_its_three_pieces)
 	e.bode_body_peak_hz = e.bode_wheel_peak_hz = 3.6;
 	e.fft_body_hz = e.fft_wheel_hz = 3.6;
 	cr_assert_eq(verdict(e, QCAR_CLAIM_LOW_HIGH), QCAR_REFUTED);
-	/* Missing evidence cannot confirm. */
+	/* Missing evidence cannot confirm; two contradictions and no support
+	 * refute even with the third piece missing. */
 	e = typical();
 	e.fft_body_hz = 0.0;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_LOW_HIGH), QCAR_INCONCLUSIVE);
+	e.n_oscillatory = 1;
+	e.bode_wheel_peak_hz = e.bode_body_peak_hz;
+	cr_assert_eq(verdict(e, QCAR_CLAIM_LOW_HIGH), QCAR_REFUTED);
+	e.bode_wheel_peak_hz = 0.0;   /* one contradiction only */
 	cr_assert_eq(verdict(e, QCAR_CLAIM_LOW_HIGH), QCAR_INCONCLUSIVE);
 }
 

@@ -71,7 +71,9 @@ typedef struct qcar_evidence {
 #define QCAR_PAPER_SETTLE_S 4.0
 #define QCAR_PAPER_OSCILLATIONS 4
 /* low_high: a piece of evidence supports the claim when the wheel-side
- * frequency is at least this many times the body-side one. */
+ * frequency is at least this many times the body-side one (and, for the
+ * mode shapes, the lower mode is labelled body); confirmed when all three
+ * support, refuted when none does and at least two contradict. */
 #define QCAR_CLAIM_SEPARATION 1.5
 /* body_peak: confirmed within 10 % of the paper's figure, refuted beyond 25 %. */
 #define QCAR_CLAIM_PEAK_TOL 0.10
@@ -94,8 +96,8 @@ typedef struct qcar_claim {
 	const char *name;        /* the id of CLAIMS.md: "low_high", ... */
 	const char *claim;       /* the paper's statement, short */
 	char paper_value[80];    /* the paper's figure */
-	char measured[200];      /* the measured figure(s) */
-	char criterion[240];     /* the tolerance or rule that decided */
+	char measured[320];      /* the measured figure(s) */
+	char criterion[400];     /* the tolerance or rule that decided */
 	qcar_verdict verdict;
 } qcar_claim;
 

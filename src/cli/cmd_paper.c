@@ -197,7 +197,9 @@ static void gather_evidence(study *s)
 	}
 	e->bode_body_peak_hz = highest_peak_hz(s->peaks[0], s->n_peaks[0]);
 	e->bode_wheel_peak_hz = highest_peak_hz(s->peaks[1], s->n_peaks[1]);
-	for (size_t i = 0; i < s->fft.n_found; i++) {
+	/* A spectrum of a record that has not decayed is not accurate: its
+	 * modes are no evidence. */
+	for (size_t i = 0; !s->fft.truncated && i < s->fft.n_found; i++) {
 		const qcar_identified_mode *m = &s->fft.found[i];
 		if (m->label == QCAR_MODE_BODY && e->fft_body_hz == 0.0)
 			e->fft_body_hz = m->peak.f_hz;
@@ -222,12 +224,13 @@ static void gather_evidence(study *s)
 	e->body_vel_rms = s->pulse.signal[QCAR_SIG_BODY_VEL].rms;
 
 	/* Bounds: residuals in units of eps are of order one for a backward-
-	 * stable solver; the two exact time-domain routes agree to rounding
+	 * stable solver (the polynomial one grows with the spread of the roots
+	 * of an overdamped vehicle, hence 1000); the two exact time-domain routes agree to rounding
 	 * (a few hundred eps of the peak over 5000 steps); the integrator to
 	 * 1000 times its relative tolerance; the FFT of a 5 s record to the
 	 * truncation of the body's tail (about 2 %) within 5 %. */
 	const qcar_modes *m = &s->modes;
-	add_check(e, "poles in the characteristic polynomial (eps)", m->max_poly_residual, 100.0);
+	add_check(e, "poles in the characteristic polynomial (eps)", m->max_poly_residual, 1000.0);
 	add_check(e, "eigen residual (eps)", m->max_eig_residual, 100.0);
 	add_check(e, "trace and determinant of A", fmax(m->trace_rel_error, m->det_rel_error), 1e-12);
 	add_check(e, "Bode: closed form vs state space", s->bode_diff, 1e-9);

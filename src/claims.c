@@ -57,7 +57,7 @@ static void judge_low_high(const qcar_evidence *e, qcar_claim *c)
 	snprintf(c->paper_value, sizeof c->paper_value, "body low, wheel high");
 	char shape_txt[96];
 	if (e->n_oscillatory >= 2)
-		snprintf(shape_txt, sizeof shape_txt, "modes %.3g Hz %s (%.0f%% body), %.3g Hz %s",
+		snprintf(shape_txt, sizeof shape_txt, "modes %.3g Hz %s (%.1f%% body), %.3g Hz %s",
 		         e->mode_fn_hz[0], qcar_mode_label_name(e->mode_label[0]),
 		         100.0 * e->mode_body_energy[0], e->mode_fn_hz[1],
 		         qcar_mode_label_name(e->mode_label[1]));

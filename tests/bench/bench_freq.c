@@ -82,7 +82,7 @@ static void zgesv_one(int rep)
 				m[r + 4 * c] = (r == c ? CMPLX(0.0, w) : 0.0) - model.a[r][c];
 			x[r] = model.b[r];
 		}
-		qcar_lapack_zgesv(4, m, ipiv, x);
+		qcar_lapack_zgesv(4, 1, m, ipiv, x);
 		double complex y = model.d[s];
 		for (int j = 0; j < 4; j++)
 			y += model.c[s][j] * x[j];

@@ -91,7 +91,7 @@ run: deps
 	$(QCAR) paper --outdir plots/out
 
 test: deps
-	@$(MAKE) --no-print-directory check-tests
+	@$(MAKE) --no-print-directory -j2 check-tests
 
 check-tests: all examples $(TEST_BIN)
 	@sh tests/run.sh $(BUILD) $(TEST_BIN)

@@ -93,10 +93,10 @@ deps:
 
 run: deps
 	@$(MAKE) --no-print-directory all
-	$(QCAR) modes
+	$(QCAR) paper --outdir plots/out
 
 test: deps
-	@$(MAKE) --no-print-directory check-tests
+	@$(MAKE) --no-print-directory -j2 check-tests
 
 check-tests: all examples $(TEST_BIN) $(BUILD)/tests/libfailshim.so
 	@sh tests/run.sh $(BUILD) $(TEST_BIN)

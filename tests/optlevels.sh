@@ -2,7 +2,7 @@
 # Determinism across optimisation levels: the -O2 build (A) and the -O0
 # build (B) must print byte-identical output, digit for digit, on every
 # row; a command is covered by adding rows.  Bound used: none -- every row,
-# modes, bode, pulse and fft alike, must agree byte for byte (gcc 12 on
+# modes, bode, pulse, fft and paper alike, must agree byte for byte (gcc 12 on
 # x86-64 contracts no a*b+c into an FMA at either level, and FFTW plans
 # with FFTW_ESTIMATE are the same in both).  Should a future command need
 # a tolerance, give it a row of its own with the bound stated here.
@@ -43,6 +43,8 @@ pulse --format csv --input step --c 0 --duration 20
 pulse --format csv --input sine --frequency 11 --extra travel,tire
 fft --format csv
 fft --format csv --window hann --pad 4
+paper
+paper --format csv --c 150
 ROWS
 [ "$failed" = 0 ] && echo "optlevels: $runs command lines identical at -O0 and -O2" ||
 	echo "optlevels: differences found"

@@ -16,6 +16,8 @@ static const char *const rows[][10] = {
 	{ "qcar", "pulse", NULL },
 	{ "qcar", "fft", "--format", "csv", NULL },
 	{ "qcar", "fft", NULL },
+	{ "qcar", "paper", NULL },
+	{ "qcar", "paper", "--format", "csv", "--c", "150", NULL },
 };
 
 Test(determinism, same_command_same_bytes)

@@ -129,6 +129,16 @@ static const struct {
 	{ "fftw", { "fft", "--window", "hann", "--pad", "2", "-o", "{OUT}", NULL }, "fft",
 	  "FFTW could not plan the transform" },
 	{ "fftw_alloc", { "fft", "-o", "{OUT}", NULL }, "fft", "out of memory" },
+	{ "dgeev:1", { "paper", "-o", "{OUT}", NULL }, "modes",
+	  "cannot set up the eigen-solver workspace" },
+	{ "dgeev:2", { "paper", "-o", "{OUT}", NULL }, "modes", "LAPACK routine failed" },
+	{ "dsygv", { "paper", "--format", "csv", "-o", "{OUT}", NULL }, "modes",
+	  "LAPACK routine failed" },
+	{ "dgebal", { "paper", "-o", "{OUT}", NULL }, "bode", "LAPACK routine failed" },
+	{ "dgesv", { "paper", "-o", "{OUT}", NULL }, "pulse", "LAPACK routine failed" },
+	{ "zgesv", { "paper", "-o", "{OUT}", NULL }, "pulse", "LAPACK routine failed" },
+	{ "fftw", { "paper", "-o", "{OUT}", NULL }, "fft", "FFTW could not plan the transform" },
+	{ "fftw_alloc", { "paper", "-o", "{OUT}", NULL }, "fft", "out of memory" },
 };
 
 Test(failure, library_routines)
@@ -165,6 +175,7 @@ static const char *const alloc_rows[][16] = {
 	{ "pulse", "--duration", "1", "--dt", "0.01", "--start", "0.2", "--width", "0.5", "-o", "{OUT}", NULL },
 	{ "fft", "--format", "csv", "--duration", "2", "--dt", "0.01", "--start", "0.5",
 	  "--width", "0.5", "-o", "{OUT}", NULL },
+	{ "paper", "--format", "csv", "-o", "{OUT}", NULL },
 };
 
 Test(failure, every_allocation_in_turn, .timeout = 60)

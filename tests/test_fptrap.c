@@ -131,6 +131,8 @@ Test(fptrap, program_on_the_normal_cases)
 		{ "qcar", "pulse", "--input", "sine", "--c", "200000", NULL },
 		{ "qcar", "fft", NULL },
 		{ "qcar", "fft", "--window", "hann", "--pad", "2", NULL },
+		{ "qcar", "paper", NULL },
+		{ "qcar", "paper", "--format", "csv", "--c", "0", NULL },
 	};
 	static const char *const env[] = { "QCAR_FPTRAP=1", NULL };
 	for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {

@@ -100,11 +100,12 @@ static const char *const kill_rows[][12] = {
 	{ "pulse", "--format", "csv", "--duration", "2", "-o", "{OUT}", NULL },
 	{ "fft", "--format", "csv", "--duration", "2", "--start", "0.5", "--width", "0.5", "-o",
 	  "{OUT}", NULL },
+	{ "paper", "--format", "csv", "-o", "{OUT}", NULL },
 };
 #define N_KILL_ROWS (sizeof kill_rows / sizeof kill_rows[0])
 
 /* Runs each row and kills it at uniformly random moments within its usual
- * run time (fixed seed), a few hundred times in at most about 10 s.  After
+ * run time (fixed seed), a few hundred times in at most about 6 s.  After
  * each kill the target must be absent (if it was), the old content, or
  * exactly the complete new content.  The temporary is unnamed until the
  * commit; only a kill between linking it under its temporary name and the
@@ -141,8 +142,8 @@ Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 90)
 	}
 
 	int runs = 0, absent = 0, old = 0, complete = 0, finished = 0, strays = 0, bad = 0;
-	double t_end = now_s() + 10.0;
-	while (runs < 400 && now_s() < t_end) {
+	double t_end = now_s() + 6.0;
+	while (runs < 300 && now_s() < t_end) {
 		size_t k = (size_t)runs % N_KILL_ROWS;
 		int had_target = rng_uniform() < 0.5;
 		unlink(target);

@@ -50,6 +50,9 @@ done <<'ROWS'
 0 fft --duration 2 --dt 0.01 --start 0.5 --width 0.5
 0 fft --format csv --window hann --pad 2 -o {DIR}/fft.csv
 2 fft --amplitude 0
+0 paper
+0 paper --format csv -o {DIR}/claims.csv
+1 paper --outdir /dev/null
 ROWS
 [ "$failed" = 0 ] && echo "valgrind: $runs runs clean" || echo "valgrind: errors found"
 exit $failed

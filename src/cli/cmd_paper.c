@@ -124,7 +124,8 @@ static int compute_modes(study *s, const qcar_model *model)
 {
 	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
 	if (!ws)
-		return cli_error(CLI_RUNTIME, "modes", "cannot allocate the eigen-solver workspace");
+		return cli_error(CLI_RUNTIME, "modes", "cannot set up the eigen-solver workspace "
+		                 "(out of memory, or the LAPACK workspace query failed)");
 	qcar_status st = qcar_modes_compute(model, &s->modes, ws);
 	if (st == QCAR_OK)
 		st = qcar_modes_undamped(model, &s->undamped);

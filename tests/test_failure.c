@@ -226,3 +226,97 @@ Test(failure, shim_is_transparent)
 	tu_free(&a);
 	tu_free(&b);
 }
+
+/* gnuplot missing, failing, or writing no image: exit 1 and one line naming
+ * --plot; no image, no temporary.  The data output -- the -o target or
+ * stdout -- is then complete (exactly what the command without --plot
+ * gives: modes, bode and fft write the data before drawing, and their own
+ * tests require that a missing gnuplot keeps them) or absent (pulse draws
+ * first), never partial. */
+static const char *const plot_rows[][12] = {
+	{ "modes", "--plot", "{IMG}", "-o", "{OUT}", NULL },
+	{ "modes", "--plot", "{IMG}", NULL },
+	{ "bode", "--plot", "{IMG}", "-o", "{OUT}", NULL },
+	{ "bode", "--points", "50", "--format", "csv", "--plot", "{IMG}", NULL },
+	{ "pulse", "--plot", "{IMG}", "-o", "{OUT}", NULL },
+	{ "pulse", "--duration", "2", "--plot", "{IMG}", NULL },
+	{ "fft", "--plot", "{IMG}", "-o", "{OUT}", NULL },
+	{ "fft", "--format", "csv", "--plot", "{IMG}", NULL },
+	/* further commands with --plot: add their rows here. */
+};
+
+Test(failure, plotter_failures, .timeout = 60)
+{
+	char plots[64], img[160], ref[160], bad_env[128], path_env[] = "PATH=/nonexistent";
+	snprintf(plots, sizeof plots, "/tmp/qcar-badplots-XXXXXX");
+	cr_assert_not_null(mkdtemp(plots));
+	/* Scripts gnuplot rejects, and scripts that exit 0 without an image. */
+	static const char *const scripts[] = { "poles", "bode", "pulse", "fft" };
+	for (int i = 0; i < 4; i++) {
+		char p[128];
+		snprintf(p, sizeof p, "%s/%s.gp", plots, scripts[i]);
+		const char *text = i % 2 ? "this is not gnuplot\n" : "print 'no image'\n";
+		cr_assert_eq(rl_write(p, text, strlen(text)), 0);
+	}
+	snprintf(img, sizeof img, "%s/plot.png", dir);
+	snprintf(ref, sizeof ref, "%s/reference.out", plots);
+	snprintf(bad_env, sizeof bad_env, "QCAR_PLOTS=%s", plots);
+	const char *const envs[2][2] = { { path_env, NULL }, { bad_env, NULL } };
+	static const char *const why[2] = { "gnuplot not found", "gnuplot" };
+	for (int e = 0; e < 2; e++)
+		for (size_t i = 0; i < sizeof plot_rows / sizeof plot_rows[0]; i++) {
+			const char *argv[16], *plain[16];
+			int n = 0, m = 0, to_file = 0;
+			argv[n++] = plain[m++] = "qcar";
+			for (const char *const *a = plot_rows[i]; *a; a++) {
+				if (strcmp(*a, "--plot") == 0) {
+					argv[n++] = *a;
+					argv[n++] = img;
+					a++;
+					continue;
+				}
+				to_file |= strcmp(*a, "{OUT}") == 0;
+				argv[n++] = strcmp(*a, "{OUT}") == 0 ? target : *a;
+				plain[m++] = strcmp(*a, "{OUT}") == 0 ? ref : *a;
+			}
+			argv[n] = plain[m] = NULL;
+			/* The reference: the same data without --plot. */
+			run_result want = rl_run(plain, NULL);
+			cr_assert_eq(want.status, 0, "%s", want.err);
+			size_t want_len = want.out_len;
+			char *want_data = want.out;
+			if (to_file) {
+				free(want.out);
+				want_data = tu_slurp(ref, &want_len);
+			}
+			cr_assert_eq(rl_make_target(target), 0);
+			rl_opts o = { .env = envs[e] };
+			run_result r = rl_run(argv, &o);
+			char name[96];
+			snprintf(name, sizeof name, "plot row %zu (%s)", i, envs[e][0]);
+			cr_expect_eq(r.status, 1, "%s: status %d: %s", name, r.status, r.err);
+			cr_expect_eq(tu_lines(r.err), 1, "%s: stderr: %s", name, r.err);
+			cr_expect(r.err && strncmp(r.err, "qcar: error: --plot: ", 21) == 0 &&
+			          strstr(r.err, why[e]), "%s: stderr: %s", name, r.err);
+			cr_expect_neq(access(img, F_OK), 0, "%s: an image was left", name);
+			/* Complete (modes, bode, fft write the data first) or absent
+			 * (pulse draws first): the -o target as it was, stdout empty. */
+			size_t got_len = r.out_len;
+			char *got = r.out;
+			int absent = to_file ? rl_target_intact(target) : r.out_len == 0;
+			if (to_file) {
+				cr_expect_eq(r.out_len, 0, "%s: stdout: %.100s", name, r.out);
+				got = tu_slurp(target, &got_len);
+			}
+			int complete = got && got_len == want_len && memcmp(got, want_data, got_len) == 0;
+			cr_expect(complete || absent, "%s: the data are neither complete nor absent", name);
+			cr_expect_eq(rl_entries(dir, NULL, NULL, 0), 2, "%s: stray files beside the target",
+			             name);
+			if (to_file)
+				free(got);
+			free(want_data);
+			free(want.err);
+			tu_free(&r);
+		}
+	rl_rmtree(plots);
+}

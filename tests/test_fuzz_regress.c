@@ -1,6 +1,7 @@
 /* test_fuzz_regress.c - replays, in the ordinary build, every input kept
  * under tests/fuzz/regress/ (inputs that made a harness fail once) and the
- * seed corpora tests/fuzz/corpus-*, with the properties the harnesses
+ * seed corpora tests/fuzz/corpus-* (for the arguments, only the seeds
+ * named by hand, since each runs the program), with the properties the harnesses
  * check: the vehicle reader returns a status and a valid vehicle, the
  * program given the arguments (after `qcar modes`) exits 0, 1 or 2 without
  * a signal, with exactly one error line when it fails. */
@@ -12,7 +13,16 @@
 
 typedef void (*replay_fn)(const char *path, const char *data, size_t len);
 
-static int replay_dir(const char *dir, replay_fn fn)
+/* libFuzzer names the inputs it keeps by their SHA-1: 40 hex digits. */
+static int fuzzer_named(const char *name)
+{
+	size_t n = strlen(name);
+	return n == 40 && strspn(name, "0123456789abcdef") == 40;
+}
+
+/* Replays every file of dir; with hand_only, only those named by hand
+ * (the seeds the fuzzer started from), to keep the spawning replay short. */
+static int replay_dir(const char *dir, replay_fn fn, int hand_only)
 {
 	DIR *d = opendir(dir);
 	if (!d)
@@ -21,6 +31,8 @@ static int replay_dir(const char *dir, replay_fn fn)
 	struct dirent *e;
 	while ((e = readdir(d))) {
 		if (e->d_name[0] == '.' || strcmp(e->d_name, "README") == 0)
+			continue;
+		if (hand_only && fuzzer_named(e->d_name))
 			continue;
 		char path[512];
 		snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
@@ -84,14 +96,16 @@ static void args_one(const char *path, const char *data, size_t len)
 
 Test(fuzz_regress, vehicle_inputs)
 {
-	int n = replay_dir("tests/fuzz/regress/vehicle", vehicle_one);
-	n += replay_dir("tests/fuzz/corpus-vehicle", vehicle_one);
+	int n = replay_dir("tests/fuzz/regress/vehicle", vehicle_one, 0);
+	n += replay_dir("tests/fuzz/corpus-vehicle", vehicle_one, 0);
 	cr_expect_gt(n, 0, "nothing replayed");
 }
 
 Test(fuzz_regress, argument_inputs)
 {
-	int n = replay_dir("tests/fuzz/regress/args", args_one);
-	n += replay_dir("tests/fuzz/corpus-args", args_one);
+	/* Each input runs the program: the fuzzer's own corpus (hundreds of
+	 * inputs) is left to make fuzz. */
+	int n = replay_dir("tests/fuzz/regress/args", args_one, 0);
+	n += replay_dir("tests/fuzz/corpus-args", args_one, 1);
 	cr_expect_gt(n, 0, "nothing replayed");
 }

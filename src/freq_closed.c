@@ -68,8 +68,8 @@ qcar_status qcar_freq_grid_log(double fmin_hz, double fmax_hz, size_t n, double 
 	return QCAR_OK;
 }
 
-static qcar_status check_args(const qcar_vehicle *vehicle, qcar_signal sig, const double *f_hz,
-                              size_t n, const void *out)
+qcar_status qcar_freq_check_args(const qcar_vehicle *vehicle, qcar_signal sig,
+                                  const double *f_hz, size_t n, const void *out)
 {
 	if (!vehicle || (n > 0 && (!f_hz || !out)))
 		return QCAR_EINVAL;
@@ -87,7 +87,7 @@ static qcar_status check_args(const qcar_vehicle *vehicle, qcar_signal sig, cons
 qcar_status qcar_freq_closed(const qcar_vehicle *vehicle, qcar_signal sig, const double *f_hz,
                              size_t n, double complex *h)
 {
-	qcar_status st = check_args(vehicle, sig, f_hz, n, h);
+	qcar_status st = qcar_freq_check_args(vehicle, sig, f_hz, n, h);
 	if (st != QCAR_OK)
 		return st;
 	double num[5], den[5];
@@ -111,7 +111,7 @@ qcar_status qcar_freq_bode(const qcar_vehicle *vehicle, qcar_signal sig, const d
 {
 	if (!vehicle || (n > 0 && !f_hz))
 		return QCAR_EINVAL;
-	qcar_status st = check_args(vehicle, sig, f_hz, n, f_hz);
+	qcar_status st = qcar_freq_check_args(vehicle, sig, f_hz, n, f_hz);
 	if (st != QCAR_OK)
 		return st;
 	qcar_freq_trend trend;

@@ -8,6 +8,13 @@
 /* H_sig(s) = num(s) / den(s), coefficients in ASCENDING powers of s
  * (num[k] multiplies s^k), den the characteristic polynomial.  vehicle
  * must be valid and sig in range. */
+/* The argument checks every frequency-response entry point shares:
+ * QCAR_EINVAL for NULL pointers (out may be NULL only when n = 0) or sig
+ * out of range, the vehicle's status, QCAR_ERANGE for a non-finite
+ * frequency. */
+qcar_status qcar_freq_check_args(const qcar_vehicle *vehicle, qcar_signal sig,
+                                 const double *f_hz, size_t n, const void *out);
+
 void qcar_freq_tf(const qcar_vehicle *vehicle, qcar_signal sig, double num[5], double den[5]);
 
 /* Real and imaginary parts of a polynomial p (ascending, 5 coefficients)

@@ -110,16 +110,11 @@ double qcar_freq_snap_deg(double complex h, double trend_deg)
 qcar_status qcar_freq_phase(const qcar_vehicle *vehicle, qcar_signal sig, const double *f_hz,
                             size_t n, const double complex *h, double *phase_deg)
 {
-	if (!vehicle || (n > 0 && (!f_hz || !h || !phase_deg)))
+	if (n > 0 && !phase_deg)
 		return QCAR_EINVAL;
-	if ((int)sig < 0 || sig >= QCAR_SIG_COUNT)
-		return QCAR_EINVAL;
-	qcar_status st = qcar_vehicle_validate(vehicle);
+	qcar_status st = qcar_freq_check_args(vehicle, sig, f_hz, n, h);
 	if (st != QCAR_OK)
 		return st;
-	for (size_t i = 0; i < n; i++)
-		if (!isfinite(f_hz[i]))
-			return QCAR_ERANGE;
 	qcar_freq_trend t;
 	st = qcar_freq_trend_init(&t, vehicle, sig);
 	if (st != QCAR_OK)

@@ -70,7 +70,7 @@ $(QCAR): $(CLI_OBJ) $(STATIC)
 $(BUILD)/tests/%: tests/%.c tests/testutil.h $(STATIC) | $(BUILD)/tests
 	$(CC) $(CPPFLAGS) -Isrc -DQCAR_BUILD_DIR='"$(BUILD)"' $(CFLAGS) $(LDFLAGS) -o $@ $< $(STATIC) $(TESTLIBS) $(DEPLIBS)
 
-$(BUILD)/bench/%: tests/bench/%.c $(STATIC) | $(BUILD)/bench
+$(BUILD)/bench/%: tests/bench/%.c tests/bench/bench.h $(STATIC) | $(BUILD)/bench
 	$(CC) $(CPPFLAGS) -Isrc $(CFLAGS) $(LDFLAGS) -o $@ $< $(STATIC) $(DEPLIBS)
 
 # The example is built against an installed copy, through pkg-config only,

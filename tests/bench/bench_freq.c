@@ -3,6 +3,7 @@
  * Hessenberg plan (one and five outputs per call), and the baseline the
  * plan replaces, a LAPACK zgesv of (jwI - A) x = B at every frequency.
  * Figures only; medians of several runs measured in the same process. */
+#include "bench.h"
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -13,25 +14,6 @@
 #include "internal.h"
 
 enum { NF = 1000, RUNS = 9 };
-
-static double now_s(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-	return (x > y) - (x < y);
-}
-
-static double median(double *v, int n)
-{
-	qsort(v, (size_t)n, sizeof *v, cmp);
-	return v[n / 2];
-}
 
 static double f[NF];
 static double complex h[5 * NF];
@@ -111,21 +93,21 @@ static double time_per_call(job fn)
 {
 	int reps = 1;
 	for (;;) {
-		double t0 = now_s();
+		double t0 = bench_now_s();
 		for (int r = 0; r < reps; r++)
 			fn(r);
-		if (now_s() - t0 > 0.02)
+		if (bench_now_s() - t0 > 0.02)
 			break;
 		reps *= 2;
 	}
 	double t[RUNS];
 	for (int k = 0; k < RUNS; k++) {
-		double t0 = now_s();
+		double t0 = bench_now_s();
 		for (int r = 0; r < reps; r++)
 			fn(r);
-		t[k] = (now_s() - t0) / reps;
+		t[k] = (bench_now_s() - t0) / reps;
 	}
-	return median(t, RUNS);
+	return bench_median(t, RUNS);
 }
 
 int main(void)

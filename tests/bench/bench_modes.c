@@ -1,21 +1,9 @@
 /* bench_modes.c - modal analyses per second on one core, over a sweep of C. */
+#include "bench.h"
 #include <qcar.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
-
-static double now_s(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-	return (x > y) - (x < y);
-}
 
 int main(void)
 {
@@ -27,14 +15,14 @@ int main(void)
 	double rate[RUNS], build[RUNS], sink = 0.0;
 	for (int r = 0; r < RUNS; r++) {
 		/* Baseline in the same run: building the model alone. */
-		double t0 = now_s();
+		double t0 = bench_now_s();
 		for (int i = 0; i < SWEEP; i++) {
 			v.damping_ns_m = 100.0 + 5.0 * i;
 			qcar_model m;
 			qcar_model_init(&m, &v);
 			sink += m.a[2][2];
 		}
-		double t1 = now_s();
+		double t1 = bench_now_s();
 		for (int i = 0; i < SWEEP; i++) {
 			v.damping_ns_m = 100.0 + 5.0 * i;   /* 100 .. 100100 N s/m */
 			qcar_model m;
@@ -44,12 +32,12 @@ int main(void)
 				return 1;
 			sink += modes.pole[0].fn_hz;
 		}
-		double t2 = now_s();
+		double t2 = bench_now_s();
 		build[r] = (t1 - t0) / SWEEP * 1e9;
 		rate[r] = SWEEP / (t2 - t1);
 	}
-	qsort(rate, RUNS, sizeof rate[0], cmp);
-	qsort(build, RUNS, sizeof build[0], cmp);
+	qsort(rate, RUNS, sizeof rate[0], bench_cmp);
+	qsort(build, RUNS, sizeof build[0], bench_cmp);
 	printf("modal analysis (dgeev, eigenvectors, labels, residuals), sweep of %d C values:\n",
 	       SWEEP);
 	printf("  median %.0f analyses/s on one core (min %.0f, max %.0f over %d runs)\n",

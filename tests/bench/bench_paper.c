@@ -1,5 +1,6 @@
 /* bench_paper.c - wall time of a whole `qcar paper` run (no plots), against
  * `qcar --version` (process start-up alone) measured in the same run. */
+#include "bench.h"
 #include <fcntl.h>
 #include <spawn.h>
 #include <stdio.h>
@@ -10,19 +11,6 @@
 
 extern char **environ;
 
-static double now_s(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-	return (x > y) - (x < y);
-}
-
 /* Seconds for one run of argv with stdout and stderr to /dev/null. */
 static double run_once(char *const *argv)
 {
@@ -30,13 +18,13 @@ static double run_once(char *const *argv)
 	posix_spawn_file_actions_init(&fa);
 	posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
 	posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-	double t0 = now_s();
+	double t0 = bench_now_s();
 	pid_t pid;
 	if (posix_spawn(&pid, argv[0], &fa, NULL, argv, environ) != 0)
 		return -1.0;
 	int ws;
 	waitpid(pid, &ws, 0);
-	double t = now_s() - t0;
+	double t = bench_now_s() - t0;
 	posix_spawn_file_actions_destroy(&fa);
 	return WIFEXITED(ws) && WEXITSTATUS(ws) == 0 ? t : -1.0;
 }
@@ -56,8 +44,8 @@ int main(int argc, char **argv)
 			return 1;
 		}
 	}
-	qsort(tp, RUNS, sizeof tp[0], cmp);
-	qsort(tv, RUNS, sizeof tv[0], cmp);
+	qsort(tp, RUNS, sizeof tp[0], bench_cmp);
+	qsort(tv, RUNS, sizeof tv[0], bench_cmp);
 	printf("qcar paper (whole study, no plots), %d runs:\n", RUNS);
 	printf("  median %.1f ms (min %.1f, max %.1f); process start-up alone (qcar --version) "
 	       "median %.1f ms\n", 1e3 * tp[RUNS / 2], 1e3 * tp[0], 1e3 * tp[RUNS - 1],

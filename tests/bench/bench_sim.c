@@ -2,6 +2,7 @@
  * 8 outputs), of the one-off discretisation, and of the cross-checks.
  * Figures are medians of several runs; ratios are against a plain
  * step-by-step loop measured in the same run.  No pass/fail. */
+#include "bench.h"
 #include <qcar.h>
 
 #include <stdio.h>
@@ -10,25 +11,6 @@
 #include <time.h>
 
 enum { RUNS = 9, S = QCAR_SIG_COUNT };
-
-static double now_s(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-	return (x > y) - (x < y);
-}
-
-static double median(double *v, int n)
-{
-	qsort(v, (size_t)n, sizeof *v, cmp);
-	return v[n / 2];
-}
 
 static volatile double sink_guard;
 
@@ -74,16 +56,16 @@ static timing time_runs(const qcar_sim_plan *p, int reps)
 	double ta[RUNS], ts[RUNS], tp[RUNS];
 	qcar_sim_plan_run(p, q, y);   /* warm up, and q for the plain loop */
 	for (int r = 0; r < RUNS; r++) {
-		double t0 = now_s();
+		double t0 = bench_now_s();
 		for (int i = 0; i < reps; i++)
 			qcar_sim_plan_run(p, q, y);
-		double t1 = now_s();
+		double t1 = bench_now_s();
 		for (int i = 0; i < reps; i++)
 			qcar_sim_plan_stream(p, null_sink, NULL);
-		double t2 = now_s();
+		double t2 = bench_now_s();
 		for (int i = 0; i < reps; i++)
 			plain_loop(&p->disc, q, n, y);
-		double t3 = now_s();
+		double t3 = bench_now_s();
 		sink_guard += y[S];
 		ta[r] = (t1 - t0) / reps / (double)n * 1e9;
 		ts[r] = (t2 - t1) / reps / (double)n * 1e9;
@@ -91,7 +73,7 @@ static timing time_runs(const qcar_sim_plan *p, int reps)
 	}
 	free(q);
 	free(y);
-	timing t = { median(ta, RUNS), median(ts, RUNS), median(tp, RUNS) };
+	timing t = { bench_median(ta, RUNS), bench_median(ts, RUNS), bench_median(tp, RUNS) };
 	return t;
 }
 
@@ -133,22 +115,22 @@ int main(void)
 	enum { CALLS = 2000 };
 	qcar_discrete d;
 	for (int r = 0; r < RUNS; r++) {
-		double t0 = now_s();
+		double t0 = bench_now_s();
 		for (int i = 0; i < CALLS; i++)
 			qcar_expm_compute(4, a, e, NULL, ws);
-		double t1 = now_s();
+		double t1 = bench_now_s();
 		for (int i = 0; i < CALLS; i++)
 			qcar_discrete_init(&d, &m, 0.001, QCAR_HOLD_ZERO);
-		double t2 = now_s();
+		double t2 = bench_now_s();
 		for (int i = 0; i < CALLS; i++)
 			qcar_discrete_init(&d, &m, 0.001, QCAR_HOLD_FIRST);
-		double t3 = now_s();
+		double t3 = bench_now_s();
 		for (int i = 0; i < CALLS; i++)
 			qcar_sim_plan_init(&p, &m, &paper, 0.001, 5.0, NULL);
-		double t4 = now_s();
+		double t4 = bench_now_s();
 		for (int i = 0; i < CALLS; i++)
 			qcar_discrete_init_sine(&d, &m, 0.001, 6.283185307179586);
-		double t5 = now_s();
+		double t5 = bench_now_s();
 		sink_guard += e[0] + d.phi[0][0];
 		te[r] = (t1 - t0) / CALLS * 1e6;
 		tz[r] = (t2 - t1) / CALLS * 1e6;
@@ -157,27 +139,27 @@ int main(void)
 		tsn[r] = (t5 - t4) / CALLS * 1e6;
 	}
 	qcar_expm_workspace_free(ws);
-	printf("  expm of A dt (4 x 4)                 %8.3f\n", median(te, RUNS));
-	printf("  ZOH discretisation (5 x 5 expm)      %8.3f\n", median(tz, RUNS));
-	printf("  FOH discretisation (6 x 6 expm)      %8.3f\n", median(tf, RUNS));
-	printf("  sinusoidal hold (6 x 6 expm)         %8.3f\n", median(tsn, RUNS));
-	printf("  plan for the paper's pulse           %8.3f\n", median(tpl, RUNS));
+	printf("  expm of A dt (4 x 4)                 %8.3f\n", bench_median(te, RUNS));
+	printf("  ZOH discretisation (5 x 5 expm)      %8.3f\n", bench_median(tz, RUNS));
+	printf("  FOH discretisation (6 x 6 expm)      %8.3f\n", bench_median(tf, RUNS));
+	printf("  sinusoidal hold (6 x 6 expm)         %8.3f\n", bench_median(tsn, RUNS));
+	printf("  plan for the paper's pulse           %8.3f\n", bench_median(tpl, RUNS));
 
 	printf("\ncross-checks on the paper's pulse (ns per sample, median of %d)\n", RUNS);
 	qcar_sim_plan_init(&p, &m, &paper, 0.001, 5.0, NULL);
 	double tm[RUNS], td[RUNS];
 	qcar_sim_check c1, c2;
 	for (int r = 0; r < RUNS; r++) {
-		double t0 = now_s();
+		double t0 = bench_now_s();
 		qcar_sim_check_modal(&p, &c1);
-		double t1 = now_s();
+		double t1 = bench_now_s();
 		qcar_sim_check_dopri(&p, 1e-10, 1e-12, &c2);
-		double t2 = now_s();
+		double t2 = bench_now_s();
 		tm[r] = (t1 - t0) / 5001.0 * 1e9;
 		td[r] = (t2 - t1) / 5001.0 * 1e9;
 	}
 	timing t = time_runs(&p, 50);
-	double mm = median(tm, RUNS), dd = median(td, RUNS);
+	double mm = bench_median(tm, RUNS), dd = bench_median(td, RUNS);
 	printf("  modal (eigen-decomposition)          %8.1f   %6.1fx the exact run; largest "
 	       "relative difference %.2e\n", mm, mm / t.array_ns, c1.max_rel_diff);
 	printf("  Dormand-Prince, rtol 1e-10           %8.1f   %6.1fx the exact run; largest "

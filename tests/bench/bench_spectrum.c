@@ -11,26 +11,9 @@
 
 #include <qcar.h>
 
+#include "bench.h"
+
 enum { N = 1 << 20, RUNS = 21 };
-
-static double now_s(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int by_value(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-	return (x > y) - (x < y);
-}
-
-static double median(double *v, int n)
-{
-	qsort(v, (size_t)n, sizeof *v, by_value);
-	return v[n / 2];
-}
 
 /* A decaying two-mode response, like the body and wheel records. */
 static void fill(double *x)
@@ -66,11 +49,11 @@ static void bench(const char *label, unsigned fftw_flags, unsigned qcar_flags, i
 	fill(in);
 	fill(x);
 	for (int r = 0; r < RUNS; r++) {
-		double t0 = now_s();
+		double t0 = bench_now_s();
 		fftw_execute(p);
-		double t1 = now_s();
+		double t1 = bench_now_s();
 		qcar_spectrum_execute(sp, x, X);
-		double t2 = now_s();
+		double t2 = bench_now_s();
 		t_bare[r] = t1 - t0;
 		t_qcar[r] = t2 - t1;
 		sink += creal(out[1]) + creal(X[1]);
@@ -81,27 +64,27 @@ static void bench(const char *label, unsigned fftw_flags, unsigned qcar_flags, i
 	/* One-shot, as the command runs it: plan, execute, destroy. */
 	int one_shot = fftw_flags == FFTW_ESTIMATE && !aligned;
 	for (int r = 0; r < RUNS && one_shot; r++) {
-		double t0 = now_s();
+		double t0 = bench_now_s();
 		/* FFTW_ESTIMATE leaves in as filled. */
 		fftw_plan q = fftw_plan_dft_r2c_1d(N, in, out, fftw_flags);
 		fftw_execute(q);
 		fftw_destroy_plan(q);
-		double t1 = now_s();
+		double t1 = bench_now_s();
 		qcar_spectrum *s = NULL;
 		qcar_spectrum_alloc(N, N, 1e-5, QCAR_WINDOW_NONE, qcar_flags, &s);
 		qcar_spectrum_execute(s, x, X);
 		qcar_spectrum_free(s);
-		double t2 = now_s();
+		double t2 = bench_now_s();
 		t_bare_once[r] = t1 - t0;
 		t_qcar_once[r] = t2 - t1;
 		sink += creal(out[2]) + creal(X[2]);
 	}
 
-	double b = median(t_bare, RUNS), q = median(t_qcar, RUNS);
+	double b = bench_median(t_bare, RUNS), q = bench_median(t_qcar, RUNS);
 	printf("%-8s execute: bare fftw r2c %8.3f ms   qcar_spectrum_execute %8.3f ms   ratio %.3f\n",
 	       label, 1e3 * b, 1e3 * q, q / b);
 	if (one_shot) {
-		double bo = median(t_bare_once, RUNS), qo = median(t_qcar_once, RUNS);
+		double bo = bench_median(t_bare_once, RUNS), qo = bench_median(t_qcar_once, RUNS);
 		printf("%-8s one-shot (plan + run + free): bare %8.3f ms   qcar %8.3f ms   ratio %.3f\n",
 		       label, 1e3 * bo, 1e3 * qo, qo / bo);
 	}

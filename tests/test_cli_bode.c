@@ -266,13 +266,8 @@ static void bad(const char *opt, const char *value, const char *where)
 	snprintf(path, sizeof path, "%s/out.csv", out);
 	const char *argv[] = { "qcar", "bode", "-o", path, opt, value, NULL };
 	run_result r = tu_run(argv);
-	cr_assert_eq(r.status, 2, "%s %s: status %d", opt, value, r.status);
-	cr_assert_eq(r.out_len, 0);
-	cr_assert_eq(tu_lines(r.err), 1, "%s", r.err);
-	cr_assert(strncmp(r.err, "qcar: error: ", 13) == 0, "%s", r.err);
-	cr_assert(strstr(r.err, where), "%s", r.err);
-	if (*value)
-		cr_assert(strstr(r.err, value), "%s", r.err);
+	const char *why = tu_usage_problem(&r, where, value);
+	cr_assert_null(why, "%s %s: %s", opt, value, why);
 	cr_assert(!exists(path));
 	rmdir(out);
 	tu_free(&r);

@@ -199,14 +199,10 @@ static void refused(const char *opt, const char *value, const char *where)
 	unlink(out);
 	const char *argv[] = { "qcar", "fft", opt, value, "-o", out, NULL };
 	run_result r = tu_run(argv);
-	cr_expect_eq(r.status, 2, "%s %s: status %d", opt, value, r.status);
-	cr_expect_eq(r.out_len, 0, "%s %s: stdout '%s'", opt, value, r.out);
-	cr_expect_eq(tu_lines(r.err), 1, "%s %s: '%s'", opt, value, r.err);
 	char prefix[64];
-	snprintf(prefix, sizeof prefix, "qcar: error: %s: ", where);
-	cr_expect(strncmp(r.err, prefix, strlen(prefix)) == 0, "%s %s: '%s'", opt, value, r.err);
-	cr_expect_not_null(strstr(r.err, value), "%s %s: value not named in '%s'", opt, value,
-	                   r.err);
+	snprintf(prefix, sizeof prefix, "%s: ", where);
+	const char *why = tu_usage_problem(&r, prefix, value);
+	cr_expect_null(why, "%s %s: %s", opt, value, why);
 	cr_expect(!exists(out), "%s %s: output file created", opt, value);
 	tu_free(&r);
 }

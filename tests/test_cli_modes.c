@@ -8,17 +8,14 @@
 
 #define RUN(...) tu_run((const char *const[]){ "qcar", __VA_ARGS__, NULL })
 
-/* Exit 2, exactly one line "qcar: error: WHERE: ..." mentioning both
- * fragments, nothing on stdout. */
+/* Exit 2, exactly one line "qcar: error: WHERE: ..." holding what, nothing
+ * on stdout. */
 static void usage_error(run_result r, const char *where, const char *what)
 {
-	cr_assert_eq(r.status, 2, "status %d, stderr: %s", r.status, r.err);
-	cr_assert_eq(r.out_len, 0, "stdout not empty: %s", r.out);
-	cr_assert_eq(tu_lines(r.err), 1, "stderr: %s", r.err);
 	char prefix[128];
-	snprintf(prefix, sizeof prefix, "qcar: error: %s: ", where);
-	cr_assert(strncmp(r.err, prefix, strlen(prefix)) == 0, "stderr '%s' lacks '%s'", r.err, prefix);
-	cr_assert_not_null(strstr(r.err, what), "stderr '%s' lacks '%s'", r.err, what);
+	snprintf(prefix, sizeof prefix, "%s: ", where);
+	const char *why = tu_usage_problem(&r, prefix, what);
+	cr_assert_null(why, "%s", why);
 	tu_free(&r);
 }
 

@@ -205,12 +205,8 @@ static void expect_usage(const char *where, const char *const *args)
 		argv[n++] = *args;
 	argv[n] = NULL;
 	run_result r = tu_run(argv);
-	cr_expect_eq(r.status, 2, "%s: status %d (%s)", where, r.status, r.err);
-	cr_expect_eq(r.out_len, 0, "%s: stdout", where);
-	cr_expect_eq(tu_lines(r.err), 1, "%s: %s", where, r.err);
-	char prefix[128];
-	snprintf(prefix, sizeof prefix, "qcar: error: %s", where);
-	cr_expect(strncmp(r.err, prefix, strlen(prefix)) == 0, "want %s, got %s", prefix, r.err);
+	const char *why = tu_usage_problem(&r, where, NULL);
+	cr_expect_null(why, "%s: %s", where, why);
 	cr_expect(!exists(file), "%s: output file created", where);
 	tu_free(&r);
 	rmdir(out);

@@ -116,6 +116,30 @@ static inline int tu_lines(const char *s)
 	return n;
 }
 
+/* What is wrong with r as the answer to bad input, or NULL when it is one:
+ * exit status 2, nothing on stdout, exactly one line on stderr starting
+ * "qcar: error: WHERE" and holding fragment (when not NULL or empty). */
+static inline const char *tu_usage_problem(const run_result *r, const char *where,
+                                           const char *fragment)
+{
+	static char why[600];
+	char prefix[256];
+	snprintf(prefix, sizeof prefix, "qcar: error: %s", where);
+	if (r->status != 2)
+		snprintf(why, sizeof why, "status %d, stderr '%s'", r->status, r->err ? r->err : "");
+	else if (r->out_len != 0)
+		snprintf(why, sizeof why, "stdout not empty: '%.200s'", r->out);
+	else if (tu_lines(r->err) != 1)
+		snprintf(why, sizeof why, "stderr not one line: '%.400s'", r->err ? r->err : "");
+	else if (strncmp(r->err, prefix, strlen(prefix)) != 0)
+		snprintf(why, sizeof why, "stderr '%s' does not start '%s'", r->err, prefix);
+	else if (fragment && *fragment && !strstr(r->err, fragment))
+		snprintf(why, sizeof why, "stderr '%s' lacks '%s'", r->err, fragment);
+	else
+		return NULL;
+	return why;
+}
+
 /* |a - b| <= tol * max(|a|, |b|), or both zero. */
 static inline int tu_close_rel(double a, double b, double tol)
 {

@@ -184,9 +184,18 @@ static int read_profile(const char *path, profile *pr)
 	double *t = NULL, *q = NULL;
 	long lineno = 0;
 	int rc = CLI_OK, data_seen = 0;
+	long before = ftell(f);
 	while (fgets(line, sizeof line, f)) {
 		lineno++;
 		size_t len = strlen(line);
+		/* fgets reads up to a newline; fewer bytes before the first NUL
+		 * than it consumed means the line holds a NUL byte. */
+		long after = ftell(f);
+		if (before >= 0 && after >= 0 && (size_t)(after - before) != len) {
+			rc = file_error(path, lineno, "NUL byte in the line%s", "");
+			break;
+		}
+		before = after;
 		if (len == sizeof line - 1 && line[len - 1] != '\n') {
 			rc = file_error(path, lineno, "line longer than %s bytes", "4096");
 			break;

@@ -114,10 +114,11 @@ SANENV   := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 
 test-san: deps
 	$(SANENV) $(MAKE) --no-print-directory BUILD=build-san CC=gcc SAN='$(SANFLAGS)' \
 	  OPT='-O1 -g' all examples check-tests
-	@if command -v clang >/dev/null 2>&1; then \
+	@if command -v clang >/dev/null 2>&1 && printf 'int main(void){return 0;}\n' | \
+	    clang $(SANFLAGS) -x c - -o build-san/clang-probe >/dev/null 2>&1; then \
 	  $(SANENV) $(MAKE) --no-print-directory BUILD=build-san-clang CC=clang \
 	    SAN='$(SANFLAGS)' OPT='-O1 -g' all examples check-tests; \
-	else echo 'test-san: clang not installed, gcc run only'; fi
+	else echo 'test-san: clang with its sanitizer runtime not installed, gcc run only'; fi
 
 # valgrind (memcheck) on the program's main commands; any error fails.
 VALGRIND := valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite

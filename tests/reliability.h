@@ -47,6 +47,26 @@ static inline run_result rl_run(const char *const *argv, const rl_opts *o)
 		cwd[0] = '\0';
 	snprintf(preload, sizeof preload, "%s/%s", cwd, RL_SHIM);
 	snprintf(bin, sizeof bin, "%s/%s", cwd, QCAR_BIN);
+	/* User nobody may not reach the build tree (a checkout under a 0700
+	 * directory): it runs a copy in a directory of its own. */
+	char copy_dir[] = "/tmp/qcar-rl-bin-XXXXXX";
+	int made_dir = 0, copied = 0;
+	if (o && o->as_nobody && getuid() == 0 && mkdtemp(copy_dir)) {
+		made_dir = 1;
+		char dst[64];
+		snprintf(dst, sizeof dst, "%s/qcar", copy_dir);
+		size_t len;
+		char *image = tu_slurp(bin, &len);
+		int fd = image ? open(dst, O_WRONLY | O_CREAT | O_TRUNC, 0755) : -1;
+		if (fd >= 0 && write(fd, image, len) == (ssize_t)len && close(fd) == 0 &&
+		    chmod(copy_dir, 0755) == 0) {
+			snprintf(bin, sizeof bin, "%s", dst);
+			copied = 1;
+		} else if (fd >= 0) {
+			close(fd);
+		}
+		free(image);
+	}
 	fflush(NULL);
 	pid_t pid = fork();
 	if (pid == 0) {
@@ -88,6 +108,10 @@ static inline run_result rl_run(const char *const *argv, const rl_opts *o)
 			;
 		r.status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
 	}
+	if (copied)
+		unlink(bin);
+	if (made_dir)
+		rmdir(copy_dir);
 	close(fo);
 	close(fe);
 	r.out = tu_slurp(out, &r.out_len);

@@ -191,11 +191,11 @@ static int split_fields(char *line, char **field, int max)
 static int running_as_root(void) { return getuid() == 0; }
 
 typedef struct tally {
-	int rows, passed, skipped;
+	int rows, passed;
 } tally;
 
 /* Runs one row; returns 1 if it passed (cr_expect reports what failed). */
-static int run_row(const char *table, int lineno, char **f, int nf, tally *t)
+static int run_row(const char *table, int lineno, char **f, int nf)
 {
 	scratch sc;
 	snprintf(sc.dir, sizeof sc.dir, "/tmp/qcar-errors-XXXXXX");
@@ -223,12 +223,6 @@ static int run_row(const char *table, int lineno, char **f, int nf, tally *t)
 		chmod(sc.file, 0);
 		as_nobody = running_as_root();
 		expected_entries++;
-		if (as_nobody && access(QCAR_BIN, X_OK) != 0) {
-			cr_log_warn("%s:%d: skipped, cannot run as nobody", table, lineno);
-			t->skipped++;
-			rl_rmtree(sc.dir);
-			return 1;
-		}
 	} else if (spec) {
 		char *content;
 		size_t len = expand_content(spec, &sc, &content);
@@ -338,7 +332,7 @@ Test(cli_errors, every_row_of_every_table, .timeout = 60)
 	struct dirent **list;
 	int n = scandir(CASES_DIR, &list, is_table, by_name);
 	cr_assert(n > 0, "no tables in " CASES_DIR);
-	tally t = { 0, 0, 0 };
+	tally t = { 0, 0 };
 	int errors = 0;
 	for (int i = 0; i < n; i++) {
 		char path[512];
@@ -360,16 +354,15 @@ Test(cli_errors, every_row_of_every_table, .timeout = 60)
 				continue;
 			}
 			t.rows++;
-			if (run_row(list[i]->d_name, lineno, field, nf, &t))
+			if (run_row(list[i]->d_name, lineno, field, nf))
 				t.passed++;
 		}
 		fclose(fp);
 		free(list[i]);
 	}
 	free(list);
-	cr_log_info("%d rows, %d passed, %d skipped", t.rows, t.passed, t.skipped);
-	printf("malformed-input suite: %d rows, %d passed, %d skipped\n", t.rows, t.passed,
-	       t.skipped);
+	cr_log_info("%d rows, %d passed", t.rows, t.passed);
+	printf("malformed-input suite: %d rows, %d passed\n", t.rows, t.passed);
 	cr_expect_eq(errors, 0);
 	cr_expect_geq(t.rows, 60, "the suite is meant to have at least 60 rows");
 }

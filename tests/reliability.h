@@ -1,6 +1,6 @@
-/* reliability.h - helpers for the reliability tests: running build/qcar
- * with a chosen environment, stdout target and user, and looking at a
- * directory and a file's content and time stamp. */
+/* reliability.h - helpers for the reliability tests: looking at a
+ * directory and a file's content and time stamp (running qcar with options,
+ * rl_run, is in testutil.h). */
 #ifndef QCAR_RELIABILITY_H
 #define QCAR_RELIABILITY_H
 
@@ -17,109 +17,6 @@
 #include <unistd.h>
 
 #include "testutil.h"
-
-#define RL_SHIM QCAR_BUILD_DIR "/tests/libfailshim.so"
-
-typedef struct rl_opts {
-	const char *const *env;   /* extra NAME=VALUE entries, NULL-terminated, or NULL */
-	const char *out_path;     /* stdout goes there (NULL: captured) */
-	int as_nobody;            /* run as uid/gid 65534 (only when root) */
-	int preload_shim;         /* LD_PRELOAD the failure-injection shim */
-	const char *cwd;          /* run in this directory (NULL: the current one) */
-} rl_opts;
-
-/* Like tu_run, with options.  argv[0] is ignored, the list NULL-terminated. */
-static inline run_result rl_run(const char *const *argv, const rl_opts *o)
-{
-	run_result r = { -1, NULL, NULL, 0, 0 };
-	char out[] = "/tmp/qcar-rl-out-XXXXXX", err[] = "/tmp/qcar-rl-err-XXXXXX";
-	int fo = mkstemp(out), fe = mkstemp(err);
-	if (fo < 0 || fe < 0)
-		return r;
-	const char *args[256];
-	args[0] = QCAR_BIN;
-	int n = 1;
-	for (; argv[n] && n < 255; n++)
-		args[n] = argv[n];
-	args[n] = NULL;
-	char preload[4096], bin[4096], cwd[2048];
-	if (!getcwd(cwd, sizeof cwd))
-		cwd[0] = '\0';
-	snprintf(preload, sizeof preload, "%s/%s", cwd, RL_SHIM);
-	snprintf(bin, sizeof bin, "%s/%s", cwd, QCAR_BIN);
-	/* User nobody may not reach the build tree (a checkout under a 0700
-	 * directory): it runs a copy in a directory of its own. */
-	char copy_dir[] = "/tmp/qcar-rl-bin-XXXXXX";
-	int made_dir = 0, copied = 0;
-	if (o && o->as_nobody && getuid() == 0 && mkdtemp(copy_dir)) {
-		made_dir = 1;
-		char dst[64];
-		snprintf(dst, sizeof dst, "%s/qcar", copy_dir);
-		size_t len;
-		char *image = tu_slurp(bin, &len);
-		int fd = image ? open(dst, O_WRONLY | O_CREAT | O_TRUNC, 0755) : -1;
-		if (fd >= 0 && write(fd, image, len) == (ssize_t)len && close(fd) == 0 &&
-		    chmod(copy_dir, 0755) == 0) {
-			snprintf(bin, sizeof bin, "%s", dst);
-			copied = 1;
-		} else if (fd >= 0) {
-			close(fd);
-		}
-		free(image);
-	}
-	fflush(NULL);
-	pid_t pid = fork();
-	if (pid == 0) {
-		int in = open("/dev/null", O_RDONLY);
-		dup2(in, 0);
-		if (o && o->out_path) {
-			int fd = open(o->out_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-			if (fd < 0)
-				_exit(120);
-			dup2(fd, 1);
-		} else {
-			dup2(fo, 1);
-		}
-		dup2(fe, 2);
-		if (o && o->env)
-			for (const char *const *e = o->env; *e; e++) {
-				char name[128];
-				const char *eq = strchr(*e, '=');
-				if (!eq || (size_t)(eq - *e) >= sizeof name)
-					_exit(123);
-				memcpy(name, *e, (size_t)(eq - *e));
-				name[eq - *e] = '\0';
-				setenv(name, eq + 1, 1);
-			}
-		if (o && o->preload_shim)
-			setenv("LD_PRELOAD", preload, 1);
-		if (o && o->as_nobody && getuid() == 0) {
-			if (setgid(65534) != 0 || setuid(65534) != 0)
-				_exit(121);
-		}
-		if (o && o->cwd && chdir(o->cwd) != 0)
-			_exit(124);
-		execv(bin, (char *const *)args);
-		_exit(122);
-	}
-	if (pid > 0) {
-		int ws;
-		while (waitpid(pid, &ws, 0) < 0 && errno == EINTR)
-			;
-		r.status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
-	}
-	if (copied)
-		unlink(bin);
-	if (made_dir)
-		rmdir(copy_dir);
-	close(fo);
-	close(fe);
-	r.out = tu_slurp(out, &r.out_len);
-	r.err = tu_slurp(err, &r.err_len);
-	unlink(out);
-	unlink(err);
-	return r;
-}
 
 /* Number of entries in dir other than . and .., and the first one whose
  * name starts with prefix (into found, if not NULL). */

@@ -1,8 +1,11 @@
 /* testutil.h - helpers shared by the test programs: running the built qcar
- * binary and comparing numbers with stated tolerances. */
+ * binary (with a chosen environment, stdout target, user or preloaded
+ * failure shim), checking what bad input must produce, and comparing
+ * numbers with stated tolerances. */
 #ifndef QCAR_TESTUTIL_H
 #define QCAR_TESTUTIL_H
 
+#include <errno.h>
 #include <fcntl.h>
 #include <complex.h>
 
@@ -19,10 +22,10 @@ static inline double complex qcar_cmplx_(double re, double im)
 #endif
 #include <float.h>
 #include <math.h>
-#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -35,7 +38,6 @@ static inline double complex qcar_cmplx_(double re, double im)
 #define M_PI 3.14159265358979323846
 #endif
 
-extern char **environ;
 
 typedef struct run_result {
 	int status;          /* exit status, or 128 + signal */
@@ -67,31 +69,100 @@ static inline char *tu_slurp(const char *path, size_t *len)
 	return buf;
 }
 
-/* Runs qcar with argv (argv[0] ignored, NULL-terminated), stdin from
- * /dev/null, capturing stdout and stderr. */
-static inline run_result tu_run(const char *const *argv)
+#define RL_SHIM QCAR_BUILD_DIR "/tests/libfailshim.so"
+
+typedef struct rl_opts {
+	const char *const *env;   /* extra NAME=VALUE entries, NULL-terminated, or NULL */
+	const char *out_path;     /* stdout goes there (NULL: captured) */
+	int as_nobody;            /* run as uid/gid 65534 (only when root) */
+	int preload_shim;         /* LD_PRELOAD the failure-injection shim */
+	const char *cwd;          /* run in this directory (NULL: the current one) */
+} rl_opts;
+
+/* Like tu_run, with options.  argv[0] is ignored, the list NULL-terminated. */
+static inline run_result rl_run(const char *const *argv, const rl_opts *o)
 {
 	run_result r = { -1, NULL, NULL, 0, 0 };
-	char out[] = "/tmp/qcar-test-out-XXXXXX", err[] = "/tmp/qcar-test-err-XXXXXX";
+	char out[] = "/tmp/qcar-rl-out-XXXXXX", err[] = "/tmp/qcar-rl-err-XXXXXX";
 	int fo = mkstemp(out), fe = mkstemp(err);
-	posix_spawn_file_actions_t fa;
-	posix_spawn_file_actions_init(&fa);
-	posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-	posix_spawn_file_actions_adddup2(&fa, fo, 1);
-	posix_spawn_file_actions_adddup2(&fa, fe, 2);
-	const char *args[64];
+	if (fo < 0 || fe < 0)
+		return r;
+	const char *args[256];
 	args[0] = QCAR_BIN;
 	int n = 1;
-	for (; argv[n] && n < 63; n++)
+	for (; argv[n] && n < 255; n++)
 		args[n] = argv[n];
 	args[n] = NULL;
-	pid_t pid;
-	if (posix_spawn(&pid, QCAR_BIN, &fa, NULL, (char *const *)args, environ) == 0) {
+	char preload[4096], bin[4096], cwd[2048];
+	if (!getcwd(cwd, sizeof cwd))
+		cwd[0] = '\0';
+	snprintf(preload, sizeof preload, "%s/%s", cwd, RL_SHIM);
+	snprintf(bin, sizeof bin, "%s/%s", cwd, QCAR_BIN);
+	/* User nobody may not reach the build tree (a checkout under a 0700
+	 * directory): it runs a copy in a directory of its own. */
+	char copy_dir[] = "/tmp/qcar-rl-bin-XXXXXX";
+	int made_dir = 0, copied = 0;
+	if (o && o->as_nobody && getuid() == 0 && mkdtemp(copy_dir)) {
+		made_dir = 1;
+		char dst[64];
+		snprintf(dst, sizeof dst, "%s/qcar", copy_dir);
+		size_t len;
+		char *image = tu_slurp(bin, &len);
+		int fd = image ? open(dst, O_WRONLY | O_CREAT | O_TRUNC, 0755) : -1;
+		if (fd >= 0 && write(fd, image, len) == (ssize_t)len && close(fd) == 0 &&
+		    chmod(copy_dir, 0755) == 0) {
+			snprintf(bin, sizeof bin, "%s", dst);
+			copied = 1;
+		} else if (fd >= 0) {
+			close(fd);
+		}
+		free(image);
+	}
+	fflush(NULL);
+	pid_t pid = fork();
+	if (pid == 0) {
+		int in = open("/dev/null", O_RDONLY);
+		dup2(in, 0);
+		if (o && o->out_path) {
+			int fd = open(o->out_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+			if (fd < 0)
+				_exit(120);
+			dup2(fd, 1);
+		} else {
+			dup2(fo, 1);
+		}
+		dup2(fe, 2);
+		if (o && o->env)
+			for (const char *const *e = o->env; *e; e++) {
+				char name[128];
+				const char *eq = strchr(*e, '=');
+				if (!eq || (size_t)(eq - *e) >= sizeof name)
+					_exit(123);
+				memcpy(name, *e, (size_t)(eq - *e));
+				name[eq - *e] = '\0';
+				setenv(name, eq + 1, 1);
+			}
+		if (o && o->preload_shim)
+			setenv("LD_PRELOAD", preload, 1);
+		if (o && o->as_nobody && getuid() == 0) {
+			if (setgid(65534) != 0 || setuid(65534) != 0)
+				_exit(121);
+		}
+		if (o && o->cwd && chdir(o->cwd) != 0)
+			_exit(124);
+		execv(bin, (char *const *)args);
+		_exit(122);
+	}
+	if (pid > 0) {
 		int ws;
-		waitpid(pid, &ws, 0);
+		while (waitpid(pid, &ws, 0) < 0 && errno == EINTR)
+			;
 		r.status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
 	}
-	posix_spawn_file_actions_destroy(&fa);
+	if (copied)
+		unlink(bin);
+	if (made_dir)
+		rmdir(copy_dir);
 	close(fo);
 	close(fe);
 	r.out = tu_slurp(out, &r.out_len);
@@ -99,6 +170,13 @@ static inline run_result tu_run(const char *const *argv)
 	unlink(out);
 	unlink(err);
 	return r;
+}
+
+/* Runs qcar with argv (argv[0] ignored, NULL-terminated), stdin from
+ * /dev/null, capturing stdout and stderr. */
+static inline run_result tu_run(const char *const *argv)
+{
+	return rl_run(argv, NULL);
 }
 
 static inline void tu_free(run_result *r)

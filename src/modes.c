@@ -249,6 +249,23 @@ qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
 	return QCAR_OK;
 }
 
+const qcar_pole *qcar_modes_nearest(const qcar_modes *modes, double f_hz)
+{
+	const qcar_pole *best = NULL;
+	double best_d = INFINITY;
+	for (int i = 0; modes && i < QCAR_NSTATE; i++) {
+		const qcar_pole *p = &modes->pole[i];
+		if (!(p->im > 0.0))
+			continue;
+		double d = fabs(log(f_hz / p->fn_hz));
+		if (d < best_d) {
+			best_d = d;
+			best = p;
+		}
+	}
+	return best;
+}
+
 qcar_status qcar_modes_undamped(const qcar_model *model, qcar_undamped *out)
 {
 	if (!model || !out)

@@ -260,3 +260,24 @@ Test(modes, errors)
 	cr_assert_str_eq(qcar_mode_label_name(QCAR_MODE_WHEEL_HOP), "wheel-hop");
 	cr_assert_null(qcar_mode_label_name((qcar_mode_label)7));
 }
+
+Test(modes, nearest_oscillatory_mode)
+{
+	qcar_modes m = modes_of(qcar_vehicle_table1());
+	/* On a log scale: 3 Hz is nearer 1.27 Hz (ratio 2.4) than 10.8 (3.6). */
+	cr_assert_eq(qcar_modes_nearest(&m, 3.0), &m.pole[0]);
+	cr_assert_eq(qcar_modes_nearest(&m, 4.0), &m.pole[2]);
+	cr_assert_eq(qcar_modes_nearest(&m, 0.01), &m.pole[0]);
+	cr_assert_eq(qcar_modes_nearest(&m, 1e4), &m.pole[2]);
+	cr_assert_null(qcar_modes_nearest(NULL, 1.0));
+	qcar_vehicle stiff = qcar_vehicle_table1();
+	stiff.damping_ns_m = 1e6;
+	qcar_modes r = modes_of(stiff);
+	int oscillatory = 0;
+	for (int i = 0; i < QCAR_NSTATE; i++)
+		oscillatory += r.pole[i].im > 0.0;
+	if (!oscillatory)
+		cr_assert_null(qcar_modes_nearest(&r, 1.0));
+	else
+		cr_assert_gt(qcar_modes_nearest(&r, 1.0)->im, 0.0);
+}

@@ -84,6 +84,11 @@ QCAR_API void qcar_modes_workspace_free(qcar_modes_workspace *ws);
 QCAR_API qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
                                         qcar_modes_workspace *ws);
 
+/* The oscillatory pole (im > 0) whose natural frequency is nearest f_hz
+ * on a log scale, or NULL when there is none (all poles real) or modes is
+ * NULL.  Points into modes. */
+QCAR_API const qcar_pole *qcar_modes_nearest(const qcar_modes *modes, double f_hz);
+
 /* The undamped modes (LAPACK dsygv) and the classical estimates of the
  * vehicle of model.  QCAR_EINVAL, QCAR_ELAPACK, QCAR_ENONFINITE if a
  * frequency or estimate is not finite (shape may be +inf: wheel at rest). */

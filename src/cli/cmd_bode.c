@@ -207,24 +207,6 @@ static double tidy(double x, double scale)
 	return y == 0.0 ? 0.0 : y;
 }
 
-/* The oscillatory pole (im > 0) nearest in log frequency, or NULL. */
-static const qcar_pole *nearest_mode(const qcar_modes *m, double f_hz)
-{
-	const qcar_pole *best = NULL;
-	double best_d = INFINITY;
-	for (int i = 0; i < QCAR_NSTATE; i++) {
-		const qcar_pole *p = &m->pole[i];
-		if (!(p->im > 0.0))
-			continue;
-		double d = fabs(log(f_hz / p->fn_hz));
-		if (d < best_d) {
-			best_d = d;
-			best = p;
-		}
-	}
-	return best;
-}
-
 static int compute(bode_result *r, const bode_opts *o, const qcar_vehicle *v)
 {
 	const size_t n = r->n, n_out = o->n_out;
@@ -413,7 +395,7 @@ static void write_peaks_csv(FILE *f, const bode_result *r)
 			csv_field(f, p->has_hi, p->f_hi_hz);
 			csv_field(f, p->has_lo && p->has_hi, p->bandwidth_hz);
 			csv_field(f, p->has_lo && p->has_hi, p->zeta_hp);
-			const qcar_pole *m = nearest_mode(&r->modes, p->f_hz);
+			const qcar_pole *m = qcar_modes_nearest(&r->modes, p->f_hz);
 			if (m) {
 				fprintf(f, ",%d,%s", m->mode, qcar_mode_label_name(m->label));
 				csv_field(f, 1, m->fn_hz);
@@ -474,7 +456,7 @@ static void write_summary(FILE *f, const bode_result *r)
 				snprintf(zeta, sizeof zeta, "%.2f %%", 100.0 * p->zeta_hp);
 			else
 				snprintf(zeta, sizeof zeta, "-");
-			const qcar_pole *m = nearest_mode(&r->modes, p->f_hz);
+			const qcar_pole *m = qcar_modes_nearest(&r->modes, p->f_hz);
 			if (m)
 				snprintf(mode, sizeof mode, "%s: %.6g, %.2f %%", qcar_mode_label_name(m->label),
 				         m->fn_hz, tidy(100.0 * m->zeta, 100.0));

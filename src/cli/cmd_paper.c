@@ -288,17 +288,6 @@ static const char *sig_title(qcar_signal s)
 	}
 }
 
-static const qcar_pole *nearest_mode(const qcar_modes *m, double f_hz)
-{
-	const qcar_pole *best = NULL;
-	for (int i = 0; i < QCAR_NSTATE; i++) {
-		const qcar_pole *p = &m->pole[i];
-		if (p->im > 0.0 && (!best || fabs(log(p->fn_hz / f_hz)) < fabs(log(best->fn_hz / f_hz))))
-			best = p;
-	}
-	return best;
-}
-
 static void write_table(FILE *f, const study *s)
 {
 	const qcar_vehicle *v = &s->vehicle;
@@ -332,7 +321,7 @@ static void write_table(FILE *f, const study *s)
 			fprintf(f, "   %-18s none\n", sig_title(peak_signals[i]));
 		for (size_t k = 0; k < s->n_peaks[i]; k++) {
 			const qcar_peak *p = &s->peaks[i][k];
-			const qcar_pole *near = nearest_mode(m, p->f_hz);
+			const qcar_pole *near = qcar_modes_nearest(m, p->f_hz);
 			char gain[24], zeta[16];
 			if (p->unbounded)
 				snprintf(gain, sizeof gain, "unbounded");
@@ -379,7 +368,7 @@ static void write_table(FILE *f, const study *s)
 	fprintf(f, "   modes identified from the FFT transmissibility:\n");
 	for (size_t i = 0; i < ff->n_found; i++) {
 		const qcar_identified_mode *im = &ff->found[i];
-		const qcar_pole *near = nearest_mode(m, im->peak.f_hz);
+		const qcar_pole *near = qcar_modes_nearest(m, im->peak.f_hz);
 		fprintf(f, "     %-10s f_peak %.5g Hz, zeta %.3g (|body/wheel| %.3g); eigen-analysis "
 		           "fd %.5g Hz, zeta %.3g\n", qcar_mode_label_name(im->label), im->peak.f_hz,
 		        im->peak.zeta, im->body_wheel_ratio, near ? near->fd_hz : 0.0,

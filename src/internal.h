@@ -6,19 +6,7 @@
 #include "qcar.h"
 
 #include <stddef.h>
-#include <complex.h>
-
-/* C11's CMPLX where the C library does not provide it (glibc with clang). */
-#ifndef CMPLX
-static inline double complex qcar_cmplx_(double re, double im)
-{
-	double complex z;
-	((double *)&z)[0] = re;   /* C11 6.2.5: a complex is an array of two reals */
-	((double *)&z)[1] = im;
-	return z;
-}
-#define CMPLX(re, im) qcar_cmplx_((re), (im))
-#endif
+#include "cmplx.h"
 
 #define QCAR_PI 3.14159265358979323846264338327950288
 #define QCAR_TWO_PI (2.0 * QCAR_PI)

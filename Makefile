@@ -100,6 +100,7 @@ test: deps
 
 check-tests: all examples $(TEST_BIN) $(BUILD)/tests/libfailshim.so
 	@sh tests/run.sh $(BUILD) $(TEST_BIN)
+	@sh tests/golden/run.sh $(QCAR)
 
 # Failure injection: preloaded by the tests to make LAPACKE, FFTW and
 # allocation fail on demand (see tests/shim/failshim.c).

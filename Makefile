@@ -17,12 +17,15 @@ LDFLAGS     += $(SAN)
 DEPLIBS     := -llapacke -llapack -lblas -lfftw3 -linih -lm
 TESTLIBS    := -lcriterion
 
-LIB_SRC     := $(wildcard src/*.c)
+# One folder per stage of the pipeline under src/ (doc/architecture.md);
+# src/cli/ is the program, everything else the library.
+MODULES     := core model io modes freq time spectrum study
+LIB_SRC     := $(foreach m,$(MODULES),$(wildcard src/$(m)/*.c))
 CLI_SRC     := $(wildcard src/cli/*.c)
 TEST_SRC    := $(wildcard tests/test_*.c)
 BENCH_SRC   := $(wildcard tests/bench/bench_*.c)
 LIB_OBJ     := $(LIB_SRC:src/%.c=$(BUILD)/obj/%.o)
-CLI_OBJ     := $(CLI_SRC:src/cli/%.c=$(BUILD)/obj/cli/%.o)
+CLI_OBJ     := $(CLI_SRC:src/%.c=$(BUILD)/obj/%.o)
 TEST_BIN    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH_BIN   := $(BENCH_SRC:tests/bench/%.c=$(BUILD)/bench/%)
 
@@ -47,11 +50,18 @@ help:
 	@echo 'make test-O0        -O0 and -O2 builds agree digit for digit (build-O0/)'
 	@echo 'make fuzz FUZZ_SECONDS=N  each libFuzzer harness N s (default 60), clang, ASan+UBSan'
 
-$(BUILD)/obj/%.o: src/%.c $(wildcard include/*.h include/qcar/*.h src/*.h) | $(BUILD)/obj/cli
-	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+# Header dependencies come from the compiler (-MMD), one .d per object.
+# The library's files see their private headers through -Isrc; the
+# program (src/cli/) sees the public ones only.
+$(BUILD)/obj/cli/%.o: src/cli/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -MMD -MP -c $< -o $@
 
-$(BUILD)/obj/cli/%.o: src/cli/%.c $(wildcard include/*.h include/qcar/*.h src/cli/*.h) | $(BUILD)/obj/cli
-	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+$(BUILD)/obj/%.o: src/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) -Isrc $(CFLAGS) -MMD -MP -c $< -o $@
+
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d)
 
 $(BUILD)/obj/cli $(BUILD)/tests $(BUILD)/bench $(BUILD)/examples:
 	mkdir -p $@

@@ -1,18 +1,17 @@
 /* qcar.h - umbrella header of libqcar, the quarter-car analysis library.
- * Every public name starts with qcar_ or QCAR_. */
+ * Every public name starts with qcar_ or QCAR_.  One header per stage of
+ * the pipeline, each the manual of its folder under src/ (doc/architecture.md):
+ * core -> model -> io, modes -> freq -> time -> spectrum -> study. */
 #ifndef QCAR_H
 #define QCAR_H
 
-#include "qcar/status.h"
+#include "qcar/core.h"
 #include "qcar/model.h"
-#include "qcar/modes.h"
-#include "qcar/spectrum.h"
 #include "qcar/io.h"
-#include "qcar/expm.h"
-#include "qcar/dopri.h"
-#include "qcar/sim.h"
+#include "qcar/modes.h"
 #include "qcar/freq.h"
-#include "qcar/sensitivity.h"
-#include "qcar/claims.h"
+#include "qcar/time.h"
+#include "qcar/spectrum.h"
+#include "qcar/study.h"
 
 #endif

@@ -5,7 +5,7 @@
 #include <float.h>
 #include <math.h>
 
-#include "internal.h"
+#include "core/core_private.h"
 
 static qcar_status decay(void *ctx, double t, const double *x, double *dx)
 {
@@ -43,7 +43,7 @@ Test(dopri, exponential_decay_within_tolerance)
 
 Test(dopri, harmonic_oscillator_over_ten_periods)
 {
-	double w = 2.0 * QCAR_PI * 3.0;   /* 3 Hz */
+	double w = 2.0 * CORE_PI * 3.0;   /* 3 Hz */
 	qcar_dopri d;
 	const double rtol = 1e-10, atol = 1e-12;
 	cr_assert_eq(qcar_dopri_init(&d, 2, oscillator, &w, rtol, atol), QCAR_OK);

@@ -11,7 +11,7 @@
 #include <criterion/criterion.h>
 
 #include "reliability.h"
-#include "internal.h"
+#include "core/core_private.h"
 
 static void traps_on(void)
 {
@@ -88,14 +88,14 @@ Test(fptrap, readers_of_the_normal_cases)
 		                               "+.5", "2.2E4" };
 	for (size_t i = 0; i < sizeof numbers / sizeof numbers[0]; i++) {
 		double x;
-		cr_expect_eq(qcar_parse_number(numbers[i], &x), QCAR_OK, "%s", numbers[i]);
+		cr_expect_eq(qcar_number_parse(numbers[i], &x), QCAR_OK, "%s", numbers[i]);
 	}
 	/* 1e400 overflows in strtod: refused, and strtod's own overflow
 	 * signal must not trap either (it sets errno only). */
 	static const char ini[] = "\xEF\xBB\xBF[vehicle]\r\nm1 = 5\r\nm2 = 2000\r\nkt = 1e9\r\n";
 	qcar_vehicle v = qcar_vehicle_table1();
 	qcar_error err;
-	cr_expect_eq(qcar_vehicle_parse(ini, sizeof ini - 1, &v, &err), QCAR_OK, "%s",
+	cr_expect_eq(io_vehicle_parse(ini, sizeof ini - 1, &v, &err), QCAR_OK, "%s",
 	             err.message);
 	cr_expect_eq(v.tire_n_m, 1e9);
 }

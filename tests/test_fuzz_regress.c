@@ -9,7 +9,7 @@
 #include <criterion/logging.h>
 
 #include "reliability.h"
-#include "internal.h"
+#include "core/core_private.h"
 
 typedef void (*replay_fn)(const char *path, const char *data, size_t len);
 
@@ -52,7 +52,7 @@ static void vehicle_one(const char *path, const char *data, size_t len)
 {
 	qcar_vehicle v = qcar_vehicle_table1();
 	qcar_error err;
-	qcar_status st = qcar_vehicle_parse(data, len, &v, &err);
+	qcar_status st = io_vehicle_parse(data, len, &v, &err);
 	if (st == QCAR_OK) {
 		cr_expect_eq(qcar_vehicle_validate(&v), QCAR_OK, "%s: accepted an invalid vehicle",
 		             path);

@@ -8,7 +8,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "internal.h"
+#include "core/core_private.h"
 #include "testutil.h"
 
 /* A Gaussian in f is a parabola in log magnitude: the interpolation is
@@ -24,7 +24,7 @@ Test(identify, gaussian_peak_is_located_exactly)
 	}
 	qcar_spectrum_peak p[4];
 	size_t n = 99;
-	cr_assert_eq(qcar_identify_peaks(f, mag, NULL, N, p, 4, &n), QCAR_OK);
+	cr_assert_eq(qcar_spectrum_identify_peaks(f, mag, NULL, N, p, 4, &n), QCAR_OK);
 	cr_assert_eq(n, 1);
 	cr_expect(tu_close_rel(p[0].f_hz, f0, 64 * DBL_EPSILON), "%.17g", p[0].f_hz);
 	cr_expect(tu_close_rel(p[0].mag, 2.5, 64 * DBL_EPSILON), "%.17g", p[0].mag);
@@ -68,7 +68,7 @@ Test(identify, one_degree_of_freedom_resonance)
 		sdof(fn, z, df, N, f, mag);
 		qcar_spectrum_peak p;
 		size_t n;
-		cr_assert_eq(qcar_identify_peaks(f, mag, NULL, N, &p, 1, &n), QCAR_OK);
+		cr_assert_eq(qcar_spectrum_identify_peaks(f, mag, NULL, N, &p, 1, &n), QCAR_OK);
 		cr_assert_eq(n, 1, "zeta %g", z);
 		double r_peak = sqrt(1.0 - 2.0 * z * z);
 		double a = 2.0 * z * sqrt(1.0 - z * z);
@@ -97,7 +97,7 @@ Test(identify, masked_bins_are_stepped_over)
 	sdof(5.0, 0.05, 0.025, N, f, clean);
 	qcar_spectrum_peak ref, p;
 	size_t n;
-	cr_assert_eq(qcar_identify_peaks(f, clean, NULL, N, &ref, 1, &n), QCAR_OK);
+	cr_assert_eq(qcar_spectrum_identify_peaks(f, clean, NULL, N, &ref, 1, &n), QCAR_OK);
 	/* Spoil bins on the way down to the half-power points, as the nulls
 	 * of the pulse spoil the measured transmissibility, and mask them. */
 	for (int k = 0; k < N; k++)
@@ -110,7 +110,7 @@ Test(identify, masked_bins_are_stepped_over)
 		mag[k] = 0.0;
 		mask[k] = 1;
 	}
-	cr_assert_eq(qcar_identify_peaks(f, mag, mask, N, &p, 1, &n), QCAR_OK);
+	cr_assert_eq(qcar_spectrum_identify_peaks(f, mag, mask, N, &p, 1, &n), QCAR_OK);
 	cr_assert_eq(n, 1);
 	cr_expect(tu_close_rel(p.f_hz, ref.f_hz, 1e-12));
 	cr_expect_eq(p.sides, 2);
@@ -119,7 +119,7 @@ Test(identify, masked_bins_are_stepped_over)
 	cr_expect_leq(fabs(p.f_hi_hz - ref.f_hi_hz), 0.025);
 	/* Unmasked, the spike is the largest peak. */
 	qcar_spectrum_peak two[2];
-	cr_assert_eq(qcar_identify_peaks(f, mag, NULL, N, two, 2, &n), QCAR_OK);
+	cr_assert_eq(qcar_spectrum_identify_peaks(f, mag, NULL, N, two, 2, &n), QCAR_OK);
 	cr_expect_geq(two[0].mag, 1e3);
 }
 
@@ -133,17 +133,17 @@ Test(identify, shoulders_and_monotonic_curves_are_not_peaks)
 		f[k] = k;
 		mag[k] = 1.0 / (1.0 + k);
 	}
-	cr_assert_eq(qcar_identify_peaks(f, mag, NULL, N, p, 2, &n), QCAR_OK);
+	cr_assert_eq(qcar_spectrum_identify_peaks(f, mag, NULL, N, p, 2, &n), QCAR_OK);
 	cr_expect_eq(n, 0);
 	/* A bump of less than 3 dB on a slope. */
 	for (int k = 0; k < N; k++)
 		mag[k] = 1.0 + 0.2 * exp(-pow((k - 50) / 5.0, 2));
-	cr_assert_eq(qcar_identify_peaks(f, mag, NULL, N, p, 2, &n), QCAR_OK);
+	cr_assert_eq(qcar_spectrum_identify_peaks(f, mag, NULL, N, p, 2, &n), QCAR_OK);
 	cr_expect_eq(n, 0);
 	/* max_peaks 0 reports nothing. */
 	for (int k = 0; k < N; k++)
 		mag[k] = exp(-pow((k - 50) / 5.0, 2));
-	cr_assert_eq(qcar_identify_peaks(f, mag, NULL, N, NULL, 0, &n), QCAR_OK);
+	cr_assert_eq(qcar_spectrum_identify_peaks(f, mag, NULL, N, NULL, 0, &n), QCAR_OK);
 	cr_expect_eq(n, 0);
 }
 
@@ -158,7 +158,7 @@ Test(identify, the_largest_peaks_first)
 	}
 	qcar_spectrum_peak p[2];
 	size_t n;
-	cr_assert_eq(qcar_identify_peaks(f, mag, NULL, N, p, 2, &n), QCAR_OK);
+	cr_assert_eq(qcar_spectrum_identify_peaks(f, mag, NULL, N, p, 2, &n), QCAR_OK);
 	cr_assert_eq(n, 2);
 	cr_expect_eq(p[0].bin, 150);
 	cr_expect_eq(p[1].bin, 250);
@@ -171,16 +171,16 @@ Test(identify, bad_arguments_are_refused)
 	qcar_spectrum_peak p;
 	qcar_identified_mode modes[QCAR_NSTATE / 2];
 	size_t n;
-	cr_expect_eq(qcar_identify_peaks(f, m, NULL, 2, &p, 1, &n), QCAR_EINVAL);
-	cr_expect_eq(qcar_identify_peaks(NULL, m, NULL, 3, &p, 1, &n), QCAR_EINVAL);
-	cr_expect_eq(qcar_identify_peaks(f, NULL, NULL, 3, &p, 1, &n), QCAR_EINVAL);
-	cr_expect_eq(qcar_identify_peaks(f, m, NULL, 3, NULL, 1, &n), QCAR_EINVAL);
-	cr_expect_eq(qcar_identify_peaks(f, m, NULL, 3, &p, 1, NULL), QCAR_EINVAL);
-	cr_expect_eq(qcar_identify_modes(f, h, h, NULL, 2, modes, &n), QCAR_EINVAL);
-	cr_expect_eq(qcar_identify_modes(f, NULL, h, NULL, 3, modes, &n), QCAR_EINVAL);
-	cr_expect_eq(qcar_identify_modes(f, h, NULL, NULL, 3, modes, &n), QCAR_EINVAL);
-	cr_expect_eq(qcar_identify_modes(f, h, h, NULL, 3, NULL, &n), QCAR_EINVAL);
-	cr_expect_eq(qcar_identify_modes(f, h, h, NULL, 3, modes, NULL), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_identify_peaks(f, m, NULL, 2, &p, 1, &n), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_identify_peaks(NULL, m, NULL, 3, &p, 1, &n), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_identify_peaks(f, NULL, NULL, 3, &p, 1, &n), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_identify_peaks(f, m, NULL, 3, NULL, 1, &n), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_identify_peaks(f, m, NULL, 3, &p, 1, NULL), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_identify_modes(f, h, h, NULL, 2, modes, &n), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_identify_modes(f, NULL, h, NULL, 3, modes, &n), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_identify_modes(f, h, NULL, NULL, 3, modes, &n), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_identify_modes(f, h, h, NULL, 3, NULL, &n), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_identify_modes(f, h, h, NULL, 3, modes, NULL), QCAR_EINVAL);
 }
 
 /* Transmissibilities derived by hand from equation (1) with z = Z e^{st}:
@@ -191,7 +191,7 @@ Test(identify, bad_arguments_are_refused)
 static void hand_frf(const qcar_vehicle *v, double f_hz, double complex *body,
                      double complex *wheel)
 {
-	double complex s = CMPLX(0.0, QCAR_TWO_PI * f_hz);
+	double complex s = CMPLX(0.0, CORE_TWO_PI * f_hz);
 	double m1 = v->wheel_mass_kg, m2 = v->body_mass_kg, k = v->spring_n_m,
 	       c = v->damping_ns_m, kt = v->tire_n_m;
 	double complex coupling = c * s + k;
@@ -232,7 +232,7 @@ static void identify_exact(const qcar_vehicle *v, double df, double f_tol, doubl
 	}
 	qcar_identified_mode found[QCAR_NSTATE / 2];
 	size_t n;
-	cr_assert_eq(qcar_identify_modes(f, hb, hw, NULL, N, found, &n), QCAR_OK);
+	cr_assert_eq(qcar_spectrum_identify_modes(f, hb, hw, NULL, N, found, &n), QCAR_OK);
 	cr_assert_eq(n, 2);
 	qcar_modes modes;
 	eigen(v, &modes);
@@ -318,7 +318,7 @@ static void from_simulation(const qcar_vehicle *v, double duration, size_t pad, 
 	size_t band = 0;
 	while (band < nb && f[band] <= 20.0)
 		band++;
-	cr_assert_eq(qcar_identify_modes(f, hb, hw, mask, band, out->found, &out->n_found),
+	cr_assert_eq(qcar_spectrum_identify_modes(f, hb, hw, mask, band, out->found, &out->n_found),
 	             QCAR_OK);
 	eigen(v, &out->modes);
 	double tau = 0.0;

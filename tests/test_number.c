@@ -13,7 +13,7 @@ Test(number, accepts_plain_decimals)
 	};
 	for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
 		double x = -1.0;
-		cr_assert_eq(qcar_parse_number(ok[i].text, &x), QCAR_OK, "'%s'", ok[i].text);
+		cr_assert_eq(qcar_number_parse(ok[i].text, &x), QCAR_OK, "'%s'", ok[i].text);
 		cr_assert_eq(x, ok[i].value, "'%s' gave %.17g", ok[i].text, x);
 	}
 }
@@ -26,13 +26,13 @@ Test(number, refuses_everything_else)
 	};
 	for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
 		double x = 42.0;
-		cr_assert_eq(qcar_parse_number(bad[i], &x), QCAR_ESYNTAX, "'%s'", bad[i]);
+		cr_assert_eq(qcar_number_parse(bad[i], &x), QCAR_ESYNTAX, "'%s'", bad[i]);
 		cr_assert_eq(x, 42.0, "output touched for '%s'", bad[i]);
 	}
 	double x = 42.0;
-	cr_assert_eq(qcar_parse_number("1e400", &x), QCAR_ERANGE);
-	cr_assert_eq(qcar_parse_number("-1e309", &x), QCAR_ERANGE);
+	cr_assert_eq(qcar_number_parse("1e400", &x), QCAR_ERANGE);
+	cr_assert_eq(qcar_number_parse("-1e309", &x), QCAR_ERANGE);
 	cr_assert_eq(x, 42.0);
-	cr_assert_eq(qcar_parse_number(NULL, &x), QCAR_EINVAL);
-	cr_assert_eq(qcar_parse_number("1", NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_number_parse(NULL, &x), QCAR_EINVAL);
+	cr_assert_eq(qcar_number_parse("1", NULL), QCAR_EINVAL);
 }

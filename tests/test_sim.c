@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "internal.h"
+#include "core/core_private.h"
 #include "testutil.h"
 
 #define EPS DBL_EPSILON
@@ -56,7 +56,7 @@ static void solve_a(const qcar_model *m, double *b, int nrhs)
 	for (int i = 0; i < 4; i++)
 		for (int j = 0; j < 4; j++)
 			a[i + 4 * j] = m->a[i][j];
-	cr_assert_eq(qcar_lapack_dgesv(4, nrhs, a, ipiv, b), QCAR_OK);
+	cr_assert_eq(core_lapack_dgesv(4, nrhs, a, ipiv, b), QCAR_OK);
 }
 
 Test(sim, zoh_and_foh_match_their_closed_forms)
@@ -212,8 +212,8 @@ Test(sim, sine_hold_matches_its_closed_form)
 	/* The response over one step to e^{j w s}:
 	 *   Pc + j Ps = (j w I - A)^-1 (e^{j w dt} I - phi) B,
 	 * and the hold's coefficients follow from Pc and Ps. */
-	const double cases[][2] = { { 0.001, 2 * QCAR_PI * 1.0 }, { 0.01, 2 * QCAR_PI * 13.0 },
-	                            { 0.002, QCAR_PI / 0.5 } };
+	const double cases[][2] = { { 0.001, 2 * CORE_PI * 1.0 }, { 0.01, 2 * CORE_PI * 13.0 },
+	                            { 0.002, CORE_PI / 0.5 } };
 	for (int c = 0; c < 3; c++) {
 		double dt = cases[c][0], w = cases[c][1];
 		qcar_discrete d;
@@ -230,7 +230,7 @@ Test(sim, sine_hold_matches_its_closed_form)
 			}
 			rhs[i] = cexp(CMPLX(0, w * dt)) * model.b[i] - pb;
 		}
-		cr_assert_eq(qcar_lapack_zgesv(4, 1, m, ipiv, rhs), QCAR_OK);
+		cr_assert_eq(core_lapack_zgesv(4, 1, m, ipiv, rhs), QCAR_OK);
 		const double sw = sin(w * dt), cw = cos(w * dt);
 		double scale = 0, dg0 = 0, dg1 = 0;
 		for (int i = 0; i < 4; i++) {
@@ -245,7 +245,7 @@ Test(sim, sine_hold_matches_its_closed_form)
 	}
 	qcar_discrete d;
 	cr_expect_eq(qcar_discrete_init_sine(&d, &model, 0.001, 0.0), QCAR_EINVAL);
-	cr_expect_eq(qcar_discrete_init_sine(&d, &model, 0.001, QCAR_PI / 0.001), QCAR_EINVAL);
+	cr_expect_eq(qcar_discrete_init_sine(&d, &model, 0.001, CORE_PI / 0.001), QCAR_EINVAL);
 	cr_expect_eq(qcar_discrete_init_sine(&d, &model, 0.001, NAN), QCAR_EINVAL);
 	cr_expect_eq(qcar_discrete_init_sine(NULL, &model, 0.001, 1.0), QCAR_EINVAL);
 	cr_expect_eq(qcar_discrete_init(&d, &model, 0.001, QCAR_HOLD_SINE), QCAR_EINVAL);

@@ -10,7 +10,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 
-#include "internal.h"
+#include "core/core_private.h"
 #include "testutil.h"
 
 /* Fixed-seed xorshift64*: uniform in [-1, 1). */
@@ -70,7 +70,7 @@ Test(spectrum, impulse_gives_dt_times_a_phase_ramp)
 		x[at] = 1.0;
 		cr_assert_eq(qcar_spectrum_execute(sp, x, X), QCAR_OK);
 		for (size_t k = 0; k < nb; k++) {
-			double ph = -QCAR_TWO_PI * (double)((k * at) % n) / (double)n;
+			double ph = -CORE_TWO_PI * (double)((k * at) % n) / (double)n;
 			ref[k] = dt * CMPLX(cos(ph), sin(ph));
 		}
 		double e = n > 1 ? rel_l2(X, ref, nb) : cabs(X[0] - ref[0]) / dt;
@@ -127,7 +127,7 @@ Test(spectrum, circular_time_shift_multiplies_by_a_phase)
 		qcar_spectrum_execute(sp, x, X);
 		qcar_spectrum_execute(sp, xs, XS);
 		for (size_t k = 0; k < nb; k++) {
-			double ph = -QCAR_TWO_PI * (double)((k * shift) % n) / (double)n;
+			double ph = -CORE_TWO_PI * (double)((k * shift) % n) / (double)n;
 			ref[k] = X[k] * CMPLX(cos(ph), sin(ph));
 		}
 		double e = rel_l2(XS, ref, nb);
@@ -295,15 +295,15 @@ Test(spectrum, pulse_spectrum_formula_and_its_limit_at_zero)
 	const double a = 0.8, t0 = 1.0, w = 1.0;
 	double f[] = { 0.0, 1e-12, 1e-6, 0.3, 1.0, 2.5, 19.7, 250.0 };
 	double complex q[8];
-	cr_assert_eq(qcar_pulse_spectrum(a, t0, w, f, 8, q), QCAR_OK);
+	cr_assert_eq(qcar_spectrum_pulse(a, t0, w, f, 8, q), QCAR_OK);
 	cr_expect_eq(creal(q[0]), a * w);
 	cr_expect_eq(cimag(q[0]), 0.0);
 	/* Near 0: Q = A w (1 - j pi f (2 t0 + w) + O(f^2)). */
 	cr_expect(tu_close_rel(creal(q[1]), a * w, 4 * DBL_EPSILON));
-	cr_expect(tu_close_rel(cimag(q[2]), -a * w * QCAR_PI * 1e-6 * (2 * t0 + w), 1e-10));
+	cr_expect(tu_close_rel(cimag(q[2]), -a * w * CORE_PI * 1e-6 * (2 * t0 + w), 1e-10));
 	/* Away from 0, the definition itself (no cancellation there). */
 	for (int i = 3; i < 8; i++) {
-		double complex jw = CMPLX(0.0, QCAR_TWO_PI * f[i]);
+		double complex jw = CMPLX(0.0, CORE_TWO_PI * f[i]);
 		double complex def = a * (cexp(-jw * t0) - cexp(-jw * (t0 + w))) / jw;
 		cr_expect_leq(cabs(q[i] - def), 64 * DBL_EPSILON * a * w, "f=%g: %g", f[i],
 		              cabs(q[i] - def));
@@ -327,10 +327,10 @@ Test(spectrum, sampled_pulse_against_q_of_f)
 	sampled_pulse(x, n, n0, m, a);
 	qcar_spectrum_execute(sp, x, X);
 	qcar_spectrum_frequencies(sp, f);
-	cr_assert_eq(qcar_pulse_spectrum(a, t0, w, f, nb, Q), QCAR_OK);
+	cr_assert_eq(qcar_spectrum_pulse(a, t0, w, f, nb, Q), QCAR_OK);
 	double worst = 0.0;
 	for (size_t k = 1; k < nb; k++) {
-		double th = QCAR_PI * f[k] * dt;
+		double th = CORE_PI * f[k] * dt;
 		double complex ref = Q[k] * (th / sin(th)) * CMPLX(cos(th), sin(th));
 		worst = fmax(worst, cabs(X[k] - ref));
 	}
@@ -343,7 +343,7 @@ Test(spectrum, sampled_pulse_against_q_of_f)
 	cr_assert_eq(qcar_spectrum_mask(X, nb, 0.01, mask, NULL), QCAR_OK);
 	qcar_spectrum_error err;
 	cr_assert_eq(qcar_spectrum_compare(X, Q, f, mask, nb, 20.0, &err), QCAR_OK);
-	double bound = pow(QCAR_PI * 20.0 * dt, 2) / 6.0 * 1.01;
+	double bound = pow(CORE_PI * 20.0 * dt, 2) / 6.0 * 1.01;
 	cr_expect_leq(err.max_rel, bound, "%g > %g at %g Hz", err.max_rel, bound, err.f_at_max_hz);
 	/* 101 bins up to 20 Hz (df = 1 / 5.001 Hz), the 20 next to the nulls
 	 * and 2 more near 19 and 20 Hz below 1 % of the peak. */
@@ -361,14 +361,14 @@ Test(spectrum, mask_marks_the_nulls_of_the_pulse)
 	unsigned char mask[81];
 	for (size_t k = 0; k < nb; k++)
 		f[k] = 0.05 * (double)k;
-	qcar_pulse_spectrum(1.0, 0.0, 1.0, f, nb, q);
+	qcar_spectrum_pulse(1.0, 0.0, 1.0, f, nb, q);
 	size_t count = 99;
 	cr_assert_eq(qcar_spectrum_mask(q, nb, 0.05, mask, &count), QCAR_OK);
 	/* |sinc(f)| < 0.05 exactly at f = 1, 2, 3, 4 and at 2.95 .. 3.05,
 	 * 3.9 .. 4.0 (hand-evaluated: |sin(pi f)| / (pi f) < 0.05). */
 	size_t expect = 0;
 	for (size_t k = 0; k < nb; k++) {
-		double s = fabs(sin(QCAR_PI * f[k]) / (QCAR_PI * f[k]));
+		double s = fabs(sin(CORE_PI * f[k]) / (CORE_PI * f[k]));
 		int m = k > 0 && s < 0.05;
 		cr_expect_eq(mask[k], m, "bin %zu (%g Hz)", k, f[k]);
 		expect += (size_t)m;
@@ -422,7 +422,7 @@ Test(spectrum, decay_flags_a_record_that_has_not_decayed)
 	/* exp(-t / tau) sin(2 pi 3 t): decayed to exp(-10) by t = 5. */
 	for (size_t i = 0; i < n; i++) {
 		double t = (double)i * dt;
-		y[i] = exp(-t / tau) * sin(QCAR_TWO_PI * 3.0 * t);
+		y[i] = exp(-t / tau) * sin(CORE_TWO_PI * 3.0 * t);
 	}
 	cr_assert_eq(qcar_spectrum_decay(y, n, dt, QCAR_DECAY_END_FRACTION, tau, &d), QCAR_OK);
 	cr_expect_leq(d.end_peak, exp(-4.5 / tau));
@@ -436,7 +436,7 @@ Test(spectrum, decay_flags_a_record_that_has_not_decayed)
 	/* Ten times slower decay: still about 40 % of the peak at the end. */
 	for (size_t i = 0; i < n; i++) {
 		double t = (double)i * dt;
-		y[i] = exp(-t / (10 * tau)) * sin(QCAR_TWO_PI * 3.0 * t);
+		y[i] = exp(-t / (10 * tau)) * sin(CORE_TWO_PI * 3.0 * t);
 	}
 	cr_assert_eq(qcar_spectrum_decay(y, n, dt, QCAR_DECAY_END_FRACTION, 10 * tau, &d),
 	             QCAR_OK);
@@ -494,13 +494,13 @@ Test(spectrum, bad_arguments_are_refused)
 
 	double complex q[2];
 	double fr[2] = { 0.0, NAN };
-	cr_expect_eq(qcar_pulse_spectrum(1.0, 0.0, 0.0, fr, 1, q), QCAR_EINVAL);
-	cr_expect_eq(qcar_pulse_spectrum(1.0, 0.0, -1.0, fr, 1, q), QCAR_EINVAL);
-	cr_expect_eq(qcar_pulse_spectrum(NAN, 0.0, 1.0, fr, 1, q), QCAR_EINVAL);
-	cr_expect_eq(qcar_pulse_spectrum(1.0, INFINITY, 1.0, fr, 1, q), QCAR_EINVAL);
-	cr_expect_eq(qcar_pulse_spectrum(1.0, 0.0, 1.0, fr, 2, q), QCAR_EINVAL);
-	cr_expect_eq(qcar_pulse_spectrum(1.0, 0.0, 1.0, NULL, 1, q), QCAR_EINVAL);
-	cr_expect_eq(qcar_pulse_spectrum(1.0, 0.0, 1.0, NULL, 0, NULL), QCAR_OK);
+	cr_expect_eq(qcar_spectrum_pulse(1.0, 0.0, 0.0, fr, 1, q), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_pulse(1.0, 0.0, -1.0, fr, 1, q), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_pulse(NAN, 0.0, 1.0, fr, 1, q), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_pulse(1.0, INFINITY, 1.0, fr, 1, q), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_pulse(1.0, 0.0, 1.0, fr, 2, q), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_pulse(1.0, 0.0, 1.0, NULL, 1, q), QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_pulse(1.0, 0.0, 1.0, NULL, 0, NULL), QCAR_OK);
 
 	unsigned char m[2];
 	cr_expect_eq(qcar_spectrum_mask(q, 1, -0.1, m, NULL), QCAR_EINVAL);
@@ -612,7 +612,7 @@ Test(spectrum, discrete_transmissibility_times_sampled_pulse_matches_h_q)
 	unsigned char *mask = malloc(nb);
 	qcar_spectrum_frequencies(sp, f);
 	qcar_spectrum_execute(sp, r.q, Qs);
-	qcar_pulse_spectrum(0.8, 1.0, 1.0, f, nb, Q);
+	qcar_spectrum_pulse(0.8, 1.0, 1.0, f, nb, Q);
 	qcar_spectrum_mask(Qs, nb, 0.01, mask, NULL);
 	cr_assert_eq(qcar_spectrum_discrete_frf(&r.plan.disc, QCAR_SIG_BODY, f, nb, Hd), QCAR_OK);
 	cr_assert_eq(qcar_freq_closed(&v, QCAR_SIG_BODY, f, nb, H), QCAR_OK);

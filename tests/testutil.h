@@ -7,7 +7,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
-#include "cmplx.h"
+#include "core/core_private.h"
 #include <float.h>
 #include <math.h>
 #include <stdio.h>

@@ -14,7 +14,7 @@
 #include <complex.h>
 #include <stddef.h>
 
-#include "status.h"
+#include "core.h"
 #include "model.h"
 
 /* n frequencies log-spaced from fmin_hz to fmax_hz into f_hz[0..n):

@@ -1,22 +1,11 @@
-/* qcar/io.h - numbers from text, vehicle files, whole-or-nothing output files. */
+/* qcar/io.h - vehicle files and whole-or-nothing output files.  Folder src/io/. */
 #ifndef QCAR_IO_H
 #define QCAR_IO_H
 
 #include <stdio.h>
 
-#include "status.h"
+#include "core.h"
 #include "model.h"
-
-/* Parses the whole of text as a decimal floating-point number into *out.
- * Accepted: optional sign, digits, optional fraction, optional exponent
- * ("1520", "-0.5", "1.92e5").  Refused with QCAR_ESYNTAX: empty text,
- * leading or trailing blanks or characters ("10kg", "1e"), hexadecimal
- * ("0x1p3"), "nan", "inf".  QCAR_ERANGE if the value overflows a double
- * ("1e400"); gradual underflow to a subnormal or zero is accepted.
- * *out is untouched on failure.  No floating-point exception flag or trap
- * results (the overflow strtod signals becomes QCAR_ERANGE), so callers
- * may run with traps enabled. */
-QCAR_API qcar_status qcar_parse_number(const char *text, double *out);
 
 /* Reads an INI vehicle file: one section [vehicle] with keys m1, m2, k, c,
  * kt (the units of qcar_vehicle), each at most once.  Keys present replace
@@ -24,7 +13,7 @@ QCAR_API qcar_status qcar_parse_number(const char *text, double *out);
  * starting with ';' or '#' are comments; a UTF-8 byte-order mark and CRLF
  * line ends are accepted.  Refused: unknown sections or keys, duplicate
  * keys, a key outside [vehicle], a line without '=', a value refused by
- * qcar_parse_number or by the parameter's own range, a NUL byte, a line
+ * qcar_number_parse or by the parameter's own range, a NUL byte, a line
  * longer than QCAR_INI_MAX_LINE bytes, a file without [vehicle].
  * Returns QCAR_EFILE (cannot open or read, or not a regular file) or
  * QCAR_EPARSE, with err->line and err->message saying where and what;

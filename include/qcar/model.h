@@ -9,7 +9,7 @@
 #ifndef QCAR_MODEL_H
 #define QCAR_MODEL_H
 
-#include "status.h"
+#include "core.h"
 
 /* Physical parameters, SI units. */
 typedef struct qcar_vehicle {

@@ -20,10 +20,10 @@
 #include <complex.h>
 #include <stddef.h>
 
-#include "status.h"
+#include "core.h"
 #include "model.h"
 #include "modes.h"
-#include "sim.h"
+#include "time.h"
 
 typedef enum qcar_window {
 	QCAR_WINDOW_NONE = 0,   /* rectangular: the record as it is */
@@ -94,7 +94,7 @@ QCAR_API qcar_status qcar_spectrum_execute(qcar_spectrum *sp, const double *x,
  * cancellation near f = 0.  q[i] = Q(f_hz[i]) for i < n, m s for A in m.
  * QCAR_EINVAL for NULL arrays with n > 0, amplitude or start not finite,
  * width not finite and > 0, or an f_hz[i] not finite. */
-QCAR_API qcar_status qcar_pulse_spectrum(double amplitude, double start_s, double width_s,
+QCAR_API qcar_status qcar_spectrum_pulse(double amplitude, double start_s, double width_s,
                                          const double *f_hz, size_t n, double complex *q);
 
 /* Masks the bins where the excitation is too weak to divide by:
@@ -221,7 +221,7 @@ typedef struct qcar_spectrum_peak {
  * f_hz), skipping bins with masked[k] != 0 (masked may be NULL), the
  * largest first; at most max_peaks into peaks, their number into
  * *n_found.  QCAR_EINVAL for NULL pointers or n < 3. */
-QCAR_API qcar_status qcar_identify_peaks(const double *f_hz, const double *mag,
+QCAR_API qcar_status qcar_spectrum_identify_peaks(const double *f_hz, const double *mag,
                                          const unsigned char *masked, size_t n,
                                          qcar_spectrum_peak *peaks, size_t max_peaks, size_t *n_found);
 
@@ -243,10 +243,10 @@ typedef struct qcar_identified_mode {
 } qcar_identified_mode;
 
 /* Modes from the transmissibilities h_body and h_wheel (n bins at f_hz,
- * masked as for qcar_identify_peaks) into modes[0 .. *n_modes - 1],
+ * masked as for qcar_spectrum_identify_peaks) into modes[0 .. *n_modes - 1],
  * *n_modes <= QCAR_NSTATE / 2.  Does not allocate.  QCAR_EINVAL for NULL
  * pointers or n < 3. */
-QCAR_API qcar_status qcar_identify_modes(const double *f_hz, const double complex *h_body,
+QCAR_API qcar_status qcar_spectrum_identify_modes(const double *f_hz, const double complex *h_body,
                                          const double complex *h_wheel,
                                          const unsigned char *masked, size_t n,
                                          qcar_identified_mode modes[QCAR_NSTATE / 2],

@@ -58,7 +58,7 @@ void cli_report(void)
 
 int cli_number(const char *opt, const char *value, double *out)
 {
-	qcar_status st = qcar_parse_number(value, out);
+	qcar_status st = qcar_number_parse(value, out);
 	if (st == QCAR_ESYNTAX)
 		return cli_error(CLI_USAGE, opt, "expected a decimal number, got '%s'", value);
 	if (st != QCAR_OK)

@@ -100,7 +100,7 @@ static int parse_freq(bode_opts *o, const char *value)
 		if (!bad) {
 			memcpy(item, p, len);
 			item[len] = '\0';
-			bad = qcar_parse_number(item, &x) != QCAR_OK;
+			bad = qcar_number_parse(item, &x) != QCAR_OK;
 		}
 		if (bad)
 			return cli_error(CLI_USAGE, "--freq", "expected decimal numbers, got '%.*s' in '%s'",

@@ -215,7 +215,7 @@ static qcar_status compute(fft_result *r, const qcar_sim_plan *plan, const doubl
 	qcar_spectrum_execute(sp, body, r->body_fft);
 	qcar_spectrum_execute(sp, wheel, r->wheel_fft);
 
-	if ((st = qcar_pulse_spectrum(o->amplitude, o->start, o->width, r->f_hz, nb, r->q_an)))
+	if ((st = qcar_spectrum_pulse(o->amplitude, o->start, o->width, r->f_hz, nb, r->q_an)))
 		goto done;
 	if ((st = qcar_freq_closed(&r->vehicle, QCAR_SIG_BODY, r->f_hz, nb, r->h_body)) ||
 	    (st = qcar_freq_closed(&r->vehicle, QCAR_SIG_WHEEL, r->f_hz, nb, r->h_wheel)))
@@ -323,7 +323,7 @@ static qcar_status compute(fft_result *r, const qcar_sim_plan *plan, const doubl
 	}
 
 	if (nband >= 3) {
-		if ((st = qcar_identify_modes(r->f_hz, r->body_est, r->wheel_est, r->masked, nband,
+		if ((st = qcar_spectrum_identify_modes(r->f_hz, r->body_est, r->wheel_est, r->masked, nband,
 		                              r->found, &r->n_found)))
 			goto done;
 	}

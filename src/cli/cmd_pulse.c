@@ -208,8 +208,8 @@ static int read_profile(const char *path, profile *pr)
 		int ok = comma && !strchr(comma + 1, ',');
 		if (ok) {
 			*comma = '\0';
-			ok = qcar_parse_number(line, &tv) == QCAR_OK &&
-			     qcar_parse_number(comma + 1, &qv) == QCAR_OK;
+			ok = qcar_number_parse(line, &tv) == QCAR_OK &&
+			     qcar_number_parse(comma + 1, &qv) == QCAR_OK;
 			*comma = ',';
 		}
 		if (!ok) {

@@ -11,7 +11,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "internal.h"
+#include "core/core_private.h"
 
 enum { NF = 1000, RUNS = 9 };
 
@@ -58,13 +58,13 @@ static void zgesv_one(int rep)
 	for (int i = 0; i < NF; i++) {
 		double complex m[16], x[4];
 		int ipiv[4];
-		const double w = 2.0 * QCAR_PI * f[i];
+		const double w = 2.0 * CORE_PI * f[i];
 		for (int r = 0; r < 4; r++) {
 			for (int c = 0; c < 4; c++)
 				m[r + 4 * c] = (r == c ? CMPLX(0.0, w) : 0.0) - model.a[r][c];
 			x[r] = model.b[r];
 		}
-		qcar_lapack_zgesv(4, 1, m, ipiv, x);
+		core_lapack_zgesv(4, 1, m, ipiv, x);
 		double complex y = model.d[s];
 		for (int j = 0; j < 4; j++)
 			y += model.c[s][j] * x[j];

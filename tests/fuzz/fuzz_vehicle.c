@@ -1,12 +1,12 @@
 /* fuzz_vehicle.c - libFuzzer harness for the [vehicle] INI reader.  The
- * input is the file's content; it goes through qcar_vehicle_parse, the
+ * input is the file's content; it goes through io_vehicle_parse, the
  * routine behind qcar_vehicle_load, which must return a status (never crash,
  * never read out of bounds) and, on success, a vehicle that validates. */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "internal.h"
+#include "core/core_private.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -19,7 +19,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	buf[size] = '\0';
 	qcar_vehicle v = qcar_vehicle_table1();
 	qcar_error err;
-	qcar_status st = qcar_vehicle_parse(buf, size, &v, &err);
+	qcar_status st = io_vehicle_parse(buf, size, &v, &err);
 	free(buf);
 	if (st == QCAR_OK) {
 		if (qcar_vehicle_validate(&v) != QCAR_OK)

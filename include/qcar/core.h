@@ -1,0 +1,57 @@
+/* qcar/core.h - status codes returned by every fallible qcar function, and
+ * numbers read from text.  Folder src/core/ (with the one LAPACK and the one
+ * FFTW gateway, which are private). */
+#ifndef QCAR_CORE_H
+#define QCAR_CORE_H
+
+#if defined(QCAR_BUILDING) && defined(__GNUC__)
+#define QCAR_API __attribute__((visibility("default")))
+#else
+#define QCAR_API
+#endif
+
+/* QCAR_OK is 0; every other value names one failure.  The library never
+ * prints, exits or aborts: it returns one of these. */
+typedef enum qcar_status {
+	QCAR_OK = 0,
+	QCAR_EINVAL,        /* an argument is NULL, out of range or inconsistent */
+	QCAR_EWHEEL_MASS,   /* m1 (wheel mass) not finite or not > 0 */
+	QCAR_EBODY_MASS,    /* m2 (body mass) not finite or not > 0 */
+	QCAR_ESPRING,       /* K (suspension stiffness) not finite or not > 0 */
+	QCAR_EDAMPING,      /* C (damping) not finite or < 0 */
+	QCAR_ETIRE,         /* Kt (tire stiffness) not finite or not > 0 */
+	QCAR_ESYNTAX,       /* text is not a plain decimal number */
+	QCAR_ERANGE,        /* a number overflows a double or is outside its domain */
+	QCAR_ENOMEM,        /* allocation failed */
+	QCAR_ELAPACK,       /* a LAPACK routine reported failure */
+	QCAR_EFFTW,         /* FFTW could not make a plan */
+	QCAR_ENONFINITE,    /* a result would be NaN or infinite */
+	QCAR_ENOCONVERGE,   /* an iterative method did not converge */
+	QCAR_EFILE,         /* an input file is missing, unreadable or not a file */
+	QCAR_EPARSE,        /* an input file is malformed */
+	QCAR_EIO,           /* writing an output file failed */
+	QCAR_STATUS_COUNT
+} qcar_status;
+
+/* A static, human-readable description of status; never NULL. */
+QCAR_API const char *qcar_strerror(qcar_status status);
+
+/* Where a failure in an input file happened: filled by file readers.
+ * line is 1-based, 0 when the failure concerns the whole file. */
+typedef struct qcar_error {
+	int line;
+	char message[192];
+} qcar_error;
+
+/* Parses the whole of text as a decimal floating-point number into *out.
+ * Accepted: optional sign, digits, optional fraction, optional exponent
+ * ("1520", "-0.5", "1.92e5").  Refused with QCAR_ESYNTAX: empty text,
+ * leading or trailing blanks or characters ("10kg", "1e"), hexadecimal
+ * ("0x1p3"), "nan", "inf".  QCAR_ERANGE if the value overflows a double
+ * ("1e400"); gradual underflow to a subnormal or zero is accepted.
+ * *out is untouched on failure.  No floating-point exception flag or trap
+ * results (the overflow strtod signals becomes QCAR_ERANGE), so callers
+ * may run with traps enabled. */
+QCAR_API qcar_status qcar_number_parse(const char *text, double *out);
+
+#endif

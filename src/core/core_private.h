@@ -1,0 +1,78 @@
+/* core_private.h - what every file of libqcar shares, never installed:
+ * the public API with its symbols exported, pi, C11's CMPLX where the C
+ * library lacks it (glibc with clang), and the one gateway to each outside
+ * numerical library. */
+#ifndef CORE_PRIVATE_H
+#define CORE_PRIVATE_H
+
+#define QCAR_BUILDING 1
+#include "qcar.h"
+
+#include <stddef.h>
+#include <complex.h>
+
+#ifndef CMPLX
+static inline double complex core_cmplx_(double re, double im)
+{
+	double complex z;
+	((double *)&z)[0] = re;   /* C11 6.2.5: a complex is an array of two reals */
+	((double *)&z)[1] = im;
+	return z;
+}
+#define CMPLX(re, im) core_cmplx_((re), (im))
+#endif
+
+#define CORE_PI 3.14159265358979323846264338327950288
+#define CORE_TWO_PI (2.0 * CORE_PI)
+
+/* core/lapack.c: the only file that calls LAPACKE.  Column-major arguments.
+ * Each returns QCAR_OK, QCAR_EINVAL for bad sizes or QCAR_ELAPACK. */
+
+/* Workspace size (in doubles) dgeev needs for right eigenvectors of n x n. */
+qcar_status core_lapack_dgeev_lwork(int n, int *lwork);
+/* Eigenvalues (wr, wi) and right eigenvectors vr (n x n) of a (overwritten). */
+qcar_status core_lapack_dgeev(int n, double *a, double *wr, double *wi, double *vr,
+                              double *work, int lwork);
+/* Generalised symmetric-definite problem K phi = w M phi; eigenvalues
+ * ascending into w, eigenvectors into k, m overwritten.  n <= 8. */
+qcar_status core_lapack_dsygv(int n, double *k, double *m, double *w);
+/* Balancing by a diagonal similarity (dgebal, job 'S', no permutation):
+ * a is overwritten by D^-1 a D, scale receives the diagonal of D. */
+qcar_status core_lapack_dgebal(int n, double *a, double *scale);
+/* Hessenberg reduction a = Q H Q^T (dgehrd, dorghr): a is overwritten by H
+ * with the entries below the subdiagonal set to zero, q receives Q.
+ * n <= 8. */
+qcar_status core_lapack_dgehrd(int n, double *a, double *q);
+/* Solves a x = b by LU with partial pivoting: a (n x n) is overwritten by
+ * its factors, b (n x nrhs) by x, ipiv gets n pivots.  QCAR_ELAPACK when a
+ * is exactly singular. */
+qcar_status core_lapack_dgesv(int n, int nrhs, double *a, int *ipiv, double *b);
+/* The same for complex a and b (C99 double _Complex, layout of LAPACK's). */
+qcar_status core_lapack_zgesv(int n, int nrhs, double _Complex *a, int *ipiv,
+                              double _Complex *b);
+
+/* core/fftw.c: the only file that calls FFTW.  Sizes are at most INT_MAX.
+ * Planning and destroying are not thread-safe (FFTW's planner is global);
+ * executing a plan is. */
+typedef struct core_fftw_plan core_fftw_plan;
+
+/* SIMD-aligned arrays of n doubles / complex doubles; NULL when out of
+ * memory or n is 0 or too large.  Freed with core_fftw_free (NULL: no-op). */
+double *core_fftw_alloc_real(size_t n);
+double _Complex *core_fftw_alloc_complex(size_t n);
+void core_fftw_free(void *p);
+/* Plan of the length-n real-to-complex DFT from in to out (n/2+1 values),
+ * unnormalised: out[k] = sum_j in[j] exp(-2 pi i j k / n).  measure selects
+ * FFTW_MEASURE (which overwrites in and out) over FFTW_ESTIMATE.
+ * QCAR_EINVAL, QCAR_EFFTW. */
+qcar_status core_fftw_r2c_plan(size_t n, double *in, double _Complex *out, int measure,
+                               core_fftw_plan **plan);
+/* Executes plan on in and out, which must have the alignment of the arrays
+ * it was made with (core_fftw_same_alignment); in is preserved. */
+void core_fftw_r2c_execute(core_fftw_plan *plan, double *in, double _Complex *out);
+/* Nonzero when a and b have the same SIMD alignment. */
+int core_fftw_same_alignment(const void *a, const void *b);
+/* NULL is a no-op. */
+void core_fftw_destroy(core_fftw_plan *plan);
+
+#endif

@@ -1,0 +1,125 @@
+/* freq_phase.c - unwrapped phase against the analytic phase trend. */
+#include "freq/freq_private.h"
+
+#include <math.h>
+
+#define DEG (180.0 / CORE_PI)
+
+/* Principal value in (-180, 180]. */
+static double principal_deg(double a)
+{
+	a = fmod(a, 360.0);
+	if (a > 180.0)
+		a -= 360.0;
+	else if (a <= -180.0)
+		a += 360.0;
+	return a;
+}
+
+/* Roots of c0 + c1 s + c2 s^2 (degree 0 to 2, leading coefficient nonzero). */
+static int small_roots(const double *c, int degree, double *re, double *im)
+{
+	if (degree == 1) {
+		re[0] = -c[0] / c[1];
+		im[0] = 0.0;
+		return 1;
+	}
+	if (degree != 2)
+		return 0;
+	const double a = c[2], b = c[1], cc = c[0];
+	const double disc = b * b - 4.0 * a * cc;
+	if (disc < 0.0) {
+		re[0] = re[1] = -b / (2.0 * a);
+		im[0] = sqrt(-disc) / (2.0 * a);
+		im[1] = -im[0];
+	} else {
+		/* The form without cancellation. */
+		const double q = -0.5 * (b + copysign(sqrt(disc), b));
+		re[0] = q / a;
+		re[1] = q != 0.0 ? cc / q : 0.0;
+		im[0] = im[1] = 0.0;
+	}
+	return 2;
+}
+
+qcar_status freq_trend_init(freq_trend *t, const qcar_vehicle *vehicle,
+                                 qcar_signal sig)
+{
+	double num[5], den[5];
+	freq_tf(vehicle, sig, num, den);
+	int lo = 0, hi = 4;
+	while (lo < 4 && num[lo] == 0.0)
+		lo++;
+	while (hi > lo && num[hi] == 0.0)
+		hi--;
+	/* Near w = 0, H ~ num[lo] (jw)^lo / den[0]: lo quarter turns, and half a
+	 * turn more for a negative coefficient. */
+	t->phi0_deg = principal_deg(90.0 * lo + (num[lo] / den[0] < 0.0 ? 180.0 : 0.0));
+	t->n_zero = small_roots(num + lo, hi - lo, t->zero_re, t->zero_im);
+
+	qcar_model model;
+	qcar_status st = qcar_model_init(&model, vehicle);
+	if (st != QCAR_OK)
+		return st;
+	enum { N = QCAR_NSTATE };
+	double a[N * N], wr[N], wi[N], vr[N * N], work[256];
+	for (int i = 0; i < N; i++)
+		for (int j = 0; j < N; j++)
+			a[i + j * N] = model.a[i][j];
+	st = core_lapack_dgeev(N, a, wr, wi, vr, work, 256);
+	if (st != QCAR_OK)
+		return st;
+	t->n_pole = N;
+	for (int i = 0; i < N; i++) {
+		t->pole_re[i] = wr[i];
+		t->pole_im[i] = wi[i];
+	}
+	return QCAR_OK;
+}
+
+/* arg(jw - r) - arg(-r) for a root r = re + j im in the closed left half
+ * plane: jw - r has a real part >= 0, so the argument stays in
+ * [-90, 90] degrees and never wraps.  A root on the axis (C = 0, or a
+ * rounding error of that size) is taken as the limit from the left. */
+static double root_turn(double re, double im, double w)
+{
+	const double x = re < 0.0 ? -re : 0.0;
+	return atan2(w - im, x) - atan2(-im, x);
+}
+
+double freq_trend_deg(const freq_trend *t, double w)
+{
+	const double aw = fabs(w);
+	double sum = 0.0;
+	for (int i = 0; i < t->n_zero; i++)
+		sum += root_turn(t->zero_re[i], t->zero_im[i], aw);
+	for (int i = 0; i < t->n_pole; i++)
+		sum -= root_turn(t->pole_re[i], t->pole_im[i], aw);
+	const double deg = t->phi0_deg + sum * DEG;
+	return w < 0.0 ? -deg : deg;
+}
+
+double freq_snap_deg(double complex h, double trend_deg)
+{
+	if (creal(h) == 0.0 && cimag(h) == 0.0)
+		return trend_deg;
+	const double p = carg(h) * DEG;
+	return p + 360.0 * nearbyint((trend_deg - p) / 360.0);
+}
+
+qcar_status qcar_freq_phase(const qcar_vehicle *vehicle, qcar_signal sig, const double *f_hz,
+                            size_t n, const double complex *h, double *phase_deg)
+{
+	if (n > 0 && !phase_deg)
+		return QCAR_EINVAL;
+	qcar_status st = freq_check_args(vehicle, sig, f_hz, n, h);
+	if (st != QCAR_OK)
+		return st;
+	freq_trend t;
+	st = freq_trend_init(&t, vehicle, sig);
+	if (st != QCAR_OK)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		phase_deg[i] = freq_snap_deg(h[i], freq_trend_deg(&t, CORE_TWO_PI * f_hz[i]));
+	return QCAR_OK;
+}

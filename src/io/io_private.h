@@ -1,0 +1,14 @@
+/* io_private.h - pieces of src/io/ the tests and the fuzzing harness reach. */
+#ifndef IO_PRIVATE_H
+#define IO_PRIVATE_H
+
+#include "core/core_private.h"
+
+/* vehicle_file.c: the parser behind qcar_vehicle_load, on text already in
+ * memory (for the fuzzing harness and the tests).  buf holds size bytes and
+ * buf[size] must be '\0'.  Same results as qcar_vehicle_load, QCAR_EINVAL
+ * if buf is not terminated. */
+qcar_status io_vehicle_parse(const char *buf, size_t size, qcar_vehicle *vehicle,
+                               qcar_error *err);
+
+#endif

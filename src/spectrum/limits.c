@@ -1,0 +1,83 @@
+/* spectrum_limits.c - the exact split of a record's spectrum error into
+ * sampling and truncation, through the discrete transfer function. */
+#include "core/core_private.h"
+
+#include <complex.h>
+#include <math.h>
+
+/* v = (z I - Phi)^-1 b for z = exp(j 2 pi f dt). */
+static qcar_status resolvent(const qcar_discrete *dm, double f_hz,
+                             const double complex b[QCAR_NSTATE],
+                             double complex v[QCAR_NSTATE])
+{
+	enum { N = QCAR_NSTATE };
+	double th = CORE_TWO_PI * f_hz * dm->dt_s;
+	double complex z = CMPLX(cos(th), sin(th));
+	double complex a[N * N];
+	int ipiv[N];
+	for (int i = 0; i < N; i++) {
+		for (int j = 0; j < N; j++)
+			a[i + j * N] = (i == j ? z : 0.0) - dm->phi[i][j];   /* column-major */
+		v[i] = b[i];
+	}
+	return core_lapack_zgesv(N, 1, a, ipiv, v);
+}
+
+static int bad_args(const qcar_discrete *dm, qcar_signal sig, const double *f_hz, size_t n,
+                    const void *out)
+{
+	if (!dm || (n > 0 && (!f_hz || !out)) || (unsigned)sig >= QCAR_SIG_COUNT ||
+	    dm->hold != QCAR_HOLD_ZERO || !(isfinite(dm->dt_s) && dm->dt_s > 0.0))
+		return 1;
+	for (size_t i = 0; i < n; i++)
+		if (!isfinite(f_hz[i]))
+			return 1;
+	return 0;
+}
+
+qcar_status qcar_spectrum_discrete_frf(const qcar_discrete *dm, qcar_signal sig,
+                                       const double *f_hz, size_t n, double complex *h)
+{
+	if (bad_args(dm, sig, f_hz, n, h))
+		return QCAR_EINVAL;
+	double complex b[QCAR_NSTATE], v[QCAR_NSTATE];
+	for (int i = 0; i < QCAR_NSTATE; i++)
+		b[i] = dm->gamma0[i];
+	for (size_t k = 0; k < n; k++) {
+		qcar_status st = resolvent(dm, f_hz[k], b, v);
+		if (st != QCAR_OK)
+			return st;
+		double complex sum = dm->d[sig];
+		for (int i = 0; i < QCAR_NSTATE; i++)
+			sum += dm->c[sig][i] * v[i];
+		h[k] = sum;
+	}
+	return QCAR_OK;
+}
+
+qcar_status qcar_spectrum_tail(const qcar_discrete *dm, qcar_signal sig,
+                               const double x_last[QCAR_NSTATE], size_t last_index,
+                               const double *f_hz, size_t n, double complex *tail)
+{
+	if (bad_args(dm, sig, f_hz, n, tail) || !x_last)
+		return QCAR_EINVAL;
+	double complex b[QCAR_NSTATE], v[QCAR_NSTATE];
+	for (int i = 0; i < QCAR_NSTATE; i++) {
+		b[i] = 0.0;
+		for (int j = 0; j < QCAR_NSTATE; j++)
+			b[i] += dm->phi[i][j] * x_last[j];
+	}
+	for (size_t k = 0; k < n; k++) {
+		qcar_status st = resolvent(dm, f_hz[k], b, v);
+		if (st != QCAR_OK)
+			return st;
+		double complex sum = 0.0;
+		for (int i = 0; i < QCAR_NSTATE; i++)
+			sum += dm->c[sig][i] * v[i];
+		/* z^-(N-1) = exp(-j 2 pi f dt (N-1)); the phase reduced first. */
+		double cycles = f_hz[k] * dm->dt_s * (double)last_index;
+		double ph = -CORE_TWO_PI * (cycles - floor(cycles));
+		tail[k] = dm->dt_s * CMPLX(cos(ph), sin(ph)) * sum;
+	}
+	return QCAR_OK;
+}

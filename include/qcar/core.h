@@ -36,10 +36,15 @@ typedef enum qcar_status {
 /* A static, human-readable description of status; never NULL. */
 QCAR_API const char *qcar_strerror(qcar_status status);
 
-/* Where a failure in an input file happened: filled by file readers.
- * line is 1-based, 0 when the failure concerns the whole file. */
+/* What went wrong, beyond the status: filled by file readers and by the
+ * studies (include/qcar/study.h) when they fail.  line is the 1-based line
+ * of an input file, 0 when the failure concerns the whole file or no file;
+ * field is a static name of the option or stage at fault ("dt", "modes",
+ * "state space", ...), NULL when none applies; message is one line, empty
+ * when the status says it all. */
 typedef struct qcar_error {
 	int line;
+	const char *field;
 	char message[192];
 } qcar_error;
 

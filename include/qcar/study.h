@@ -109,4 +109,16 @@ typedef struct qcar_claim {
 QCAR_API qcar_status qcar_claims_judge(const qcar_evidence *e,
                                        qcar_claim out[QCAR_CLAIM_COUNT]);
 
+/* ---- bode: the frequency-response study of `qcar bode` ---- */
+/* ---- end bode ---- */
+
+/* ---- pulse: the time-response study of `qcar pulse` ---- */
+/* ---- end pulse ---- */
+
+/* ---- fft: the spectrum study of `qcar fft` ---- */
+/* ---- end fft ---- */
+
+/* ---- paper: the study of `qcar paper` ---- */
+/* ---- end paper ---- */
+
 #endif

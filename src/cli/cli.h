@@ -100,6 +100,17 @@ typedef struct cli_fft_figures {
 
 int cli_fft_study(const qcar_vehicle *vehicle, cli_fft_figures *out);
 
+/* Formatters of each command's study result, shared with `qcar paper
+ * --outdir` (one section per command). */
+/* ---- modes ---- */
+/* ---- end modes ---- */
+/* ---- bode ---- */
+/* ---- end bode ---- */
+/* ---- pulse ---- */
+/* ---- end pulse ---- */
+/* ---- fft ---- */
+/* ---- end fft ---- */
+
 /* Commands. */
 int cmd_modes(int argc, char **argv);
 int cmd_bode(int argc, char **argv);

@@ -141,6 +141,7 @@ qcar_status io_vehicle_parse(const char *buf, size_t size, qcar_vehicle *vehicle
 	if (!err)
 		err = &scratch;
 	err->line = 0;
+	err->field = NULL;
 	err->message[0] = '\0';
 	if (!buf || !vehicle || buf[size] != '\0')
 		return QCAR_EINVAL;
@@ -177,6 +178,7 @@ qcar_status qcar_vehicle_load(const char *path, qcar_vehicle *vehicle, qcar_erro
 	if (!err)
 		err = &scratch;
 	err->line = 0;
+	err->field = NULL;
 	err->message[0] = '\0';
 	if (!path || !vehicle)
 		return QCAR_EINVAL;

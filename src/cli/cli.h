@@ -103,6 +103,15 @@ int cli_fft_study(const qcar_vehicle *vehicle, cli_fft_figures *out);
 /* Formatters of each command's study result, shared with `qcar paper
  * --outdir` (one section per command). */
 /* ---- modes ---- */
+/* fmt_modes.c.  The CSV of the contract (one header row, one row per pole,
+ * %.17g; tau_s and shape_mag empty where infinite). */
+void cli_modes_write_csv(FILE *f, const qcar_modes *modes);
+/* The human-readable report: vehicle, poles, mode shapes, undamped modes,
+ * classical estimates and cross-checks. */
+void cli_modes_write_table(FILE *f, const qcar_vehicle *vehicle, const qcar_modes *modes,
+                           const qcar_undamped *undamped);
+/* The pole map (plots/poles.gp) into path, as cli_plot. */
+int cli_modes_plot(const char *path, const qcar_modes *modes);
 /* ---- end modes ---- */
 /* ---- bode ---- */
 /* ---- end bode ---- */

@@ -1,8 +1,6 @@
 /* cmd_modes.c - `qcar modes`: poles, frequencies, damping, mode shapes. */
 #include "cli.h"
 
-#include <math.h>
-#include <string.h>
 
 static const cli_option modes_options[] = { { NULL, NULL, NULL, 0 } };
 
@@ -23,100 +21,6 @@ static const cli_command modes_command = {
 	"of constant damping ratio.",
 	modes_options, no_option,
 };
-
-/* A field that may be infinite (tau on the imaginary axis): empty in CSV. */
-static void csv_finite(FILE *f, double x)
-{
-	if (isfinite(x))
-		cli_csv_number(f, x);
-}
-
-static int write_csv(FILE *f, const void *data)
-{
-	const qcar_modes *m = data;
-	fprintf(f, "mode,label,pole_re,pole_im,wn_rad_s,fn_hz,zeta,fd_hz,tau_s,"
-	           "shape_mag,shape_phase_deg,body_energy,eig_residual,poly_residual\n");
-	for (int i = 0; i < QCAR_NSTATE; i++) {
-		const qcar_pole *p = &m->pole[i];
-		fprintf(f, "%d,%s,", p->mode, qcar_mode_label_name(p->label));
-		const double v[] = { p->re, p->im, p->wn_rad_s, p->fn_hz, p->zeta, p->fd_hz };
-		for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
-			cli_csv_number(f, v[k]);
-			fputc(',', f);
-		}
-		csv_finite(f, p->tau_s);
-		fputc(',', f);
-		csv_finite(f, p->shape_mag);
-		fputc(',', f);
-		cli_csv_number(f, p->shape_phase_deg);
-		fputc(',', f);
-		cli_csv_number(f, p->body_energy);
-		fputc(',', f);
-		cli_csv_number(f, p->eig_residual);
-		fputc(',', f);
-		cli_csv_number(f, p->poly_residual);
-		fputc('\n', f);
-	}
-	return CLI_OK;
-}
-
-static void write_table(FILE *f, const qcar_vehicle *v, const qcar_modes *m,
-                        const qcar_undamped *u)
-{
-	fprintf(f, "vehicle: m1 %g kg, m2 %g kg, K %g N/m, C %g N s/m, Kt %g N/m\n\n",
-	        v->wheel_mass_kg, v->body_mass_kg, v->spring_n_m, v->damping_ns_m, v->tire_n_m);
-	fprintf(f, "mode  label       pole (1/s)              fn (Hz)   wn (rad/s)  zeta (%%)"
-	           "  fd (Hz)   tau (s)\n");
-	for (int i = 0; i < QCAR_NSTATE; i++) {
-		const qcar_pole *p = &m->pole[i];
-		char pole[40], tau[16];
-		snprintf(pole, sizeof pole, "%.5g %c %.5gj", p->re, p->im < 0 ? '-' : '+',
-		         fabs(p->im));
-		if (isfinite(p->tau_s))
-			snprintf(tau, sizeof tau, "%.4g", p->tau_s);
-		else
-			snprintf(tau, sizeof tau, "inf");
-		fprintf(f, "%-5d %-11s %-23s %-9.5g %-11.5g %-9.4g %-9.5g %s\n", p->mode,
-		        qcar_mode_label_name(p->label), pole, p->fn_hz, p->wn_rad_s,
-		        100.0 * p->zeta, p->fd_hz, tau);
-	}
-
-	fprintf(f, "\nmode shapes (body amplitude relative to wheel amplitude):\n");
-	fprintf(f, "mode  label       |body/wheel|  phase (deg)  body share of kinetic energy (%%)\n");
-	for (int i = 0; i < QCAR_NSTATE; i++) {
-		const qcar_pole *p = &m->pole[i];
-		if (p->im < 0.0)
-			continue;   /* the conjugate has the conjugate shape */
-		char mag[24];
-		if (isfinite(p->shape_mag))
-			snprintf(mag, sizeof mag, "%.5g", p->shape_mag);
-		else
-			snprintf(mag, sizeof mag, "- (wheel at rest)");
-		fprintf(f, "%-5d %-11s %-13s %-12.4g %.2f\n", p->mode,
-		        qcar_mode_label_name(p->label), mag, p->shape_phase_deg,
-		        100.0 * p->body_energy);
-	}
-
-	fprintf(f, "\nundamped modes (C = 0, K phi = w^2 M phi):\n");
-	for (int i = 0; i < 2; i++)
-		if (isfinite(u->shape[i]))
-			fprintf(f, "  %-10s fn %-8.5g Hz  body/wheel %.5g\n",
-			        qcar_mode_label_name(u->label[i]), u->fn_hz[i], u->shape[i]);
-		else
-			fprintf(f, "  %-10s fn %-8.5g Hz  body/wheel - (wheel at rest)\n",
-			        qcar_mode_label_name(u->label[i]), u->fn_hz[i]);
-	fprintf(f, "classical estimates:\n"
-	           "  body       sqrt(K Kt/(K+Kt)/m2)/2pi = %.5g Hz\n"
-	           "  wheel-hop  sqrt((K+Kt)/m1)/2pi      = %.5g Hz\n",
-	        u->body_estimate_hz, u->wheel_estimate_hz);
-
-	fprintf(f, "\ncross-checks:\n"
-	           "  eigen residual ||Av - lv|| / (||A|| ||v|| eps), largest:       %.3g\n"
-	           "  characteristic polynomial |p(l)| / (scale eps), largest:     %.3g\n"
-	           "  sum of poles against trace A, relative difference:          %.3g\n"
-	           "  product of poles against K Kt/(m1 m2), relative difference: %.3g\n",
-	        m->max_eig_residual, m->max_poly_residual, m->trace_rel_error, m->det_rel_error);
-}
 
 int cmd_modes(int argc, char **argv)
 {
@@ -153,11 +57,11 @@ int cmd_modes(int argc, char **argv)
 	if (rc)
 		return rc;
 	if (common.format == CLI_CSV)
-		write_csv(out.stream, &modes);
+		cli_modes_write_csv(out.stream, &modes);
 	else
-		write_table(out.stream, &common.vehicle, &modes, &undamped);
+		cli_modes_write_table(out.stream, &common.vehicle, &modes, &undamped);
 	rc = cli_out_close(&out);
 	if (rc == CLI_OK && common.plot)
-		rc = cli_plot("poles", common.plot, write_csv, &modes, NULL);
+		rc = cli_modes_plot(common.plot, &modes);
 	return rc;
 }

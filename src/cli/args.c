@@ -1,123 +1,7 @@
-/* args.c - option parsing, the error record, option values and output. */
+/* args.c - the command line: vehicle, output and command options, --help. */
 #include "cli.h"
 
-#include <stdarg.h>
-#include <stdlib.h>
 #include <string.h>
-
-static struct {
-	int set;
-	char line[512];
-} last_error;
-
-int cli_error(int code, const char *where, const char *fmt, ...)
-{
-	if (last_error.set)
-		return code;
-	last_error.set = 1;
-	int n = snprintf(last_error.line, sizeof last_error.line, "qcar: error: %s: ", where);
-	if (n < 0 || (size_t)n >= sizeof last_error.line)
-		n = 0;
-	va_list ap;
-	va_start(ap, fmt);
-	vsnprintf(last_error.line + n, sizeof last_error.line - (size_t)n, fmt, ap);
-	va_end(ap);
-	/* One line, whatever the value contained. */
-	for (char *p = last_error.line; *p; p++)
-		if (*p == '\n' || *p == '\r')
-			*p = ' ';
-	return code;
-}
-
-int cli_status_error(qcar_status status, const char *where)
-{
-	int code;
-	switch (status) {
-	case QCAR_EINVAL: case QCAR_EWHEEL_MASS: case QCAR_EBODY_MASS: case QCAR_ESPRING:
-	case QCAR_EDAMPING: case QCAR_ETIRE: case QCAR_ESYNTAX: case QCAR_ERANGE:
-	case QCAR_EFILE: case QCAR_EPARSE:
-		code = CLI_USAGE;
-		break;
-	default:
-		code = CLI_RUNTIME;
-	}
-	return cli_error(code, where, "%s", qcar_strerror(status));
-}
-
-void cli_error_reset(void)
-{
-	last_error.set = 0;
-	last_error.line[0] = '\0';
-}
-
-void cli_report(void)
-{
-	if (last_error.set)
-		fprintf(stderr, "%s\n", last_error.line);
-}
-
-int cli_number(const char *opt, const char *value, double *out)
-{
-	qcar_status st = qcar_number_parse(value, out);
-	if (st == QCAR_ESYNTAX)
-		return cli_error(CLI_USAGE, opt, "expected a decimal number, got '%s'", value);
-	if (st != QCAR_OK)
-		return cli_error(CLI_USAGE, opt, "number out of range: '%s'", value);
-	if (*out == 0.0)
-		*out = 0.0;   /* "-0" means zero */
-	return CLI_OK;
-}
-
-int cli_positive(const char *opt, const char *value, double *out)
-{
-	double x;
-	int rc = cli_number(opt, value, &x);
-	if (rc)
-		return rc;
-	if (!(x > 0.0))
-		return cli_error(CLI_USAGE, opt, "must be > 0, got '%s'", value);
-	*out = x;
-	return CLI_OK;
-}
-
-int cli_nonnegative(const char *opt, const char *value, double *out)
-{
-	double x;
-	int rc = cli_number(opt, value, &x);
-	if (rc)
-		return rc;
-	if (!(x >= 0.0))
-		return cli_error(CLI_USAGE, opt, "must be >= 0, got '%s'", value);
-	*out = x;
-	return CLI_OK;
-}
-
-int cli_count(const char *opt, const char *value, long min, long max, long *out)
-{
-	const char *p = value;
-	if (*p == '+')
-		p++;
-	long n = 0;
-	int digits = 0;
-	for (; *p >= '0' && *p <= '9'; p++, digits++) {
-		if (n > (max - (*p - '0')) / 10) {
-			n = max + 1L;   /* saturate: reported as out of range below */
-			while (p[1] >= '0' && p[1] <= '9')
-				p++;
-			p++;
-			digits++;
-			break;
-		}
-		n = n * 10 + (*p - '0');
-	}
-	if (!digits || *p)
-		return cli_error(CLI_USAGE, opt, "expected a whole number, got '%s'", value);
-	if (n < min || n > max)
-		return cli_error(CLI_USAGE, opt, "must be between %ld and %ld, got '%s'", min, max,
-		                 value);
-	*out = n;
-	return CLI_OK;
-}
 
 enum {
 	OPT_VEHICLE = 1000, OPT_M1, OPT_M2, OPT_K, OPT_C, OPT_KT, OPT_FORMAT, OPT_OUTPUT,
@@ -166,6 +50,13 @@ static const cli_option *find(const cli_option *opts, const char *name, size_t l
 		if (strlen(o->name) == len && strncmp(o->name, name, len) == 0)
 			return o;
 	return NULL;
+}
+
+int cli_unexpected_option(const cli_option *opt)
+{
+	char where[80];
+	snprintf(where, sizeof where, "--%s", opt->name);
+	return cli_error(CLI_USAGE, where, "unexpected option");
 }
 
 int cli_parse(int argc, char **argv, const cli_command *cmd, void *ctx, cli_common *common)
@@ -254,7 +145,7 @@ int cli_parse(int argc, char **argv, const cli_command *cmd, void *ctx, cli_comm
 			common->plot = value;
 			break;
 		default:
-			rc = cmd->on_option(ctx, opt, value);
+			rc = cmd->on_option ? cmd->on_option(ctx, opt, value) : cli_unexpected_option(opt);
 		}
 		if (rc)
 			return rc;
@@ -282,52 +173,4 @@ int cli_parse(int argc, char **argv, const cli_command *cmd, void *ctx, cli_comm
 		if (param_set[k])
 			*fields[k] = param[k];
 	return CLI_OK;
-}
-
-int cli_out_open(cli_out *out, const char *path)
-{
-	memset(out, 0, sizeof *out);
-	if (!path) {
-		out->stream = stdout;
-		out->where = "stdout";
-		return CLI_OK;
-	}
-	out->where = path;
-	qcar_status st = qcar_outfile_open(path, &out->file);
-	if (st == QCAR_ENOMEM)
-		return cli_error(CLI_RUNTIME, path, "cannot create output file: out of memory");
-	if (st != QCAR_OK)
-		return cli_error(CLI_RUNTIME, path, "cannot create output file");
-	out->stream = qcar_outfile_stream(out->file);
-	return CLI_OK;
-}
-
-int cli_out_close(cli_out *out)
-{
-	if (!out->file) {
-		if (!out->stream)
-			return CLI_OK;
-		int bad = ferror(out->stream) | (fflush(out->stream) != 0);
-		out->stream = NULL;
-		return bad ? cli_error(CLI_RUNTIME, "stdout", "write failed") : CLI_OK;
-	}
-	qcar_status st = qcar_outfile_commit(out->file);
-	out->file = NULL;
-	out->stream = NULL;
-	return st == QCAR_OK ? CLI_OK : cli_error(CLI_RUNTIME, out->where, "write failed");
-}
-
-void cli_out_abort(cli_out *out)
-{
-	if (out->file)
-		qcar_outfile_abort(out->file);
-	out->file = NULL;
-	out->stream = NULL;
-}
-
-void cli_csv_number(FILE *f, double x)
-{
-	if (x == 0.0)
-		x = 0.0;   /* no "-0": the sign of a zero is rounding history */
-	fprintf(f, "%.17g", x);
 }

@@ -1,5 +1,8 @@
 /* cli.h - shared parts of the qcar program: options, errors, output, plots.
- * The program uses only the public API of libqcar. */
+ * The program uses only the public API of libqcar.  Files: error.c (the
+ * error record) is used by all; args.c (the command line), values.c (option
+ * values), out.c (the data destination), plot.c (gnuplot); main.c
+ * dispatches to the commands cmd_*.c, which format with fmt_*.c. */
 #ifndef QCAR_CLI_H
 #define QCAR_CLI_H
 
@@ -8,6 +11,23 @@
 
 enum { CLI_OK = 0, CLI_RUNTIME = 1, CLI_USAGE = 2, CLI_HELP = -1 };
 enum cli_format { CLI_TABLE = 0, CLI_CSV };
+
+/* error.c: the error record. */
+
+/* Records the one-line error "qcar: error: WHERE: WHAT" that main prints,
+ * and returns code.  The first error wins. */
+int cli_error(int code, const char *where, const char *fmt, ...)
+	__attribute__((format(printf, 3, 4)));
+/* cli_error with qcar_strerror(status); the code is CLI_USAGE for input
+ * errors (bad values, bad files) and CLI_RUNTIME for the rest. */
+int cli_status_error(qcar_status status, const char *where);
+/* Prints the recorded error, if any, to stderr. */
+void cli_report(void);
+/* Forgets the recorded error, for a program that parses more than one
+ * command line (the fuzzing harness). */
+void cli_error_reset(void);
+
+/* args.c: the command line. */
 
 /* A command-specific option.  arg is the metavariable shown in --help, NULL
  * for a flag without value. */
@@ -33,33 +53,30 @@ typedef struct cli_command {
 	const char *description;   /* paragraph for `qcar NAME --help` */
 	const cli_option *options; /* terminated by an entry with name NULL */
 	/* Handles one of options; value is NULL for a flag.  Returns CLI_OK or
-	 * the result of cli_error. */
+	 * the result of cli_error.  NULL when the command has no options of
+	 * its own (cli_unexpected_option is then called). */
 	int (*on_option)(void *ctx, const cli_option *opt, const char *value);
 } cli_command;
 
 /* Parses argv[1..argc-1] (argv[0] is the command name).  Returns CLI_OK,
- * CLI_USAGE after cli_error, or CLI_HELP after printing help to stdout. */
+ * CLI_USAGE after cli_error, CLI_RUNTIME when the vehicle file cannot be
+ * read for want of memory, or CLI_HELP after printing help to stdout. */
 int cli_parse(int argc, char **argv, const cli_command *cmd, void *ctx, cli_common *common);
 
-/* Records the one-line error "qcar: error: WHERE: WHAT" that main prints,
- * and returns code.  The first error wins. */
-int cli_error(int code, const char *where, const char *fmt, ...)
-	__attribute__((format(printf, 3, 4)));
-/* cli_error with qcar_strerror(status); the code is CLI_USAGE for input
- * errors (bad values, bad files) and CLI_RUNTIME for the rest. */
-int cli_status_error(qcar_status status, const char *where);
-/* Prints the recorded error, if any, to stderr. */
-void cli_report(void);
-/* Forgets the recorded error, for a program that parses more than one
- * command line (the fuzzing harness). */
-void cli_error_reset(void);
+/* The one fallback of every handler, for an option it does not know:
+ * CLI_USAGE after cli_error naming --NAME. */
+int cli_unexpected_option(const cli_option *opt);
+
+/* values.c: option values. */
 
 /* Option values.  Each returns CLI_OK or CLI_USAGE (after cli_error naming
- * opt and the value). */
+ * opt and the value); *out is set only on success. */
 int cli_number(const char *opt, const char *value, double *out);       /* finite */
 int cli_positive(const char *opt, const char *value, double *out);     /* > 0 */
 int cli_nonnegative(const char *opt, const char *value, double *out);  /* >= 0 */
 int cli_count(const char *opt, const char *value, long min, long max, long *out);
+
+/* out.c: the data destination and CSV numbers. */
 
 /* The data destination: -o FILE (whole or nothing) or stdout. */
 typedef struct cli_out {
@@ -75,12 +92,15 @@ void cli_out_abort(cli_out *out);
 /* CSV number: %.17g, and "nan"/"inf" never (callers check finiteness). */
 void cli_csv_number(FILE *f, double x);
 
-/* plot.c, the only place that runs gnuplot.  Writes data with write_csv
+/* plot.c: gnuplot. */
+
+/* The only place that runs gnuplot.  cli_plot writes data with write_csv
  * into a private temporary file, runs plots/SCRIPT.gp on it with the
  * terminal chosen from the extension of out_path (.png, .svg, .pdf), checks
  * the image and renames it over out_path.  extra are further script
  * arguments (ARG4 ...), NULL-terminated.  Returns CLI_OK, or CLI_USAGE for
- * an unsupported extension, CLI_RUNTIME for any failure (after cli_error). */
+ * an unsupported extension, CLI_RUNTIME for any failure (after cli_error).
+ * cli_plot_check_path judges the extension alone, for --plot. */
 int cli_plot_check_path(const char *out_path);
 int cli_plot(const char *script, const char *out_path,
              int (*write_csv)(FILE *f, const void *data), const void *data,

@@ -1,14 +1,7 @@
 /* cmd_modes.c - `qcar modes`: poles, frequencies, damping, mode shapes. */
 #include "cli.h"
 
-
 static const cli_option modes_options[] = { { NULL, NULL, NULL, 0 } };
-
-static int no_option(void *ctx, const cli_option *opt, const char *value)
-{
-	(void)ctx; (void)value;
-	return cli_error(CLI_USAGE, opt->name, "unexpected option");
-}
 
 static const cli_command modes_command = {
 	"modes", "poles, natural frequencies, damping ratios and mode shapes",
@@ -19,7 +12,7 @@ static const cli_command modes_command = {
 	"the classical one-mass estimates and the cross-checks against the hand-derived\n"
 	"characteristic polynomial.  --plot draws the pole map in the s-plane with lines\n"
 	"of constant damping ratio.",
-	modes_options, no_option,
+	modes_options, NULL,
 };
 
 int cmd_modes(int argc, char **argv)

@@ -41,7 +41,7 @@ static int on_option(void *ctx, const cli_option *opt, const char *value)
 	case O_WORD:   return *value ? CLI_OK : cli_error(CLI_USAGE, "--outputs", "empty list");
 	case O_FLAG:   return value ? cli_error(CLI_USAGE, "--quiet", "no value") : CLI_OK;
 	}
-	return cli_error(CLI_USAGE, opt->name, "unexpected option");
+	return cli_unexpected_option(opt);
 }
 
 static const cli_command command = {

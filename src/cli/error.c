@@ -1,0 +1,56 @@
+/* error.c - the program's one error record: the first error wins, main
+ * prints it. */
+#include "cli.h"
+
+#include <stdarg.h>
+
+static struct {
+	int set;
+	char line[512];
+} last_error;
+
+int cli_error(int code, const char *where, const char *fmt, ...)
+{
+	if (last_error.set)
+		return code;
+	last_error.set = 1;
+	int n = snprintf(last_error.line, sizeof last_error.line, "qcar: error: %s: ", where);
+	if (n < 0 || (size_t)n >= sizeof last_error.line)
+		n = 0;
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(last_error.line + n, sizeof last_error.line - (size_t)n, fmt, ap);
+	va_end(ap);
+	/* One line, whatever the value contained. */
+	for (char *p = last_error.line; *p; p++)
+		if (*p == '\n' || *p == '\r')
+			*p = ' ';
+	return code;
+}
+
+int cli_status_error(qcar_status status, const char *where)
+{
+	int code;
+	switch (status) {
+	case QCAR_EINVAL: case QCAR_EWHEEL_MASS: case QCAR_EBODY_MASS: case QCAR_ESPRING:
+	case QCAR_EDAMPING: case QCAR_ETIRE: case QCAR_ESYNTAX: case QCAR_ERANGE:
+	case QCAR_EFILE: case QCAR_EPARSE:
+		code = CLI_USAGE;
+		break;
+	default:
+		code = CLI_RUNTIME;
+	}
+	return cli_error(code, where, "%s", qcar_strerror(status));
+}
+
+void cli_error_reset(void)
+{
+	last_error.set = 0;
+	last_error.line[0] = '\0';
+}
+
+void cli_report(void)
+{
+	if (last_error.set)
+		fprintf(stderr, "%s\n", last_error.line);
+}

@@ -11,7 +11,7 @@
 #include <criterion/criterion.h>
 
 #include "reliability.h"
-#include "core/core_private.h"
+#include "io/io_private.h"
 
 static void traps_on(void)
 {
@@ -56,7 +56,7 @@ Test(fptrap, modes_of_the_normal_cases)
 		qcar_undamped u;
 		cr_assert_eq(qcar_modes_undamped(&m, &u), QCAR_OK, "%s", cases[i].name);
 		double coef[5];
-		cr_assert_eq(qcar_model_charpoly(&v, coef), QCAR_OK);
+		cr_assert_eq(qcar_model_charpoly(&m, coef), QCAR_OK);
 		for (int j = 0; j < QCAR_NSTATE; j++)
 			cr_expect(isfinite(modes.pole[j].zeta) && isfinite(modes.pole[j].fn_hz),
 			          "%s", cases[i].name);

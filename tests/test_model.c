@@ -55,8 +55,10 @@ Test(model, state_equations_match_equation_1)
 Test(model, charpoly_is_det_of_quadratic_matrix_pencil)
 {
 	qcar_vehicle v = odd_vehicle();
+	qcar_model m;
+	cr_assert_eq(qcar_model_init(&m, &v), QCAR_OK);
 	double coef[5];
-	cr_assert_eq(qcar_model_charpoly(&v, coef), QCAR_OK);
+	cr_assert_eq(qcar_model_charpoly(&m, coef), QCAR_OK);
 	const double complex s_values[] = { 1.0, -3.0 + 2.0 * I, 0.5 * I, 40.0 - 70.0 * I };
 	for (size_t n = 0; n < sizeof s_values / sizeof s_values[0]; n++) {
 		double complex s = s_values[n];
@@ -110,6 +112,7 @@ Test(model, validation_names_each_parameter)
 	cr_assert(memcmp(&m, &before, sizeof m) == 0, "model touched on failure");
 	cr_assert_eq(qcar_model_init(NULL, &good), QCAR_EINVAL);
 	cr_assert_eq(qcar_model_charpoly(NULL, (double[5]){ 0 }), QCAR_EINVAL);
+	cr_assert_eq(qcar_model_charpoly(&m, NULL), QCAR_EINVAL);
 }
 
 Test(model, signal_names_round_trip)

@@ -26,7 +26,9 @@ static qcar_modes modes_of(qcar_vehicle v)
 static void quartic_roots(const qcar_vehicle *v, double complex root[4])
 {
 	double coef[5];
-	qcar_model_charpoly(v, coef);
+	qcar_model m;
+	cr_assert_eq(qcar_model_init(&m, v), QCAR_OK);
+	cr_assert_eq(qcar_model_charpoly(&m, coef), QCAR_OK);
 	for (int i = 0; i < 4; i++)
 		root[i] = cpow(0.4 + 0.9 * I, i) * 10.0;
 	for (int it = 0; it < 2000; it++) {

@@ -76,8 +76,9 @@ QCAR_API qcar_status qcar_model_init(qcar_model *model, const qcar_vehicle *vehi
 /* Coefficients of the characteristic polynomial, derived by hand:
  *   p(s) = det(M s^2 + Cd s + Ks)
  *        = m1 m2 s^4 + C (m1 + m2) s^3 + (m1 K + m2 K + m2 Kt) s^2 + C Kt s + K Kt
- * coef[i] multiplies s^(4 - i) (coef[0] = m1 m2).  Its roots are the poles;
- * p(s) / (m1 m2) = det(sI - A).  QCAR_EINVAL on NULL arguments. */
-QCAR_API qcar_status qcar_model_charpoly(const qcar_vehicle *vehicle, double coef[5]);
+ * of model->vehicle; coef[i] multiplies s^(4 - i) (coef[0] = m1 m2).  Its
+ * roots are the poles; p(s) / (m1 m2) = det(sI - A).  QCAR_EINVAL on NULL
+ * arguments. */
+QCAR_API qcar_status qcar_model_charpoly(const qcar_model *model, double coef[5]);
 
 #endif

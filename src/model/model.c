@@ -121,10 +121,11 @@ qcar_status qcar_model_init(qcar_model *model, const qcar_vehicle *vehicle)
 	return QCAR_OK;
 }
 
-qcar_status qcar_model_charpoly(const qcar_vehicle *v, double coef[5])
+qcar_status qcar_model_charpoly(const qcar_model *model, double coef[5])
 {
-	if (!v || !coef)
+	if (!model || !coef)
 		return QCAR_EINVAL;
+	const qcar_vehicle *v = &model->vehicle;
 	const double m1 = v->wheel_mass_kg, m2 = v->body_mass_kg;
 	const double k = v->spring_n_m, c = v->damping_ns_m, kt = v->tire_n_m;
 	coef[0] = m1 * m2;

@@ -182,7 +182,7 @@ qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
 		for (int j = 0; j < N; j++)
 			if (wi[j] != 0.0)
 				wr[j] = 0.0;
-	qcar_model_charpoly(&model->vehicle, coef);
+	qcar_model_charpoly(model, coef);
 
 	double anorm = 0.0;
 	for (int i = 0; i < N; i++)

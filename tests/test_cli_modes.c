@@ -129,6 +129,38 @@ Test(cli_modes, bad_input_is_refused_and_touches_nothing)
 	tu_free(&r);
 }
 
+/* One option per row of the parameter table: in --help with its unit and
+ * default, accepted, and refused below its bound. */
+Test(cli_modes, an_option_per_parameter)
+{
+	run_result help = RUN("modes", "--help");
+	cr_assert_eq(help.status, 0);
+	run_result base = RUN("modes", "--format", "csv");
+	for (int p = 0; p < QCAR_PARAM_COUNT; p++) {
+		const qcar_param_info *info = qcar_param_describe((qcar_param)p);
+		char opt[32], line[160];
+		snprintf(opt, sizeof opt, "--%s", info->option);
+		char left[40];
+		snprintf(left, sizeof left, "%s %s", opt, info->metavar);
+		snprintf(line, sizeof line, "\n  %-24s %s, default %g\n", left, info->meaning,
+		         info->table1);
+		cr_assert_not_null(strstr(help.out, line), "help lacks '%s'", line);
+
+		char value[32];
+		snprintf(value, sizeof value, "%.17g", 1.5 * info->table1);
+		run_result r = RUN("modes", "--format", "csv", opt, value);
+		cr_assert_eq(r.status, 0, "%s: %s", opt, r.err);
+		cr_assert_str_neq(r.out, base.out, "%s changes the vehicle", opt);
+		tu_free(&r);
+
+		char why[64];
+		snprintf(why, sizeof why, "must be %s, got '-1'", info->bound_text);
+		usage_error(RUN("modes", opt, "-1"), opt, why);
+	}
+	tu_free(&help);
+	tu_free(&base);
+}
+
 Test(cli_modes, vehicle_file_errors_name_file_and_line)
 {
 	char path[] = "/tmp/qcar-bad-XXXXXX";

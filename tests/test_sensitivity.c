@@ -96,7 +96,5 @@ Test(sensitivity, errors_and_limits)
 	cr_assert_eq(s.dln_fn[QCAR_PARAM_C], 0.0);
 	cr_assert_eq(qcar_sensitivity_numeric(&v, 1, 1e-6, ws, &s), QCAR_OK);
 	cr_assert_eq(s.dzeta[QCAR_PARAM_C], 0.0);
-	cr_assert_str_eq(qcar_param_name(QCAR_PARAM_KT), "kt");
-	cr_assert_null(qcar_param_name(QCAR_PARAM_COUNT));
 	qcar_modes_workspace_free(ws);
 }

@@ -93,6 +93,42 @@ Test(vehicle_file, malformed_files_name_the_line)
 	refused("[vehicle\nm1 = 3\n", 1, "expected");
 }
 
+/* Every key of the parameter table sets its own parameter and nothing
+ * else, and is refused below its bound with the bound in the message. */
+Test(vehicle_file, each_key_of_the_table)
+{
+	for (int p = 0; p < QCAR_PARAM_COUNT; p++) {
+		const qcar_param_info *info = qcar_param_describe((qcar_param)p);
+		char text[96];
+		snprintf(text, sizeof text, "[vehicle]\n%s = 12.5\n", info->ini_key);
+		qcar_vehicle v = qcar_vehicle_table1();
+		qcar_error err;
+		cr_assert_eq(load(text, &v, &err), QCAR_OK, "%s: %s", info->ini_key, err.message);
+		for (int q = 0; q < QCAR_PARAM_COUNT; q++)
+			cr_assert_eq(qcar_vehicle_get(&v, (qcar_param)q),
+			             q == p ? 12.5 : qcar_param_describe((qcar_param)q)->table1,
+			             "key %s, parameter %s", info->ini_key, qcar_param_name((qcar_param)q));
+
+		char want[64];
+		snprintf(text, sizeof text, "[vehicle]\n%s = -2\n", info->ini_key);
+		snprintf(want, sizeof want, "%s: must be %s, got '-2'", info->ini_key, info->bound_text);
+		refused(text, 2, want);
+		snprintf(text, sizeof text, "[vehicle]\n%s = 0\n", info->ini_key);
+		v = qcar_vehicle_table1();
+		cr_assert_eq(load(text, &v, NULL),
+		             info->bound == QCAR_BOUND_NONNEGATIVE ? QCAR_OK : QCAR_EPARSE, "%s = 0",
+		             info->ini_key);
+	}
+}
+
+Test(vehicle_file, unknown_key_lists_the_keys)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_error err;
+	cr_assert_eq(load("[vehicle]\nmass = 3\n", &v, &err), QCAR_EPARSE);
+	cr_assert_str_eq(err.message, "unknown key 'mass' (expected m1, m2, k, c or kt)");
+}
+
 Test(vehicle_file, nul_bytes_and_long_lines_are_refused)
 {
 	qcar_vehicle v = qcar_vehicle_table1();

@@ -7,13 +7,14 @@
 #include "core.h"
 #include "model.h"
 
-/* Reads an INI vehicle file: one section [vehicle] with keys m1, m2, k, c,
- * kt (the units of qcar_vehicle), each at most once.  Keys present replace
+/* Reads an INI vehicle file: one section [vehicle] whose keys are the
+ * ini_key of the parameter table (m1, m2, k, c, kt; include/qcar/model.h),
+ * values in the table's units, each key at most once.  Keys present replace
  * the fields of *vehicle; absent keys leave them.  Blank lines and lines
  * starting with ';' or '#' are comments; a UTF-8 byte-order mark and CRLF
  * line ends are accepted.  Refused: unknown sections or keys, duplicate
  * keys, a key outside [vehicle], a line without '=', a value refused by
- * qcar_number_parse or by the parameter's own range, a NUL byte, a line
+ * qcar_number_parse or by qcar_param_check, a NUL byte, a line
  * longer than QCAR_INI_MAX_LINE bytes, a file without [vehicle].
  * Returns QCAR_EFILE (cannot open or read, or not a regular file) or
  * QCAR_EPARSE, with err->line and err->message saying where and what;

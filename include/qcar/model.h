@@ -11,7 +11,10 @@
 
 #include "core.h"
 
-/* Physical parameters, SI units. */
+/* Physical parameters, SI units.  Read and written by name in code that
+ * knows the quarter-car, or by qcar_param through qcar_vehicle_get and
+ * qcar_vehicle_set in code that treats every parameter alike (options, files,
+ * sensitivities, sweeps). */
 typedef struct qcar_vehicle {
 	double wheel_mass_kg;     /* m1, unsprung mass */
 	double body_mass_kg;      /* m2, sprung mass */
@@ -20,14 +23,76 @@ typedef struct qcar_vehicle {
 	double tire_n_m;          /* Kt, tire stiffness */
 } qcar_vehicle;
 
-/* The paper's Table 1 vehicle: m1 45.4, m2 317.5, K 22000, C 1520, Kt 192000. */
+/* ---- the parameter table ----
+ * One row per parameter: its names, unit, Table 1 value, valid range and
+ * the status that names it.  The command line, the vehicle file, the
+ * sensitivities and the messages all read it, so a parameter is described
+ * once; code that handles parameters generically loops over
+ * QCAR_PARAM_COUNT. */
+
+/* The parameters, in the order of validation (and of the qcar_vehicle fields). */
+typedef enum qcar_param {
+	QCAR_PARAM_M1 = 0,      /* wheel mass */
+	QCAR_PARAM_M2,          /* body mass */
+	QCAR_PARAM_K,           /* suspension spring stiffness */
+	QCAR_PARAM_C,           /* damping */
+	QCAR_PARAM_KT,          /* tire stiffness */
+	QCAR_PARAM_COUNT
+} qcar_param;
+
+/* Lower bound of a parameter; every value must also be finite. */
+typedef enum qcar_param_bound {
+	QCAR_BOUND_POSITIVE = 0,   /* > 0 */
+	QCAR_BOUND_NONNEGATIVE     /* >= 0 */
+} qcar_param_bound;
+
+/* A row of the table.  All strings are static. */
+typedef struct qcar_param_info {
+	qcar_param id;
+	const char *name;         /* short name: "m1", "m2", "k", "c", "kt" */
+	const char *ini_key;      /* key in the [vehicle] section of a vehicle file */
+	const char *option;       /* command-line option, without the leading "--" */
+	const char *symbol;       /* in equation (1): "m1", "m2", "K", "C", "Kt" */
+	const char *unit;         /* SI unit: "kg", "N/m", "N s/m" */
+	const char *metavar;      /* the value's placeholder in --help: "KG", "N/M", "NS/M" */
+	const char *meaning;      /* "wheel (unsprung) mass", ... */
+	double table1;            /* value in the paper's Table 1, in unit */
+	qcar_param_bound bound;
+	const char *bound_text;   /* the bound as text: "> 0" or ">= 0" */
+	qcar_status invalid;      /* status for a value not finite or beyond the bound */
+} qcar_param_info;
+
+/* The row of param; NULL when param is out of range. */
+QCAR_API const qcar_param_info *qcar_param_describe(qcar_param param);
+
+/* The short name of param ("m1" ... "kt"); NULL when out of range. */
+QCAR_API const char *qcar_param_name(qcar_param param);
+
+/* QCAR_OK when x is finite and meets the bound of param, otherwise the
+ * param's invalid status (QCAR_EWHEEL_MASS ... QCAR_ETIRE).  QCAR_EINVAL
+ * when param is out of range. */
+QCAR_API qcar_status qcar_param_check(qcar_param param, double x);
+
+/* The value of param in *vehicle; NaN when vehicle is NULL or param out of
+ * range. */
+QCAR_API double qcar_vehicle_get(const qcar_vehicle *vehicle, qcar_param param);
+
+/* Stores x as param of *vehicle, unchecked (qcar_param_check and
+ * qcar_vehicle_validate judge it).  QCAR_EINVAL when vehicle is NULL or
+ * param out of range. */
+QCAR_API qcar_status qcar_vehicle_set(qcar_vehicle *vehicle, qcar_param param, double x);
+
+/* The paper's Table 1 vehicle: m1 45.4, m2 317.5, K 22000, C 1520, Kt 192000
+ * (the table1 column). */
 QCAR_API qcar_vehicle qcar_vehicle_table1(void);
 
-/* QCAR_OK when masses and stiffnesses are finite and > 0 and damping is
- * finite and >= 0; otherwise the status naming the first bad parameter in
- * the order m1, m2, K, C, Kt (QCAR_EWHEEL_MASS ... QCAR_ETIRE).
+/* QCAR_OK when every parameter passes qcar_param_check (masses and
+ * stiffnesses finite and > 0, damping finite and >= 0); otherwise the
+ * status naming the first bad parameter in the order of qcar_param.
  * QCAR_EINVAL if vehicle is NULL. */
 QCAR_API qcar_status qcar_vehicle_validate(const qcar_vehicle *vehicle);
+
+/* ---- the state-space model ---- */
 
 /* State vector order. */
 enum {

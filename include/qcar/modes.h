@@ -96,17 +96,8 @@ QCAR_API qcar_status qcar_modes_undamped(const qcar_model *model, qcar_undamped 
 
 /* ---- sensitivity: how each mode moves with each physical parameter ---- */
 
-
-/* Parameters in the order of the qcar_vehicle fields. */
-typedef enum qcar_param {
-	QCAR_PARAM_M1 = 0, QCAR_PARAM_M2, QCAR_PARAM_K, QCAR_PARAM_C, QCAR_PARAM_KT,
-	QCAR_PARAM_COUNT
-} qcar_param;
-
-/* "m1", "m2", "k", "c", "kt"; NULL when out of range. */
-QCAR_API const char *qcar_param_name(qcar_param param);
-
-/* Logarithmic sensitivities of one pole lambda to each parameter p:
+/* Logarithmic sensitivities of one pole lambda to each parameter p,
+ * indexed by qcar_param (include/qcar/model.h):
  *   dln_fn[p]  = d ln fn / d ln p   (dimensionless)
  *   dzeta[p]   = d zeta / d ln p    (change of zeta per relative change of p)
  * For C = 0 the derivatives with respect to ln C are 0 (p d/dp at p = 0). */

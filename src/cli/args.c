@@ -3,45 +3,49 @@
 
 #include <string.h>
 
-enum {
-	OPT_VEHICLE = 1000, OPT_M1, OPT_M2, OPT_K, OPT_C, OPT_KT, OPT_FORMAT, OPT_OUTPUT,
-	OPT_PLOT, OPT_HELP
-};
+/* Ids of the options every command takes; a vehicle parameter p has the id
+ * OPT_PARAM + p. */
+enum { OPT_VEHICLE = 1000, OPT_FORMAT, OPT_OUTPUT, OPT_PLOT, OPT_HELP, OPT_PARAM = 2000 };
 
-static const cli_option common_options[] = {
-	{ "vehicle", "FILE", "INI file with a [vehicle] section (keys m1 m2 k c kt)", OPT_VEHICLE },
-	{ "m1", "KG", "wheel (unsprung) mass, default 45.4", OPT_M1 },
-	{ "m2", "KG", "body (sprung) mass, default 317.5", OPT_M2 },
-	{ "k", "N/M", "suspension spring stiffness, default 22000", OPT_K },
-	{ "c", "NS/M", "shock absorber damping, default 1520", OPT_C },
-	{ "kt", "N/M", "tire stiffness, default 192000", OPT_KT },
+static const cli_option output_options[] = {
 	{ "format", "table|csv", "output format, default table", OPT_FORMAT },
 	{ "output", "FILE", "write the data to FILE instead of stdout (also -o)", OPT_OUTPUT },
 	{ "plot", "FILE", "draw with gnuplot into FILE.png, .svg or .pdf", OPT_PLOT },
 	{ "help", NULL, "show this help", OPT_HELP },
-	{ NULL, NULL, NULL, 0 },
 };
+enum { N_OUTPUT = sizeof output_options / sizeof output_options[0] };
 
-static void print_options(const cli_option *opts)
-{
-	for (const cli_option *o = opts; o->name; o++) {
-		char left[64];
-		snprintf(left, sizeof left, "--%s%s%s", o->name, o->arg ? " " : "",
-		         o->arg ? o->arg : "");
-		printf("  %-24s %s\n", left, o->help);
-	}
-}
+/* The options of every command, in the order of --help: --vehicle, one per
+ * row of the parameter table, the output options; terminated by a NULL
+ * name.  help holds the texts made from the table. */
+typedef struct common_options {
+	cli_option opt[1 + QCAR_PARAM_COUNT + N_OUTPUT + 1];
+	char help[1 + QCAR_PARAM_COUNT][128];
+} common_options;
 
-static void print_help(const cli_command *cmd)
+static void common_options_init(common_options *t)
 {
-	printf("usage: qcar %s [OPTIONS]\n\n%s\n", cmd->name, cmd->description);
-	if (cmd->options && cmd->options[0].name) {
-		printf("\n%s options:\n", cmd->name);
-		print_options(cmd->options);
+	memset(t, 0, sizeof *t);
+	char *keys = t->help[0];
+	size_t cap = sizeof t->help[0];
+	snprintf(keys, cap, "INI file with a [vehicle] section (keys");
+	for (int p = 0; p < QCAR_PARAM_COUNT; p++) {
+		size_t n = strlen(keys);
+		snprintf(keys + n, cap - n, " %s", qcar_param_describe((qcar_param)p)->ini_key);
 	}
-	printf("\nvehicle and output options:\n");
-	print_options(common_options);
-	printf("\nExit status: 0 success, 1 runtime failure, 2 usage or input error.\n");
+	size_t n = strlen(keys);
+	snprintf(keys + n, cap - n, ")");
+
+	int k = 0;
+	t->opt[k++] = (cli_option){ "vehicle", "FILE", keys, OPT_VEHICLE };
+	for (int p = 0; p < QCAR_PARAM_COUNT; p++) {
+		const qcar_param_info *info = qcar_param_describe((qcar_param)p);
+		snprintf(t->help[1 + p], sizeof t->help[0], "%s, default %g", info->meaning,
+		         info->table1);
+		t->opt[k++] = (cli_option){ info->option, info->metavar, t->help[1 + p], OPT_PARAM + p };
+	}
+	for (int i = 0; i < N_OUTPUT; i++)
+		t->opt[k++] = output_options[i];
 }
 
 static const cli_option *find(const cli_option *opts, const char *name, size_t len)
@@ -52,6 +56,31 @@ static const cli_option *find(const cli_option *opts, const char *name, size_t l
 	return NULL;
 }
 
+/* The options of opts that shadow does not take over. */
+static void print_options(const cli_option *opts, const cli_option *shadow)
+{
+	for (const cli_option *o = opts; o->name; o++) {
+		if (find(shadow, o->name, strlen(o->name)))
+			continue;
+		char left[64];
+		snprintf(left, sizeof left, "--%s%s%s", o->name, o->arg ? " " : "",
+		         o->arg ? o->arg : "");
+		printf("  %-24s %s\n", left, o->help);
+	}
+}
+
+static void print_help(const cli_command *cmd, const common_options *common)
+{
+	printf("usage: qcar %s [OPTIONS]\n\n%s\n", cmd->name, cmd->description);
+	if (cmd->options && cmd->options[0].name) {
+		printf("\n%s options:\n", cmd->name);
+		print_options(cmd->options, NULL);
+	}
+	printf("\nvehicle and output options:\n");
+	print_options(common->opt, cmd->options);
+	printf("\nExit status: 0 success, 1 runtime failure, 2 usage or input error.\n");
+}
+
 int cli_unexpected_option(const cli_option *opt)
 {
 	char where[80];
@@ -59,16 +88,77 @@ int cli_unexpected_option(const cli_option *opt)
 	return cli_error(CLI_USAGE, where, "unexpected option");
 }
 
+/* What the command line asked for, before the vehicle file is read:
+ * parameters given as options override the file's wherever they stand. */
+typedef struct request {
+	const char *vehicle_file;
+	double param[QCAR_PARAM_COUNT];
+	int param_set[QCAR_PARAM_COUNT];
+} request;
+
+/* One of the options every command takes; shown is the option as typed. */
+static int on_common(const cli_option *opt, const char *shown, const char *value,
+                     request *req, cli_common *common)
+{
+	if (opt->id >= OPT_PARAM) {
+		qcar_param p = (qcar_param)(opt->id - OPT_PARAM);
+		req->param_set[p] = 1;
+		return cli_param_value(shown, p, value, &req->param[p]);
+	}
+	switch (opt->id) {
+	case OPT_VEHICLE:
+		req->vehicle_file = value;
+		return *value ? CLI_OK : cli_error(CLI_USAGE, shown, "empty file name");
+	case OPT_FORMAT:
+		if (strcmp(value, "table") == 0)
+			common->format = CLI_TABLE;
+		else if (strcmp(value, "csv") == 0)
+			common->format = CLI_CSV;
+		else
+			return cli_error(CLI_USAGE, shown, "expected 'table' or 'csv', got '%s'", value);
+		return CLI_OK;
+	case OPT_OUTPUT:
+		common->output = value;
+		return *value ? CLI_OK : cli_error(CLI_USAGE, shown, "empty file name");
+	case OPT_PLOT:
+		common->plot = value;
+		return cli_plot_check_path(value);
+	}
+	return cli_unexpected_option(opt);
+}
+
+/* The vehicle: *vehicle (Table 1), then the file, then the parameter
+ * options. */
+static int make_vehicle(const request *req, qcar_vehicle *vehicle)
+{
+	if (req->vehicle_file) {
+		qcar_error err;
+		qcar_status st = qcar_vehicle_load(req->vehicle_file, vehicle, &err);
+		if (st != QCAR_OK) {
+			char where[320];
+			if (err.line > 0)
+				snprintf(where, sizeof where, "%s:%d", req->vehicle_file, err.line);
+			else
+				snprintf(where, sizeof where, "%s", req->vehicle_file);
+			return cli_error(st == QCAR_ENOMEM ? CLI_RUNTIME : CLI_USAGE, where, "%s",
+			                 err.message[0] ? err.message : qcar_strerror(st));
+		}
+	}
+	for (int p = 0; p < QCAR_PARAM_COUNT; p++)
+		if (req->param_set[p])
+			qcar_vehicle_set(vehicle, (qcar_param)p, req->param[p]);
+	return CLI_OK;
+}
+
 int cli_parse(int argc, char **argv, const cli_command *cmd, void *ctx, cli_common *common)
 {
 	memset(common, 0, sizeof *common);
 	common->vehicle = qcar_vehicle_table1();
 	common->format = CLI_TABLE;
-	const char *vehicle_file = NULL;
-	/* Parameters given on the command line override the file's, wherever
-	 * they appear, so they are applied after it is read. */
-	double param[5];
-	int param_set[5] = { 0 };
+	common_options options;
+	common_options_init(&options);
+	request req;
+	memset(&req, 0, sizeof req);
 
 	for (int i = 1; i < argc; i++) {
 		const char *arg = argv[i];
@@ -91,12 +181,13 @@ int cli_parse(int argc, char **argv, const cli_command *cmd, void *ctx, cli_comm
 			                 arg[0] == '-' ? cmd->name : arg);
 		}
 		const cli_option *opt = find(cmd->options, name, len);
-		if (!opt)
-			opt = find(common_options, name, len);
-		snprintf(shown, sizeof shown, "%s%.*s", strcmp(arg, "-o") == 0 ? "-" : "--",
-		         (int)len, name);
+		int is_common = !opt;
+		if (is_common)
+			opt = find(options.opt, name, len);
 		if (strcmp(arg, "-o") == 0)
 			snprintf(shown, sizeof shown, "-o");
+		else
+			snprintf(shown, sizeof shown, "--%.*s", (int)len, name);
 		if (!opt)
 			return cli_error(CLI_USAGE, shown, "unknown option (see qcar %s --help)",
 			                 cmd->name);
@@ -108,69 +199,17 @@ int cli_parse(int argc, char **argv, const cli_command *cmd, void *ctx, cli_comm
 			return cli_error(CLI_USAGE, shown, "takes no value, got '%s'", value);
 		}
 
-		int rc = CLI_OK;
-		switch (opt->id) {
-		case OPT_HELP:
-			print_help(cmd);
+		int rc;
+		if (is_common && opt->id == OPT_HELP) {
+			print_help(cmd, &options);
 			return CLI_HELP;
-		case OPT_VEHICLE:
-			if (!*value)
-				rc = cli_error(CLI_USAGE, shown, "empty file name");
-			vehicle_file = value;
-			break;
-		case OPT_M1: case OPT_M2: case OPT_K: case OPT_KT:
-			rc = cli_positive(shown, value, &param[opt->id - OPT_M1]);
-			param_set[opt->id - OPT_M1] = 1;
-			break;
-		case OPT_C:
-			rc = cli_nonnegative(shown, value, &param[opt->id - OPT_M1]);
-			param_set[opt->id - OPT_M1] = 1;
-			break;
-		case OPT_FORMAT:
-			if (strcmp(value, "table") == 0)
-				common->format = CLI_TABLE;
-			else if (strcmp(value, "csv") == 0)
-				common->format = CLI_CSV;
-			else
-				rc = cli_error(CLI_USAGE, shown, "expected 'table' or 'csv', got '%s'",
-				               value);
-			break;
-		case OPT_OUTPUT:
-			if (!*value)
-				rc = cli_error(CLI_USAGE, shown, "empty file name");
-			common->output = value;
-			break;
-		case OPT_PLOT:
-			rc = cli_plot_check_path(value);
-			common->plot = value;
-			break;
-		default:
+		} else if (is_common) {
+			rc = on_common(opt, shown, value, &req, common);
+		} else {
 			rc = cmd->on_option ? cmd->on_option(ctx, opt, value) : cli_unexpected_option(opt);
 		}
 		if (rc)
 			return rc;
 	}
-
-	if (vehicle_file) {
-		qcar_error err;
-		qcar_status st = qcar_vehicle_load(vehicle_file, &common->vehicle, &err);
-		if (st != QCAR_OK) {
-			char where[320];
-			if (err.line > 0)
-				snprintf(where, sizeof where, "%s:%d", vehicle_file, err.line);
-			else
-				snprintf(where, sizeof where, "%s", vehicle_file);
-			return cli_error(st == QCAR_ENOMEM ? CLI_RUNTIME : CLI_USAGE, where, "%s",
-			                 err.message[0] ? err.message : qcar_strerror(st));
-		}
-	}
-	double *fields[5] = {
-		&common->vehicle.wheel_mass_kg, &common->vehicle.body_mass_kg,
-		&common->vehicle.spring_n_m, &common->vehicle.damping_ns_m,
-		&common->vehicle.tire_n_m,
-	};
-	for (int k = 0; k < 5; k++)
-		if (param_set[k])
-			*fields[k] = param[k];
-	return CLI_OK;
+	return make_vehicle(&req, &common->vehicle);
 }

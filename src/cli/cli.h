@@ -19,7 +19,8 @@ enum cli_format { CLI_TABLE = 0, CLI_CSV };
 int cli_error(int code, const char *where, const char *fmt, ...)
 	__attribute__((format(printf, 3, 4)));
 /* cli_error with qcar_strerror(status); the code is CLI_USAGE for input
- * errors (bad values, bad files) and CLI_RUNTIME for the rest. */
+ * errors (bad values, a vehicle parameter out of range, bad files) and
+ * CLI_RUNTIME for the rest. */
 int cli_status_error(qcar_status status, const char *where);
 /* Prints the recorded error, if any, to stderr. */
 void cli_report(void);
@@ -38,7 +39,12 @@ typedef struct cli_option {
 	int id;                 /* passed back to the command's handler */
 } cli_option;
 
-/* What every command accepts. */
+/* What every command accepts: --vehicle FILE, one option per row of the
+ * parameter table (include/qcar/model.h: --m1 ... --kt, checked by
+ * qcar_param_check), --format, -o/--output, --plot, --help.  A command
+ * takes one of these over by listing an option of the same name (a range
+ * instead of a value for --m1, say): its handler then gets it, and --help
+ * shows it among the command's options only. */
 typedef struct cli_common {
 	qcar_vehicle vehicle;   /* Table 1, then --vehicle FILE, then --m1 ... */
 	int format;             /* enum cli_format */
@@ -75,8 +81,11 @@ int cli_number(const char *opt, const char *value, double *out);       /* finite
 int cli_positive(const char *opt, const char *value, double *out);     /* > 0 */
 int cli_nonnegative(const char *opt, const char *value, double *out);  /* >= 0 */
 int cli_count(const char *opt, const char *value, long min, long max, long *out);
+/* A value of vehicle parameter param: finite and within its bound
+ * ("must be > 0, got 'VALUE'" otherwise). */
+int cli_param_value(const char *opt, qcar_param param, const char *value, double *out);
 
-/* out.c: the data destination and CSV numbers. */
+/* out.c: the data destination and how numbers are written. */
 
 /* The data destination: -o FILE (whole or nothing) or stdout. */
 typedef struct cli_out {
@@ -91,6 +100,11 @@ void cli_out_abort(cli_out *out);
 
 /* CSV number: %.17g, and "nan"/"inf" never (callers check finiteness). */
 void cli_csv_number(FILE *f, double x);
+
+/* The vehicle as text, every parameter of the table as "SYMBOL VALUE UNIT"
+ * (%g) joined by ", ": "m1 45.4 kg, m2 317.5 kg, K 22000 N/m, C 1520 N s/m,
+ * Kt 192000 N/m" for Table 1.  Truncated to cap - 1 bytes. */
+void cli_vehicle_text(const qcar_vehicle *vehicle, char *buf, size_t cap);
 
 /* plot.c: gnuplot. */
 

@@ -28,19 +28,26 @@ int cli_error(int code, const char *where, const char *fmt, ...)
 	return code;
 }
 
+/* Input errors: bad values (a vehicle parameter out of its range among
+ * them) and bad files. */
+static int is_input_error(qcar_status status)
+{
+	switch (status) {
+	case QCAR_EINVAL: case QCAR_ESYNTAX: case QCAR_ERANGE: case QCAR_EFILE: case QCAR_EPARSE:
+		return 1;
+	default:
+		break;
+	}
+	for (int p = 0; p < QCAR_PARAM_COUNT; p++)
+		if (qcar_param_describe((qcar_param)p)->invalid == status)
+			return 1;
+	return 0;
+}
+
 int cli_status_error(qcar_status status, const char *where)
 {
-	int code;
-	switch (status) {
-	case QCAR_EINVAL: case QCAR_EWHEEL_MASS: case QCAR_EBODY_MASS: case QCAR_ESPRING:
-	case QCAR_EDAMPING: case QCAR_ETIRE: case QCAR_ESYNTAX: case QCAR_ERANGE:
-	case QCAR_EFILE: case QCAR_EPARSE:
-		code = CLI_USAGE;
-		break;
-	default:
-		code = CLI_RUNTIME;
-	}
-	return cli_error(code, where, "%s", qcar_strerror(status));
+	return cli_error(is_input_error(status) ? CLI_USAGE : CLI_RUNTIME, where, "%s",
+	                 qcar_strerror(status));
 }
 
 void cli_error_reset(void)

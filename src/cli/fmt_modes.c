@@ -95,8 +95,9 @@ static void write_undamped(FILE *f, const qcar_undamped *u)
 void cli_modes_write_table(FILE *f, const qcar_vehicle *v, const qcar_modes *m,
                            const qcar_undamped *u)
 {
-	fprintf(f, "vehicle: m1 %g kg, m2 %g kg, K %g N/m, C %g N s/m, Kt %g N/m\n\n",
-	        v->wheel_mass_kg, v->body_mass_kg, v->spring_n_m, v->damping_ns_m, v->tire_n_m);
+	char vehicle[256];
+	cli_vehicle_text(v, vehicle, sizeof vehicle);
+	fprintf(f, "vehicle: %s\n\n", vehicle);
 	write_poles(f, m);
 	write_shapes(f, m);
 	write_undamped(f, u);

@@ -1,5 +1,5 @@
 /* out.c - where the data go: -o FILE, written whole or not at all, or
- * stdout; and how a number is written in CSV. */
+ * stdout; and how numbers and the vehicle are written. */
 #include "cli.h"
 
 #include <string.h>
@@ -52,3 +52,17 @@ void cli_csv_number(FILE *f, double x)
 	fprintf(f, "%.17g", x);
 }
 
+void cli_vehicle_text(const qcar_vehicle *vehicle, char *buf, size_t cap)
+{
+	size_t n = 0;
+	if (cap)
+		buf[0] = '\0';
+	for (int p = 0; p < QCAR_PARAM_COUNT && n < cap; p++) {
+		const qcar_param_info *info = qcar_param_describe((qcar_param)p);
+		int w = snprintf(buf + n, cap - n, "%s%s %g %s", p ? ", " : "", info->symbol,
+		                 qcar_vehicle_get(vehicle, (qcar_param)p), info->unit);
+		if (w < 0)
+			break;
+		n += (size_t)w;
+	}
+}

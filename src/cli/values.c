@@ -38,6 +38,19 @@ int cli_nonnegative(const char *opt, const char *value, double *out)
 	return CLI_OK;
 }
 
+int cli_param_value(const char *opt, qcar_param param, const char *value, double *out)
+{
+	double x;
+	int rc = cli_number(opt, value, &x);
+	if (rc)
+		return rc;
+	if (qcar_param_check(param, x) != QCAR_OK)
+		return cli_error(CLI_USAGE, opt, "must be %s, got '%s'",
+		                 qcar_param_describe(param)->bound_text, value);
+	*out = x;
+	return CLI_OK;
+}
+
 int cli_count(const char *opt, const char *value, long min, long max, long *out)
 {
 	const char *p = value;

@@ -11,13 +11,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-enum { KEY_M1, KEY_M2, KEY_K, KEY_C, KEY_KT, KEY_COUNT };
-
-static const char *const key_names[KEY_COUNT] = { "m1", "m2", "k", "c", "kt" };
-
 typedef struct reader {
 	qcar_vehicle vehicle;
-	int seen[KEY_COUNT];
+	int seen[QCAR_PARAM_COUNT];
 	int failed;
 	char message[sizeof ((qcar_error *)0)->message];
 } reader;
@@ -33,15 +29,29 @@ static void fail(reader *r, const char *fmt, ...)
 	va_end(ap);
 }
 
-static double *field(qcar_vehicle *v, int key)
+/* "m1, m2, k, c or kt": the keys of the parameter table. */
+static void expected_keys(char *buf, size_t cap)
 {
-	switch (key) {
-	case KEY_M1: return &v->wheel_mass_kg;
-	case KEY_M2: return &v->body_mass_kg;
-	case KEY_K:  return &v->spring_n_m;
-	case KEY_C:  return &v->damping_ns_m;
-	default:     return &v->tire_n_m;
+	size_t n = 0;
+	buf[0] = '\0';
+	for (int p = 0; p < QCAR_PARAM_COUNT && n < cap; p++) {
+		const char *sep = p == 0 ? "" : p + 1 < QCAR_PARAM_COUNT ? ", " : " or ";
+		int w = snprintf(buf + n, cap - n, "%s%s", sep,
+		                 qcar_param_describe((qcar_param)p)->ini_key);
+		if (w < 0)
+			break;
+		n += (size_t)w;
 	}
+}
+
+static const qcar_param_info *param_of_key(const char *key)
+{
+	for (int p = 0; p < QCAR_PARAM_COUNT; p++) {
+		const qcar_param_info *info = qcar_param_describe((qcar_param)p);
+		if (strcmp(key, info->ini_key) == 0)
+			return info;
+	}
+	return NULL;
 }
 
 /* inih calls this for each "name = value"; returning 0 makes ini_parse
@@ -55,38 +65,29 @@ static int on_pair(void *user, const char *section, const char *name, const char
 		fail(r, "key '%s' outside the [vehicle] section", name);
 		return 0;
 	}
-	int key = -1;
-	for (int i = 0; i < KEY_COUNT; i++)
-		if (strcmp(name, key_names[i]) == 0)
-			key = i;
-	if (key < 0) {
-		fail(r, "unknown key '%s' (expected m1, m2, k, c or kt)", name);
+	const qcar_param_info *param = param_of_key(name);
+	if (!param) {
+		char keys[128];
+		expected_keys(keys, sizeof keys);
+		fail(r, "unknown key '%s' (expected %s)", name, keys);
 		return 0;
 	}
-	if (r->seen[key]) {
+	if (r->seen[param->id]) {
 		fail(r, "duplicate key '%s'", name);
 		return 0;
 	}
-	r->seen[key] = 1;
+	r->seen[param->id] = 1;
 	double x;
 	qcar_status st = qcar_number_parse(value, &x);
 	if (st != QCAR_OK) {
 		fail(r, "%s: %s: '%s'", name, qcar_strerror(st), value);
 		return 0;
 	}
-	qcar_vehicle probe = r->vehicle;
-	*field(&probe, key) = x;
-	/* Range of this one parameter, judged on a vehicle whose other fields
-	 * are known good, so that the status names this key. */
-	qcar_vehicle good = qcar_vehicle_table1();
-	*field(&good, key) = x;
-	st = qcar_vehicle_validate(&good);
-	if (st != QCAR_OK) {
-		fail(r, "%s: %s, got '%s'", name, key == KEY_C ? "must be >= 0" : "must be > 0",
-		     value);
+	if (qcar_param_check(param->id, x) != QCAR_OK) {
+		fail(r, "%s: must be %s, got '%s'", name, param->bound_text, value);
 		return 0;
 	}
-	r->vehicle = probe;
+	qcar_vehicle_set(&r->vehicle, param->id, x);
 	return 1;
 }
 

@@ -1,4 +1,5 @@
-/* model.c - vehicle parameters and the state-space form of equation (1). */
+/* model.c - the state-space form of equation (1) and its characteristic
+ * polynomial. */
 #include "core/core_private.h"
 
 #include <math.h>
@@ -8,37 +9,6 @@ static const char *const signal_names[QCAR_SIG_COUNT] = {
 	"wheel", "body", "wheel_vel", "body_vel",
 	"wheel_acc", "body_acc", "travel", "tire",
 };
-
-qcar_vehicle qcar_vehicle_table1(void)
-{
-	qcar_vehicle v = {
-		.wheel_mass_kg = 45.4,
-		.body_mass_kg = 317.5,
-		.spring_n_m = 22000.0,
-		.damping_ns_m = 1520.0,
-		.tire_n_m = 192000.0,
-	};
-	return v;
-}
-
-static int positive(double x) { return isfinite(x) && x > 0.0; }
-
-qcar_status qcar_vehicle_validate(const qcar_vehicle *v)
-{
-	if (!v)
-		return QCAR_EINVAL;
-	if (!positive(v->wheel_mass_kg))
-		return QCAR_EWHEEL_MASS;
-	if (!positive(v->body_mass_kg))
-		return QCAR_EBODY_MASS;
-	if (!positive(v->spring_n_m))
-		return QCAR_ESPRING;
-	if (!(isfinite(v->damping_ns_m) && v->damping_ns_m >= 0.0))
-		return QCAR_EDAMPING;
-	if (!positive(v->tire_n_m))
-		return QCAR_ETIRE;
-	return QCAR_OK;
-}
 
 const char *qcar_signal_name(qcar_signal signal)
 {

@@ -5,22 +5,6 @@
 #include <complex.h>
 #include <math.h>
 
-static const char *const param_names[QCAR_PARAM_COUNT] = { "m1", "m2", "k", "c", "kt" };
-
-const char *qcar_param_name(qcar_param param)
-{
-	if ((int)param < 0 || param >= QCAR_PARAM_COUNT)
-		return NULL;
-	return param_names[param];
-}
-
-static double *param_field(qcar_vehicle *v, int p)
-{
-	double *f[QCAR_PARAM_COUNT] = { &v->wheel_mass_kg, &v->body_mass_kg, &v->spring_n_m,
-	                                &v->damping_ns_m, &v->tire_n_m };
-	return f[p];
-}
-
 /* From dlambda / dln p to the two reported sensitivities. */
 static void to_fn_zeta(double complex lambda, double complex dlambda, int p,
                        qcar_sensitivity *out)
@@ -51,11 +35,11 @@ qcar_status qcar_sensitivity_analytic(const qcar_vehicle *v, double re, double i
 		return QCAR_ENONFINITE;
 	/* p * dp/dp for each parameter: derivative with respect to ln p. */
 	double complex dp_dlnp[QCAR_PARAM_COUNT] = {
-		m1 * (m2 * s4 + c * s3 + k * s2),
-		m2 * (m1 * s4 + c * s3 + (k + kt) * s2),
-		k * ((m1 + m2) * s2 + kt),
-		c * ((m1 + m2) * s3 + kt * s),
-		kt * (m2 * s2 + c * s + k),
+		[QCAR_PARAM_M1] = m1 * (m2 * s4 + c * s3 + k * s2),
+		[QCAR_PARAM_M2] = m2 * (m1 * s4 + c * s3 + (k + kt) * s2),
+		[QCAR_PARAM_K] = k * ((m1 + m2) * s2 + kt),
+		[QCAR_PARAM_C] = c * ((m1 + m2) * s3 + kt * s),
+		[QCAR_PARAM_KT] = kt * (m2 * s2 + c * s + k),
 	};
 	qcar_sensitivity r;
 	for (int p = 0; p < QCAR_PARAM_COUNT; p++)
@@ -96,12 +80,14 @@ qcar_status qcar_sensitivity_numeric(const qcar_vehicle *v, int mode, double rel
 		return QCAR_EINVAL;   /* a real pole has no fn, zeta pair to follow */
 	qcar_sensitivity r;
 	for (int p = 0; p < QCAR_PARAM_COUNT; p++) {
+		const qcar_param q = (qcar_param)p;
 		qcar_vehicle up = *v, down = *v;
-		double base = *param_field(&up, p);
-		*param_field(&up, p) = base * (1.0 + rel_step);
-		*param_field(&down, p) = base * (1.0 - rel_step);
+		double base = qcar_vehicle_get(v, q);
+		qcar_vehicle_set(&up, q, base * (1.0 + rel_step));
+		qcar_vehicle_set(&down, q, base * (1.0 - rel_step));
 		/* The step actually taken, in ln p, after rounding of p (1 +- h). */
-		double dlnp = base > 0.0 ? log(*param_field(&up, p) / *param_field(&down, p)) : 0.0;
+		double dlnp = base > 0.0 ? log(qcar_vehicle_get(&up, q) / qcar_vehicle_get(&down, q))
+		                         : 0.0;
 		double complex lu, ld;
 		if (dlnp == 0.0) {
 			r.dln_fn[p] = 0.0;

@@ -50,7 +50,6 @@ typedef struct cli_common {
 	int format;             /* enum cli_format */
 	const char *output;     /* -o FILE, NULL for stdout */
 	const char *plot;       /* --plot FILE, NULL for none */
-	const char *argv0;
 } cli_common;
 
 typedef struct cli_command {

@@ -6,8 +6,14 @@ SOVERSION   := 0
 PREFIX      ?= /usr/local
 DESTDIR     ?=
 BUILD       ?= build
+# The other builds live beside $(BUILD) and are named after it.
+SAN_DIR     := $(BUILD)-san
+SANC_DIR    := $(BUILD)-san-clang
+O0_DIR      := $(BUILD)-O0
+FUZZ_DIR    := $(BUILD)-fuzz
 
 CC          ?= cc
+NM          ?= nm
 OPT         ?= -O2 -g
 WARN        := -std=c11 -Wall -Wextra -Wshadow -Wconversion -Wmissing-prototypes \
                -Wstrict-prototypes -Wpedantic
@@ -20,6 +26,8 @@ TESTLIBS    := -lcriterion
 # One folder per stage of the pipeline under src/ (doc/architecture.md);
 # src/cli/ is the program, everything else the library.
 MODULES     := core model io modes freq time spectrum study
+# The pipeline the layer check enforces: the modules in order, then the program.
+LAYERS      := $(MODULES) cli
 LIB_SRC     := $(foreach m,$(MODULES),$(wildcard src/$(m)/*.c))
 CLI_SRC     := $(wildcard src/cli/*.c)
 TEST_SRC    := $(wildcard tests/test_*.c)
@@ -34,7 +42,7 @@ SHARED      := $(BUILD)/libqcar.so.$(VERSION)
 QCAR        := $(BUILD)/qcar
 
 .PHONY: all run test bench examples install uninstall deps clean help check-tests \
-        test-san test-valgrind test-O0 fuzz fuzz-build
+        check-layers test-layers test-san test-valgrind test-O0 fuzz fuzz-build
 .DELETE_ON_ERROR:
 
 all: $(STATIC) $(SHARED) $(BUILD)/libqcar.so $(QCAR)
@@ -45,9 +53,10 @@ help:
 	@echo 'make test     set up dependencies, build, run the whole test suite'
 	@echo 'make bench    build and run the benchmarks (figures, no pass/fail)'
 	@echo 'make install  PREFIX=$(PREFIX) DESTDIR=... install binary, libraries, headers, qcar.pc, man page, plot scripts'
-	@echo 'make test-san       the suite under ASan+UBSan: gcc into build-san/, clang into build-san-clang/'
+	@echo 'make check-layers   no file cycle, no edge up the pipeline $(LAYERS) (nm)'
+	@echo 'make test-san       the suite under ASan+UBSan: gcc into $(SAN_DIR)/, clang into $(SANC_DIR)/'
 	@echo 'make test-valgrind  the main commands under valgrind (memcheck)'
-	@echo 'make test-O0        -O0 and -O2 builds agree digit for digit (build-O0/)'
+	@echo 'make test-O0        -O0 and -O2 builds agree digit for digit ($(O0_DIR)/)'
 	@echo 'make fuzz FUZZ_SECONDS=N  each libFuzzer harness N s (default 60), clang, ASan+UBSan'
 
 # Header dependencies come from the compiler (-MMD), one .d per object.
@@ -81,12 +90,16 @@ $(QCAR): $(CLI_OBJ) $(STATIC)
 	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(DEPLIBS)
 
 # Tests may include src/ headers to reach internal routines; they link the
-# static library so those symbols resolve.
-$(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(STATIC) | $(BUILD)/tests
-	$(CC) $(CPPFLAGS) -Isrc -DQCAR_BUILD_DIR='"$(BUILD)"' $(CFLAGS) $(LDFLAGS) -o $@ $< $(STATIC) $(TESTLIBS) $(DEPLIBS)
+# static library so those symbols resolve.  Their header dependencies come
+# from -MMD too, into TEST.d.
+$(BUILD)/tests/%: tests/%.c $(STATIC) | $(BUILD)/tests
+	$(CC) $(CPPFLAGS) -Isrc -DQCAR_BUILD_DIR='"$(BUILD)"' $(CFLAGS) -MMD -MP -MF $@.d -MT $@ \
+	  $(LDFLAGS) -o $@ $< $(STATIC) $(TESTLIBS) $(DEPLIBS)
 
-$(BUILD)/bench/%: tests/bench/%.c tests/bench/bench.h $(STATIC) | $(BUILD)/bench
-	$(CC) $(CPPFLAGS) -Isrc $(CFLAGS) $(LDFLAGS) -o $@ $< $(STATIC) $(DEPLIBS)
+$(BUILD)/bench/%: tests/bench/%.c $(STATIC) | $(BUILD)/bench
+	$(CC) $(CPPFLAGS) -Isrc $(CFLAGS) -MMD -MP -MF $@.d -MT $@ $(LDFLAGS) -o $@ $< $(STATIC) $(DEPLIBS)
+
+-include $(TEST_BIN:=.d) $(BENCH_BIN:=.d)
 
 # The example is built against an installed copy, through pkg-config only,
 # so that it exercises exactly what a user of the library gets.
@@ -111,6 +124,18 @@ test: deps
 check-tests: all examples $(TEST_BIN) $(BUILD)/tests/libfailshim.so
 	@sh tests/run.sh $(BUILD) $(TEST_BIN)
 	@sh tests/golden/run.sh $(QCAR)
+	@CC='$(CC)' sh tests/test_layers.sh
+	@NM='$(NM)' sh tests/check_layers.sh '$(LAYERS)' $(LIB_OBJ) $(CLI_OBJ)
+
+# The pipeline read from the objects (tests/check_layers.sh): no two files
+# use each other, no file uses a later module, the program uses public
+# names only, no command uses another, one gateway per outside library.
+check-layers: $(LIB_OBJ) $(CLI_OBJ)
+	@NM='$(NM)' sh tests/check_layers.sh '$(LAYERS)' $(LIB_OBJ) $(CLI_OBJ)
+
+# The layer check's own tests, on hand-made objects.
+test-layers:
+	@CC='$(CC)' sh tests/test_layers.sh
 
 # Failure injection: preloaded by the tests to make LAPACKE, FFTW and
 # allocation fail on demand (see tests/shim/failshim.c).
@@ -123,11 +148,11 @@ SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-fra
 SANENV   := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
             UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 test-san: deps
-	$(SANENV) $(MAKE) --no-print-directory BUILD=build-san CC=gcc SAN='$(SANFLAGS)' \
+	$(SANENV) $(MAKE) --no-print-directory BUILD=$(SAN_DIR) CC=gcc SAN='$(SANFLAGS)' \
 	  OPT='-O1 -g' all examples check-tests
 	@if command -v clang >/dev/null 2>&1 && printf 'int main(void){return 0;}\n' | \
-	    clang $(SANFLAGS) -x c - -o build-san/clang-probe >/dev/null 2>&1; then \
-	  $(SANENV) $(MAKE) --no-print-directory BUILD=build-san-clang CC=clang \
+	    clang $(SANFLAGS) -x c - -o $(SAN_DIR)/clang-probe >/dev/null 2>&1; then \
+	  $(SANENV) $(MAKE) --no-print-directory BUILD=$(SANC_DIR) CC=clang \
 	    SAN='$(SANFLAGS)' OPT='-O1 -g' all examples check-tests; \
 	else echo 'test-san: clang with its sanitizer runtime not installed, gcc run only'; fi
 
@@ -139,23 +164,26 @@ test-valgrind: all
 # Determinism across optimisation levels: an -O0 build prints the same
 # digits as the -O2 build (tests/optlevels.sh).
 test-O0: all
-	@$(MAKE) --no-print-directory BUILD=build-O0 OPT='-O0 -g' build-O0/qcar
-	@sh tests/optlevels.sh $(QCAR) build-O0/qcar
+	@$(MAKE) --no-print-directory BUILD=$(O0_DIR) OPT='-O0 -g' $(O0_DIR)/qcar
+	@sh tests/optlevels.sh $(QCAR) $(O0_DIR)/qcar
 
 # libFuzzer harnesses (clang, ASan+UBSan), each run FUZZ_SECONDS on a
-# working corpus in build-fuzz/ seeded from tests/fuzz/.
+# working corpus in $(FUZZ_DIR)/ seeded from tests/fuzz/.  A harness links
+# the program's objects but main.o, as an archive, so that it takes what it
+# needs however the program is split into files.
 FUZZ_SECONDS ?= 60
-FUZZ_DIR     := build-fuzz
 FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 FUZZ_HARNESS := vehicle args
+FUZZ_CLI_OBJ := $(filter-out $(FUZZ_DIR)/obj/cli/main.o,$(CLI_SRC:src/%.c=$(FUZZ_DIR)/obj/%.o))
 fuzz-build:
 	$(MAKE) --no-print-directory BUILD=$(FUZZ_DIR) CC=clang OPT='-O1 -g' \
-	  SAN='$(FUZZ_SAN) -fsanitize=fuzzer-no-link' $(FUZZ_DIR)/libqcar.a \
-	  $(FUZZ_DIR)/obj/cli/args.o $(FUZZ_DIR)/obj/cli/plot.o
+	  SAN='$(FUZZ_SAN) -fsanitize=fuzzer-no-link' $(FUZZ_DIR)/libqcar.a $(FUZZ_CLI_OBJ)
+	rm -f $(FUZZ_DIR)/libcli.a
+	$(AR) rcs $(FUZZ_DIR)/libcli.a $(FUZZ_CLI_OBJ)
 	for h in $(FUZZ_HARNESS); do \
 	  clang $(CPPFLAGS) -Isrc -O1 -g $(WARN) $(FUZZ_SAN) -fsanitize=fuzzer \
-	    -o $(FUZZ_DIR)/fuzz_$$h tests/fuzz/fuzz_$$h.c $(FUZZ_DIR)/obj/cli/args.o \
-	    $(FUZZ_DIR)/obj/cli/plot.o $(FUZZ_DIR)/libqcar.a $(DEPLIBS) || exit 1; \
+	    -o $(FUZZ_DIR)/fuzz_$$h tests/fuzz/fuzz_$$h.c $(FUZZ_DIR)/libcli.a \
+	    $(FUZZ_DIR)/libqcar.a $(DEPLIBS) || exit 1; \
 	done
 fuzz: fuzz-build
 	for h in $(FUZZ_HARNESS); do \
@@ -189,7 +217,7 @@ install: all $(BUILD)/qcar.pc
 	install -m 644 include/qcar/*.h $(DESTDIR)$(PREFIX)/include/qcar/
 	install -m 644 $(BUILD)/qcar.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/qcar.pc
 	install -m 644 doc/qcar.1 $(DESTDIR)$(PREFIX)/share/man/man1/qcar.1
-	for f in plots/*.gp; do [ -e "$$f" ] && install -m 644 "$$f" $(DESTDIR)$(PREFIX)/share/qcar/plots/ || true; done
+	install -m 644 plots/*.gp $(DESTDIR)$(PREFIX)/share/qcar/plots/
 
 uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/qcar $(DESTDIR)$(PREFIX)/lib/libqcar.* \
@@ -197,4 +225,4 @@ uninstall:
 	rm -rf $(DESTDIR)$(PREFIX)/include/qcar $(DESTDIR)$(PREFIX)/include/qcar.h $(DESTDIR)$(PREFIX)/share/qcar
 
 clean:
-	rm -rf build build-*
+	rm -rf $(BUILD) $(SAN_DIR) $(SANC_DIR) $(O0_DIR) $(FUZZ_DIR)

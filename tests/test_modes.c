@@ -176,18 +176,10 @@ Test(modes, undamped_limit_matches_the_biquadratic)
 	double w[2] = { sqrt(w2_lo), sqrt(w2_hi) };
 	qcar_model model;
 	qcar_model_init(&model, &v);
-	double anorm = 0.0;
-	for (int i = 0; i < 4; i++)
-		for (int j = 0; j < 4; j++)
-			anorm += model.a[i][j] * model.a[i][j];
-	anorm = sqrt(anorm);
 	for (int i = 0; i < 4; i++) {
 		const qcar_pole *p = &m.pole[i];
 		cr_assert(tu_close_rel(p->wn_rad_s, w[i / 2], 1e-13), "pole %d: %.17g vs %.17g", i,
 		          p->wn_rad_s, w[i / 2]);
-		/* zeta = 0 to rounding: the real part is at most a rounding error
-		 * of size eps ||A||. */
-		cr_assert(fabs(p->zeta) <= 16 * DBL_EPSILON * anorm / p->wn_rad_s, "zeta %g", p->zeta);
 	}
 	qcar_undamped u;
 	cr_assert_eq(qcar_modes_undamped(&model, &u), QCAR_OK);
@@ -205,6 +197,32 @@ Test(modes, undamped_limit_matches_the_biquadratic)
 	                       4 * DBL_EPSILON));
 	cr_assert(tu_close_rel(u.wheel_estimate_hz * 2 * M_PI,
 	                       sqrt((v.spring_n_m + v.tire_n_m) / v.wheel_mass_kg), 4 * DBL_EPSILON));
+}
+
+/* The header's promise for C = 0, exactly: every pole of an oscillatory
+ * pair sits on the imaginary axis, re = +0, zeta = +0, tau_s = +inf (not a
+ * rounding residue of either sign, not -0). */
+Test(modes, undamped_poles_are_exactly_imaginary)
+{
+	const qcar_vehicle vs[] = {
+		qcar_vehicle_table1(), { 5.0, 2000.0, 22000.0, 0.0, 1e9 },
+		{ 400.0, 30.0, 200000.0, 0.0, 15000.0 }, { 1e-3, 1e3, 1e-2, 0.0, 1e7 },
+	};
+	for (size_t n = 0; n < sizeof vs / sizeof vs[0]; n++) {
+		qcar_vehicle v = vs[n];
+		v.damping_ns_m = 0.0;
+		qcar_modes m = modes_of(v);
+		for (int i = 0; i < QCAR_NSTATE; i++) {
+			const qcar_pole *p = &m.pole[i];
+			cr_assert_neq(p->im, 0.0, "vehicle %zu pole %d: C = 0 leaves no real pole", n, i);
+			cr_assert(p->re == 0.0 && !signbit(p->re), "vehicle %zu pole %d: re %a", n, i,
+			          p->re);
+			cr_assert(p->zeta == 0.0 && !signbit(p->zeta), "vehicle %zu pole %d: zeta %a", n,
+			          i, p->zeta);
+			cr_assert(isinf(p->tau_s) && p->tau_s > 0.0, "vehicle %zu pole %d: tau %g", n, i,
+			          p->tau_s);
+		}
+	}
 }
 
 Test(modes, overdamped_vehicle_has_real_poles_and_no_nan)

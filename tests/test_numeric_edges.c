@@ -1,6 +1,7 @@
-/* test_numeric_edges.c - numerical edge cases of qcar modes: no NaN or
- * infinity ever reaches an output; where one would, the library says
- * QCAR_ENONFINITE and the program exits 1 saying why. */
+/* test_numeric_edges.c - numerical edge cases of qcar modes: the results
+ * keep their definitions from 1e-300 to 1e300, no NaN or infinity ever
+ * reaches an output, and where one would, the library says QCAR_ENONFINITE
+ * and the program exits 1 saying why. */
 #include <criterion/criterion.h>
 
 #include <strings.h>
@@ -8,34 +9,93 @@
 #include "reliability.h"
 #include "qcar.h"
 
-/* Every field a caller may print is finite, except tau_s (+inf only when
- * re = 0) and shape_mag (+inf only, wheel at rest). */
-static int printable(const qcar_modes *m, const qcar_undamped *u)
+/* What is wrong with modes m and u against the definitions their header
+ * gives (fn = wn / 2 pi, zeta = -re / wn, tau = -1 / re, unit vectors, the
+ * labelling rule, the order and numbering of poles...), or NULL when
+ * nothing is.  The library's own finiteness filter is not repeated here:
+ * these are relations it must satisfy, so a field that goes wrong breaks
+ * one.  Whether anything non-finite reaches an output is checked on what
+ * the program prints (grid_corners_print_finite_numbers). */
+static const char *inconsistent(const qcar_modes *m, const qcar_undamped *u)
 {
+	const double eps = DBL_EPSILON;
+	int mode = 0;
+	double max_eig = 0.0, max_poly = 0.0;
 	for (int j = 0; j < QCAR_NSTATE; j++) {
 		const qcar_pole *p = &m->pole[j];
-		const double v[] = { p->re, p->im, p->wn_rad_s, p->fn_hz, p->zeta, p->fd_hz,
-		                     p->shape_phase_deg, p->body_energy, p->eig_residual,
-		                     p->poly_residual };
-		for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
-			if (!isfinite(v[i]))
-				return 0;
-		if (isnan(p->tau_s) || (isinf(p->tau_s) && !(p->re == 0.0 && p->tau_s > 0)))
-			return 0;
-		if (isnan(p->shape_mag) || p->shape_mag < 0)
-			return 0;
+		if (!isfinite(p->re) || !isfinite(p->im))
+			return "pole not finite";
+		/* |lambda| below sqrt(DBL_MIN) (1.5e-154, rounding noise of a
+		 * zero pole in these vehicles): the library's sqrt(re^2 + im^2)
+		 * underflows there, so wn and zeta are only held to be small and
+		 * finite. */
+		double wn = hypot(p->re, p->im);
+		int tiny = wn < sqrt(DBL_MIN);
+		if (tiny ? !(p->wn_rad_s >= 0.0 && p->wn_rad_s <= sqrt(DBL_MIN))
+		         : !tu_close_rel(p->wn_rad_s, wn, 4 * eps))
+			return "wn is not |lambda|";
+		if (!tu_close_rel(p->fn_hz * 2 * M_PI, p->wn_rad_s, 4 * eps))
+			return "fn is not wn / 2 pi";
+		if (!tu_close_rel(p->fd_hz * 2 * M_PI, fabs(p->im), 4 * eps))
+			return "fd is not |im| / 2 pi";
+		if (p->re == 0.0 ? p->zeta != 0.0 || signbit(p->zeta)
+		    : tiny       ? !isfinite(p->zeta)
+		                 : !tu_close_rel(p->zeta, -p->re / wn, 4 * eps))
+			return "zeta is not -re / wn";
+		if (p->re == 0.0 ? p->tau_s != INFINITY : p->tau_s != -1.0 / p->re)
+			return "tau is not -1 / re";
+		double norm2 = 0.0;
+		for (int i = 0; i < QCAR_NSTATE; i++)
+			norm2 += p->vec_re[i] * p->vec_re[i] + p->vec_im[i] * p->vec_im[i];
+		if (!(fabs(norm2 - 1.0) <= 16 * eps))
+			return "eigenvector not of unit norm";
+		if (!(p->body_energy >= 0.0 && p->body_energy <= 1.0))
+			return "body_energy outside [0, 1]";
+		qcar_mode_label want = p->im == 0.0 ? QCAR_MODE_REAL
+		                       : p->body_energy >= 0.5 ? QCAR_MODE_BODY : QCAR_MODE_WHEEL_HOP;
+		if (p->label != want)
+			return "label does not follow the energy rule";
+		if (!(p->shape_mag >= 0.0))
+			return "shape_mag negative or NaN";
+		/* The header says (-180, 180]; -180 itself still occurs (carg of a
+		 * ratio on the negative real axis with a -0 imaginary part, and the
+		 * conjugate of +180), and is what qcar prints today. */
+		if (!(p->shape_phase_deg >= -180.0 && p->shape_phase_deg <= 180.0))
+			return "shape_phase_deg outside [-180, 180]";
+		if (!(p->eig_residual >= 0.0 && p->poly_residual >= 0.0))
+			return "residual negative or NaN";
+		max_eig = fmax(max_eig, p->eig_residual);
+		max_poly = fmax(max_poly, p->poly_residual);
+		/* Sorted by wn; a pair adjacent, im > 0 first, sharing a number. */
+		if (j > 0 && p->wn_rad_s < m->pole[j - 1].wn_rad_s)
+			return "poles not sorted by wn";
+		int second = j > 0 && p->im < 0.0 && m->pole[j - 1].im == -p->im &&
+		             m->pole[j - 1].re == p->re;
+		if (p->im > 0.0 && (j + 1 == QCAR_NSTATE || m->pole[j + 1].im != -p->im))
+			return "oscillatory pole without its conjugate next";
+		mode = second ? mode : mode + 1;
+		if (p->mode != mode)
+			return "mode numbers not 1, 2, ... with a pair sharing one";
 	}
-	const double w[] = { m->max_eig_residual, m->max_poly_residual, m->det_rel_error,
-		             m->trace_rel_error, u->fn_hz[0], u->fn_hz[1], u->body_estimate_hz,
-		             u->wheel_estimate_hz };
-	for (size_t i = 0; i < sizeof w / sizeof w[0]; i++)
-		if (!isfinite(w[i]))
-			return 0;
-	return !isnan(u->shape[0]) && !isnan(u->shape[1]);
+	if (m->n_modes != mode || mode < 2 || mode > 4)
+		return "n_modes is not the number of modes";
+	if (m->max_eig_residual != max_eig || m->max_poly_residual != max_poly)
+		return "max residual is not the largest";
+	if (!(m->det_rel_error >= 0.0 && m->trace_rel_error >= 0.0))
+		return "identity error negative or NaN";
+	/* f1 may underflow to 0 (K Kt / (m1 m2) below the smallest double). */
+	if (!(u->fn_hz[0] >= 0.0 && u->fn_hz[0] <= u->fn_hz[1] && u->fn_hz[1] < INFINITY))
+		return "undamped frequencies not 0 <= f1 <= f2 < inf";
+	if (isnan(u->shape[0]) || isnan(u->shape[1]))
+		return "undamped shape NaN";
+	if (!(u->body_estimate_hz >= 0.0 && u->body_estimate_hz < INFINITY &&
+	      u->wheel_estimate_hz >= 0.0 && u->wheel_estimate_hz < INFINITY))
+		return "one-mass estimate negative or not finite";
+	return NULL;
 }
 
 /* 10 x 5 x 5 x 6 x 4 = 6000 vehicles from 1e-300 to 1e300. */
-Test(numeric_edges, extreme_grid_never_gives_nan_or_inf)
+Test(numeric_edges, extreme_grid_keeps_every_definition)
 {
 	static const double m1s[] = { 1e-300, 1e-200, 1e-100, 1e-20, 5, 45.4, 1e20, 1e100, 1e200,
 		                      1e300 };
@@ -62,9 +122,9 @@ Test(numeric_edges, extreme_grid_never_gives_nan_or_inf)
 			st = qcar_modes_undamped(&m, &u);
 		if (st == QCAR_OK) {
 			ok++;
-			cr_expect(printable(&modes, &u), "m1 %g m2 %g K %g C %g Kt %g: not finite",
-			          v.wheel_mass_kg, v.body_mass_kg, v.spring_n_m, v.damping_ns_m,
-			          v.tire_n_m);
+			const char *why = inconsistent(&modes, &u);
+			cr_expect(why == NULL, "m1 %g m2 %g K %g C %g Kt %g: %s", v.wheel_mass_kg,
+			          v.body_mass_kg, v.spring_n_m, v.damping_ns_m, v.tire_n_m, why);
 		} else {
 			refused++;
 			cr_expect_eq(st, QCAR_ENONFINITE, "m1 %g m2 %g K %g C %g Kt %g: status %d",
@@ -177,84 +237,128 @@ Test(numeric_edges, extreme_ratios)
 	tu_free(&r);
 }
 
-/* Valid parameters whose ratios overflow: exit 1, one line saying why,
- * nothing on stdout. */
-Test(numeric_edges, overflow_fails_saying_why)
+/* What qcar says when a vehicle's numbers leave double precision. */
+#define OVERFLOW "qcar: error: vehicle: parameter ratios beyond double precision: " \
+	"the state matrix overflows\n"
+#define NOT_FINITE "qcar: error: vehicle: result is not finite\n"
+#define MODES_NOT_FINITE "qcar: error: modes: a result is not finite in double precision " \
+	"(parameter ratios too extreme); nothing written\n"
+
+/* What is wrong with r as the answer a row expects, or NULL: with
+ * refusal NULL, exit 0, some output, none of it NaN or infinite, nothing
+ * on stderr; else exit 1, nothing on stdout and refusal, whole, on stderr. */
+static const char *outcome_problem(const run_result *r, const char *refusal)
 {
-	static const char *const rows[][8] = {
-		{ "modes", "--m1", "1e-310", NULL },
-		{ "modes", "--m2", "1e-300", "--k", "1e300", NULL },
-		{ "modes", "--format", "csv", "--m1", "1e-300", "--c", "1e200", NULL },
-	};
-	for (size_t i = 0; i < 3; i++) {
-		const char *argv[10] = { "qcar" };
-		for (int k = 0; rows[i][k]; k++)
-			argv[k + 1] = rows[i][k], argv[k + 2] = NULL;
-		run_result r = rl_run(argv, NULL);
-		cr_expect_eq(r.status, 1, "row %zu: %d %s", i, r.status, r.out);
-		cr_expect_eq(r.out_len, 0);
-		cr_expect_eq(tu_lines(r.err), 1);
-		cr_expect(strstr(r.err, "double precision") != NULL, "row %zu: %s", i, r.err);
-		tu_free(&r);
-	}
+	static char why[600];
+	if (!refusal && r->status != 0)
+		snprintf(why, sizeof why, "status %d, expected 0: %s", r->status, r->err);
+	else if (!refusal && (r->out_len == 0 || has_nan_or_inf(r->out)))
+		snprintf(why, sizeof why, "output empty or with NaN or Inf");
+	else if (!refusal && r->err_len != 0)
+		snprintf(why, sizeof why, "stderr not empty: %s", r->err);
+	else if (refusal && r->status != 1)
+		snprintf(why, sizeof why, "status %d, expected 1: %s", r->status, r->err);
+	else if (refusal && r->out_len != 0)
+		snprintf(why, sizeof why, "stdout not empty: %.200s", r->out);
+	else if (refusal && strcmp(r->err, refusal) != 0)
+		snprintf(why, sizeof why, "stderr '%s', expected '%s'", r->err, refusal);
+	else
+		return NULL;
+	return why;
 }
 
-/* Edge vehicles and long runs through every command: exit 0 and no NaN or
- * infinity in the output, or exit 1 with one line saying why.  A command
- * is covered by adding rows. */
-Test(numeric_edges, no_nan_or_inf_reaches_any_output, .timeout = 60)
+/* Edge vehicles and long runs through every command.  Each row says what
+ * it expects: finite output (refusal NULL) or exit 1 with that message;
+ * a row that silently turns from one into the other fails.  A command is
+ * covered by adding rows. */
+typedef struct edge_row {
+	const char *refusal;
+	const char *argv[16];
+} edge_row;
+
+static const edge_row edge_rows[] = {
+	{ NULL, { "modes", "--format", "csv", "--c", "200000" } },
+	{ NULL, { "modes", "--m1", "5", "--m2", "2000", "--kt", "1e9" } },
+	{ OVERFLOW, { "modes", "--m1", "1e-310" } },
+	{ OVERFLOW, { "modes", "--m2", "1e-300", "--k", "1e300" } },
+	{ OVERFLOW, { "modes", "--format", "csv", "--m1", "1e-300", "--c", "1e200" } },
+	{ NULL, { "bode", "--format", "csv", "--c", "0", "--points", "2000" } },
+	{ NULL, { "bode", "--peaks", "--c", "0" } },
+	{ NULL, { "bode", "--format", "csv", "--c", "200000", "--outputs", "body,wheel,travel,tire" } },
+	{ NULL, { "bode", "--format", "csv", "--m1", "5", "--m2", "2000", "--kt", "1e9", "--fmax",
+	          "1e4" } },
+	{ NULL, { "bode", "--peaks", "--format", "csv", "--m1", "5", "--m2", "2000", "--kt", "1e9" } },
+	{ NULL, { "bode", "--format", "csv", "--fmin", "1e-6", "--fmax", "1e9", "--points", "500",
+	          "--outputs", "body,body_acc,tire" } },
+	{ NOT_FINITE, { "bode", "--m1", "1e-310" } },
+	{ NOT_FINITE, { "bode", "--peaks", "--m1", "1e-300", "--c", "1e200" } },
+	{ NULL, { "pulse", "--format", "csv", "--duration", "20000", "--dt", "0.1" } },
+	{ NULL, { "pulse", "--format", "csv", "--c", "0", "--duration", "200", "--dt", "0.01" } },
+	{ NULL, { "pulse", "--format", "csv", "--input", "sine", "--c", "0", "--frequency",
+	          "1.2539235276611322", "--duration", "50", "--dt", "0.01" } },
+	{ NULL, { "pulse", "--format", "csv", "--m1", "5", "--m2", "2000", "--kt", "1e9" } },
+	{ NULL, { "pulse", "--format", "csv", "--c", "200000", "--input", "step" } },
+	{ NULL, { "pulse", "--format", "csv", "--amplitude", "1e300" } },
+	{ NULL, { "pulse", "--format", "csv", "--amplitude", "1e-320" } },
+	{ NOT_FINITE, { "pulse", "--format", "csv", "--m2", "1e-300", "--k", "1e300" } },
+	{ NULL, { "fft", "--format", "csv", "--c", "0" } },
+	{ NULL, { "fft", "--format", "csv", "--c", "200000" } },
+	{ NULL, { "fft", "--format", "csv", "--m1", "5", "--m2", "2000", "--kt", "1e9" } },
+	{ NULL, { "fft", "--format", "csv", "--amplitude", "1e-300", "--window", "hann" } },
+	{ NULL, { "fft", "--format", "csv", "--amplitude", "1e300" } },
+	{ NOT_FINITE, { "fft", "--m1", "1e-310" } },
+	{ NOT_FINITE, { "paper", "--m1", "1e-310" } },
+};
+
+Test(numeric_edges, every_edge_row_gives_what_it_states, .timeout = 60)
 {
-	static const char *const rows[][16] = {
-		{ "modes", "--format", "csv", "--c", "200000", NULL },
-		{ "modes", "--m1", "5", "--m2", "2000", "--kt", "1e9", NULL },
-		{ "bode", "--format", "csv", "--c", "0", "--points", "2000", NULL },
-		{ "bode", "--peaks", "--c", "0", NULL },
-		{ "bode", "--format", "csv", "--c", "200000", "--outputs", "body,wheel,travel,tire",
-		  NULL },
-		{ "bode", "--format", "csv", "--m1", "5", "--m2", "2000", "--kt", "1e9", "--fmax",
-		  "1e4", NULL },
-		{ "bode", "--peaks", "--format", "csv", "--m1", "5", "--m2", "2000", "--kt", "1e9",
-		  NULL },
-		{ "bode", "--format", "csv", "--fmin", "1e-6", "--fmax", "1e9", "--points", "500",
-		  "--outputs", "body,body_acc,tire", NULL },
-		{ "pulse", "--format", "csv", "--duration", "20000", "--dt", "0.1", NULL },
-		{ "pulse", "--format", "csv", "--c", "0", "--duration", "200", "--dt", "0.01", NULL },
-		{ "pulse", "--format", "csv", "--input", "sine", "--c", "0", "--frequency",
-		  "1.2539235276611322", "--duration", "50", "--dt", "0.01", NULL },
-		{ "pulse", "--format", "csv", "--m1", "5", "--m2", "2000", "--kt", "1e9", NULL },
-		{ "pulse", "--format", "csv", "--c", "200000", "--input", "step", NULL },
-		{ "pulse", "--format", "csv", "--amplitude", "1e300", NULL },
-		{ "pulse", "--format", "csv", "--amplitude", "1e-320", NULL },
-		{ "fft", "--format", "csv", "--c", "0", NULL },
-		{ "fft", "--format", "csv", "--c", "200000", NULL },
-		{ "fft", "--format", "csv", "--m1", "5", "--m2", "2000", "--kt", "1e9", NULL },
-		{ "fft", "--format", "csv", "--amplitude", "1e-300", "--window", "hann", NULL },
-		{ "fft", "--format", "csv", "--amplitude", "1e300", NULL },
-	};
 	/* The detector itself. */
 	cr_assert(has_nan_or_inf("a,b\n1,-nan\n") && has_nan_or_inf("a,b\n1,inf\n") &&
 	          has_nan_or_inf("x y\n1 -inf\n") && has_nan_or_inf("x y\n(nan)\n"));
 	cr_assert(!has_nan_or_inf("x y\ntau inf\n") && !has_nan_or_inf("resonance info\n"));
-	int ok = 0, refused = 0;
-	for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {
+	for (size_t i = 0; i < sizeof edge_rows / sizeof edge_rows[0]; i++) {
+		const edge_row *row = &edge_rows[i];
 		const char *argv[18] = { "qcar" };
-		int n = 0;
-		for (; rows[i][n]; n++)
-			argv[n + 1] = rows[i][n];
-		argv[n + 1] = NULL;
+		for (int n = 0; row->argv[n]; n++)
+			argv[n + 1] = row->argv[n];
 		run_result r = rl_run(argv, NULL);
-		if (r.status == 0) {
-			ok++;
-			cr_expect(!has_nan_or_inf(r.out), "row %zu (%s): NaN or Inf in the output", i,
-			          rows[i][0]);
-		} else {
-			refused++;
-			cr_expect_eq(r.status, 1, "row %zu (%s): status %d: %s", i, rows[i][0], r.status,
-			             r.err);
-			cr_expect_eq(r.out_len, 0, "row %zu: stdout not empty", i);
-			cr_expect_eq(tu_lines(r.err), 1, "row %zu: %s", i, r.err);
-		}
+		const char *why = outcome_problem(&r, row->refusal);
+		cr_expect(why == NULL, "row %zu (qcar %s %s ...): %s", i, row->argv[0],
+		          row->argv[1] ? row->argv[1] : "", why);
 		tu_free(&r);
 	}
-	cr_log_info("%d rows ran clean, %d failed saying why", ok, refused);
+}
+
+/* What the program prints for a sample of the extreme grid, one vehicle in
+ * 50, in both formats: finite numbers when it succeeds, else exit 1 with
+ * one of its two refusals (an overflowing state matrix, or a result out of
+ * double precision). */
+Test(numeric_edges, grid_sample_prints_only_finite_numbers, .timeout = 60)
+{
+	static const char *const m1s[] = { "1e-300", "1e-200", "1e-100", "1e-20", "5", "45.4",
+		                           "1e20", "1e100", "1e200", "1e300" };
+	static const char *const m2s[] = { "1e-200", "1e-20", "2000", "1e20", "1e200" };
+	static const char *const ks[] = { "1e-200", "1e-20", "22000", "1e20", "1e200" };
+	static const char *const cs[] = { "0", "1e-300", "1e-20", "1520", "1e20", "1e200" };
+	static const char *const kts[] = { "1e-200", "1e9", "1e200", "1.7976931348623157e308" };
+	int ok = 0, refused = 0;
+	for (int n = 0; n < 10 * 5 * 5 * 6 * 4; n += 50) {
+		int i = n;
+		const char *kt = kts[i % 4], *c = cs[(i /= 4) % 6], *k = ks[(i /= 6) % 5];
+		const char *m2 = m2s[(i /= 5) % 5], *m1 = m1s[i / 5];
+		for (int csv = 0; csv < 2; csv++) {
+			run_result r = RUN("modes", "--format", csv ? "csv" : "table", "--m1", m1, "--m2",
+			                   m2, "--k", k, "--c", c, "--kt", kt);
+			const char *why = r.status == 0 ? outcome_problem(&r, NULL)
+			                  : strcmp(r.err, OVERFLOW) == 0 ? outcome_problem(&r, OVERFLOW)
+			                                                 : outcome_problem(&r, MODES_NOT_FINITE);
+			cr_expect(why == NULL, "m1 %s m2 %s K %s C %s Kt %s (%s): %s", m1, m2, k, c, kt,
+			          csv ? "csv" : "table", why);
+			r.status == 0 ? ok++ : refused++;
+			tu_free(&r);
+		}
+	}
+	cr_log_info("%d runs printed, %d refused", ok, refused);
+	cr_expect_gt(ok, 0);
+	cr_expect_gt(refused, 0);
 }

@@ -210,7 +210,7 @@ Test(expm, agrees_with_the_eigendecomposition)
 				vt[j + i * 4] = vij;                 /* column-major V^T */
 				rhs[j + i * 4] = vij * cexp(l * t);  /* column-major (V e^{Lt})^T */
 			}
-		cr_assert_eq(core_lapack_zgesv(4, 4, vt, ipiv, rhs), QCAR_OK);
+		cr_assert_eq(tu_zgesv(4, 4, vt, ipiv, rhs), 0);
 		double ref[16], a[16], e[16];
 		for (int i = 0; i < 4; i++)
 			for (int j = 0; j < 4; j++)

@@ -56,7 +56,7 @@ static void solve_a(const qcar_model *m, double *b, int nrhs)
 	for (int i = 0; i < 4; i++)
 		for (int j = 0; j < 4; j++)
 			a[i + 4 * j] = m->a[i][j];
-	cr_assert_eq(core_lapack_dgesv(4, nrhs, a, ipiv, b), QCAR_OK);
+	cr_assert_eq(tu_dgesv(4, nrhs, a, ipiv, b), 0);
 }
 
 Test(sim, zoh_and_foh_match_their_closed_forms)
@@ -230,7 +230,7 @@ Test(sim, sine_hold_matches_its_closed_form)
 			}
 			rhs[i] = cexp(CMPLX(0, w * dt)) * model.b[i] - pb;
 		}
-		cr_assert_eq(core_lapack_zgesv(4, 1, m, ipiv, rhs), QCAR_OK);
+		cr_assert_eq(tu_zgesv(4, 1, m, ipiv, rhs), 0);
 		const double sw = sin(w * dt), cw = cos(w * dt);
 		double scale = 0, dg0 = 0, dg1 = 0;
 		for (int i = 0; i < 4; i++) {

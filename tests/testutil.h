@@ -1,7 +1,8 @@
 /* testutil.h - helpers shared by the test programs: running the built qcar
  * binary (with a chosen environment, stdout target, user or preloaded
- * failure shim), checking what bad input must produce, and comparing
- * numbers with stated tolerances. */
+ * failure shim), checking what bad input must produce, solving small
+ * linear systems for reference values, and comparing numbers with stated
+ * tolerances. */
 #ifndef QCAR_TESTUTIL_H
 #define QCAR_TESTUTIL_H
 
@@ -204,6 +205,84 @@ static inline const char *tu_usage_problem(const run_result *r, const char *wher
 	else
 		return NULL;
 	return why;
+}
+
+/* Reference solvers for oracles that owe nothing to libqcar or LAPACK:
+ * Gaussian elimination with partial pivoting.  a is n x n column-major
+ * (overwritten by its LU factors), b holds nrhs columns of n and is
+ * overwritten by the solution of a x = b; ipiv gets the pivot rows,
+ * 1-based like LAPACK's.  0 on success, -1 on a zero pivot. */
+static inline int tu_dgesv(int n, int nrhs, double *a, int *ipiv, double *b)
+{
+	for (int k = 0; k < n; k++) {
+		int p = k;
+		for (int i = k + 1; i < n; i++)
+			if (fabs(a[i + n * k]) > fabs(a[p + n * k]))
+				p = i;
+		if (a[p + n * k] == 0.0)
+			return -1;
+		ipiv[k] = p + 1;
+		for (int j = 0; p != k && j < n; j++) {
+			double t = a[k + n * j];
+			a[k + n * j] = a[p + n * j], a[p + n * j] = t;
+		}
+		for (int r = 0; p != k && r < nrhs; r++) {
+			double t = b[k + n * r];
+			b[k + n * r] = b[p + n * r], b[p + n * r] = t;
+		}
+		for (int i = k + 1; i < n; i++) {
+			double l = a[i + n * k] /= a[k + n * k];
+			for (int j = k + 1; j < n; j++)
+				a[i + n * j] -= l * a[k + n * j];
+			for (int r = 0; r < nrhs; r++)
+				b[i + n * r] -= l * b[k + n * r];
+		}
+	}
+	for (int r = 0; r < nrhs; r++)
+		for (int i = n - 1; i >= 0; i--) {
+			double s = b[i + n * r];
+			for (int j = i + 1; j < n; j++)
+				s -= a[i + n * j] * b[j + n * r];
+			b[i + n * r] = s / a[i + n * i];
+		}
+	return 0;
+}
+
+/* The same for complex a and b. */
+static inline int tu_zgesv(int n, int nrhs, double complex *a, int *ipiv, double complex *b)
+{
+	for (int k = 0; k < n; k++) {
+		int p = k;
+		for (int i = k + 1; i < n; i++)
+			if (cabs(a[i + n * k]) > cabs(a[p + n * k]))
+				p = i;
+		if (a[p + n * k] == 0.0)
+			return -1;
+		ipiv[k] = p + 1;
+		for (int j = 0; p != k && j < n; j++) {
+			double complex t = a[k + n * j];
+			a[k + n * j] = a[p + n * j], a[p + n * j] = t;
+		}
+		for (int r = 0; p != k && r < nrhs; r++) {
+			double complex t = b[k + n * r];
+			b[k + n * r] = b[p + n * r], b[p + n * r] = t;
+		}
+		for (int i = k + 1; i < n; i++) {
+			double complex l = a[i + n * k] /= a[k + n * k];
+			for (int j = k + 1; j < n; j++)
+				a[i + n * j] -= l * a[k + n * j];
+			for (int r = 0; r < nrhs; r++)
+				b[i + n * r] -= l * b[k + n * r];
+		}
+	}
+	for (int r = 0; r < nrhs; r++)
+		for (int i = n - 1; i >= 0; i--) {
+			double complex s = b[i + n * r];
+			for (int j = i + 1; j < n; j++)
+				s -= a[i + n * j] * b[j + n * r];
+			b[i + n * r] = s / a[i + n * i];
+		}
+	return 0;
 }
 
 /* |a - b| <= tol * max(|a|, |b|), or both zero. */

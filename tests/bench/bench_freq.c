@@ -1,7 +1,8 @@
 /* bench_freq.c - cost of the frequency-response paths, in nanoseconds per
  * frequency point per output: closed form, state space through the
  * Hessenberg plan (one and five outputs per call), and the baseline the
- * plan replaces, a LAPACK zgesv of (jwI - A) x = B at every frequency.
+ * plan replaces, LAPACK's zgesv of (jwI - A) x = B at every frequency
+ * (called directly, not through the library's gateway).
  * Figures only; medians of several runs measured in the same process. */
 #include "bench.h"
 #include <complex.h>
@@ -12,6 +13,7 @@
 #include <time.h>
 
 #include "core/core_private.h"
+#include <lapacke.h>
 
 enum { NF = 1000, RUNS = 9 };
 
@@ -64,7 +66,8 @@ static void zgesv_one(int rep)
 				m[r + 4 * c] = (r == c ? CMPLX(0.0, w) : 0.0) - model.a[r][c];
 			x[r] = model.b[r];
 		}
-		core_lapack_zgesv(4, 1, m, ipiv, x);
+		LAPACKE_zgesv_work(LAPACK_COL_MAJOR, 4, 1, (lapack_complex_double *)m, 4, ipiv,
+		                   (lapack_complex_double *)x, 4);
 		double complex y = model.d[s];
 		for (int j = 0; j < 4; j++)
 			y += model.c[s][j] * x[j];

@@ -1,6 +1,7 @@
 /* test_cli_bode.c - `qcar bode` as a user runs it: the CSV columns of
- * CONTRACT.md, values against a direct solve of equation (1), the table,
- * the plot, and every kind of bad input. */
+ * CONTRACT.md, values against a direct solve of equation (1), the table
+ * and the plot.  Bad input is the table tests/cases/errors-bode.txt
+ * (test_cli_errors.c). */
 #include <criterion/criterion.h>
 #include <complex.h>
 #include <sys/stat.h>
@@ -256,57 +257,3 @@ Test(cli_bode, plot_without_gnuplot_still_writes_the_data)
 	tu_free(&r);
 }
 
-/* exit 2, one line naming the option and the value, nothing on stdout,
- * no output file. */
-static void bad(const char *opt, const char *value, const char *where)
-{
-	char out[] = "/tmp/qcar-bode-bad-XXXXXX";
-	cr_assert(mkdtemp(out));
-	char path[128];
-	snprintf(path, sizeof path, "%s/out.csv", out);
-	const char *argv[] = { "qcar", "bode", "-o", path, opt, value, NULL };
-	run_result r = tu_run(argv);
-	const char *why = tu_usage_problem(&r, where, value);
-	cr_assert_null(why, "%s %s: %s", opt, value, why);
-	cr_assert(!exists(path));
-	rmdir(out);
-	tu_free(&r);
-}
-
-Test(cli_bode, invalid_grids_are_input_errors)
-{
-	bad("--fmin", "0", "--fmin");
-	bad("--fmin", "-1", "--fmin");
-	bad("--fmin", "200", "--fmin");
-	bad("--fmax", "0.05", "--fmax");
-	bad("--fmin", "1e-9", "--fmin");
-	bad("--fmax", "1e12", "--fmax");
-	bad("--fmin", "abc", "--fmin");
-	bad("--points", "1", "--points");
-	bad("--points", "0", "--points");
-	bad("--points", "10000001", "--points");
-	bad("--points", "99999999999999999999999", "--points");
-	bad("--points", "2.5", "--points");
-}
-
-Test(cli_bode, invalid_outputs_and_frequencies)
-{
-	bad("--outputs", "body,foo", "--outputs");
-	bad("--outputs", "body,body", "--outputs");
-	bad("--outputs", "body,", "--outputs");
-	bad("--freq", "1,,2", "--freq");
-	bad("--freq", "0", "--freq");
-	bad("--freq", "1,x", "--freq");
-	bad("--freq", "1e10", "--freq");
-	bad("--plot", "out.txt", "--plot");
-	bad("--c", "-5", "--c");
-}
-
-Test(cli_bode, fmax_below_fmin_names_fmax)
-{
-	const char *argv[] = { "qcar", "bode", "--fmin", "5", "--fmax", "2", NULL };
-	run_result r = tu_run(argv);
-	cr_assert_eq(r.status, 2);
-	cr_assert(strstr(r.err, "--fmax") && strstr(r.err, "'2'"), "%s", r.err);
-	tu_free(&r);
-}

@@ -1,6 +1,7 @@
 /* test_cli_fft.c - `qcar fft` as a user runs it: the CSV contract, values
- * against hand-derived references, determinism, the table's verdicts, the
- * plot, and every kind of bad input. */
+ * against hand-derived references, determinism, the table's verdicts and
+ * the plot.  Bad input is the table tests/cases/errors-fft.txt
+ * (test_cli_errors.c). */
 #include <criterion/criterion.h>
 
 #include <complex.h>
@@ -181,59 +182,6 @@ Test(cli_fft, table_reports_limits_modes_and_truncation)
 	cr_assert_eq(r.status, 0, "%s", r.err);
 	cr_expect_not_null(strstr(r.out, "leakage (window)"));
 	tu_free(&r);
-}
-
-static int exists(const char *path)
-{
-	struct stat st;
-	return stat(path, &st) == 0;
-}
-
-/* Bad input: exit 2, one line "qcar: error: OPTION: ..." naming the value,
- * nothing on stdout, no output file. */
-static void refused(const char *opt, const char *value, const char *where)
-{
-	char out[] = "/tmp/qcar-fft-bad-XXXXXX";
-	int fd = mkstemp(out);
-	close(fd);
-	unlink(out);
-	const char *argv[] = { "qcar", "fft", opt, value, "-o", out, NULL };
-	run_result r = tu_run(argv);
-	char prefix[64];
-	snprintf(prefix, sizeof prefix, "%s: ", where);
-	const char *why = tu_usage_problem(&r, prefix, value);
-	cr_expect_null(why, "%s %s: %s", opt, value, why);
-	cr_expect(!exists(out), "%s %s: output file created", opt, value);
-	tu_free(&r);
-}
-
-Test(cli_fft, bad_input_is_refused)
-{
-	refused("--pad", "0", "--pad");
-	refused("--pad", "-3", "--pad");
-	refused("--pad", "two", "--pad");
-	refused("--pad", "1.5", "--pad");
-	refused("--pad", "100000", "--pad");
-	refused("--pad", "1000", "--pad");          /* 5001 x 1000 points > 2^22 */
-	refused("--window", "hamming", "--window");
-	refused("--window", "", "--window");
-	refused("--mask", "1.5", "--mask");
-	refused("--mask", "1", "--mask");
-	refused("--mask", "-0.1", "--mask");
-	refused("--mask", "nan", "--mask");
-	refused("--band", "0", "--band");
-	refused("--band", "-5", "--band");
-	refused("--dt", "0", "--dt");
-	refused("--dt", "1e-7", "--dt");            /* 5e7 samples */
-	refused("--dt", "10", "--dt");              /* dt > duration */
-	refused("--duration", "-1", "--duration");
-	refused("--width", "0", "--width");
-	refused("--width", "4.5", "--width");       /* ends after the record */
-	refused("--start", "7", "--start");
-	refused("--start", "-1", "--start");
-	refused("--amplitude", "inf", "--amplitude");
-	refused("--m1", "0", "--m1");
-	refused("--plot", "out.gif", "--plot");
 }
 
 Test(cli_fft, output_file_and_plot)

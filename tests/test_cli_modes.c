@@ -1,5 +1,6 @@
 /* test_cli_modes.c - `qcar modes` and the program's common behaviour, run
- * as a user would run it. */
+ * as a user would run it.  Bad input, of every command, is the tables
+ * tests/cases/errors-*.txt (test_cli_errors.c). */
 #include <criterion/criterion.h>
 #include <sys/stat.h>
 
@@ -7,17 +8,6 @@
 #include "qcar.h"
 
 #define RUN(...) tu_run((const char *const[]){ "qcar", __VA_ARGS__, NULL })
-
-/* Exit 2, exactly one line "qcar: error: WHERE: ..." holding what, nothing
- * on stdout. */
-static void usage_error(run_result r, const char *where, const char *what)
-{
-	char prefix[128];
-	snprintf(prefix, sizeof prefix, "%s: ", where);
-	const char *why = tu_usage_problem(&r, prefix, what);
-	cr_assert_null(why, "%s", why);
-	tu_free(&r);
-}
 
 Test(cli_modes, csv_follows_the_contract)
 {
@@ -99,48 +89,6 @@ Test(cli_modes, output_file_is_written_whole)
 	unlink(path);
 }
 
-Test(cli_modes, bad_input_is_refused_and_touches_nothing)
-{
-	char path[] = "/tmp/qcar-modes-XXXXXX";
-	int fd = mkstemp(path);
-	cr_assert_eq(write(fd, "keep\n", 5), 5);
-	close(fd);
-	usage_error(RUN("modes", "--m1", "0", "-o", path), "--m1", "must be > 0, got '0'");
-	usage_error(RUN("modes", "-o", path, "--m2", "-3"), "--m2", "'-3'");
-	usage_error(RUN("modes", "-o", path, "--k", "10kg"), "--k", "'10kg'");
-	usage_error(RUN("modes", "-o", path, "--c", "-1"), "--c", "must be >= 0");
-	usage_error(RUN("modes", "-o", path, "--kt", "1e400"), "--kt", "out of range");
-	usage_error(RUN("modes", "-o", path, "--kt", "nan"), "--kt", "'nan'");
-	usage_error(RUN("modes", "-o", path, "--kt"), "--kt", "missing value");
-	usage_error(RUN("modes", "-o", path, "--frequency", "3"), "--frequency", "unknown option");
-	usage_error(RUN("modes", "-o", path, "--format", "json"), "--format", "'json'");
-	usage_error(RUN("modes", "-o", path, "--vehicle", "/nonexistent.ini"), "/nonexistent.ini",
-	            "cannot open");
-	usage_error(RUN("modes", "-o", path, "stray"), "modes", "'stray'");
-	usage_error(RUN("mode"), "mode", "unknown command");
-	usage_error(RUN("modes", "-o", path, "--help=yes"), "--help", "takes no value");
-	size_t len;
-	char *content = tu_slurp(path, &len);
-	cr_assert_str_eq(content, "keep\n", "output file modified by a refused run");
-	free(content);
-	unlink(path);
-	run_result r = tu_run((const char *const[]){ "qcar", NULL });
-	cr_assert_eq(r.status, 2);
-	tu_free(&r);
-}
-
-Test(cli_modes, vehicle_file_errors_name_file_and_line)
-{
-	char path[] = "/tmp/qcar-bad-XXXXXX";
-	int fd = mkstemp(path);
-	cr_assert_eq(write(fd, "[vehicle]\nm1 = 45\nspring = 3\n", 29), 29);
-	close(fd);
-	char where[64];
-	snprintf(where, sizeof where, "%s:3", path);
-	usage_error(RUN("modes", "--vehicle", path), where, "unknown key 'spring'");
-	unlink(path);
-}
-
 Test(cli_modes, help_and_version)
 {
 	run_result r = RUN("--help");
@@ -154,15 +102,6 @@ Test(cli_modes, help_and_version)
 	r = RUN("--version");
 	cr_assert_eq(r.status, 0);
 	cr_assert(strncmp(r.out, "qcar ", 5) == 0);
-	tu_free(&r);
-}
-
-Test(cli_modes, write_failure_is_a_runtime_error)
-{
-	run_result r = RUN("modes", "-o", "/dev/full");
-	cr_assert_eq(r.status, 1, "%s", r.err);
-	cr_assert_eq(tu_lines(r.err), 1);
-	cr_assert_not_null(strstr(r.err, "qcar: error: /dev/full: write failed"));
 	tu_free(&r);
 }
 
@@ -185,7 +124,6 @@ Test(cli_modes, pole_map_plot)
 		unlink(path);
 		tu_free(&r);
 	}
-	usage_error(RUN("modes", "--plot", "/tmp/poles.gif"), "--plot", "'/tmp/poles.gif'");
 }
 
 Test(cli_modes, missing_gnuplot_keeps_the_data_and_says_how_to_install)

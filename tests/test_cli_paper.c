@@ -205,33 +205,3 @@ Test(cli_paper, outdir_holds_every_file, .timeout = 60)
 	cr_assert_eq(system(cmd), 0);
 }
 
-Test(cli_paper, errors)
-{
-	run_result r = RUN("paper", "--outdir", "/dev/null/out");
-	cr_assert_eq(r.status, 1);
-	cr_assert_eq(tu_lines(r.err), 1);
-	cr_assert_not_null(strstr(r.err, "qcar: error: /dev/null/out: cannot create directory"),
-	                   "%s", r.err);
-	tu_free(&r);
-	char dir[64];
-	snprintf(dir, sizeof dir, "/tmp/qcar-paper-bad-%d", (int)getpid());
-	const char *const bad[][6] = {
-		{ "qcar", "paper", "--outdir", dir, "--m1", "-1" },
-		{ "qcar", "paper", "--outdir", dir, "--plot", "x.png" },
-		{ "qcar", "paper", "--outdir", dir, "--duration", "3" },
-	};
-	for (int i = 0; i < 3; i++) {
-		const char *argv[7];
-		memcpy(argv, bad[i], sizeof bad[i]);
-		argv[6] = NULL;
-		r = tu_run(argv);
-		cr_assert_eq(r.status, 2, "case %d: %s", i, r.err);
-		cr_assert_eq(r.out_len, 0);
-		cr_assert_eq(tu_lines(r.err), 1);
-		cr_assert_eq(access(dir, F_OK), -1, "case %d created the directory", i);
-		tu_free(&r);
-	}
-	r = RUN("paper", "--outdir");
-	cr_assert_eq(r.status, 2);
-	tu_free(&r);
-}

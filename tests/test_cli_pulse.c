@@ -1,6 +1,6 @@
 /* test_cli_pulse.c - `qcar pulse` run as a program: CSV shape and values by
- * properties, the table, the input file round trip, the plot, and every
- * bad-input path (exit 2, one stderr line naming the option, no output). */
+ * properties, the table, the input file round trip and the plot.  Bad
+ * input is the table tests/cases/errors-pulse.txt (test_cli_errors.c). */
 #include <criterion/criterion.h>
 
 #include <sys/stat.h>
@@ -8,12 +8,6 @@
 #include "testutil.h"
 
 #define RUN(...) tu_run((const char *const[]){ "qcar", "pulse", __VA_ARGS__, NULL })
-
-static int exists(const char *path)
-{
-	struct stat sb;
-	return stat(path, &sb) == 0;
-}
 
 /* The numbers of one CSV line, up to max; returns how many. */
 static int parse_row(const char *line, double *v, int max)
@@ -191,85 +185,3 @@ Test(cli_pulse, output_file_and_plot)
 	rmdir(dir);
 }
 
-/* Exit 2, one stderr line starting "qcar: error: WHERE:", nothing on
- * stdout, and the -o file not created. */
-static void expect_usage(const char *where, const char *const *args)
-{
-	char out[] = "/tmp/qcar-test-bad-XXXXXX";
-	cr_assert(mkdtemp(out));
-	char file[64];
-	snprintf(file, sizeof file, "%s/o.csv", out);
-	const char *argv[32] = { "qcar", "pulse", "-o", file };
-	int n = 4;
-	for (; *args; args++)
-		argv[n++] = *args;
-	argv[n] = NULL;
-	run_result r = tu_run(argv);
-	const char *why = tu_usage_problem(&r, where, NULL);
-	cr_expect_null(why, "%s: %s", where, why);
-	cr_expect(!exists(file), "%s: output file created", where);
-	tu_free(&r);
-	rmdir(out);
-}
-
-#define BAD(where, ...) expect_usage(where, (const char *const[]){ __VA_ARGS__, NULL })
-
-Test(cli_pulse, bad_input_names_the_option)
-{
-	BAD("--dt", "--dt", "0");
-	BAD("--dt", "--dt", "-0.001");
-	BAD("--dt", "--dt", "nan");
-	BAD("--dt", "--dt", "6");                    /* dt > duration */
-	BAD("--duration", "--duration", "inf");
-	BAD("--duration", "--duration", "1e7");      /* 10^10 steps > 10^9 */
-	BAD("--duration", "--duration", "1e400");
-	BAD("--width", "--width", "0");
-	BAD("--width", "--width", "4.5");            /* ends after 5 s */
-	BAD("--start", "--start", "-1");
-	BAD("--start", "--start", "5");              /* outside the window */
-	BAD("--amplitude", "--amplitude", "abc");
-	BAD("--amplitude", "--amplitude", "0x10");
-	BAD("--input", "--input", "ramp");
-	BAD("--input", "--input", "samples");
-	BAD("--frequency", "--frequency", "2");      /* not a sine */
-	BAD("--frequency", "--input", "sine", "--frequency", "500");   /* = Nyquist */
-	BAD("--width", "--input", "step", "--width", "1");
-	BAD("--width", "--input", "bump", "--width", "0.0015");   /* < 2 dt */
-	BAD("--extra", "--extra", "travel,wheel");
-	BAD("--extra", "--extra", "speed");
-	BAD("--plot", "--plot", "fig.jpg");
-	BAD("--no-check", "--no-check=1");
-	BAD("--m2", "--m2", "0");
-}
-
-static void write_file(const char *path, const char *text)
-{
-	FILE *f = fopen(path, "w");
-	cr_assert(f);
-	fputs(text, f);
-	fclose(f);
-}
-
-Test(cli_pulse, bad_input_file_names_file_and_line)
-{
-	char path[] = "/tmp/qcar-test-prof-XXXXXX";
-	close(mkstemp(path));
-	write_file(path, "t,q\n0,0\n0.1,0\n0.25,1\n0.3,0\n");
-	char where[96];
-	snprintf(where, sizeof where, "%s:4: times are not uniformly spaced", path);
-	BAD(where, "--input-file", path);
-	write_file(path, "t,q\n0,0\n0.1,zero\n");
-	snprintf(where, sizeof where, "%s:3: expected two numbers", path);
-	BAD(where, "--input-file", path);
-	write_file(path, "0.5,0\n0.6,0\n0.7,0\n");
-	snprintf(where, sizeof where, "%s:", path);
-	BAD(where, "--input-file", path);
-	write_file(path, "t,q\n0,0\n");
-	BAD(where, "--input-file", path);
-	write_file(path, "t,q\n0,0\n0.1,1\n0.2,2\n");
-	BAD("--dt", "--input-file", path, "--dt", "0.1");
-	BAD("--amplitude", "--input-file", path, "--amplitude", "1");
-	unlink(path);
-	snprintf(where, sizeof where, "%s: cannot open", path);
-	BAD(where, "--input-file", path);
-}

@@ -11,7 +11,7 @@
 #include <criterion/criterion.h>
 
 #include "reliability.h"
-#include "core/core_private.h"
+#include "io/io_private.h"
 
 static void traps_on(void)
 {

@@ -9,7 +9,7 @@
 #include <criterion/logging.h>
 
 #include "reliability.h"
-#include "core/core_private.h"
+#include "io/io_private.h"
 
 typedef void (*replay_fn)(const char *path, const char *data, size_t len);
 

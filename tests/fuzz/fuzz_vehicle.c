@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/core_private.h"
+#include "io/io_private.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

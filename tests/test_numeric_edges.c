@@ -94,24 +94,36 @@ static const char *inconsistent(const qcar_modes *m, const qcar_undamped *u)
 	return NULL;
 }
 
-/* 10 x 5 x 5 x 6 x 4 = 6000 vehicles from 1e-300 to 1e300. */
+/* 10 x 5 x 5 x 6 x 4 = 6000 vehicles from 1e-300 to 1e300, as written on
+ * a command line; vehicle n of the grid is grid_vehicle(n). */
+static const char *const grid_m1[] = { "1e-300", "1e-200", "1e-100", "1e-20", "5", "45.4",
+	                               "1e20", "1e100", "1e200", "1e300" };
+static const char *const grid_m2[] = { "1e-200", "1e-20", "2000", "1e20", "1e200" };
+static const char *const grid_k[] = { "1e-200", "1e-20", "22000", "1e20", "1e200" };
+static const char *const grid_c[] = { "0", "1e-300", "1e-20", "1520", "1e20", "1e200" };
+static const char *const grid_kt[] = { "1e-200", "1e9", "1e200", "1.7976931348623157e308" };
+enum { GRID_SIZE = 10 * 5 * 5 * 6 * 4 };
+
+/* The five values of vehicle n: m1, m2, K, C, Kt. */
+static void grid_vehicle(int n, const char *p[5])
+{
+	p[4] = grid_kt[n % 4];
+	p[3] = grid_c[(n /= 4) % 6];
+	p[2] = grid_k[(n /= 6) % 5];
+	p[1] = grid_m2[(n /= 5) % 5];
+	p[0] = grid_m1[n / 5];
+}
+
 Test(numeric_edges, extreme_grid_keeps_every_definition)
 {
-	static const double m1s[] = { 1e-300, 1e-200, 1e-100, 1e-20, 5, 45.4, 1e20, 1e100, 1e200,
-		                      1e300 };
-	static const double m2s[] = { 1e-200, 1e-20, 2000, 1e20, 1e200 };
-	static const double ks[] = { 1e-200, 1e-20, 22000, 1e20, 1e200 };
-	static const double cs[] = { 0, 1e-300, 1e-20, 1520, 1e20, 1e200 };
-	static const double kts[] = { 1e-200, 1e9, 1e200, 1.7976931348623157e308 };
 	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
 	cr_assert_not_null(ws);
 	int ok = 0, refused = 0;
-	for (size_t a = 0; a < 10; a++)
-		for (size_t b = 0; b < 5; b++)
-			for (size_t c = 0; c < 5; c++)
-				for (size_t d = 0; d < 6; d++)
-					for (size_t e = 0; e < 4; e++) {
-		qcar_vehicle v = { m1s[a], m2s[b], ks[c], cs[d], kts[e] };
+	for (int n = 0; n < GRID_SIZE; n++) {
+		const char *p[5];
+		grid_vehicle(n, p);
+		qcar_vehicle v = { strtod(p[0], NULL), strtod(p[1], NULL), strtod(p[2], NULL),
+			           strtod(p[3], NULL), strtod(p[4], NULL) };
 		qcar_model m;
 		qcar_modes modes;
 		qcar_undamped u;
@@ -330,30 +342,24 @@ Test(numeric_edges, every_edge_row_gives_what_it_states, .timeout = 60)
 }
 
 /* What the program prints for a sample of the extreme grid, one vehicle in
- * 50, in both formats: finite numbers when it succeeds, else exit 1 with
- * one of its two refusals (an overflowing state matrix, or a result out of
- * double precision). */
+ * 49 (a step coprime to every axis length, so every value of each axis
+ * appears), in both formats: finite numbers when it succeeds, else exit 1
+ * with one of its two refusals (an overflowing state matrix, or a result
+ * out of double precision). */
 Test(numeric_edges, grid_sample_prints_only_finite_numbers, .timeout = 60)
 {
-	static const char *const m1s[] = { "1e-300", "1e-200", "1e-100", "1e-20", "5", "45.4",
-		                           "1e20", "1e100", "1e200", "1e300" };
-	static const char *const m2s[] = { "1e-200", "1e-20", "2000", "1e20", "1e200" };
-	static const char *const ks[] = { "1e-200", "1e-20", "22000", "1e20", "1e200" };
-	static const char *const cs[] = { "0", "1e-300", "1e-20", "1520", "1e20", "1e200" };
-	static const char *const kts[] = { "1e-200", "1e9", "1e200", "1.7976931348623157e308" };
 	int ok = 0, refused = 0;
-	for (int n = 0; n < 10 * 5 * 5 * 6 * 4; n += 50) {
-		int i = n;
-		const char *kt = kts[i % 4], *c = cs[(i /= 4) % 6], *k = ks[(i /= 6) % 5];
-		const char *m2 = m2s[(i /= 5) % 5], *m1 = m1s[i / 5];
+	for (int n = 0; n < GRID_SIZE; n += 49) {
+		const char *p[5];
+		grid_vehicle(n, p);
 		for (int csv = 0; csv < 2; csv++) {
-			run_result r = RUN("modes", "--format", csv ? "csv" : "table", "--m1", m1, "--m2",
-			                   m2, "--k", k, "--c", c, "--kt", kt);
+			run_result r = RUN("modes", "--format", csv ? "csv" : "table", "--m1", p[0],
+			                   "--m2", p[1], "--k", p[2], "--c", p[3], "--kt", p[4]);
 			const char *why = r.status == 0 ? outcome_problem(&r, NULL)
 			                  : strcmp(r.err, OVERFLOW) == 0 ? outcome_problem(&r, OVERFLOW)
 			                                                 : outcome_problem(&r, MODES_NOT_FINITE);
-			cr_expect(why == NULL, "m1 %s m2 %s K %s C %s Kt %s (%s): %s", m1, m2, k, c, kt,
-			          csv ? "csv" : "table", why);
+			cr_expect(why == NULL, "m1 %s m2 %s K %s C %s Kt %s (%s): %s", p[0], p[1], p[2],
+			          p[3], p[4], csv ? "csv" : "table", why);
 			r.status == 0 ? ok++ : refused++;
 			tu_free(&r);
 		}

@@ -9,6 +9,15 @@
 
 #define RUN(...) tu_run((const char *const[]){ "qcar", __VA_ARGS__, NULL })
 
+static void usage_error(run_result r, const char *where, const char *what)
+{
+	char prefix[128];
+	snprintf(prefix, sizeof prefix, "%s: ", where);
+	const char *why = tu_usage_problem(&r, prefix, what);
+	cr_assert_null(why, "%s", why);
+	tu_free(&r);
+}
+
 Test(cli_modes, csv_follows_the_contract)
 {
 	run_result r = RUN("modes", "--format", "csv");

@@ -92,7 +92,9 @@ Test(cli_paper, body_peak_verdict_follows_an_independent_peak)
 	cr_assert_eq(qcar_sim_plan_init(&plan, &model, &in, 0.001, 5.0, NULL), QCAR_OK);
 	size_t n = qcar_sim_plan_samples(&plan);
 	double *y = malloc(n * QCAR_SIG_COUNT * sizeof *y);
-	cr_assert_eq(qcar_sim_modal_run(&plan, y, NULL), QCAR_OK);
+	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
+	cr_assert_eq(qcar_sim_modal_run(&plan, y, NULL, ws), QCAR_OK);
+	qcar_modes_workspace_free(ws);
 	double peak = 0.0;
 	for (size_t k = 0; k < n; k++)
 		peak = fmax(peak, y[k * QCAR_SIG_COUNT + QCAR_SIG_BODY]);

@@ -27,38 +27,41 @@ Test(dopri, exponential_decay_within_tolerance)
 {
 	const double tols[] = { 1e-6, 1e-9, 1e-12 };
 	for (int i = 0; i < 3; i++) {
-		qcar_dopri d;
-		cr_assert_eq(qcar_dopri_init(&d, 1, decay, NULL, tols[i], 0.0), QCAR_OK);
+		qcar_dopri *d;
+		cr_assert_eq(qcar_dopri_alloc(1, decay, NULL, tols[i], 0.0, &d), QCAR_OK);
 		double t = 0.0, x = 1.0;
-		cr_assert_eq(qcar_dopri_advance(&d, &t, 5.0, &x), QCAR_OK);
+		cr_assert_eq(qcar_dopri_advance(d, &t, 5.0, &x), QCAR_OK);
 		cr_expect_eq(t, 5.0);
 		/* A global error of a few tens of the per-step tolerance over 5 time
 		 * constants is what error-per-step control gives; bound: 100 rtol. */
 		cr_expect(fabs(x - exp(-5.0)) <= 100 * tols[i] * exp(-5.0), "rtol %g: rel %g",
 		          tols[i], fabs(x - exp(-5.0)) / exp(-5.0));
-		cr_expect_gt(d.steps, 0);
-		qcar_dopri_free(&d);
+		qcar_dopri_stats st = qcar_dopri_get_stats(d);
+		cr_expect_gt(st.steps, 0);
+		/* First same as last: 6 evaluations a tried step, 2 to start. */
+		cr_expect_eq(st.evaluations, 6 * (st.steps + st.rejected) + 2);
+		qcar_dopri_free(d);
 	}
 }
 
 Test(dopri, harmonic_oscillator_over_ten_periods)
 {
 	double w = 2.0 * CORE_PI * 3.0;   /* 3 Hz */
-	qcar_dopri d;
+	qcar_dopri *d;
 	const double rtol = 1e-10, atol = 1e-12;
-	cr_assert_eq(qcar_dopri_init(&d, 2, oscillator, &w, rtol, atol), QCAR_OK);
+	cr_assert_eq(qcar_dopri_alloc(2, oscillator, &w, rtol, atol, &d), QCAR_OK);
 	double t = 0.0, x[2] = { 1.0, 0.0 }, worst = 0.0;
 	/* Stop at 100 output points; each stop must land exactly. */
 	for (int k = 1; k <= 100; k++) {
 		double te = k * (10.0 / 3.0) / 100.0;
-		cr_assert_eq(qcar_dopri_advance(&d, &t, te, x), QCAR_OK);
+		cr_assert_eq(qcar_dopri_advance(d, &t, te, x), QCAR_OK);
 		cr_assert_eq(t, te);
 		worst = fmax(worst, fabs(x[0] - cos(w * te)));
 		worst = fmax(worst, fabs(x[1] + w * sin(w * te)) / w);
 	}
 	/* Ten periods of phase error, each step within rtol: bound 1000 rtol. */
 	cr_expect(worst <= 1000 * rtol, "worst %g", worst);
-	qcar_dopri_free(&d);
+	qcar_dopri_free(d);
 }
 
 Test(dopri, fifth_order_convergence)
@@ -70,12 +73,12 @@ Test(dopri, fifth_order_convergence)
 	const double tol[2] = { 1e-5, 1e-8 };
 	double w = 1.0;
 	for (int i = 0; i < 2; i++) {
-		qcar_dopri d;
-		cr_assert_eq(qcar_dopri_init(&d, 2, oscillator, &w, tol[i], tol[i]), QCAR_OK);
+		qcar_dopri *d;
+		cr_assert_eq(qcar_dopri_alloc(2, oscillator, &w, tol[i], tol[i], &d), QCAR_OK);
 		double t = 0.0, x[2] = { 1.0, 0.0 };
-		cr_assert_eq(qcar_dopri_advance(&d, &t, 20.0, x), QCAR_OK);
+		cr_assert_eq(qcar_dopri_advance(d, &t, 20.0, x), QCAR_OK);
 		err[i] = hypot(x[0] - cos(20.0), x[1] + sin(20.0));
-		qcar_dopri_free(&d);
+		qcar_dopri_free(d);
 	}
 	cr_expect(err[0] / err[1] > 100 && err[0] / err[1] < 1e4, "ratio %g", err[0] / err[1]);
 }
@@ -99,13 +102,13 @@ Test(dopri, never_evaluates_beyond_t_end)
 {
 	/* x' = 1 - x up to t = 1, integrated to exactly 1: x = 1 - e^-1. */
 	jump_ctx c = { 1.0, 0, 1.0 };
-	qcar_dopri d;
-	cr_assert_eq(qcar_dopri_init(&d, 1, step_input, &c, 1e-10, 1e-12), QCAR_OK);
+	qcar_dopri *d;
+	cr_assert_eq(qcar_dopri_alloc(1, step_input, &c, 1e-10, 1e-12, &d), QCAR_OK);
 	double t = 0.0, x = 0.0;
-	cr_assert_eq(qcar_dopri_advance(&d, &t, 1.0, &x), QCAR_OK);
+	cr_assert_eq(qcar_dopri_advance(d, &t, 1.0, &x), QCAR_OK);
 	cr_expect_eq(c.late, 0);
 	cr_expect(fabs(x - (1.0 - exp(-1.0))) <= 1e-8, "%g", x - (1.0 - exp(-1.0)));
-	qcar_dopri_free(&d);
+	qcar_dopri_free(d);
 }
 
 static qcar_status fails(void *ctx, double t, const double *x, double *dx)
@@ -131,37 +134,39 @@ static qcar_status blows_up(void *ctx, double t, const double *x, double *dx)
 
 Test(dopri, errors)
 {
-	qcar_dopri d;
-	cr_expect_eq(qcar_dopri_init(NULL, 1, decay, NULL, 1e-6, 0), QCAR_EINVAL);
-	cr_expect_eq(qcar_dopri_init(&d, 0, decay, NULL, 1e-6, 0), QCAR_EINVAL);
-	cr_expect_eq(qcar_dopri_init(&d, 1, NULL, NULL, 1e-6, 0), QCAR_EINVAL);
-	cr_expect_eq(qcar_dopri_init(&d, 1, decay, NULL, 0.0, 0), QCAR_EINVAL);
-	cr_expect_eq(qcar_dopri_init(&d, 1, decay, NULL, 1e-6, -1.0), QCAR_EINVAL);
-	cr_expect_eq(qcar_dopri_init(&d, 1, decay, NULL, NAN, 0), QCAR_EINVAL);
+	qcar_dopri *d;
+	cr_expect_eq(qcar_dopri_alloc(1, decay, NULL, 1e-6, 0, NULL), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_alloc(0, decay, NULL, 1e-6, 0, &d), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_alloc(1, NULL, NULL, 1e-6, 0, &d), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_alloc(1, decay, NULL, 0.0, 0, &d), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_alloc(1, decay, NULL, 1e-6, -1.0, &d), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_alloc(1, decay, NULL, NAN, 0, &d), QCAR_EINVAL);
+	cr_expect_null(d);   /* nothing to free after a failure */
+	qcar_dopri_stats none = qcar_dopri_get_stats(NULL);
+	cr_expect(none.steps == 0 && none.rejected == 0 && none.evaluations == 0);
 
-	cr_assert_eq(qcar_dopri_init(&d, 1, decay, NULL, 1e-6, 0), QCAR_OK);
+	cr_assert_eq(qcar_dopri_alloc(1, decay, NULL, 1e-6, 0, &d), QCAR_OK);
 	double t = 1.0, x = 1.0;
-	cr_expect_eq(qcar_dopri_advance(&d, &t, 0.5, &x), QCAR_EINVAL);
-	cr_expect_eq(qcar_dopri_advance(&d, &t, NAN, &x), QCAR_EINVAL);
-	cr_expect_eq(qcar_dopri_advance(&d, &t, 1.0, &x), QCAR_OK);   /* empty interval */
-	qcar_dopri_free(&d);
-	qcar_dopri_free(&d);   /* second free is a no-op */
+	cr_expect_eq(qcar_dopri_advance(d, &t, 0.5, &x), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_advance(d, &t, NAN, &x), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_advance(d, &t, 1.0, &x), QCAR_OK);   /* empty interval */
+	qcar_dopri_free(d);
 	qcar_dopri_free(NULL);
 
-	cr_assert_eq(qcar_dopri_init(&d, 1, fails, NULL, 1e-6, 0), QCAR_OK);
+	cr_assert_eq(qcar_dopri_alloc(1, fails, NULL, 1e-6, 0, &d), QCAR_OK);
 	t = 0.0;
-	cr_expect_eq(qcar_dopri_advance(&d, &t, 1.0, &x), QCAR_EIO);
-	qcar_dopri_free(&d);
+	cr_expect_eq(qcar_dopri_advance(d, &t, 1.0, &x), QCAR_EIO);
+	qcar_dopri_free(d);
 
-	cr_assert_eq(qcar_dopri_init(&d, 1, makes_nan, NULL, 1e-6, 0), QCAR_OK);
+	cr_assert_eq(qcar_dopri_alloc(1, makes_nan, NULL, 1e-6, 0, &d), QCAR_OK);
 	t = 0.0;
-	cr_expect_eq(qcar_dopri_advance(&d, &t, 1.0, &x), QCAR_ENONFINITE);
-	qcar_dopri_free(&d);
+	cr_expect_eq(qcar_dopri_advance(d, &t, 1.0, &x), QCAR_ENONFINITE);
+	qcar_dopri_free(d);
 
-	cr_assert_eq(qcar_dopri_init(&d, 1, blows_up, NULL, 1e-6, 1e-6), QCAR_OK);
+	cr_assert_eq(qcar_dopri_alloc(1, blows_up, NULL, 1e-6, 1e-6, &d), QCAR_OK);
 	t = 0.0;
 	x = 1.0;
-	qcar_status st = qcar_dopri_advance(&d, &t, 2.0, &x);
+	qcar_status st = qcar_dopri_advance(d, &t, 2.0, &x);
 	cr_expect(st == QCAR_ENOCONVERGE, "status %d", st);
-	qcar_dopri_free(&d);
+	qcar_dopri_free(d);
 }

@@ -19,12 +19,19 @@ enum { S = QCAR_SIG_COUNT };
 #define AT(k, s) ((k) * S + (size_t)(s))
 
 static qcar_model model;
+static qcar_modes_workspace *ws;   /* for the modal solution */
 static void setup(void)
 {
 	qcar_vehicle v = qcar_vehicle_table1();
 	qcar_model_init(&model, &v);
+	ws = qcar_modes_workspace_alloc();
+	cr_assert_not_null(ws);
 }
-TestSuite(sim, .init = setup);
+static void teardown(void)
+{
+	qcar_modes_workspace_free(ws);
+}
+TestSuite(sim, .init = setup, .fini = teardown);
 
 static qcar_input pulse(double a, double start, double width)
 {
@@ -127,7 +134,7 @@ static void expect_modal(const qcar_input *in, double dt, double dur)
 	qcar_sim_plan p;
 	cr_assert_eq(qcar_sim_plan_init(&p, &model, in, dt, dur, NULL), QCAR_OK);
 	qcar_sim_check c;
-	cr_assert_eq(qcar_sim_check_modal(&p, &c), QCAR_OK);
+	cr_assert_eq(qcar_sim_check_modal(&p, &c, ws), QCAR_OK);
 	/* The exact run is a stable recursion: rounding grows at most linearly
 	 * with the steps.  Bound: steps * eps of each signal's peak. */
 	double bound = (double)p.steps * EPS;
@@ -172,7 +179,7 @@ Test(sim, modal_and_integrator_runs_fill_arrays_consistent_with_their_checks)
 	cr_assert_eq(qcar_sim_plan_init(&p, &model, &in, 0.001, 5.0, NULL), QCAR_OK);
 	double *ym = malloc(n * S * sizeof *ym), *yd = malloc(n * S * sizeof *yd);
 	qcar_sim_check cm, cd;
-	cr_assert_eq(qcar_sim_modal_run(&p, ym, &cm), QCAR_OK);
+	cr_assert_eq(qcar_sim_modal_run(&p, ym, &cm, ws), QCAR_OK);
 	cr_assert_eq(qcar_sim_dopri_run(&p, 1e-10, 1e-12, yd, &cd), QCAR_OK);
 	for (int s = 0; s < S; s++) {
 		double dm = 0, dd = 0;
@@ -183,8 +190,9 @@ Test(sim, modal_and_integrator_runs_fill_arrays_consistent_with_their_checks)
 		cr_expect_eq(dm, cm.max_diff[s]);
 		cr_expect_eq(dd, cd.max_diff[s]);
 	}
-	cr_expect_eq(qcar_sim_modal_run(&p, ym, NULL), QCAR_OK);
-	cr_expect_eq(qcar_sim_modal_run(&p, NULL, NULL), QCAR_EINVAL);
+	cr_expect_eq(qcar_sim_modal_run(&p, ym, NULL, ws), QCAR_OK);
+	cr_expect_eq(qcar_sim_modal_run(&p, NULL, NULL, ws), QCAR_EINVAL);
+	cr_expect_eq(qcar_sim_modal_run(&p, ym, NULL, NULL), QCAR_EINVAL);
 	cr_expect_eq(qcar_sim_dopri_run(NULL, 1e-10, 1e-12, yd, NULL), QCAR_EINVAL);
 	free(q); free(y); free(ym); free(yd);
 }
@@ -472,14 +480,14 @@ Test(sim, grid_counts_and_sample_times)
 	cr_assert_eq(qcar_sim_plan_init(&p, &model, &in, 0.001, 5.0, NULL), QCAR_OK);
 	cr_expect_eq(p.steps, 5000);
 	cr_expect_eq(p.disc.hold, QCAR_HOLD_ZERO);
-	cr_expect_eq(p.n_jumps, 2);
-	cr_expect(p.jump_on_grid[0] && p.jump_on_grid[1]);
-	cr_expect_eq(p.jump_index[0], 1000);
-	cr_expect_eq(p.jump_index[1], 2000);
+	cr_expect_eq(p.priv.n_jumps, 2);
+	cr_expect(p.priv.jump_on_grid[0] && p.priv.jump_on_grid[1]);
+	cr_expect_eq(p.priv.jump_index[0], 1000);
+	cr_expect_eq(p.priv.jump_index[1], 2000);
 	cr_assert_eq(qcar_sim_plan_init(&p, &model, &in, 0.003, 5.0, NULL), QCAR_OK);
 	cr_expect_eq(p.steps, 1666);            /* last sample 4.998 s */
-	cr_expect(!p.jump_on_grid[0]);
-	cr_expect_eq(p.jump_index[0], 334);     /* 1.002 s is the first at or after 1 s */
+	cr_expect(!p.priv.jump_on_grid[0]);
+	cr_expect_eq(p.priv.jump_index[0], 334);     /* 1.002 s is the first at or after 1 s */
 	cr_expect_eq(qcar_sim_plan_samples(NULL), 0);
 }
 
@@ -572,12 +580,13 @@ Test(sim, every_input_check)
 	cr_expect_eq(qcar_discrete_init(&d, &model, 0.1, (qcar_hold)7), QCAR_EINVAL);
 	cr_expect_eq(qcar_discrete_init(NULL, &model, 0.1, QCAR_HOLD_ZERO), QCAR_EINVAL);
 	qcar_sim_check c;
-	cr_expect_eq(qcar_sim_check_modal(NULL, &c), QCAR_EINVAL);
+	cr_expect_eq(qcar_sim_check_modal(NULL, &c, ws), QCAR_EINVAL);
+	cr_expect_eq(qcar_sim_check_modal(&p, &c, NULL), QCAR_EINVAL);   /* no workspace */
 	cr_expect_eq(qcar_sim_check_dopri(&p, 1e-10, 1e-12, NULL), QCAR_EINVAL);
 	cr_expect_eq(qcar_sim_check_dopri(&p, 0.0, 1e-12, &c), QCAR_EINVAL);
 	in = ok; in.kind = QCAR_INPUT_BUMP;
 	cr_assert_eq(qcar_sim_plan_init(&p, &model, &in, 0.001, 5.0, NULL), QCAR_OK);
-	cr_expect_eq(qcar_sim_check_modal(&p, &c), QCAR_EINVAL);   /* step and pulse only */
+	cr_expect_eq(qcar_sim_check_modal(&p, &c, ws), QCAR_EINVAL);   /* step and pulse only */
 	qcar_sim_summary sm;
 	cr_expect_eq(qcar_sim_summarize(NULL, &sm), QCAR_EINVAL);
 	cr_expect_eq(qcar_sim_summarize_arrays(&p, NULL, NULL, &sm), QCAR_EINVAL);
@@ -595,7 +604,7 @@ Test(sim, modal_check_needs_a_diagonalisable_a)
 	memset(p.model.a, 0, sizeof p.model.a);
 	p.model.a[0][1] = p.model.a[1][2] = p.model.a[2][3] = 1.0;
 	qcar_sim_check c;
-	cr_expect_eq(qcar_sim_check_modal(&p, &c), QCAR_ELAPACK);
+	cr_expect_eq(qcar_sim_check_modal(&p, &c, ws), QCAR_ELAPACK);
 }
 
 /* ---- Summary against the definitions, written out here directly ---- */

@@ -16,6 +16,7 @@
 
 #include "core.h"
 #include "model.h"
+#include "modes.h"
 
 /* ---- matrix exponential ---- */
 
@@ -57,31 +58,35 @@ QCAR_API qcar_status qcar_expm_compute(int n, const double *a, double *out,
  * QCAR_OK, or any other status to stop the integration with it. */
 typedef qcar_status (*qcar_ode_rhs)(void *ctx, double t, const double *x, double *dx);
 
-/* Integrator state; fields other than the counters are private. */
-typedef struct qcar_dopri {
-	int n;
-	qcar_ode_rhs rhs;
-	void *ctx;
-	double rtol, atol;   /* error per step: |err_i| <= atol + rtol max(|x_i|, |x_new_i|) */
-	double h;            /* step to try next, s; 0 = choose one */
-	int fsal_valid;      /* k1 holds f(t, x) of the current point */
+/* An integrator for one system of n equations: opaque, made by
+ * qcar_dopri_alloc, released by qcar_dopri_free.  It owns its work space
+ * (9 n doubles) and keeps the step size and the last derivative from one
+ * qcar_dopri_advance to the next.  One integrator per thread. */
+typedef struct qcar_dopri qcar_dopri;
+
+/* What an integrator has done so far. */
+typedef struct qcar_dopri_stats {
 	long steps;          /* accepted steps */
 	long rejected;       /* rejected steps */
-	long evaluations;    /* calls of rhs */
-	double *work;        /* 9 n doubles, owned */
-} qcar_dopri;
+	long evaluations;    /* calls of the right-hand side */
+} qcar_dopri_stats;
 
 /* The largest number of steps (accepted or rejected) one qcar_dopri_advance
  * may take before giving up with QCAR_ENOCONVERGE. */
 #define QCAR_DOPRI_MAX_STEPS 10000000L
 
-/* Sets up *d for n equations (n >= 1) with tolerances rtol > 0, atol >= 0
- * (both finite, rtol >= 1e-14).  Allocates its work space: release it with
- * qcar_dopri_free.  QCAR_EINVAL for bad arguments, QCAR_ENOMEM. */
-QCAR_API qcar_status qcar_dopri_init(qcar_dopri *d, int n, qcar_ode_rhs rhs, void *ctx,
-                                     double rtol, double atol);
-/* Frees the work space; NULL or a freed d is a no-op. */
+/* Makes *out for n equations (1 <= n <= 2^20) x' = rhs(ctx, t, x) with
+ * tolerances rtol and atol (both finite, rtol >= 1e-14, atol >= 0): each
+ * step keeps |err_i| <= atol + rtol max(|x_i|, |x_new_i|).  ctx is passed
+ * to rhs and must outlive the integrator.  QCAR_EINVAL for bad arguments
+ * (also a NULL out), QCAR_ENOMEM; *out is NULL on failure. */
+QCAR_API qcar_status qcar_dopri_alloc(int n, qcar_ode_rhs rhs, void *ctx, double rtol,
+                                      double atol, qcar_dopri **out);
+/* NULL is a no-op. */
 QCAR_API void qcar_dopri_free(qcar_dopri *d);
+
+/* The counters since qcar_dopri_alloc; all 0 for NULL. */
+QCAR_API qcar_dopri_stats qcar_dopri_get_stats(const qcar_dopri *d);
 
 /* Forget the stored f(t, x): call after the right-hand side changed
  * discontinuously at the current point (an input edge). */
@@ -211,37 +216,45 @@ QCAR_API qcar_status qcar_discrete_init_sine(qcar_discrete *dm, const qcar_model
 
 /* Everything a run needs, prepared once and reused: built by
  * qcar_sim_plan_init, read-only afterwards, no heap memory (nothing to
- * free), shareable between threads.  Every input is simulated exactly (to
- * rounding): step and pulse by ZOH, bump and sine by the sinusoidal hold,
- * samples by FOH (they mean a piecewise-linear q).  An edge that falls
- * between grid points (farther than 1e-9 dt from one) is integrated
- * exactly by one extra exponential for the part-step after it. */
+ * free; a copy is a plan), shareable between threads.  Every input is
+ * simulated exactly (to rounding): step and pulse by ZOH, bump and sine by
+ * the sinusoidal hold, samples by FOH (they mean a piecewise-linear q).
+ * An edge that falls between grid points (farther than 1e-9 dt from one)
+ * is integrated exactly by one extra exponential for the part-step after
+ * it.
+ *
+ * The fields above priv are the caller's to read (never to write); priv
+ * is the edges of the input as src/time/ prepared them for its own runs,
+ * checks and summary, and may change without notice. */
 typedef struct qcar_sim_plan {
 	qcar_model model;
-	qcar_input input;
+	qcar_input input;           /* a copy; samples still point to the caller's */
 	double dt_s, duration_s;
 	size_t steps;               /* N: samples k = 0 .. N */
-	qcar_discrete disc;
-	/* Step and pulse: the jumps of q (1 or 2), at jump_time_s (snapped to
-	 * the grid point within 1e-9 dt when there is one), by jump_size m;
-	 * jump_index is the first k with t_k >= jump_time_s. */
-	int n_jumps;
-	double jump_time_s[2];
-	double jump_size[2];
-	size_t jump_index[2];
-	int jump_on_grid[2];
-	/* Times where q or its slope breaks (bump and sine), for the
-	 * integrator; step and pulse use the jumps. */
-	int n_breaks;
-	double break_time_s[2];
-	/* Off-grid edges: after the step into sample fix_index, x gains
-	 * fix_state (the exact part-step minus what the hold assumed). */
-	int n_fixes;
-	size_t fix_index[2];
-	double fix_state[2][QCAR_NSTATE];
+	qcar_discrete disc;         /* the one-step map of the run */
 	double input_end_s;         /* as in qcar_sim_summary */
 	int input_ends;
-	double final_q;
+	double final_q;             /* q after the input ends, m */
+	struct qcar_sim_edges {
+		/* Step and pulse: the jumps of q (1 or 2), at jump_time_s
+		 * (snapped to the grid point within 1e-9 dt when there is one),
+		 * by jump_size m; jump_index is the first k with t_k >=
+		 * jump_time_s. */
+		int n_jumps;
+		double jump_time_s[2];
+		double jump_size[2];
+		size_t jump_index[2];
+		int jump_on_grid[2];
+		/* Times where q or its slope breaks (bump and sine), for the
+		 * integrator; step and pulse use the jumps. */
+		int n_breaks;
+		double break_time_s[2];
+		/* Off-grid edges: after the step into sample fix_index, x gains
+		 * fix_state (the exact part-step minus what the hold assumed). */
+		int n_fixes;
+		size_t fix_index[2];
+		double fix_state[2][QCAR_NSTATE];
+	} priv;
 } qcar_sim_plan;
 
 /* Validates (qcar_input_validate; *field as there, may be NULL), counts
@@ -295,23 +308,33 @@ typedef struct qcar_sim_check {
  * the step response x(t) = (I - V e^{l t} V^-1) x_s with x_s = [1 1 0 0]
  * (static deflection of a unit step), and a pulse as a step at start minus
  * a step at start + width; each exponential evaluated directly at t_k.
- * Step and pulse only (others: QCAR_EINVAL).  Statuses of
- * qcar_modes_compute and QCAR_ELAPACK if V is singular (a defective A),
- * QCAR_ENOMEM.  Writes nothing but *out; allocates a modes workspace. */
-QCAR_API qcar_status qcar_sim_check_modal(const qcar_sim_plan *plan, qcar_sim_check *out);
+ * Step and pulse only (others: QCAR_EINVAL).  ws is the caller's eigen-
+ * solver workspace (qcar_modes_workspace_alloc), used and left for reuse;
+ * nothing is allocated.  Statuses of qcar_modes_compute, QCAR_ELAPACK if
+ * V is singular (a defective A), QCAR_EINVAL for NULL arguments.  Writes
+ * nothing but *out. */
+QCAR_API qcar_status qcar_sim_check_modal(const qcar_sim_plan *plan, qcar_sim_check *out,
+                                          qcar_modes_workspace *ws);
 
 /* The modal solution itself at the plan's instants, into y laid out as in
  * qcar_sim_plan_run (q is the plan's); check (may be NULL) receives the
- * comparison of qcar_sim_check_modal.  Errors as there; QCAR_EINVAL for
- * NULL plan or y. */
+ * comparison of qcar_sim_check_modal, ws as there.  Errors as there;
+ * QCAR_EINVAL for NULL plan, y or ws. */
 QCAR_API qcar_status qcar_sim_modal_run(const qcar_sim_plan *plan, double *y,
-                                        qcar_sim_check *check);
+                                        qcar_sim_check *check, qcar_modes_workspace *ws);
+
+/* The tolerances qcar's studies give the Dormand-Prince cross-check
+ * (qcar pulse, qcar paper), about a million times finer than the figures
+ * they report. */
+#define QCAR_SIM_DOPRI_RTOL 1e-10
+#define QCAR_SIM_DOPRI_ATOL 1e-12
 
 /* The same instants from Dormand-Prince 5(4) on x' = A x + B q(t) with the
  * continuous q(t) of the input, tolerances rtol and atol (as in
- * qcar_dopri_init), stopping at every sample and at every input edge or
- * kink so that no step straddles a discontinuity.  Statuses of qcar_dopri_init and
- * qcar_dopri_advance. */
+ * qcar_dopri_alloc), stopping at every sample and at every input edge or
+ * kink so that no step straddles a discontinuity.  Allocates the
+ * integrator for the call.  Statuses of qcar_dopri_alloc and
+ * qcar_dopri_advance; QCAR_EINVAL for NULL plan or out. */
 QCAR_API qcar_status qcar_sim_check_dopri(const qcar_sim_plan *plan, double rtol,
                                           double atol, qcar_sim_check *out);
 

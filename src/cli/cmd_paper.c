@@ -48,9 +48,6 @@ static const cli_command paper_command = {
 #define PAPER_POINTS 1000
 /* Relative step of the central differences checking the sensitivities. */
 #define PAPER_SENS_STEP 1e-6
-/* Tolerances of the integrator cross-check (as qcar pulse). */
-#define PAPER_RTOL 1e-10
-#define PAPER_ATOL 1e-12
 
 static const qcar_signal peak_signals[] = {
 	QCAR_SIG_BODY, QCAR_SIG_WHEEL, QCAR_SIG_TRAVEL, QCAR_SIG_TIRE,
@@ -168,10 +165,12 @@ static int compute_pulse(study *s, const qcar_model *model)
 		st = qcar_sim_summarize_arrays(&plan, q, y, &s->pulse);
 	free(q);
 	free(y);
+	qcar_modes_workspace *ws = st == QCAR_OK ? qcar_modes_workspace_alloc() : NULL;
 	if (st == QCAR_OK)
-		st = qcar_sim_check_modal(&plan, &s->modal);
+		st = ws ? qcar_sim_check_modal(&plan, &s->modal, ws) : QCAR_ENOMEM;
+	qcar_modes_workspace_free(ws);
 	if (st == QCAR_OK)
-		st = qcar_sim_check_dopri(&plan, PAPER_RTOL, PAPER_ATOL, &s->dopri);
+		st = qcar_sim_check_dopri(&plan, QCAR_SIM_DOPRI_RTOL, QCAR_SIM_DOPRI_ATOL, &s->dopri);
 	return st == QCAR_OK ? CLI_OK : cli_status_error(st, "pulse");
 }
 
@@ -236,7 +235,7 @@ static void gather_evidence(study *s)
 	add_check(e, "trace and determinant of A", fmax(m->trace_rel_error, m->det_rel_error), 1e-12);
 	add_check(e, "Bode: closed form vs state space", s->bode_diff, 1e-9);
 	add_check(e, "pulse: exact vs modal solution", s->modal.max_rel_diff, 1e-9);
-	add_check(e, "pulse: exact vs Dormand-Prince", s->dopri.max_rel_diff, 1000 * PAPER_RTOL);
+	add_check(e, "pulse: exact vs Dormand-Prince", s->dopri.max_rel_diff, 1000 * QCAR_SIM_DOPRI_RTOL);
 	add_check(e, "FFT vs H(j2pif)Q(f), body and wheel to 20 Hz",
 	          fmax(s->fft.max_rel[1], s->fft.max_rel[2]), 0.05);
 	add_check(e, "sensitivity: analytic vs central differences", s->sens_diff, 1e-6);

@@ -10,9 +10,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-/* Integrator tolerances of the Dormand-Prince cross-check. */
-#define PULSE_RTOL 1e-10
-#define PULSE_ATOL 1e-12
 /* At most this many rows go to the plot; longer runs are thinned evenly. */
 #define PULSE_PLOT_ROWS 200000
 /* Largest --input-file accepted, rows; and the longest line, bytes. */
@@ -533,7 +530,7 @@ static void write_table(FILE *f, const qcar_vehicle *v, const qcar_sim_plan *p,
 		                                : qcar_strerror(modal_st));
 	char what[160];
 	snprintf(what, sizeof what, "Dormand-Prince 5(4), rtol %g, atol %g: %ld steps, "
-	         "%ld rejected", PULSE_RTOL, PULSE_ATOL, dp->steps, dp->rejected);
+	         "%ld rejected", QCAR_SIM_DOPRI_RTOL, QCAR_SIM_DOPRI_ATOL, dp->steps, dp->rejected);
 	write_check(f, what, dp);
 }
 
@@ -601,12 +598,14 @@ int cmd_pulse(int argc, char **argv)
 		st = qcar_sim_summarize(&plan, &summary);
 		if (st == QCAR_OK && !a.no_check) {
 			if (a.input.kind == QCAR_INPUT_STEP || a.input.kind == QCAR_INPUT_PULSE) {
-				modal_st = qcar_sim_check_modal(&plan, &modal);
+				qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
+				modal_st = ws ? qcar_sim_check_modal(&plan, &modal, ws) : QCAR_ENOMEM;
+				qcar_modes_workspace_free(ws);
 				if (modal_st != QCAR_OK && modal_st != QCAR_ELAPACK)
 					st = modal_st;
 			}
 			if (st == QCAR_OK)
-				st = qcar_sim_check_dopri(&plan, PULSE_RTOL, PULSE_ATOL, &dp);
+				st = qcar_sim_check_dopri(&plan, QCAR_SIM_DOPRI_RTOL, QCAR_SIM_DOPRI_ATOL, &dp);
 		}
 		if (st != QCAR_OK) {
 			free(pr.q);

@@ -26,21 +26,39 @@ static const double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
  * the change of h per step. */
 static const double safety = 0.9, grow_max = 5.0, shrink_min = 0.2;
 
-qcar_status qcar_dopri_init(qcar_dopri *d, int n, qcar_ode_rhs rhs, void *ctx, double rtol,
-                            double atol)
+struct qcar_dopri {
+	int n;
+	qcar_ode_rhs rhs;
+	void *ctx;
+	double rtol, atol;
+	double h;            /* step to try next, s; 0 = choose one */
+	int fsal_valid;      /* k1 holds f(t, x) of the current point */
+	qcar_dopri_stats stats;
+	double *work;        /* 9 n doubles: k1 .. k7, y, ynew */
+};
+
+qcar_status qcar_dopri_alloc(int n, qcar_ode_rhs rhs, void *ctx, double rtol, double atol,
+                             qcar_dopri **out)
 {
-	if (!d || n < 1 || n > (1 << 20) || !rhs || !isfinite(rtol) || !isfinite(atol) ||
+	if (out)
+		*out = NULL;
+	if (!out || n < 1 || n > (1 << 20) || !rhs || !isfinite(rtol) || !isfinite(atol) ||
 	    !(rtol >= 1e-14) || !(atol >= 0.0))
 		return QCAR_EINVAL;
-	memset(d, 0, sizeof *d);
-	d->work = malloc(9 * (size_t)n * sizeof *d->work);
-	if (!d->work)
+	qcar_dopri *d = calloc(1, sizeof *d);
+	if (!d)
 		return QCAR_ENOMEM;
+	d->work = malloc(9 * (size_t)n * sizeof *d->work);
+	if (!d->work) {
+		free(d);
+		return QCAR_ENOMEM;
+	}
 	d->n = n;
 	d->rhs = rhs;
 	d->ctx = ctx;
 	d->rtol = rtol;
 	d->atol = atol;
+	*out = d;
 	return QCAR_OK;
 }
 
@@ -49,7 +67,13 @@ void qcar_dopri_free(qcar_dopri *d)
 	if (!d)
 		return;
 	free(d->work);
-	d->work = NULL;
+	free(d);
+}
+
+qcar_dopri_stats qcar_dopri_get_stats(const qcar_dopri *d)
+{
+	qcar_dopri_stats none = { 0, 0, 0 };
+	return d ? d->stats : none;
 }
 
 void qcar_dopri_reset(qcar_dopri *d)
@@ -60,7 +84,7 @@ void qcar_dopri_reset(qcar_dopri *d)
 
 static qcar_status eval(qcar_dopri *d, double t, const double *x, double *dx)
 {
-	d->evaluations++;
+	d->stats.evaluations++;
 	qcar_status st = d->rhs(d->ctx, t, x, dx);
 	if (st != QCAR_OK)
 		return st;
@@ -107,7 +131,7 @@ static qcar_status initial_step(qcar_dopri *d, double t, const double *x, const 
 
 qcar_status qcar_dopri_advance(qcar_dopri *d, double *t_io, double t_end, double *x)
 {
-	if (!d || !d->work || !t_io || !x || !isfinite(*t_io) || !isfinite(t_end) ||
+	if (!d || !t_io || !x || !isfinite(*t_io) || !isfinite(t_end) ||
 	    t_end < *t_io)
 		return QCAR_EINVAL;
 	const size_t n = (size_t)d->n;
@@ -185,12 +209,12 @@ qcar_status qcar_dopri_advance(qcar_dopri *d, double *t_io, double t_end, double
 				k1[i] = k7[i];
 			}
 			t = t_new;
-			d->steps++;
+			d->stats.steps++;
 			double h_next = h * fmin(grow_max, fmax(shrink_min, fac));
 			/* A step cut short to land on t_end says nothing against d->h. */
 			d->h = last ? fmax(d->h, h_next) : h_next;
 		} else {
-			d->rejected++;
+			d->stats.rejected++;
 			d->h = h * fmax(shrink_min, fac);
 		}
 	}

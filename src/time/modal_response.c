@@ -39,15 +39,15 @@ static qcar_status modal_sink(void *vctx, size_t k0, size_t count, const double 
 	for (size_t i = 0; i < count; i++) {
 		const size_t k = k0 + i;
 		double x[QCAR_NSTATE] = { 0.0, 0.0, 0.0, 0.0 };
-		for (int e = 0; e < p->n_jumps; e++) {
-			if (k < p->jump_index[e])
+		for (int e = 0; e < p->priv.n_jumps; e++) {
+			if (k < p->priv.jump_index[e])
 				continue;
-			double tau = p->jump_on_grid[e] ? (double)(k - p->jump_index[e]) * p->dt_s
-			                                : (double)k * p->dt_s - p->jump_time_s[e];
+			double tau = p->priv.jump_on_grid[e] ? (double)(k - p->priv.jump_index[e]) * p->dt_s
+			                                : (double)k * p->dt_s - p->priv.jump_time_s[e];
 			double xu[QCAR_NSTATE];
 			unit_step(c, tau, xu);
 			for (int j = 0; j < QCAR_NSTATE; j++)
-				x[j] += p->jump_size[e] * xu[j];
+				x[j] += p->priv.jump_size[e] * xu[j];
 		}
 		double other[QCAR_SIG_COUNT];
 		for (int s = 0; s < QCAR_SIG_COUNT; s++) {
@@ -63,16 +63,13 @@ static qcar_status modal_sink(void *vctx, size_t k0, size_t count, const double 
 	return QCAR_OK;
 }
 
-static qcar_status modal(const qcar_sim_plan *plan, double *y_out, qcar_sim_check *out)
+static qcar_status modal(const qcar_sim_plan *plan, double *y_out, qcar_sim_check *out,
+                         qcar_modes_workspace *ws)
 {
 	if (plan->input.kind != QCAR_INPUT_STEP && plan->input.kind != QCAR_INPUT_PULSE)
 		return QCAR_EINVAL;
-	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
-	if (!ws)
-		return QCAR_ENOMEM;
 	qcar_modes modes;
 	qcar_status st = qcar_modes_compute(&plan->model, &modes, ws);
-	qcar_modes_workspace_free(ws);
 	if (st != QCAR_OK)
 		return st;
 
@@ -105,16 +102,18 @@ static qcar_status modal(const qcar_sim_plan *plan, double *y_out, qcar_sim_chec
 	return QCAR_OK;
 }
 
-qcar_status qcar_sim_check_modal(const qcar_sim_plan *plan, qcar_sim_check *out)
+qcar_status qcar_sim_check_modal(const qcar_sim_plan *plan, qcar_sim_check *out,
+                                 qcar_modes_workspace *ws)
 {
-	if (!plan || !out)
+	if (!plan || !out || !ws)
 		return QCAR_EINVAL;
-	return modal(plan, NULL, out);
+	return modal(plan, NULL, out, ws);
 }
 
-qcar_status qcar_sim_modal_run(const qcar_sim_plan *plan, double *y, qcar_sim_check *check)
+qcar_status qcar_sim_modal_run(const qcar_sim_plan *plan, double *y, qcar_sim_check *check,
+                               qcar_modes_workspace *ws)
 {
-	if (!plan || !y)
+	if (!plan || !y || !ws)
 		return QCAR_EINVAL;
-	return modal(plan, y, check);
+	return modal(plan, y, check, ws);
 }

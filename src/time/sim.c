@@ -134,19 +134,19 @@ qcar_status qcar_input_validate(const qcar_input *in, double dt, double duration
 /* A jump of q at time te: snapped to the grid or prepared as a part-step. */
 static qcar_status add_jump(qcar_sim_plan *p, double te, double size)
 {
-	int j = p->n_jumps++;
+	int j = p->priv.n_jumps++;
 	double r = te / p->dt_s, kr = nearbyint(r);
-	p->jump_size[j] = size;
+	p->priv.jump_size[j] = size;
 	if (fabs(r - kr) <= grid_snap) {
-		p->jump_on_grid[j] = 1;
-		p->jump_index[j] = (size_t)kr;
-		p->jump_time_s[j] = kr * p->dt_s;
+		p->priv.jump_on_grid[j] = 1;
+		p->priv.jump_index[j] = (size_t)kr;
+		p->priv.jump_time_s[j] = kr * p->dt_s;
 		return QCAR_OK;
 	}
 	size_t k = (size_t)floor(r);
-	p->jump_on_grid[j] = 0;
-	p->jump_index[j] = k + 1;
-	p->jump_time_s[j] = te;
+	p->priv.jump_on_grid[j] = 0;
+	p->priv.jump_index[j] = k + 1;
+	p->priv.jump_time_s[j] = te;
 	/* The hold took q before the edge for the whole step; the part after
 	 * it, of length tau, adds G0(tau) times the jump. */
 	double tau = (double)(k + 1) * p->dt_s - te;
@@ -154,10 +154,10 @@ static qcar_status add_jump(qcar_sim_plan *p, double te, double size)
 	qcar_status st = qcar_discrete_init(&part, &p->model, tau, QCAR_HOLD_ZERO);
 	if (st != QCAR_OK)
 		return st;
-	int f = p->n_fixes++;
-	p->fix_index[f] = k + 1;
+	int f = p->priv.n_fixes++;
+	p->priv.fix_index[f] = k + 1;
 	for (int i = 0; i < QCAR_NSTATE; i++)
-		p->fix_state[f][i] = part.gamma0[i] * size;
+		p->priv.fix_state[f][i] = part.gamma0[i] * size;
 	return QCAR_OK;
 }
 
@@ -176,10 +176,10 @@ static qcar_status add_sine_edge(qcar_sim_plan *p, double te, double a, double o
 	qcar_status st = time_discrete_sine_part(&p->model, tau, omega, ps);
 	if (st != QCAR_OK)
 		return st;
-	int f = p->n_fixes++;
-	p->fix_index[f] = k + 1;
+	int f = p->priv.n_fixes++;
+	p->priv.fix_index[f] = k + 1;
 	for (int i = 0; i < QCAR_NSTATE; i++)
-		p->fix_state[f][i] = a * (ps[i] - p->disc.gamma1[i] * sin(omega * tau));
+		p->priv.fix_state[f][i] = a * (ps[i] - p->disc.gamma1[i] * sin(omega * tau));
 	return QCAR_OK;
 }
 
@@ -220,27 +220,27 @@ qcar_status qcar_sim_plan_init(qcar_sim_plan *plan, const qcar_model *model,
 	switch (kind) {
 	case QCAR_INPUT_STEP:
 		st = add_jump(&p, t0, a);
-		p.input_end_s = p.jump_time_s[0];
+		p.input_end_s = p.priv.jump_time_s[0];
 		p.final_q = a;
 		break;
 	case QCAR_INPUT_PULSE:
 		st = add_jump(&p, t0, a);
 		if (st == QCAR_OK)
 			st = add_jump(&p, t0 + w, -a);
-		p.input_end_s = p.jump_time_s[1];
+		p.input_end_s = p.priv.jump_time_s[1];
 		break;
 	case QCAR_INPUT_BUMP:
-		p.n_breaks = 2;
-		p.break_time_s[0] = t0;
-		p.break_time_s[1] = t0 + w;
+		p.priv.n_breaks = 2;
+		p.priv.break_time_s[0] = t0;
+		p.priv.break_time_s[1] = t0 + w;
 		p.input_end_s = t0 + w;
 		st = add_sine_edge(&p, t0, a, omega);
 		if (st == QCAR_OK)
 			st = add_sine_edge(&p, t0 + w, a, omega);
 		break;
 	case QCAR_INPUT_SINE:
-		p.n_breaks = 1;
-		p.break_time_s[0] = t0;
+		p.priv.n_breaks = 1;
+		p.priv.break_time_s[0] = t0;
 		p.input_ends = 0;
 		p.input_end_s = duration_s;
 		st = add_sine_edge(&p, t0, a, omega);
@@ -278,15 +278,15 @@ static void fill_input(const qcar_sim_plan *p, size_t k0, size_t count, double *
 		for (size_t i = 0; i <= count; i++) {
 			size_t k = k0 + i;
 			double v = 0.0;
-			for (int j = 0; j < p->n_jumps; j++)
-				if (k >= p->jump_index[j])
-					v += p->jump_size[j];
+			for (int j = 0; j < p->priv.n_jumps; j++)
+				if (k >= p->priv.jump_index[j])
+					v += p->priv.jump_size[j];
 			q[i] = v;
 		}
 		/* Exactly 0 after a pulse, not a - a rounded. */
 		if (in->kind == QCAR_INPUT_PULSE)
 			for (size_t i = 0; i <= count; i++)
-				if (k0 + i >= p->jump_index[1])
+				if (k0 + i >= p->priv.jump_index[1])
 					q[i] = 0.0;
 		break;
 	case QCAR_INPUT_SAMPLES:
@@ -397,18 +397,18 @@ static qcar_status drive(const qcar_sim_plan *p, double *q_out, double *y_out,
 		size_t count = total - k0 < QCAR_SIM_BLOCK ? total - k0 : QCAR_SIM_BLOCK;
 		/* End a block at the step that holds an off-grid edge, so the
 		 * part-step correction can be added before the next row. */
-		for (int j = 0; j < p->n_fixes; j++) {
-			size_t e = p->fix_index[j] - 1;
+		for (int j = 0; j < p->priv.n_fixes; j++) {
+			size_t e = p->priv.fix_index[j] - 1;
 			if (e >= k0 && e < k0 + count)
 				count = e - k0 + 1;
 		}
 		fill_input(p, k0, count, qbuf);
 		double *y = y_out ? y_out + k0 * S : ybuf;
 		advance(&p->disc, x, qbuf, count, y);
-		for (int j = 0; j < p->n_fixes; j++)
-			if (p->fix_index[j] == k0 + count)
+		for (int j = 0; j < p->priv.n_fixes; j++)
+			if (p->priv.fix_index[j] == k0 + count)
 				for (int i = 0; i < QCAR_NSTATE; i++)
-					x[i] += p->fix_state[j][i];
+					x[i] += p->priv.fix_state[j][i];
 		if (q_out)
 			memcpy(q_out + k0, qbuf, count * sizeof *qbuf);
 		if (sink) {
@@ -476,7 +476,7 @@ typedef struct dp_ctx {
 	const qcar_sim_plan *plan;
 	int constant;      /* step, pulse: q is q_seg on the current segment */
 	double q_seg;
-	qcar_dopri dp;
+	qcar_dopri *dp;
 	double t, x[QCAR_NSTATE];
 	qcar_sim_check *check;
 	double *y_out;
@@ -500,12 +500,12 @@ static qcar_status dp_rhs(void *vctx, double t, const double *x, double *dx)
 static double next_break(const qcar_sim_plan *p, double t)
 {
 	double best = INFINITY;
-	for (int j = 0; j < p->n_jumps; j++)
-		if (p->jump_time_s[j] > t && p->jump_time_s[j] < best)
-			best = p->jump_time_s[j];
-	for (int j = 0; j < p->n_breaks; j++)
-		if (p->break_time_s[j] > t && p->break_time_s[j] < best)
-			best = p->break_time_s[j];
+	for (int j = 0; j < p->priv.n_jumps; j++)
+		if (p->priv.jump_time_s[j] > t && p->priv.jump_time_s[j] < best)
+			best = p->priv.jump_time_s[j];
+	for (int j = 0; j < p->priv.n_breaks; j++)
+		if (p->priv.break_time_s[j] > t && p->priv.break_time_s[j] < best)
+			best = p->priv.break_time_s[j];
 	return best;
 }
 
@@ -513,10 +513,10 @@ static double next_break(const qcar_sim_plan *p, double t)
 static double segment_q(const qcar_sim_plan *p, double t)
 {
 	double v = 0.0;
-	for (int j = 0; j < p->n_jumps; j++)
-		if (t >= p->jump_time_s[j])
-			v += p->jump_size[j];
-	if (p->input.kind == QCAR_INPUT_PULSE && t >= p->jump_time_s[1])
+	for (int j = 0; j < p->priv.n_jumps; j++)
+		if (t >= p->priv.jump_time_s[j])
+			v += p->priv.jump_size[j];
+	if (p->input.kind == QCAR_INPUT_PULSE && t >= p->priv.jump_time_s[1])
 		v = 0.0;
 	return v;
 }
@@ -534,12 +534,12 @@ static qcar_status dp_sink(void *vctx, size_t k0, size_t count, const double *q,
 		while (c->t < tk) {
 			double tb = next_break(p, c->t);
 			double t_to = tb < tk ? tb : tk;
-			qcar_status st = qcar_dopri_advance(&c->dp, &c->t, t_to, c->x);
+			qcar_status st = qcar_dopri_advance(c->dp, &c->t, t_to, c->x);
 			if (st != QCAR_OK)
 				return st;
 			if (t_to == tb) {
 				c->q_seg = segment_q(p, tb);
-				qcar_dopri_reset(&c->dp);
+				qcar_dopri_reset(c->dp);
 			}
 		}
 		double other[QCAR_SIG_COUNT];
@@ -568,14 +568,15 @@ static qcar_status dopri(const qcar_sim_plan *plan, double rtol, double atol, do
 	time_sim_check_begin(&chk);
 	c.check = &chk;
 	c.y_out = y_out;
-	qcar_status st = qcar_dopri_init(&c.dp, QCAR_NSTATE, dp_rhs, &c, rtol, atol);
+	qcar_status st = qcar_dopri_alloc(QCAR_NSTATE, dp_rhs, &c, rtol, atol, &c.dp);
 	if (st != QCAR_OK)
 		return st;
 	st = qcar_sim_plan_stream(plan, dp_sink, &c);
-	chk.steps = c.dp.steps;
-	chk.rejected = c.dp.rejected;
-	chk.evaluations = c.dp.evaluations;
-	qcar_dopri_free(&c.dp);
+	qcar_dopri_stats stats = qcar_dopri_get_stats(c.dp);
+	chk.steps = stats.steps;
+	chk.rejected = stats.rejected;
+	chk.evaluations = stats.evaluations;
+	qcar_dopri_free(c.dp);
 	if (st != QCAR_OK)
 		return st;
 	time_sim_check_end(&chk);

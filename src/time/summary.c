@@ -140,11 +140,11 @@ static void setup(acc *a, const qcar_sim_plan *p, qcar_sim_summary *out)
 	const qcar_input *in = &p->input;
 	switch (in->kind) {
 	case QCAR_INPUT_STEP:
-		a->k_start = a->k_end = p->jump_index[0];
+		a->k_start = a->k_end = p->priv.jump_index[0];
 		break;
 	case QCAR_INPUT_PULSE:
-		a->k_start = p->jump_index[0];
-		a->k_end = p->jump_index[1];
+		a->k_start = p->priv.jump_index[0];
+		a->k_end = p->priv.jump_index[1];
 		break;
 	case QCAR_INPUT_BUMP:
 		a->k_start = first_at_or_after(in->start_s, p->dt_s);

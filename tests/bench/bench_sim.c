@@ -149,15 +149,17 @@ int main(void)
 	qcar_sim_plan_init(&p, &m, &paper, 0.001, 5.0, NULL);
 	double tm[RUNS], td[RUNS];
 	qcar_sim_check c1, c2;
+	qcar_modes_workspace *mws = qcar_modes_workspace_alloc();
 	for (int r = 0; r < RUNS; r++) {
 		double t0 = bench_now_s();
-		qcar_sim_check_modal(&p, &c1);
+		qcar_sim_check_modal(&p, &c1, mws);
 		double t1 = bench_now_s();
-		qcar_sim_check_dopri(&p, 1e-10, 1e-12, &c2);
+		qcar_sim_check_dopri(&p, QCAR_SIM_DOPRI_RTOL, QCAR_SIM_DOPRI_ATOL, &c2);
 		double t2 = bench_now_s();
 		tm[r] = (t1 - t0) / 5001.0 * 1e9;
 		td[r] = (t2 - t1) / 5001.0 * 1e9;
 	}
+	qcar_modes_workspace_free(mws);
 	timing t = time_runs(&p, 50);
 	double mm = bench_median(tm, RUNS), dd = bench_median(td, RUNS);
 	printf("  modal (eigen-decomposition)          %8.1f   %6.1fx the exact run; largest "

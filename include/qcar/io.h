@@ -58,4 +58,40 @@ QCAR_API qcar_status qcar_outfile_commit(qcar_outfile *of);
 /* Discards the temporary file and frees of; NULL is a no-op. */
 QCAR_API void qcar_outfile_abort(qcar_outfile *of);
 
+/* ---- road profiles ---- */
+
+/* A road profile q(t) sampled uniformly from t = 0, as read from a file. */
+typedef struct qcar_profile {
+	double *q;          /* n samples, m, owned: release with qcar_profile_free */
+	size_t n;           /* at least 2 */
+	double dt_s;        /* spacing, s: the time of the second row */
+	double span_s;      /* (n - 1) dt_s, s */
+} qcar_profile;
+
+/* Largest profile accepted, rows; longest line, bytes without the line
+ * end; how far a time may be from k dt, as a fraction of dt. */
+#define QCAR_PROFILE_MAX_ROWS 100000000L
+#define QCAR_PROFILE_MAX_LINE 4096
+#define QCAR_PROFILE_SPACING_TOL 1e-6
+
+/* Reads a CSV road profile: rows "t,q" (s, m), each a pair of numbers as
+ * qcar_number_parse takes them.  A first line that is not such a pair is
+ * a header; blank lines and lines starting with '#' are skipped; CRLF line
+ * ends are accepted.  The times must be 0, then k dt for k = 1, 2, ...
+ * to QCAR_PROFILE_SPACING_TOL of dt, dt > 0 the second time.  Only a
+ * regular file is read (opened without blocking, so that a FIFO or a
+ * device named by mistake cannot hang).  Refused: a NUL byte in a line,
+ * a line longer than QCAR_PROFILE_MAX_LINE bytes, more than
+ * QCAR_PROFILE_MAX_ROWS rows, fewer than two.  Returns QCAR_EFILE (cannot
+ * open or read, or not a regular file), QCAR_EPARSE (a bad line or too
+ * few rows) or QCAR_ENOMEM, with err->line (0 for the whole file) and
+ * err->message saying where and what; *profile is all zero on failure.
+ * err may be NULL. */
+QCAR_API qcar_status qcar_profile_read(const char *path, qcar_profile *profile,
+                                       qcar_error *err);
+/* Releases the samples and zeroes *profile; NULL is a no-op. */
+QCAR_API void qcar_profile_free(qcar_profile *profile);
+
+/* ---- end road profiles ---- */
+
 #endif

@@ -11,4 +11,10 @@
 qcar_status io_vehicle_parse(const char *buf, size_t size, qcar_vehicle *vehicle,
                                qcar_error *err);
 
+/* profile.c: qcar_profile_read on a stream already open (the tests reach
+ * the row limit with a small max_rows).  Same results as qcar_profile_read
+ * from the first row on; QCAR_EINVAL for NULL f or profile. */
+qcar_status io_profile_parse(FILE *f, size_t max_rows, qcar_profile *profile,
+                             qcar_error *err);
+
 #endif

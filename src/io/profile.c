@@ -1,0 +1,191 @@
+/* profile.c - road profiles: CSV rows t,q sampled uniformly from t = 0. */
+#include "io/io_private.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* The message quotes the line limit as written here. */
+_Static_assert(QCAR_PROFILE_MAX_LINE == 4096, "the message says 4096 bytes");
+
+static qcar_status fail(qcar_error *err, qcar_status st, long line, const char *fmt, ...)
+	__attribute__((format(printf, 4, 5)));
+
+static qcar_status fail(qcar_error *err, qcar_status st, long line, const char *fmt, ...)
+{
+	if (!err)
+		return st;
+	err->line = (int)line;
+	err->field = NULL;
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(err->message, sizeof err->message, fmt, ap);
+	va_end(ap);
+	return st;
+}
+
+/* Room for one more row in t and q (both of *cap doubles). */
+static int grow(double **t, double **q, size_t *cap)
+{
+	size_t n = *cap ? 2 * *cap : 1024;
+	double *nt = realloc(*t, n * sizeof *nt);
+	if (!nt)
+		return 0;
+	*t = nt;
+	double *nq = realloc(*q, n * sizeof *nq);
+	if (!nq)
+		return 0;
+	*q = nq;
+	*cap = n;
+	return 1;
+}
+
+/* n as "10^k" when it is a power of ten, else in digits. */
+static void count_text(size_t n, char *buf, size_t size)
+{
+	int k = 0;
+	size_t p = 1;
+	while (p < n && p <= (size_t)-1 / 10) {
+		p *= 10;
+		k++;
+	}
+	if (p == n && k > 1)
+		snprintf(buf, size, "10^%d", k);
+	else
+		snprintf(buf, size, "%zu", n);
+}
+
+/* The rows of f into t and q (*n of them); QCAR_OK or the first error. */
+static qcar_status read_rows(FILE *f, size_t max_rows, double **t, double **q, size_t *n,
+                             qcar_error *err)
+{
+	char line[QCAR_PROFILE_MAX_LINE + 2];
+	size_t cap = 0;
+	long lineno = 0, before = ftell(f);
+	while (fgets(line, sizeof line, f)) {
+		lineno++;
+		size_t len = strlen(line);
+		/* fgets reads up to a newline; fewer bytes before the first NUL
+		 * than it consumed means the line holds a NUL byte. */
+		long after = ftell(f);
+		if (before >= 0 && after >= 0 && (size_t)(after - before) != len)
+			return fail(err, QCAR_EPARSE, lineno, "NUL byte in the line");
+		before = after;
+		if (len == sizeof line - 1 && line[len - 1] != '\n')
+			return fail(err, QCAR_EPARSE, lineno, "line longer than 4096 bytes");
+		line[strcspn(line, "\r\n")] = '\0';
+		if (!line[0] || line[0] == '#')
+			continue;
+		char *comma = strchr(line, ',');
+		double tv, qv;
+		int ok = comma && !strchr(comma + 1, ',');
+		if (ok) {
+			*comma = '\0';
+			ok = qcar_number_parse(line, &tv) == QCAR_OK &&
+			     qcar_number_parse(comma + 1, &qv) == QCAR_OK;
+			*comma = ',';
+		}
+		if (!ok) {
+			if (*n == 0 && lineno == 1)
+				continue;   /* a header */
+			return fail(err, QCAR_EPARSE, lineno, "expected two numbers t,q, got '%s'", line);
+		}
+		if (*n >= max_rows) {
+			char limit[32];
+			count_text(max_rows, limit, sizeof limit);
+			return fail(err, QCAR_EPARSE, lineno, "more than %s rows", limit);
+		}
+		if (*n == cap && !grow(t, q, &cap))
+			return fail(err, QCAR_ENOMEM, 0, "out of memory");
+		/* Times from 0 with the spacing of the first two. */
+		const double h = *n >= 2 ? (*t)[1] : 0.0;
+		if (*n == 0 && tv != 0.0)
+			return fail(err, QCAR_EPARSE, lineno, "first time must be 0, got '%s'", line);
+		if (*n == 1 && !(tv > 0.0))
+			return fail(err, QCAR_EPARSE, lineno, "times must increase, got '%s'", line);
+		if (*n >= 2 && fabs(tv - (double)*n * h) > QCAR_PROFILE_SPACING_TOL * h)
+			return fail(err, QCAR_EPARSE, lineno,
+			            "times are not uniformly spaced: t = %.10g where %.10g was expected",
+			            tv, (double)*n * h);
+		(*t)[*n] = tv;
+		(*q)[*n] = qv;
+		(*n)++;
+	}
+	if (ferror(f))
+		return fail(err, QCAR_EFILE, 0, "read error");
+	if (*n < 2)
+		return fail(err, QCAR_EPARSE, 0, "needs at least two rows t,q");
+	return QCAR_OK;
+}
+
+qcar_status qcar_profile_read(const char *path, qcar_profile *profile, qcar_error *err)
+{
+	if (err) {
+		err->line = 0;
+		err->field = NULL;
+		err->message[0] = '\0';
+	}
+	if (profile)
+		memset(profile, 0, sizeof *profile);
+	if (!path || !profile)
+		return QCAR_EINVAL;
+	/* O_NONBLOCK: a FIFO or device named by mistake must not hang the
+	 * open; only a regular file is read. */
+	int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+	if (fd < 0)
+		return fail(err, QCAR_EFILE, 0, "cannot open: %s", strerror(errno));
+	struct stat sb;
+	if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
+		close(fd);
+		return fail(err, QCAR_EFILE, 0, "not a regular file");
+	}
+	FILE *f = fdopen(fd, "r");
+	if (!f) {
+		int e = errno;
+		close(fd);
+		return fail(err, QCAR_EFILE, 0, "cannot open: %s", strerror(e));
+	}
+	qcar_status st = io_profile_parse(f, (size_t)QCAR_PROFILE_MAX_ROWS, profile, err);
+	fclose(f);
+	return st;
+}
+
+qcar_status io_profile_parse(FILE *f, size_t max_rows, qcar_profile *profile, qcar_error *err)
+{
+	if (err) {
+		err->line = 0;
+		err->field = NULL;
+		err->message[0] = '\0';
+	}
+	if (profile)
+		memset(profile, 0, sizeof *profile);
+	if (!f || !profile)
+		return QCAR_EINVAL;
+	double *t = NULL, *q = NULL;
+	size_t n = 0;
+	qcar_status st = read_rows(f, max_rows, &t, &q, &n, err);
+	if (st == QCAR_OK) {
+		profile->q = q;
+		profile->n = n;
+		profile->dt_s = t[1];
+		profile->span_s = (double)(n - 1) * t[1];
+	} else {
+		free(q);
+	}
+	free(t);
+	return st;
+}
+
+void qcar_profile_free(qcar_profile *profile)
+{
+	if (!profile)
+		return;
+	free(profile->q);
+	memset(profile, 0, sizeof *profile);
+}

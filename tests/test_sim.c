@@ -525,10 +525,13 @@ Test(sim, input_values)
 static void expect_bad(qcar_input in, double dt, double dur, qcar_status want,
                        const char *field)
 {
-	const char *got = NULL;
+	qcar_error err;
 	qcar_sim_plan p;
-	cr_expect_eq(qcar_sim_plan_init(&p, &model, &in, dt, dur, &got), want, "%s", field);
+	cr_expect_eq(qcar_sim_plan_init(&p, &model, &in, dt, dur, &err), want, "%s", field);
+	const char *got = err.field;
 	cr_expect(got && strcmp(got, field) == 0, "want %s, got %s", field, got ? got : "NULL");
+	cr_expect_gt(strlen(err.message), 0, "%s: no message", field);
+	cr_expect_eq(err.line, 0);
 }
 
 Test(sim, every_input_check)
@@ -572,6 +575,14 @@ Test(sim, every_input_check)
 	qcar_model bad = model;
 	bad.vehicle.body_mass_kg = -1.0;
 	cr_expect_eq(qcar_sim_plan_init(&p, &bad, &ok, 0.001, 5.0, NULL), QCAR_EBODY_MASS);
+	qcar_error err;
+	cr_expect_eq(qcar_sim_plan_init(&p, &bad, &ok, 0.001, 5.0, &err), QCAR_EBODY_MASS);
+	cr_expect(err.field && strcmp(err.field, "vehicle") == 0);
+	/* The message quotes the figures that decided. */
+	cr_expect_eq(qcar_input_validate(&ok, 6.0, 5.0, &err), QCAR_EINVAL);
+	cr_expect_str_eq(err.message, "must not exceed the duration 5 s");
+	cr_expect_eq(qcar_input_validate(NULL, 0.001, 5.0, &err), QCAR_EINVAL);
+	cr_expect_null(err.field);
 	cr_expect_eq(qcar_sim_plan_run(NULL, NULL, NULL), QCAR_EINVAL);
 	cr_expect_eq(qcar_sim_plan_run(&p, NULL, NULL), QCAR_EINVAL);
 	cr_expect_eq(qcar_sim_plan_stream(&p, NULL, NULL), QCAR_EINVAL);

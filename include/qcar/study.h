@@ -113,9 +113,234 @@ QCAR_API qcar_status qcar_claims_judge(const qcar_evidence *e,
 /* ---- end bode ---- */
 
 /* ---- pulse: the time-response study of `qcar pulse` ---- */
+
+#include "io.h"
+#include "time.h"
+
+/* The response to one road input, simulated exactly (qcar_sim_plan), with
+ * the summary the paper discusses (qcar_sim_summary) and two independent
+ * cross-checks: the analytic modal solution and the Dormand-Prince
+ * integrator at QCAR_SIM_DOPRI_RTOL, QCAR_SIM_DOPRI_ATOL.  The samples
+ * themselves are not stored: stream them from result.plan
+ * (qcar_sim_plan_stream), memory then does not grow with the steps.
+ *
+ *     qcar_pulse_options o = qcar_pulse_options_default();
+ *     qcar_pulse_result r;
+ *     qcar_error err;
+ *     if (qcar_pulse_study(&vehicle, &o, &r, &err) == QCAR_OK)
+ *         ... r.summary.signal[QCAR_SIG_BODY].peak, r.modal.max_rel_diff ...
+ *     qcar_pulse_result_free(&r);     // also after a failure
+ */
+
+/* The paper's run: 5 s at 1 ms (with qcar_input_paper). */
+#define QCAR_PULSE_DEFAULT_DURATION_S 5.0
+#define QCAR_PULSE_DEFAULT_DT_S 0.001
+/* The columns of every run after t and q, in the order of result.column:
+ * wheel, body, wheel_vel, body_vel, wheel_acc, body_acc. */
+#define QCAR_PULSE_BASE_COLUMNS 6
+/* A duration asked of a profile may exceed its span by this fraction (the
+ * rounding of decimal times) and means the span. */
+#define QCAR_PULSE_SPAN_TOL 1e-9
+
+typedef struct qcar_pulse_options {
+	qcar_input input;          /* the road input (not used with profile_path) */
+	double duration_s;         /* simulated time, > 0; with profile_path, 0 = the whole file */
+	double dt_s;               /* time step, > 0 (not used with profile_path: the file's) */
+	/* NULL, or a road profile file (qcar_profile_read) that replaces input:
+	 * its samples, linear in between, with its spacing as dt. */
+	const char *profile_path;
+	/* Columns after the base ones, in order: none of those and no repeats
+	 * (qcar_pulse_add_column checks). */
+	qcar_signal extra[QCAR_SIG_COUNT];
+	int n_extra;
+	int summary;               /* nonzero: compute result.summary */
+	int checks;                /* nonzero: run the two cross-checks */
+} qcar_pulse_options;
+
+/* The paper's pulse (qcar_input_paper), the default duration and dt, no
+ * profile, no extra column, summary and checks on. */
+QCAR_API qcar_pulse_options qcar_pulse_options_default(void);
+
+/* Appends column to options->extra.  QCAR_EINVAL (nothing changed) when
+ * it is not a signal, a base column, already there, or options is NULL. */
+QCAR_API qcar_status qcar_pulse_add_column(qcar_pulse_options *options, qcar_signal column);
+
+typedef struct qcar_pulse_result {
+	qcar_pulse_options options;    /* as given (the path is not copied) */
+	qcar_vehicle vehicle;
+	/* The run as resolved from the options, set as soon as known so that
+	 * the error of a failed study can be reported with them: with a
+	 * profile, input is its samples (kind QCAR_INPUT_SAMPLES, amplitude
+	 * the largest |q|, the scale of the bands and ratios), dt its spacing
+	 * and duration its span unless a shorter one was asked. */
+	qcar_input input;
+	double dt_s, duration_s;
+	qcar_profile profile;          /* the file read (owned); all zero without one */
+	/* The columns after t and q: the base ones, then the extra ones. */
+	int n_columns;
+	qcar_signal column[QCAR_SIG_COUNT];
+	qcar_sim_plan plan;            /* the exact run; its samples are profile.q */
+	int has_summary;
+	qcar_sim_summary summary;
+	int has_checks;
+	/* QCAR_OK: modal holds the comparison with the modal solution;
+	 * QCAR_EINVAL: not for this input (step and pulse only);
+	 * QCAR_ELAPACK: A is not diagonalisable (a defective vehicle). */
+	qcar_status modal_status;
+	qcar_sim_check modal;
+	qcar_sim_check dopri;          /* the Dormand-Prince comparison, always run */
+} qcar_pulse_result;
+
+/* Simulates the options' input on vehicle and fills *result; nothing is
+ * written anywhere.  result must be released with qcar_pulse_result_free,
+ * on failure too, and not be copied (plan points into profile).  err (may
+ * be NULL) says what failed: err->field is
+ *   "vehicle"        the status of qcar_vehicle_validate;
+ *   "extra"          QCAR_EINVAL, a column refused by qcar_pulse_add_column;
+ *   "profile"        the status, err->line and err->message of
+ *                    qcar_profile_read (the file's own errors);
+ *   "duration"       QCAR_EINVAL, longer than the profile's span (beyond
+ *                    QCAR_PULSE_SPAN_TOL);
+ *   a field of qcar_input_validate, with its status (result->input,
+ *                    dt_s and duration_s hold the values it judged);
+ *   "simulation", "summary", "modal check", "Dormand-Prince check"
+ *                    a failure of that stage (QCAR_ENOMEM, QCAR_ELAPACK,
+ *                    QCAR_ENONFINITE, QCAR_ENOCONVERGE, ...);
+ * with err->message one line saying it in words.  QCAR_EINVAL with
+ * field NULL for NULL arguments. */
+QCAR_API qcar_status qcar_pulse_study(const qcar_vehicle *vehicle,
+                                      const qcar_pulse_options *options,
+                                      qcar_pulse_result *result, qcar_error *err);
+/* Releases what result owns and empties it; NULL is a no-op. */
+QCAR_API void qcar_pulse_result_free(qcar_pulse_result *result);
+
 /* ---- end pulse ---- */
 
 /* ---- fft: the spectrum study of `qcar fft` ---- */
+
+#include <complex.h>
+#include <stddef.h>
+
+#include "spectrum.h"
+
+/* The spectra of the pulse response set beside the analytic ones: the
+ * road pulse is simulated exactly, the road, body and wheel records are
+ * transformed (X = dt DFT(x), one-sided, include/qcar/spectrum.h), the
+ * analytic Q(f) and H(j 2 pi f) Q(f) evaluated on the same bins, the bins
+ * where the pulse has almost no energy masked, and the empirical
+ * transmissibility X_fft / Q_fft formed.  Up to the band the agreement is
+ * measured and split into what sampling, truncation and the window each
+ * do to it; the decay of each record says whether it is long enough; the
+ * modes are read off the transmissibility's peaks. */
+
+/* The largest transform, samples times pad: about 100 bytes a point are
+ * held, so 2^22 points take about 0.4 GB. */
+#define QCAR_FFT_MAX_POINTS (1L << 22)
+#define QCAR_FFT_MAX_PAD 1024L
+/* Compare and identify up to this frequency. */
+#define QCAR_FFT_DEFAULT_BAND_HZ 20.0
+/* Mask the bins where |Q| is below this fraction of its maximum. */
+#define QCAR_FFT_DEFAULT_MASK 0.01
+
+/* The three records, index of the per-record arrays below. */
+typedef enum qcar_fft_record {
+	QCAR_FFT_ROAD = 0,    /* q */
+	QCAR_FFT_BODY,        /* z2 */
+	QCAR_FFT_WHEEL,       /* z1 */
+	QCAR_FFT_RECORDS
+} qcar_fft_record;
+
+/* "q", "body", "wheel"; NULL when out of range. */
+QCAR_API const char *qcar_fft_record_name(qcar_fft_record record);
+
+/* What limits a record's agreement with the analytic spectrum: the
+ * largest of the three parts of result.sampling_rel, truncation_rel and
+ * window_rel (the window when it is at least as large as both and not 0,
+ * truncation when larger than sampling, else sampling). */
+typedef enum qcar_fft_limit {
+	QCAR_FFT_LIMIT_SAMPLING = 0,   /* dt: aliasing, the pulse's edges on the grid */
+	QCAR_FFT_LIMIT_TRUNCATION,     /* the record is too short */
+	QCAR_FFT_LIMIT_WINDOW          /* leakage of the window */
+} qcar_fft_limit;
+
+/* "sampling (dt: aliasing, pulse edges)", "truncation (record too
+ * short)", "leakage (window)"; NULL when out of range. */
+QCAR_API const char *qcar_fft_limit_name(qcar_fft_limit limit);
+
+typedef struct qcar_fft_options {
+	qcar_input input;       /* a pulse (kind QCAR_INPUT_PULSE), amplitude != 0 */
+	double duration_s;      /* length of the record, s */
+	double dt_s;            /* sampling interval, s */
+	long pad;               /* transform pad times the samples, 1 .. QCAR_FFT_MAX_PAD */
+	qcar_window window;
+	double band_hz;         /* > 0 */
+	double mask;            /* in [0, 1) */
+	int measure;            /* nonzero: plan with QCAR_SPECTRUM_MEASURE */
+} qcar_fft_options;
+
+/* The paper's pulse over the defaults of the pulse study, pad 1, no
+ * window, QCAR_FFT_DEFAULT_BAND_HZ, QCAR_FFT_DEFAULT_MASK, FFTW_ESTIMATE. */
+QCAR_API qcar_fft_options qcar_fft_options_default(void);
+
+typedef struct qcar_fft_result {
+	qcar_fft_options options;
+	qcar_vehicle vehicle;
+	size_t n_samples;           /* of each record */
+	size_t n_fft;               /* transform length, n_samples x pad */
+	size_t n_bins;              /* n_fft / 2 + 1 */
+	double df_hz;
+	/* Per bin, n_bins each, owned: */
+	double *f_hz;
+	double complex *q_fft, *body_fft, *wheel_fft;   /* the records' spectra, m s */
+	double complex *q_analytic;                     /* Q(f), m s */
+	double complex *h_body, *h_wheel;               /* H(j 2 pi f), m/m */
+	double complex *body_frf, *wheel_frf;           /* X_fft / Q_fft; 0 where masked */
+	unsigned char *masked;      /* 1 where |Q_fft| or |Q| is below mask x its maximum */
+	size_t n_masked;
+	size_t n_band;              /* bins with f <= band_hz */
+	size_t n_band_masked;       /* of those, masked */
+	double q_peak;              /* max |Q_fft|, m s */
+	/* Up to the band, on unmasked bins, per record: the largest relative
+	 * difference of |X_fft| from |H Q| and where, and how much of it each
+	 * stage makes (relative to |H Q|; window_rel 0 without a window). */
+	qcar_spectrum_error agreement[QCAR_FFT_RECORDS];
+	double sampling_rel[QCAR_FFT_RECORDS];
+	double truncation_rel[QCAR_FFT_RECORDS];
+	double window_rel[QCAR_FFT_RECORDS];
+	qcar_fft_limit limit[QCAR_FFT_RECORDS];
+	/* Decay of the body and wheel records (decay[QCAR_FFT_ROAD] is not
+	 * computed, all 0) over their last QCAR_DECAY_END_FRACTION, against
+	 * the slowest time constant; truncated when one exceeds
+	 * QCAR_TRUNCATION_TOL (the spectrum and the modes are then not
+	 * accurate). */
+	double tau_slow_s;
+	qcar_decay decay[QCAR_FFT_RECORDS];
+	int truncated;
+	qcar_modes modes;           /* the eigen-analysis, to compare with */
+	qcar_identified_mode found[QCAR_NSTATE / 2];   /* ascending in frequency */
+	size_t n_found;
+} qcar_fft_result;
+
+/* Runs the study of options on vehicle into *result (release it with
+ * qcar_fft_result_free, on failure too).  err (may be NULL) says what
+ * failed: err->field is
+ *   "vehicle"        the status of qcar_vehicle_validate;
+ *   "kind", "amplitude", "pad", "window", "band", "mask"
+ *                    QCAR_EINVAL, the option out of its range above;
+ *   a field of qcar_input_validate, with its status;
+ *   "dt"             QCAR_ERANGE, more samples than QCAR_FFT_MAX_POINTS;
+ *   "pad"            QCAR_ERANGE, samples x pad above QCAR_FFT_MAX_POINTS;
+ *   "simulation", "spectrum", "modes"
+ *                    a failure of that stage (QCAR_ENOMEM, QCAR_EFFTW,
+ *                    QCAR_ELAPACK, QCAR_ENONFINITE, ...);
+ * err->message one line saying it in words (the limits with the numbers).
+ * QCAR_EINVAL with field NULL for NULL arguments. */
+QCAR_API qcar_status qcar_fft_study(const qcar_vehicle *vehicle,
+                                    const qcar_fft_options *options,
+                                    qcar_fft_result *result, qcar_error *err);
+/* Releases the arrays and empties result; NULL is a no-op. */
+QCAR_API void qcar_fft_result_free(qcar_fft_result *result);
+
 /* ---- end fft ---- */
 
 /* ---- paper: the study of `qcar paper` ---- */

@@ -147,9 +147,11 @@ QCAR_API double qcar_input_value(const qcar_input *input, double t, double dt_s)
 #define QCAR_SIM_MAX_STEPS 1000000000L
 
 /* Checks an input against a grid of step dt_s and length duration_s.
- * QCAR_OK, or the status for the first problem with *field (may be NULL)
- * set to the static name of the offending parameter, one of "dt",
- * "duration", "amplitude", "start", "width", "frequency", "samples", "kind":
+ * QCAR_OK, or the status for the first problem with err (may be NULL)
+ * saying it: err->field the static name of the offending parameter, one of
+ * "dt", "duration", "amplitude", "start", "width", "frequency", "samples",
+ * "kind", and err->message what is wrong with it, in words ("must not
+ * exceed the duration 5 s"):
  *   dt, duration not finite or <= 0, or dt > duration: QCAR_EINVAL;
  *   duration / dt + 1 > QCAR_SIM_MAX_STEPS: QCAR_ERANGE ("duration");
  *   amplitude not finite: QCAR_EINVAL;
@@ -160,9 +162,10 @@ QCAR_API double qcar_input_value(const qcar_input *input, double t, double dt_s)
  *   bump: width < 2 dt: QCAR_ERANGE ("width");
  *   sine: frequency <= 0 QCAR_EINVAL, or at or above the Nyquist
  *     frequency 1 / (2 dt): QCAR_ERANGE ("frequency");
- *   samples: NULL or fewer than steps + 1, or one not finite: QCAR_EINVAL. */
+ *   samples: NULL or fewer than steps + 1, or one not finite: QCAR_EINVAL.
+ * QCAR_EINVAL with field NULL for a NULL input. */
 QCAR_API qcar_status qcar_input_validate(const qcar_input *input, double dt_s,
-                                         double duration_s, const char **field);
+                                         double duration_s, qcar_error *err);
 
 /* ---- Exact discretisation -------------------------------------------- */
 
@@ -257,13 +260,15 @@ typedef struct qcar_sim_plan {
 	} priv;
 } qcar_sim_plan;
 
-/* Validates (qcar_input_validate; *field as there, may be NULL), counts
- * the steps and discretises.  The input is copied; samples are not.
- * Statuses of qcar_input_validate, of qcar_model_init's check of
- * model->vehicle, and of qcar_discrete_init. */
+/* Validates (qcar_input_validate; err as there, may be NULL), counts the
+ * steps and discretises.  The input is copied; samples are not.
+ * Statuses of qcar_input_validate, of qcar_vehicle_validate on
+ * model->vehicle (err->field "vehicle"), and of qcar_discrete_init
+ * (err->field NULL, err->message saying so); *plan is untouched on
+ * failure. */
 QCAR_API qcar_status qcar_sim_plan_init(qcar_sim_plan *plan, const qcar_model *model,
                                         const qcar_input *input, double dt_s,
-                                        double duration_s, const char **field);
+                                        double duration_s, qcar_error *err);
 
 /* The number of samples of a run, steps + 1. */
 QCAR_API size_t qcar_sim_plan_samples(const qcar_sim_plan *plan);

@@ -86,20 +86,6 @@ int cli_plot(const char *script, const char *out_path,
              int (*write_csv)(FILE *f, const void *data), const void *data,
              const char *const *extra);
 
-/* The figures of `qcar fft` with its defaults (the paper's pulse), for
- * `qcar paper`: index 0 the road q, 1 the body, 2 the wheel. */
-typedef struct cli_fft_figures {
-	double band_hz;
-	double max_rel[3];       /* largest |dt DFT| vs |H Q| difference up to the band */
-	double f_at_max_hz[3];
-	const char *limit[3];    /* what limits it (static text) */
-	int truncated;
-	size_t n_found;
-	qcar_identified_mode found[QCAR_NSTATE / 2];
-} cli_fft_figures;
-
-int cli_fft_study(const qcar_vehicle *vehicle, cli_fft_figures *out);
-
 /* Formatters of each command's study result, shared with `qcar paper
  * --outdir` (one section per command). */
 /* ---- modes ---- */
@@ -107,8 +93,68 @@ int cli_fft_study(const qcar_vehicle *vehicle, cli_fft_figures *out);
 /* ---- bode ---- */
 /* ---- end bode ---- */
 /* ---- pulse ---- */
+/* The road input's options, one table for qcar pulse and qcar fft: the
+ * five both take (CLI_PULSE_OPTIONS, spliced into a command's table), and
+ * --input and --frequency, which only pulse lists.  One handler fills a
+ * cli_pulse_args; one mapping turns the failure of either study into the
+ * message that names the option (pulse_options.c). */
+enum cli_pulse_option {
+	CLI_PULSE_AMPLITUDE, CLI_PULSE_WIDTH, CLI_PULSE_START, CLI_PULSE_DURATION, CLI_PULSE_DT,
+	CLI_PULSE_INPUT, CLI_PULSE_FREQUENCY, CLI_PULSE_N
+};
+/* Option ids of the table, apart from those of any command's own. */
+#define CLI_PULSE_ID(option) (500 + (option))
+#define CLI_PULSE_OPTIONS \
+	{ "amplitude", "M", "height of pulse or step, peak of bump or sine, default 0.8", \
+	  CLI_PULSE_ID(CLI_PULSE_AMPLITUDE) }, \
+	{ "width", "S", "pulse width or bump length, default 1", CLI_PULSE_ID(CLI_PULSE_WIDTH) }, \
+	{ "start", "S", "time the input begins, default 1", CLI_PULSE_ID(CLI_PULSE_START) }, \
+	{ "duration", "S", "simulated time, the record's length; default 5, a profile's span", \
+	  CLI_PULSE_ID(CLI_PULSE_DURATION) }, \
+	{ "dt", "S", "time step, the sampling interval, default 0.001", CLI_PULSE_ID(CLI_PULSE_DT) }
+
+typedef struct cli_pulse_args {
+	qcar_input input;                 /* the paper's pulse, then the options */
+	double duration_s, dt_s;
+	const char *text[CLI_PULSE_N];    /* as typed, else the command's default text */
+	int given[CLI_PULSE_N];
+} cli_pulse_args;
+
+/* The paper's pulse over QCAR_PULSE_DEFAULT_DURATION_S and _DT_S, with the
+ * texts each command quotes for a default in its messages. */
+void cli_pulse_args_init(cli_pulse_args *a, const char *const default_text[CLI_PULSE_N]);
+/* Whether opt is one of the table's. */
+int cli_pulse_is_option(const cli_option *opt);
+/* Parses the value of one of the table's options into a.  CLI_OK or
+ * CLI_USAGE after cli_error. */
+int cli_pulse_on_option(cli_pulse_args *a, const cli_option *opt, const char *value);
+
+/* The message for a failed qcar_pulse_study (st, err) on the options of a,
+ * with the run r as far as it was resolved; returns the exit code. */
+int cli_pulse_fail(const cli_pulse_args *a, const qcar_pulse_result *r, qcar_status st,
+                   const qcar_error *err);
+
+/* Formatters of a pulse result (pulse_format.c).  The CSV rows t, q, then
+ * r->column, streamed from r->plan: CLI_OK, or after cli_error CLI_RUNTIME
+ * naming where (the output) for a write error. */
+int cli_pulse_write_csv(FILE *f, const qcar_pulse_result *r, const char *where);
+/* The summary and the cross-checks; r must have them (has_summary). */
+void cli_pulse_write_table(FILE *f, const qcar_pulse_result *r);
+/* The response drawn into path (cli_plot, script pulse.gp). */
+int cli_pulse_plot(const char *path, const qcar_pulse_result *r);
 /* ---- end pulse ---- */
 /* ---- fft ---- */
+/* The message for a failed qcar_fft_study (st, err) on the pulse options of
+ * a and the study's options o; returns the exit code. */
+int cli_fft_fail(const cli_pulse_args *a, const qcar_fft_options *o, qcar_status st,
+                 const qcar_error *err);
+
+/* Formatters of a spectrum result (fft_format.c).  The CSV of the contract,
+ * one row per bin (a write error shows in ferror(f)); the table; the plot
+ * (script fft.gp). */
+void cli_fft_write_csv(FILE *f, const qcar_fft_result *r);
+void cli_fft_write_table(FILE *f, const qcar_fft_result *r);
+int cli_fft_plot(const char *path, const qcar_fft_result *r);
 /* ---- end fft ---- */
 
 /* Commands. */

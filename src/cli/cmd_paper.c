@@ -72,7 +72,7 @@ typedef struct study {
 	double dt_s, duration_s;
 	qcar_sim_summary pulse;
 	qcar_sim_check modal, dopri;
-	cli_fft_figures fft;
+	qcar_fft_result fft;
 	qcar_evidence evidence;
 	qcar_claim claims[QCAR_CLAIM_COUNT];
 } study;
@@ -237,7 +237,8 @@ static void gather_evidence(study *s)
 	add_check(e, "pulse: exact vs modal solution", s->modal.max_rel_diff, 1e-9);
 	add_check(e, "pulse: exact vs Dormand-Prince", s->dopri.max_rel_diff, 1000 * QCAR_SIM_DOPRI_RTOL);
 	add_check(e, "FFT vs H(j2pif)Q(f), body and wheel to 20 Hz",
-	          fmax(s->fft.max_rel[1], s->fft.max_rel[2]), 0.05);
+	          fmax(s->fft.agreement[QCAR_FFT_BODY].max_rel,
+	               s->fft.agreement[QCAR_FFT_WHEEL].max_rel), 0.05);
 	add_check(e, "sensitivity: analytic vs central differences", s->sens_diff, 1e-6);
 }
 
@@ -355,13 +356,14 @@ static void write_table(FILE *f, const study *s)
 	fprintf(f, "   velocity  wheel peak %.4g m/s, RMS %.4g m/s; body peak %.4g m/s, RMS %.4g m/s\n",
 	        fabs(wv->peak), wv->rms, fabs(bv->peak), bv->rms);
 
-	const cli_fft_figures *ff = &s->fft;
+	const qcar_fft_result *ff = &s->fft;
 	static const char *const rec[3] = { "road q", "body", "wheel" };
 	fprintf(f, "\n5. Spectrum of the pulse response (|dt DFT| against |H(j2pif) Q(f)| up to %.3g Hz)\n",
-	        ff->band_hz);
+	        ff->options.band_hz);
 	for (int i = 0; i < 3; i++)
 		fprintf(f, "   %-7s largest relative difference %.3g at %.4g Hz, limited by %s\n", rec[i],
-		        ff->max_rel[i], ff->f_at_max_hz[i], ff->limit[i]);
+		        ff->agreement[i].max_rel, ff->agreement[i].f_at_max_hz,
+		        qcar_fft_limit_name(ff->limit[i]));
 	if (ff->truncated)
 		fprintf(f, "   warning: a response has not decayed by the end of the record\n");
 	fprintf(f, "   modes identified from the FFT transmissibility:\n");
@@ -595,8 +597,11 @@ int cmd_paper(int argc, char **argv)
 		rc = compute_frequency(s);
 	if (!rc)
 		rc = compute_pulse(s, &model);
-	if (!rc)
-		rc = cli_fft_study(&s->vehicle, &s->fft);
+	if (!rc) {
+		qcar_fft_options fo = qcar_fft_options_default();
+		if ((st = qcar_fft_study(&s->vehicle, &fo, &s->fft, NULL)) != QCAR_OK)
+			rc = cli_error(CLI_RUNTIME, "fft", "%s", qcar_strerror(st));
+	}
 	if (!rc) {
 		gather_evidence(s);
 		qcar_claims_judge(&s->evidence, s->claims);
@@ -615,6 +620,7 @@ int cmd_paper(int argc, char **argv)
 			rc = cli_out_close(&out);
 		}
 	}
+	qcar_fft_result_free(&s->fft);
 	free(s);
 	return rc;
 }

@@ -3,6 +3,8 @@
 #include "time/time_private.h"
 
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <string.h>
 
 static const char *const kind_names[] = { "step", "pulse", "bump", "sine", "samples" };
@@ -77,56 +79,78 @@ static size_t count_steps(double dt, double duration)
 	return (size_t)floor(duration / dt + grid_snap);
 }
 
-static qcar_status bad(qcar_status st, const char *name, const char **field)
+/* Fails validation: the status, with err naming the field and why. */
+static qcar_status bad(qcar_error *err, qcar_status st, const char *field, const char *fmt, ...)
+	__attribute__((format(printf, 4, 5)));
+
+static qcar_status bad(qcar_error *err, qcar_status st, const char *field, const char *fmt, ...)
 {
-	if (field)
-		*field = name;
+	if (err) {
+		err->line = 0;
+		err->field = field;
+		va_list ap;
+		va_start(ap, fmt);
+		vsnprintf(err->message, sizeof err->message, fmt, ap);
+		va_end(ap);
+	}
 	return st;
 }
 
 qcar_status qcar_input_validate(const qcar_input *in, double dt, double duration,
-                                const char **field)
+                                qcar_error *err)
 {
-	if (field)
-		*field = NULL;
+	if (err) {
+		err->line = 0;
+		err->field = NULL;
+		err->message[0] = '\0';
+	}
 	if (!in)
 		return QCAR_EINVAL;
 	if (!isfinite(dt) || !(dt > 0.0))
-		return bad(QCAR_EINVAL, "dt", field);
+		return bad(err, QCAR_EINVAL, "dt", "must be finite and > 0");
 	if (!isfinite(duration) || !(duration > 0.0))
-		return bad(QCAR_EINVAL, "duration", field);
+		return bad(err, QCAR_EINVAL, "duration", "must be finite and > 0");
 	if (dt > duration)
-		return bad(QCAR_EINVAL, "dt", field);
+		return bad(err, QCAR_EINVAL, "dt", "must not exceed the duration %g s", duration);
 	if (!(duration / dt + 1.0 <= (double)QCAR_SIM_MAX_STEPS))
-		return bad(QCAR_ERANGE, "duration", field);
+		return bad(err, QCAR_ERANGE, "duration",
+		           "%.6g s at dt %.6g s is %.4g steps, more than the limit of %ld", duration,
+		           dt, duration / dt, QCAR_SIM_MAX_STEPS);
 	if ((int)in->kind < 0 || (int)in->kind >= N_KINDS)
-		return bad(QCAR_EINVAL, "kind", field);
+		return bad(err, QCAR_EINVAL, "kind", "unknown input kind %d", (int)in->kind);
 	if (!isfinite(in->amplitude_m))
-		return bad(QCAR_EINVAL, "amplitude", field);
+		return bad(err, QCAR_EINVAL, "amplitude", "must be finite");
 	if (in->kind == QCAR_INPUT_SAMPLES) {
 		size_t need = count_steps(dt, duration) + 1;
 		if (!in->samples || in->n_samples < need)
-			return bad(QCAR_EINVAL, "samples", field);
+			return bad(err, QCAR_EINVAL, "samples", "%zu given where the run needs %zu",
+			           in->samples ? in->n_samples : 0, need);
 		for (size_t k = 0; k < need; k++)
 			if (!isfinite(in->samples[k]))
-				return bad(QCAR_EINVAL, "samples", field);
+				return bad(err, QCAR_EINVAL, "samples", "sample %zu is not finite", k);
 		return QCAR_OK;
 	}
+	const char *kind = kind_names[in->kind];
 	if (!isfinite(in->start_s) || in->start_s < 0.0 || in->start_s >= duration)
-		return bad(QCAR_EINVAL, "start", field);
+		return bad(err, QCAR_EINVAL, "start", "the input must start inside [0, %g) s",
+		           duration);
 	if (in->kind == QCAR_INPUT_PULSE || in->kind == QCAR_INPUT_BUMP) {
 		if (!isfinite(in->width_s) || !(in->width_s > 0.0))
-			return bad(QCAR_EINVAL, "width", field);
+			return bad(err, QCAR_EINVAL, "width", "must be finite and > 0");
 		if (in->start_s + in->width_s > duration * (1.0 + 1e-12))
-			return bad(QCAR_ERANGE, "width", field);
+			return bad(err, QCAR_ERANGE, "width", "the %s from %g s to %g s ends after the "
+			           "duration %g s", kind, in->start_s, in->start_s + in->width_s,
+			           duration);
 		if (in->kind == QCAR_INPUT_BUMP && in->width_s < 2.0 * dt)
-			return bad(QCAR_ERANGE, "width", field);
+			return bad(err, QCAR_ERANGE, "width", "a bump needs at least 2 dt = %g s",
+			           2.0 * dt);
 	}
 	if (in->kind == QCAR_INPUT_SINE) {
 		if (!isfinite(in->frequency_hz) || !(in->frequency_hz > 0.0))
-			return bad(QCAR_EINVAL, "frequency", field);
+			return bad(err, QCAR_EINVAL, "frequency", "must be finite and > 0");
 		if (!(CORE_TWO_PI * in->frequency_hz * dt < CORE_PI))
-			return bad(QCAR_ERANGE, "frequency", field);
+			return bad(err, QCAR_ERANGE, "frequency", "must be below the Nyquist frequency "
+			           "1/(2 dt) = %g Hz", 0.5 / dt);
 	}
 	return QCAR_OK;
 }
@@ -185,17 +209,20 @@ static qcar_status add_sine_edge(qcar_sim_plan *p, double te, double a, double o
 
 qcar_status qcar_sim_plan_init(qcar_sim_plan *plan, const qcar_model *model,
                                const qcar_input *input, double dt_s, double duration_s,
-                               const char **field)
+                               qcar_error *err)
 {
-	if (field)
-		*field = NULL;
+	if (err) {
+		err->line = 0;
+		err->field = NULL;
+		err->message[0] = '\0';
+	}
 	if (!plan || !model || !input)
 		return QCAR_EINVAL;
-	qcar_status st = qcar_input_validate(input, dt_s, duration_s, field);
+	qcar_status st = qcar_input_validate(input, dt_s, duration_s, err);
 	if (st != QCAR_OK)
 		return st;
 	if ((st = qcar_vehicle_validate(&model->vehicle)) != QCAR_OK)
-		return st;
+		return bad(err, st, "vehicle", "%s", qcar_strerror(st));
 	qcar_sim_plan p;
 	memset(&p, 0, sizeof p);
 	p.model = *model;
@@ -214,7 +241,7 @@ qcar_status qcar_sim_plan_init(qcar_sim_plan *plan, const qcar_model *model,
 	else
 		st = qcar_discrete_init_sine(&p.disc, model, dt_s, omega);
 	if (st != QCAR_OK)
-		return st;
+		return bad(err, st, NULL, "the discretisation failed: %s", qcar_strerror(st));
 
 	p.input_ends = 1;
 	switch (kind) {
@@ -256,7 +283,7 @@ qcar_status qcar_sim_plan_init(qcar_sim_plan *plan, const qcar_model *model,
 	}
 	}
 	if (st != QCAR_OK)
-		return st;
+		return bad(err, st, NULL, "the discretisation failed: %s", qcar_strerror(st));
 	*plan = p;
 	return QCAR_OK;
 }

@@ -86,13 +86,10 @@ static qcar_status set_columns(qcar_pulse_result *r, qcar_error *err)
 	return QCAR_OK;
 }
 
-/* The input, dt and duration of the run: the options', or the profile's. */
+/* With a profile, the input, dt and duration of the run become its own. */
 static qcar_status resolve_input(qcar_pulse_result *r, qcar_error *err)
 {
 	const qcar_pulse_options *o = &r->options;
-	r->input = o->input;
-	r->dt_s = o->dt_s;
-	r->duration_s = o->duration_s;
 	if (!o->profile_path)
 		return QCAR_OK;
 	qcar_status st = qcar_profile_read(o->profile_path, &r->profile, err);
@@ -156,6 +153,9 @@ qcar_status qcar_pulse_study(const qcar_vehicle *vehicle, const qcar_pulse_optio
 	qcar_pulse_result *r = result;
 	r->options = *options;
 	r->vehicle = *vehicle;
+	r->input = options->input;
+	r->dt_s = options->dt_s;
+	r->duration_s = options->duration_s;
 	r->modal_status = QCAR_EINVAL;
 	qcar_model model;
 	qcar_status st = qcar_model_init(&model, vehicle);

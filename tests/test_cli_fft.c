@@ -207,23 +207,17 @@ static void refused(const char *opt, const char *value, const char *where)
 	tu_free(&r);
 }
 
+/* Rows beyond those of tests/cases/errors-fft.txt, which the error suite
+ * runs. */
 Test(cli_fft, bad_input_is_refused)
 {
-	refused("--pad", "0", "--pad");
 	refused("--pad", "-3", "--pad");
 	refused("--pad", "two", "--pad");
-	refused("--pad", "1.5", "--pad");
 	refused("--pad", "100000", "--pad");
 	refused("--pad", "1000", "--pad");          /* 5001 x 1000 points > 2^22 */
-	refused("--window", "hamming", "--window");
-	refused("--window", "", "--window");
 	refused("--mask", "1.5", "--mask");
-	refused("--mask", "1", "--mask");
-	refused("--mask", "-0.1", "--mask");
 	refused("--mask", "nan", "--mask");
-	refused("--band", "0", "--band");
 	refused("--band", "-5", "--band");
-	refused("--dt", "0", "--dt");
 	refused("--dt", "1e-7", "--dt");            /* 5e7 samples */
 	refused("--dt", "10", "--dt");              /* dt > duration */
 	refused("--duration", "-1", "--duration");

@@ -214,18 +214,16 @@ static void expect_usage(const char *where, const char *const *args)
 
 #define BAD(where, ...) expect_usage(where, (const char *const[]){ __VA_ARGS__, NULL })
 
+/* Rows beyond those of tests/cases/errors-pulse.txt, which the error
+ * suite runs. */
 Test(cli_pulse, bad_input_names_the_option)
 {
-	BAD("--dt", "--dt", "0");
-	BAD("--dt", "--dt", "-0.001");
 	BAD("--dt", "--dt", "nan");
 	BAD("--dt", "--dt", "6");                    /* dt > duration */
 	BAD("--duration", "--duration", "inf");
 	BAD("--duration", "--duration", "1e7");      /* 10^10 steps > 10^9 */
 	BAD("--duration", "--duration", "1e400");
-	BAD("--width", "--width", "0");
 	BAD("--width", "--width", "4.5");            /* ends after 5 s */
-	BAD("--start", "--start", "-1");
 	BAD("--start", "--start", "5");              /* outside the window */
 	BAD("--amplitude", "--amplitude", "abc");
 	BAD("--amplitude", "--amplitude", "0x10");
@@ -238,7 +236,6 @@ Test(cli_pulse, bad_input_names_the_option)
 	BAD("--extra", "--extra", "travel,wheel");
 	BAD("--extra", "--extra", "speed");
 	BAD("--plot", "--plot", "fig.jpg");
-	BAD("--no-check", "--no-check=1");
 	BAD("--m2", "--m2", "0");
 }
 

@@ -334,7 +334,8 @@ typedef struct qcar_fft_result {
  *                    a failure of that stage (QCAR_ENOMEM, QCAR_EFFTW,
  *                    QCAR_ELAPACK, QCAR_ENONFINITE, ...);
  * err->message one line saying it in words (the limits with the numbers).
- * QCAR_EINVAL with field NULL for NULL arguments. */
+ * QCAR_EINVAL with field NULL for NULL arguments.  It makes FFTW plans, so
+ * two studies must not run at once in two threads (qcar_spectrum_alloc). */
 QCAR_API qcar_status qcar_fft_study(const qcar_vehicle *vehicle,
                                     const qcar_fft_options *options,
                                     qcar_fft_result *result, qcar_error *err);

@@ -15,7 +15,15 @@ qcar_status time_expm_core(int n, const double *a, double *out, qcar_expm_info *
 qcar_status time_discrete_sine_part(const qcar_model *model, double tau_s, double omega_rad_s,
                                     double psin[QCAR_NSTATE]);
 
-/* sim.c: accumulating a qcar_sim_check over samples (begin, add per
+/* input.c: how close to a grid point an edge must be to count as on it,
+ * in steps; the steps of a run, floor(duration / dt + TIME_GRID_SNAP);
+ * a failure with err (may be NULL) naming field and saying why. */
+#define TIME_GRID_SNAP 1e-9
+size_t time_sim_steps(double dt, double duration);
+qcar_status time_fail(qcar_error *err, qcar_status st, const char *field, const char *fmt, ...)
+	__attribute__((format(printf, 4, 5)));
+
+/* sim_check.c: accumulating a qcar_sim_check over samples (begin, add per
  * sample k with the exact and the other QCAR_SIG_COUNT outputs, end). */
 void time_sim_check_begin(qcar_sim_check *c);
 void time_sim_check_add(qcar_sim_check *c, size_t k, const double *exact, const double *other);

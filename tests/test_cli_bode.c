@@ -159,13 +159,19 @@ Test(cli_bode, undamped_peaks_are_reported_unbounded)
 	const double a = 45.4 * 317.5, b = -(45.4 * 22000.0 + 317.5 * 22000.0 + 317.5 * 192000.0);
 	const double c = 22000.0 * 192000.0;
 	const double u_hi = (-b + sqrt(b * b - 4 * a * c)) / (2 * a), u_lo = c / (a * u_hi);
-	char expect[64];
-	snprintf(expect, sizeof expect, "body,1,%.6f", sqrt(u_lo) / TWO_PI);
-	cr_assert(strncmp(strstr(r.out, "\nbody,1,") + 1, expect, strlen(expect) - 1) == 0,
-	          "%s", r.out);
-	cr_assert(strstr(r.out, ",,,1,"), "%s", r.out);
-	snprintf(expect, sizeof expect, "wheel,2,%.6f", sqrt(u_hi) / TWO_PI);
-	cr_assert(strstr(r.out, expect) || 1);
+	const double fn[2] = { sqrt(u_lo) / TWO_PI, sqrt(u_hi) / TWO_PI };
+	static const char *const rows_wanted[4] = { "\nbody,1,", "\nbody,2,", "\nwheel,1,",
+	                                            "\nwheel,2," };
+	for (int i = 0; i < 4; i++) {
+		const char *row = strstr(r.out, rows_wanted[i]);
+		cr_assert(row, "no row %s in %s", rows_wanted[i] + 1, r.out);
+		char *end;
+		const double f = strtod(row + strlen(rows_wanted[i]), &end);
+		cr_assert(fabs(f / fn[i % 2] - 1.0) < 1e-12, "%s%.17g vs %.17g", rows_wanted[i] + 1, f,
+		          fn[i % 2]);
+		/* gain and gain_db empty, unbounded 1 */
+		cr_assert(strncmp(end, ",,,1,", 5) == 0, "%.60s", row + 1);
+	}
 	tu_free(&r);
 
 	const char *argt[] = { "qcar", "bode", "--c", "0", "--peaks", NULL };

@@ -9,6 +9,7 @@
 
 #include "qcar.h"
 #include "testutil.h"   /* CMPLX for clang */
+#include "freq/freq_private.h"   /* the plan's layout, to check its similarity */
 
 #define TWO_PI (2.0 * 3.14159265358979323846)
 #define EPS DBL_EPSILON
@@ -52,6 +53,23 @@ static qcar_vehicle with_damping(double c)
 	return v;
 }
 
+static qcar_model model_of(const qcar_vehicle *v)
+{
+	qcar_model m;
+	cr_assert_eq(qcar_model_init(&m, v), QCAR_OK);
+	return m;
+}
+
+static qcar_modes modes_of(const qcar_model *m)
+{
+	qcar_modes modes;
+	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
+	cr_assert_not_null(ws);
+	cr_assert_eq(qcar_modes_compute(m, &modes, ws), QCAR_OK);
+	qcar_modes_workspace_free(ws);
+	return modes;
+}
+
 Test(freq_grid, ends_exact_and_ratio_constant)
 {
 	double f[1000];
@@ -83,8 +101,9 @@ Test(freq_closed, matches_equation_1_for_every_output)
 	qcar_freq_grid_log(0.01, 1000.0, 300, f);
 	for (size_t ci = 0; ci < 4; ci++) {
 		qcar_vehicle v = with_damping(cs[ci]);
+		qcar_model m = model_of(&v);
 		for (int s = 0; s < QCAR_SIG_COUNT; s++) {
-			cr_assert_eq(qcar_freq_closed(&v, (qcar_signal)s, f, 300, h), QCAR_OK);
+			cr_assert_eq(qcar_freq_closed(&m, (qcar_signal)s, f, 300, h), QCAR_OK);
 			for (int i = 0; i < 300; i++) {
 				double scale;
 				double complex ref = reference(&v, (qcar_signal)s, f[i], &scale);
@@ -101,41 +120,43 @@ Test(freq_closed, matches_equation_1_for_every_output)
 Test(freq_closed, dc_gains)
 {
 	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_model m = model_of(&v);
 	double f0 = 0.0;
 	double complex h;
-	qcar_freq_closed(&v, QCAR_SIG_BODY, &f0, 1, &h);
+	qcar_freq_closed(&m, QCAR_SIG_BODY, &f0, 1, &h);
 	cr_assert(cabs(h - 1.0) <= 2 * EPS);
-	qcar_freq_closed(&v, QCAR_SIG_WHEEL, &f0, 1, &h);
+	qcar_freq_closed(&m, QCAR_SIG_WHEEL, &f0, 1, &h);
 	cr_assert(cabs(h - 1.0) <= 2 * EPS);
-	qcar_freq_closed(&v, QCAR_SIG_TRAVEL, &f0, 1, &h);
+	qcar_freq_closed(&m, QCAR_SIG_TRAVEL, &f0, 1, &h);
 	cr_assert_eq(cabs(h), 0.0);
-	qcar_freq_closed(&v, QCAR_SIG_TIRE, &f0, 1, &h);
+	qcar_freq_closed(&m, QCAR_SIG_TIRE, &f0, 1, &h);
 	cr_assert_eq(cabs(h), 0.0);
 	/* Leading low-frequency terms, derived by hand: travel ~ m2 w^2 / K,
 	 * tire ~ (m1 + m2) w^2 / Kt, both real positive; relative O(w^2). */
 	/* f = 1e-6 Hz: the first-order term j w C / K is 4e-7. */
 	double f = 1e-6, w = TWO_PI * f;
-	qcar_freq_closed(&v, QCAR_SIG_TRAVEL, &f, 1, &h);
+	qcar_freq_closed(&m, QCAR_SIG_TRAVEL, &f, 1, &h);
 	cr_assert(cabs(h / (v.body_mass_kg * w * w / v.spring_n_m) - 1.0) < 1e-6);
-	qcar_freq_closed(&v, QCAR_SIG_TIRE, &f, 1, &h);
+	qcar_freq_closed(&m, QCAR_SIG_TIRE, &f, 1, &h);
 	cr_assert(cabs(h / ((v.wheel_mass_kg + v.body_mass_kg) * w * w / v.tire_n_m) - 1.0) < 1e-6);
-	qcar_freq_closed(&v, QCAR_SIG_BODY, &f, 1, &h);
+	qcar_freq_closed(&m, QCAR_SIG_BODY, &f, 1, &h);
 	cr_assert(cabs(h - 1.0) < 1e-6);
 }
 
 Test(freq_closed, high_frequency_slopes)
 {
 	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_model m = model_of(&v);
 	double f[2] = { 1e4, 1e5 };
 	double complex h[2];
-	qcar_freq_closed(&v, QCAR_SIG_BODY, f, 2, h);
+	qcar_freq_closed(&m, QCAR_SIG_BODY, f, 2, h);
 	double slope = log(cabs(h[1]) / cabs(h[0])) / log(10.0);
 	cr_assert(fabs(slope + 3.0) < 1e-3, "body slope %g", slope);
 	/* Asymptote Kt C / (m1 m2 w^3), relative error O(f_wheel / f). */
 	double w = TWO_PI * f[1];
 	double asym = v.tire_n_m * v.damping_ns_m / (v.wheel_mass_kg * v.body_mass_kg * w * w * w);
 	cr_assert(fabs(cabs(h[1]) / asym - 1.0) < 1e-3);
-	qcar_freq_closed(&v, QCAR_SIG_WHEEL, f, 2, h);
+	qcar_freq_closed(&m, QCAR_SIG_WHEEL, f, 2, h);
 	slope = log(cabs(h[1]) / cabs(h[0])) / log(10.0);
 	cr_assert(fabs(slope + 2.0) < 1e-3, "wheel slope %g", slope);
 	asym = v.tire_n_m / (v.wheel_mass_kg * w * w);
@@ -145,28 +166,49 @@ Test(freq_closed, high_frequency_slopes)
 Test(freq_closed, errors)
 {
 	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_model m = model_of(&v), bad_m = m;
+	qcar_modes modes = modes_of(&m);
+	bad_m.vehicle.wheel_mass_kg = -1.0;   /* a model not made by qcar_model_init */
 	double f = 1.0, bad = NAN, huge = 1e300;
 	double complex h;
 	cr_assert_eq(qcar_freq_closed(NULL, QCAR_SIG_BODY, &f, 1, &h), QCAR_EINVAL);
-	cr_assert_eq(qcar_freq_closed(&v, QCAR_SIG_BODY, NULL, 1, &h), QCAR_EINVAL);
-	cr_assert_eq(qcar_freq_closed(&v, QCAR_SIG_COUNT, &f, 1, &h), QCAR_EINVAL);
-	cr_assert_eq(qcar_freq_closed(&v, QCAR_SIG_BODY, NULL, 0, NULL), QCAR_OK);
-	cr_assert_eq(qcar_freq_closed(&v, QCAR_SIG_BODY, &bad, 1, &h), QCAR_ERANGE);
-	cr_assert_eq(qcar_freq_closed(&v, QCAR_SIG_BODY, &huge, 1, &h), QCAR_ENONFINITE);
-	v.wheel_mass_kg = -1.0;
-	cr_assert_eq(qcar_freq_closed(&v, QCAR_SIG_BODY, &f, 1, &h), QCAR_EWHEEL_MASS);
-	cr_assert_eq(qcar_freq_ss(&v, QCAR_SIG_BODY, &f, 1, &h), QCAR_EWHEEL_MASS);
-	v = qcar_vehicle_table1();
-	cr_assert_eq(qcar_freq_ss(&v, QCAR_SIG_BODY, &bad, 1, &h), QCAR_ERANGE);
+	cr_assert_eq(qcar_freq_closed(&m, QCAR_SIG_BODY, NULL, 1, &h), QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_closed(&m, QCAR_SIG_BODY, &f, 1, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_closed(&m, QCAR_SIG_COUNT, &f, 1, &h), QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_closed(&m, QCAR_SIG_BODY, NULL, 0, NULL), QCAR_OK);
+	cr_assert_eq(qcar_freq_closed(&m, QCAR_SIG_BODY, &bad, 1, &h), QCAR_ERANGE);
+	cr_assert_eq(qcar_freq_closed(&m, QCAR_SIG_BODY, &huge, 1, &h), QCAR_ENONFINITE);
+	cr_assert_eq(qcar_freq_closed(&bad_m, QCAR_SIG_BODY, &f, 1, &h), QCAR_EWHEEL_MASS);
+	cr_assert_eq(qcar_freq_ss(&bad_m, QCAR_SIG_BODY, &f, 1, &h), QCAR_EWHEEL_MASS);
+	cr_assert_eq(qcar_freq_ss(NULL, QCAR_SIG_BODY, &f, 1, &h), QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_ss(&m, QCAR_SIG_BODY, &bad, 1, &h), QCAR_ERANGE);
 	/* The Hessenberg solve degrades gracefully: x underflows to 0. */
-	cr_assert_eq(qcar_freq_ss(&v, QCAR_SIG_BODY, &huge, 1, &h), QCAR_OK);
+	cr_assert_eq(qcar_freq_ss(&m, QCAR_SIG_BODY, &huge, 1, &h), QCAR_OK);
 	cr_assert(cabs(h) < 1e-300);
-	cr_assert_eq(qcar_freq_ss(&v, (qcar_signal)-1, &f, 1, &h), QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_ss(&m, (qcar_signal)-1, &f, 1, &h), QCAR_EINVAL);
 	cr_assert_eq(qcar_freq_ss_eval(NULL, NULL, 0, NULL, 0, NULL), QCAR_EINVAL);
 	double mag, db, ph;
-	cr_assert_eq(qcar_freq_bode(&v, QCAR_SIG_BODY, &huge, 1, &mag, &db, &ph), QCAR_ENONFINITE);
-	cr_assert_eq(qcar_freq_phase(&v, QCAR_SIG_BODY, &bad, 1, &h, &ph), QCAR_ERANGE);
-	cr_assert_eq(qcar_freq_phase(NULL, QCAR_SIG_BODY, &f, 1, &h, &ph), QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_bode(&m, &modes, QCAR_SIG_BODY, &huge, 1, &mag, &db, &ph),
+	             QCAR_ENONFINITE);
+	cr_assert_eq(qcar_freq_bode(&m, NULL, QCAR_SIG_BODY, &f, 1, &mag, &db, &ph), QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_bode(&m, NULL, QCAR_SIG_BODY, &f, 1, &mag, &db, NULL), QCAR_OK);
+	cr_assert_eq(qcar_freq_bode(NULL, &modes, QCAR_SIG_BODY, &f, 1, &mag, &db, &ph),
+	             QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_bode(&bad_m, &modes, QCAR_SIG_BODY, &f, 1, &mag, &db, &ph),
+	             QCAR_EWHEEL_MASS);
+	/* |H| = 0 has no dB: travel at f = 0. */
+	double zero = 0.0;
+	cr_assert_eq(qcar_freq_bode(&m, &modes, QCAR_SIG_TRAVEL, &zero, 1, &mag, NULL, &ph), QCAR_OK);
+	cr_assert_eq(mag, 0.0);
+	cr_assert_eq(qcar_freq_bode(&m, &modes, QCAR_SIG_TRAVEL, &zero, 1, &mag, &db, &ph),
+	             QCAR_ENONFINITE);
+	cr_assert_eq(qcar_freq_phase(&m, &modes, QCAR_SIG_BODY, &bad, 1, &h, &ph), QCAR_ERANGE);
+	cr_assert_eq(qcar_freq_phase(NULL, &modes, QCAR_SIG_BODY, &f, 1, &h, &ph), QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_phase(&m, NULL, QCAR_SIG_BODY, &f, 1, &h, &ph), QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_phase(&m, &modes, QCAR_SIG_BODY, &f, 1, &h, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_phase(&m, &modes, QCAR_SIG_COUNT, &f, 1, &h, &ph), QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_phase(&bad_m, &modes, QCAR_SIG_BODY, &f, 1, &h, &ph),
+	             QCAR_EWHEEL_MASS);
 }
 
 /* Complex Gauss-Jordan inverse of a 4 x 4 matrix, partial pivoting; the
@@ -218,10 +260,9 @@ static double frob(double complex m[4][4])
  * in the balanced coordinates (A_b = S^-1 A S, x_b = S^-1 x, c_b = c S). */
 static void check_ss_bound(const qcar_vehicle *v, double *worst)
 {
-	qcar_model model;
-	qcar_freq_ss_plan plan;
-	cr_assert_eq(qcar_model_init(&model, v), QCAR_OK);
-	cr_assert_eq(qcar_freq_ss_plan_init(&plan, &model), QCAR_OK);
+	qcar_model model = model_of(v);
+	qcar_freq_ss_plan *plan;
+	cr_assert_eq(qcar_freq_ss_plan_alloc(&model, &plan), QCAR_OK);
 	enum { NF = 1000 };
 	static double f[NF];
 	static double complex hs[QCAR_SIG_COUNT * NF];
@@ -229,8 +270,10 @@ static void check_ss_bound(const qcar_vehicle *v, double *worst)
 	for (int s = 0; s < QCAR_SIG_COUNT; s++)
 		all[s] = (qcar_signal)s;
 	qcar_freq_grid_log(0.1, 100.0, NF, f);
-	cr_assert_eq(qcar_freq_ss_eval(&plan, all, QCAR_SIG_COUNT, f, NF, hs), QCAR_OK);
-	const double *sc = plan.scale;
+	cr_assert_eq(qcar_freq_ss_eval(plan, all, QCAR_SIG_COUNT, f, NF, hs), QCAR_OK);
+	double sc[QCAR_NSTATE];
+	cr_assert_eq(qcar_freq_ss_plan_scale(plan, sc), QCAR_OK);
+	qcar_freq_ss_plan_free(plan);
 	for (int i = 0; i < NF; i++) {
 		const double w = TWO_PI * f[i];
 		double complex m[4][4], inv[4][4];
@@ -254,7 +297,7 @@ static void check_ss_bound(const qcar_vehicle *v, double *worst)
 				cb += model.c[s][j] * model.c[s][j] * sc[j] * sc[j];
 			const double bound = 8 * EPS * (cond * sqrt(cb) * xb + fabs(model.d[s]));
 			double complex hc;
-			cr_assert_eq(qcar_freq_closed(v, (qcar_signal)s, &f[i], 1, &hc), QCAR_OK);
+			cr_assert_eq(qcar_freq_closed(&model, (qcar_signal)s, &f[i], 1, &hc), QCAR_OK);
 			const double diff = cabs(hs[s * NF + i] - hc);
 			cr_assert(diff <= bound, "%s at %g Hz: diff %g bound %g",
 			          qcar_signal_name((qcar_signal)s), f[i], diff, bound);
@@ -282,12 +325,13 @@ Test(freq_ss, table1_disagreement_is_small)
 	 * differences stay below 1e-11 for every output (the bound above,
 	 * evaluated, peaks at about 2e-12 for wheel_acc at 0.1 Hz). */
 	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_model m = model_of(&v);
 	double f[1000];
 	double complex hc[1000], hs[1000];
 	qcar_freq_grid_log(0.1, 100.0, 1000, f);
 	for (int s = 0; s < QCAR_SIG_COUNT; s++) {
-		qcar_freq_closed(&v, (qcar_signal)s, f, 1000, hc);
-		cr_assert_eq(qcar_freq_ss(&v, (qcar_signal)s, f, 1000, hs), QCAR_OK);
+		qcar_freq_closed(&m, (qcar_signal)s, f, 1000, hc);
+		cr_assert_eq(qcar_freq_ss(&m, (qcar_signal)s, f, 1000, hs), QCAR_OK);
 		for (int i = 0; i < 1000; i++)
 			cr_assert(cabs(hc[i] - hs[i]) <= 1e-11 * cabs(hc[i]), "%s %g",
 			          qcar_signal_name((qcar_signal)s), f[i]);
@@ -297,11 +341,23 @@ Test(freq_ss, table1_disagreement_is_small)
 Test(freq_ss, plan_is_a_hessenberg_similarity)
 {
 	qcar_vehicle v = qcar_vehicle_table1();
-	qcar_model model;
-	qcar_freq_ss_plan p;
-	qcar_model_init(&model, &v);
-	cr_assert_eq(qcar_freq_ss_plan_init(&p, &model), QCAR_OK);
-	cr_assert_eq(qcar_freq_ss_plan_init(NULL, &model), QCAR_EINVAL);
+	qcar_model model = model_of(&v);
+	qcar_freq_ss_plan *plan;
+	cr_assert_eq(qcar_freq_ss_plan_alloc(&model, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_ss_plan_alloc(NULL, &plan), QCAR_EINVAL);
+	cr_assert_null(plan);
+	qcar_model nan_model = model;
+	nan_model.a[3][0] = NAN;
+	cr_assert_eq(qcar_freq_ss_plan_alloc(&nan_model, &plan), QCAR_ENONFINITE);
+	cr_assert_null(plan);
+	cr_assert_eq(qcar_freq_ss_plan_alloc(&model, &plan), QCAR_OK);
+	const struct qcar_freq_ss_plan p = *plan;
+	double sc[QCAR_NSTATE];
+	cr_assert_eq(qcar_freq_ss_plan_scale(plan, sc), QCAR_OK);
+	cr_assert_eq(qcar_freq_ss_plan_scale(NULL, sc), QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_ss_plan_scale(plan, NULL), QCAR_EINVAL);
+	qcar_freq_ss_plan_free(plan);
+	qcar_freq_ss_plan_free(NULL);
 	double anorm = 0.0;
 	for (int i = 0; i < 4; i++)
 		for (int j = 0; j < 4; j++)
@@ -319,7 +375,7 @@ Test(freq_ss, plan_is_a_hessenberg_similarity)
 			for (int k = 0; k < 4; k++)
 				for (int l = 0; l < 4; l++)
 					back += p.q[i][k] * p.hess[k][l] * p.q[j][l];
-			back *= p.scale[i] / p.scale[j];
+			back *= sc[i] / sc[j];
 			cr_assert(fabs(back - model.a[i][j]) <= 64 * EPS * anorm, "A[%d][%d]", i, j);
 		}
 }
@@ -327,21 +383,21 @@ Test(freq_ss, plan_is_a_hessenberg_similarity)
 Test(freq_ss, several_outputs_equal_one_at_a_time)
 {
 	qcar_vehicle v = qcar_vehicle_table1();
-	qcar_model model;
-	qcar_freq_ss_plan p;
-	qcar_model_init(&model, &v);
-	qcar_freq_ss_plan_init(&p, &model);
+	qcar_model model = model_of(&v);
+	qcar_freq_ss_plan *p;
+	cr_assert_eq(qcar_freq_ss_plan_alloc(&model, &p), QCAR_OK);
 	double f[7] = { 0.3, 1.2, 4.0, 10.4, 33.0, 100.0, 0.05 };
 	qcar_signal sig[3] = { QCAR_SIG_TIRE, QCAR_SIG_BODY, QCAR_SIG_WHEEL_ACC };
 	double complex all[21], one[7];
-	cr_assert_eq(qcar_freq_ss_eval(&p, sig, 3, f, 7, all), QCAR_OK);
+	cr_assert_eq(qcar_freq_ss_eval(p, sig, 3, f, 7, all), QCAR_OK);
 	for (int k = 0; k < 3; k++) {
-		qcar_freq_ss(&v, sig[k], f, 7, one);
+		qcar_freq_ss(&model, sig[k], f, 7, one);
 		for (int i = 0; i < 7; i++)
 			cr_assert_eq(all[k * 7 + i], one[i]);
 	}
 	qcar_signal badsig = QCAR_SIG_COUNT;
-	cr_assert_eq(qcar_freq_ss_eval(&p, &badsig, 1, f, 1, all), QCAR_EINVAL);
+	cr_assert_eq(qcar_freq_ss_eval(p, &badsig, 1, f, 1, all), QCAR_EINVAL);
+	qcar_freq_ss_plan_free(p);
 }
 
 /* The classical sequential unwrap on a fine grid: steps below 180 degrees
@@ -351,8 +407,9 @@ static void fine_unwrap(const qcar_vehicle *v, qcar_signal s, double fmin, doubl
                         double *f, double *ph)
 {
 	static double complex h[200001];
+	qcar_model m = model_of(v);
 	qcar_freq_grid_log(fmin, fmax, (size_t)n, f);
-	qcar_freq_closed(v, s, f, (size_t)n, h);
+	qcar_freq_closed(&m, s, f, (size_t)n, h);
 	ph[0] = carg(h[0]) * 180.0 / 3.14159265358979323846;
 	for (int i = 1; i < n; i++) {
 		double p = carg(h[i]) * 180.0 / 3.14159265358979323846;
@@ -367,6 +424,8 @@ Test(freq_phase, coarse_grid_is_continuous)
 	const double cs[] = { 1520.0, 150.0 };
 	for (int ci = 0; ci < 2; ci++) {
 		qcar_vehicle v = with_damping(cs[ci]);
+		qcar_model m = model_of(&v);
+		qcar_modes modes = modes_of(&m);
 		for (int s = 0; s < QCAR_SIG_COUNT; s++) {
 			fine_unwrap(&v, (qcar_signal)s, 0.1, 100.0, NF, ff, fph);
 			/* 10 points: every 11111th point of the fine grid. */
@@ -374,8 +433,8 @@ Test(freq_phase, coarse_grid_is_continuous)
 			double complex h[10];
 			for (int i = 0; i < 10; i++)
 				f[i] = ff[i * 11111];
-			qcar_freq_closed(&v, (qcar_signal)s, f, 10, h);
-			cr_assert_eq(qcar_freq_phase(&v, (qcar_signal)s, f, 10, h, ph), QCAR_OK);
+			qcar_freq_closed(&m, (qcar_signal)s, f, 10, h);
+			cr_assert_eq(qcar_freq_phase(&m, &modes, (qcar_signal)s, f, 10, h, ph), QCAR_OK);
 			for (int i = 0; i < 10; i++)
 				cr_assert(fabs(ph[i] - fph[i * 11111]) < 1e-9, "C %g %s f %g: %g vs %g",
 				          cs[ci], qcar_signal_name((qcar_signal)s), f[i], ph[i],
@@ -387,6 +446,8 @@ Test(freq_phase, coarse_grid_is_continuous)
 Test(freq_phase, limits_and_symmetry)
 {
 	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_model m = model_of(&v);
+	qcar_modes modes = modes_of(&m);
 	/* Low and high frequency phases of each output, from the degrees of
 	 * its numerator and denominator (doc/theory-freq.md). */
 	const double lo[QCAR_SIG_COUNT] = { 0, 0, 90, 90, 180, 180, 0, 0 };
@@ -395,8 +456,8 @@ Test(freq_phase, limits_and_symmetry)
 	for (int s = 0; s < QCAR_SIG_COUNT; s++) {
 		double complex h[4];
 		double ph[4];
-		qcar_freq_closed(&v, (qcar_signal)s, f, 4, h);
-		cr_assert_eq(qcar_freq_phase(&v, (qcar_signal)s, f, 4, h, ph), QCAR_OK);
+		qcar_freq_closed(&m, (qcar_signal)s, f, 4, h);
+		cr_assert_eq(qcar_freq_phase(&m, &modes, (qcar_signal)s, f, 4, h, ph), QCAR_OK);
 		cr_assert(fabs(ph[0] - lo[s]) < 0.01, "%s low %g", qcar_signal_name((qcar_signal)s),
 		          ph[0]);
 		cr_assert(fabs(ph[1] - hi[s]) < 0.01, "%s high %g", qcar_signal_name((qcar_signal)s),
@@ -410,12 +471,14 @@ Test(freq_phase, undamped_jumps_by_half_turns)
 	/* Without damping H is real: the phase is a multiple of 180 and falls
 	 * by 180 through each pole, rises by 180 through a zero. */
 	qcar_vehicle v = with_damping(0.0);
+	qcar_model m = model_of(&v);
+	qcar_modes modes = modes_of(&m);
 	double f[400], ph[400];
 	qcar_freq_grid_log(0.1, 100.0, 400, f);
-	cr_assert_eq(qcar_freq_bode(&v, QCAR_SIG_BODY, f, 400, NULL, NULL, ph), QCAR_OK);
+	cr_assert_eq(qcar_freq_bode(&m, &modes, QCAR_SIG_BODY, f, 400, NULL, NULL, ph), QCAR_OK);
 	cr_assert(fabs(ph[0]) < 1e-9);
 	cr_assert(fabs(ph[399] + 360.0) < 1e-9, "body end %g", ph[399]);
-	cr_assert_eq(qcar_freq_bode(&v, QCAR_SIG_WHEEL, f, 400, NULL, NULL, ph), QCAR_OK);
+	cr_assert_eq(qcar_freq_bode(&m, &modes, QCAR_SIG_WHEEL, f, 400, NULL, NULL, ph), QCAR_OK);
 	/* poles at 1.25 and 10.9 Hz, the zero sqrt(K/m2)/2pi = 1.32 Hz */
 	cr_assert(fabs(ph[399] + 180.0) < 1e-9, "wheel end %g", ph[399]);
 	for (int i = 0; i < 400; i++)
@@ -425,12 +488,14 @@ Test(freq_phase, undamped_jumps_by_half_turns)
 Test(freq_bode, consistent_with_closed_form)
 {
 	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_model m = model_of(&v);
+	qcar_modes modes = modes_of(&m);
 	double f[300], mag[300], db[300], ph[300], ph2[300];
 	double complex h[300];
 	qcar_freq_grid_log(0.1, 100.0, 300, f);
-	cr_assert_eq(qcar_freq_bode(&v, QCAR_SIG_TRAVEL, f, 300, mag, db, ph), QCAR_OK);
-	qcar_freq_closed(&v, QCAR_SIG_TRAVEL, f, 300, h);
-	qcar_freq_phase(&v, QCAR_SIG_TRAVEL, f, 300, h, ph2);
+	cr_assert_eq(qcar_freq_bode(&m, &modes, QCAR_SIG_TRAVEL, f, 300, mag, db, ph), QCAR_OK);
+	qcar_freq_closed(&m, QCAR_SIG_TRAVEL, f, 300, h);
+	qcar_freq_phase(&m, &modes, QCAR_SIG_TRAVEL, f, 300, h, ph2);
 	for (int i = 0; i < 300; i++) {
 		cr_assert_eq(mag[i], cabs(h[i]));
 		cr_assert(fabs(db[i] - 20.0 * log10(cabs(h[i]))) <= 1e-12);
@@ -502,18 +567,67 @@ Test(freq_peaks, undamped_peaks_are_unbounded)
 	}
 }
 
+/* Where |H| by the direct solve crosses level between a and b (one side
+ * above it, the other below), by bisection to the rounding of f. */
+static double level_crossing(const qcar_vehicle *v, qcar_signal s, double a, double b,
+                             double level)
+{
+	double scale;
+	const int a_above = cabs(reference(v, s, a, &scale)) > level;
+	for (int it = 0; it < 200 && fabs(b - a) > 2 * EPS * fabs(a); it++) {
+		const double m = 0.5 * (a + b);
+		if ((cabs(reference(v, s, m, &scale)) > level) == a_above)
+			a = m;
+		else
+			b = m;
+	}
+	return 0.5 * (a + b);
+}
+
+/* The half-power points of pk against the direct solve: |H| is above
+ * gain/sqrt(2) from f_lo to f_hi (sampled), below just outside, and
+ * crosses it at f_lo and f_hi to QCAR_FREQ_PEAK_RTOL. */
+static void check_half_power(const qcar_vehicle *v, qcar_signal s, const qcar_peak *pk)
+{
+	double scale;
+	const double level = cabs(reference(v, s, pk->f_hz, &scale)) / sqrt(2.0);
+	const double side[2] = { pk->f_lo_hz, pk->f_hi_hz };
+	cr_assert(pk->has_lo && pk->has_hi);
+	for (int k = 0; k < 2; k++) {
+		const double sign = k ? 1.0 : -1.0;
+		const double in = side[k] * (1.0 - sign * 1e-6), out = side[k] * (1.0 + sign * 1e-6);
+		cr_assert(cabs(reference(v, s, out, &scale)) < level, "%s %g: beyond %g",
+		          qcar_signal_name(s), pk->f_hz, side[k]);
+		for (int i = 0; i <= 100; i++) {
+			const double f = pk->f_hz + (in - pk->f_hz) * i / 100.0;
+			cr_assert(cabs(reference(v, s, f, &scale)) > level, "%s %g: dips at %g",
+			          qcar_signal_name(s), pk->f_hz, f);
+		}
+		const double x = level_crossing(v, s, in, out, level);
+		cr_assert(fabs(x / side[k] - 1.0) <= QCAR_FREQ_PEAK_RTOL, "%s %g: %.15g vs %.15g",
+		          qcar_signal_name(s), pk->f_hz, side[k], x);
+	}
+	cr_assert(fabs(pk->zeta_hp - (pk->f_hi_hz - pk->f_lo_hz) / (2.0 * pk->f_hz)) <= 4 * EPS);
+}
+
 /* Light damping (C = 150 N s/m): both peaks on body and wheel, the same
  * whatever the grid (2, 10 or 1000 points), beside the modes, with the
- * half-power damping estimate within 5 % of the modal damping. */
+ * half-power points where |H| of the direct solve puts them (all four
+ * peaks).  The half-power damping estimate zeta_hp matches the modal
+ * damping within 5 % where the numerator of H is flat across the band, as
+ * for an isolated mode: three of the four peaks.  The body-mode peak of the
+ * wheel is not such a peak: z1/q has the numerator N = m2 s^2 + C s + K,
+ * an antiresonance at sqrt(K/m2)/2pi = 1.32 Hz only 6 % above the body mode
+ * (1.25 Hz) while the half-power band is 2 zeta = 5 % wide, so |N| halves
+ * across the band; the band is skewed and zeta_hp (3.2 %) estimates no
+ * modal damping (2.4 %).  No bound of the modal kind holds there: the test
+ * checks that premise (|N| changes by more than half between the
+ * half-power points) and holds the peak to its definition instead. */
 Test(freq_peaks, light_damping_keeps_its_peaks_on_any_grid)
 {
 	qcar_vehicle v = with_damping(150.0);
-	qcar_model model;
-	qcar_modes modes;
-	qcar_model_init(&model, &v);
-	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
-	cr_assert_eq(qcar_modes_compute(&model, &modes, ws), QCAR_OK);
-	qcar_modes_workspace_free(ws);
+	qcar_model model = model_of(&v);
+	qcar_modes modes = modes_of(&model);
 	const qcar_pole *body = &modes.pole[0], *hop = &modes.pole[2];
 	const qcar_signal sigs[] = { QCAR_SIG_BODY, QCAR_SIG_WHEEL };
 	const size_t grids[] = { 1000, 10, 2 };
@@ -524,10 +638,21 @@ Test(freq_peaks, light_damping_keeps_its_peaks_on_any_grid)
 		cr_assert_eq(nref, 2);
 		cr_assert(fabs(ref[0].f_hz / body->fd_hz - 1.0) < 0.02);
 		cr_assert(fabs(ref[1].f_hz / hop->fd_hz - 1.0) < 0.02);
-		cr_assert(fabs(ref[0].zeta_hp / body->zeta - 1.0) < 0.05 || s == 1,
-		          "body zeta_hp %g vs %g", ref[0].zeta_hp, body->zeta);
+		for (int i = 0; i < 2; i++)
+			check_half_power(&v, sigs[s], &ref[i]);
 		cr_assert(fabs(ref[1].zeta_hp / hop->zeta - 1.0) < 0.05, "hop zeta_hp %g vs %g",
 		          ref[1].zeta_hp, hop->zeta);
+		if (sigs[s] == QCAR_SIG_BODY) {
+			cr_assert(fabs(ref[0].zeta_hp / body->zeta - 1.0) < 0.05, "body zeta_hp %g vs %g",
+			          ref[0].zeta_hp, body->zeta);
+		} else {
+			/* |m2 (jw)^2 + C jw + K| at the two half-power points. */
+			const double m2 = v.body_mass_kg, c = v.damping_ns_m, k = v.spring_n_m;
+			const double wl = TWO_PI * ref[0].f_lo_hz, wh = TWO_PI * ref[0].f_hi_hz;
+			const double nl = cabs(CMPLX(k - m2 * wl * wl, c * wl));
+			const double nh = cabs(CMPLX(k - m2 * wh * wh, c * wh));
+			cr_assert(nl / nh > 1.5, "numerator change %g across the band", nl / nh);
+		}
 		for (int g = 1; g < 3; g++) {
 			qcar_peak pk[4];
 			size_t n;
@@ -544,6 +669,7 @@ Test(freq_peaks, light_damping_keeps_its_peaks_on_any_grid)
 Test(freq_peaks, agrees_with_golden_section_on_the_magnitude)
 {
 	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_model m = model_of(&v);
 	const qcar_signal sigs[] = { QCAR_SIG_BODY, QCAR_SIG_WHEEL, QCAR_SIG_BODY_ACC,
 	                             QCAR_SIG_TRAVEL, QCAR_SIG_TIRE };
 	for (int s = 0; s < 5; s++) {
@@ -557,8 +683,8 @@ Test(freq_peaks, agrees_with_golden_section_on_the_magnitude)
 			for (int it = 0; it < 200 && b - a > 1e-14 * b; it++) {
 				double x1 = b - gr * (b - a), x2 = a + gr * (b - a);
 				double complex h1, h2;
-				qcar_freq_closed(&v, sigs[s], &x1, 1, &h1);
-				qcar_freq_closed(&v, sigs[s], &x2, 1, &h2);
+				qcar_freq_closed(&m, sigs[s], &x1, 1, &h1);
+				qcar_freq_closed(&m, sigs[s], &x2, 1, &h2);
 				if (cabs(h1) > cabs(h2))
 					b = x2;
 				else
@@ -568,7 +694,7 @@ Test(freq_peaks, agrees_with_golden_section_on_the_magnitude)
 			cr_assert(fabs(fg / pk[i].f_hz - 1.0) < 1e-6, "%s %g vs %g",
 			          qcar_signal_name(sigs[s]), fg, pk[i].f_hz);
 			double complex h;
-			qcar_freq_closed(&v, sigs[s], &pk[i].f_hz, 1, &h);
+			qcar_freq_closed(&m, sigs[s], &pk[i].f_hz, 1, &h);
 			cr_assert(fabs(cabs(h) / pk[i].gain - 1.0) < 1e-13);
 		}
 	}

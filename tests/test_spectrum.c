@@ -615,7 +615,7 @@ Test(spectrum, discrete_transmissibility_times_sampled_pulse_matches_h_q)
 	qcar_spectrum_pulse(0.8, 1.0, 1.0, f, nb, Q);
 	qcar_spectrum_mask(Qs, nb, 0.01, mask, NULL);
 	cr_assert_eq(qcar_spectrum_discrete_frf(&r.plan.disc, QCAR_SIG_BODY, f, nb, Hd), QCAR_OK);
-	cr_assert_eq(qcar_freq_closed(&v, QCAR_SIG_BODY, f, nb, H), QCAR_OK);
+	cr_assert_eq(qcar_freq_closed(&r.plan.model, QCAR_SIG_BODY, f, nb, H), QCAR_OK);
 	double worst = 0.0;
 	for (size_t k = 0; k < nb && f[k] <= 20.0; k++) {
 		if (mask[k])

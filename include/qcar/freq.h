@@ -5,7 +5,12 @@
  *
  * Units: frequencies in Hz.  H is the output per metre of road: m/m for
  * wheel, body, travel and tire; (m/s)/m = 1/s for the velocities; 1/s^2 for
- * the accelerations.  Every function is reentrant and allocates nothing.
+ * the accelerations.  Every function is reentrant and allocates nothing,
+ * except qcar_freq_ss_plan_alloc.  The closed form and the phase take the
+ * model of qcar_model_init; the closed form reads only its vehicle (the
+ * parameters), never its matrices, which keeps it independent of the
+ * state-space path it cross-checks.  The phase takes the poles from a
+ * qcar_modes of the same model, computed once by the caller.
  * Theory (transfer functions, unwrapping, peak refinement):
  * doc/theory-freq.md. */
 #ifndef QCAR_FREQ_H
@@ -16,6 +21,7 @@
 
 #include "core.h"
 #include "model.h"
+#include "modes.h"
 
 /* n frequencies log-spaced from fmin_hz to fmax_hz into f_hz[0..n):
  * f_i = fmin (fmax/fmin)^(i/(n-1)); f_hz[0] = fmin_hz and f_hz[n-1] = fmax_hz
@@ -27,34 +33,44 @@ QCAR_API qcar_status qcar_freq_grid_log(double fmin_hz, double fmax_hz, size_t n
 /* Closed form H(j 2 pi f) of signal sig per unit road displacement, for n
  * frequencies: h[i] = N_sig(s) / Delta(s) at s = j 2 pi f_hz[i], with the
  * hand-derived rational functions of doc/theory-freq.md (Delta the
- * characteristic polynomial of qcar_model_charpoly).  Any finite frequency,
- * negative ones giving the conjugate.  f_hz and h may be NULL when n is 0.
- * Errors: QCAR_EINVAL (NULL argument, sig out of range), the status of
- * qcar_vehicle_validate, QCAR_ERANGE (a frequency not finite),
- * QCAR_ENONFINITE (a result overflowed, or f is a pole of an undamped
- * vehicle); h is unspecified after a failure. */
-QCAR_API qcar_status qcar_freq_closed(const qcar_vehicle *vehicle, qcar_signal sig,
+ * characteristic polynomial of qcar_model_charpoly) of model->vehicle.
+ * Any finite frequency, negative ones giving the conjugate.  f_hz and h
+ * may be NULL when n is 0.  Errors: QCAR_EINVAL (NULL argument, sig out of
+ * range), the status of qcar_vehicle_validate(&model->vehicle),
+ * QCAR_ERANGE (a frequency not finite), QCAR_ENONFINITE (a result
+ * overflowed, or f is a pole of an undamped vehicle); h is unspecified
+ * after a failure. */
+QCAR_API qcar_status qcar_freq_closed(const qcar_model *model, qcar_signal sig,
                                       const double *f_hz, size_t n, double complex *h);
 
 /* The state-space path, C (sI - A)^-1 B + D, prepared once: A is balanced
  * by a diagonal similarity S (LAPACK dgebal) and reduced to upper Hessenberg
  * form H = Q^T S^-1 A S Q (dgehrd/dorghr), B and the output rows are
  * transformed with it (x = S Q x~), so that each frequency costs one O(n^2)
- * Hessenberg solve shared by every output asked for.  Caller-owned, fixed
- * size, no allocation; read-only once initialised, so one plan may serve
- * several threads. */
-typedef struct qcar_freq_ss_plan {
-	double hess[QCAR_NSTATE][QCAR_NSTATE];    /* H, zero below the subdiagonal */
-	double b[QCAR_NSTATE];                    /* Q^T S^-1 B */
-	double c[QCAR_SIG_COUNT][QCAR_NSTATE];    /* C S Q, one row per signal */
-	double d[QCAR_SIG_COUNT];                 /* D */
-	double q[QCAR_NSTATE][QCAR_NSTATE];       /* Q, orthogonal, row-major */
-	double scale[QCAR_NSTATE];                /* diagonal of S */
-} qcar_freq_ss_plan;
+ * Hessenberg solve shared by every output asked for.  Opaque; read-only
+ * once made, so one plan may serve several threads.
+ *
+ *     qcar_freq_ss_plan *plan;
+ *     if (qcar_freq_ss_plan_alloc(&model, &plan) == QCAR_OK) {
+ *         qcar_freq_ss_eval(plan, sig, n_sig, f_hz, n, h);
+ *         qcar_freq_ss_plan_free(plan);
+ *     } */
+typedef struct qcar_freq_ss_plan qcar_freq_ss_plan;
 
-/* Prepares plan from model (qcar_model_init).  QCAR_EINVAL on NULL,
- * QCAR_ELAPACK if the reduction fails. */
-QCAR_API qcar_status qcar_freq_ss_plan_init(qcar_freq_ss_plan *plan, const qcar_model *model);
+/* Makes the plan of model (qcar_model_init) into *plan, NULL on failure.
+ * Errors: QCAR_EINVAL (NULL argument), QCAR_ENONFINITE (A not finite),
+ * QCAR_ELAPACK (the reduction failed), QCAR_ENOMEM. */
+QCAR_API qcar_status qcar_freq_ss_plan_alloc(const qcar_model *model, qcar_freq_ss_plan **plan);
+/* NULL is a no-op. */
+QCAR_API void qcar_freq_ss_plan_free(qcar_freq_ss_plan *plan);
+
+/* The diagonal of the balancing similarity S into scale[0..QCAR_NSTATE),
+ * in the order of the state vector: the plan solves for x_b = S^-1 x, so a
+ * backward-stable solve errs by about eps |S^-1 x| times the condition of
+ * j w I - S^-1 A S (the scale qcar bode judges its cross-check by,
+ * doc/theory-freq.md).  QCAR_EINVAL on NULL. */
+QCAR_API qcar_status qcar_freq_ss_plan_scale(const qcar_freq_ss_plan *plan,
+                                             double scale[QCAR_NSTATE]);
 
 /* H of each of the n_sig signals sig[0..n_sig) at the n frequencies f_hz:
  * h[k * n + i] is signal sig[k] at f_hz[i] (one block of n per signal).
@@ -68,34 +84,37 @@ QCAR_API qcar_status qcar_freq_ss_eval(const qcar_freq_ss_plan *plan, const qcar
                                        double complex *h);
 
 /* State space C (sI - A)^-1 B + D with the contract of qcar_freq_closed:
- * builds the model and a plan (about a microsecond), then
- * qcar_freq_ss_eval for the one signal.  For many calls on one vehicle,
+ * makes a plan on the stack (about a microsecond, no allocation), then
+ * qcar_freq_ss_eval for the one signal.  For many calls on one model,
  * keep a plan instead.  Errors: those of qcar_freq_closed, QCAR_ELAPACK. */
-QCAR_API qcar_status qcar_freq_ss(const qcar_vehicle *vehicle, qcar_signal sig,
+QCAR_API qcar_status qcar_freq_ss(const qcar_model *model, qcar_signal sig,
                                   const double *f_hz, size_t n, double complex *h);
 
 /* Unwrapped phase, in degrees, of h[i] = H_sig(j 2 pi f_hz[i]) as returned
  * by qcar_freq_closed or qcar_freq_ss_eval: the value of carg(h[i]) plus the
  * multiple of 360 nearest to the analytic phase trend
  *     phi0 + sum over zeros z of arg(jw - z) - sum over poles p of arg(jw - p)
- * (each term continuous for a stable root; doc/theory-freq.md).  The result
- * is continuous in f whatever the spacing or order of f_hz, starts at low
- * frequency at 0 for displacement ratios (body, wheel, travel, tire), +90
- * for velocities and +180 for accelerations, and is odd in f.  At a
- * frequency where h[i] is 0 the trend itself is returned.  Errors:
- * QCAR_EINVAL, vehicle errors, QCAR_ERANGE (f not finite), QCAR_ELAPACK
- * (the poles could not be computed). */
-QCAR_API qcar_status qcar_freq_phase(const qcar_vehicle *vehicle, qcar_signal sig,
-                                     const double *f_hz, size_t n, const double complex *h,
-                                     double *phase_deg);
+ * (each term continuous for a stable root; doc/theory-freq.md).  The zeros
+ * come by formula from model->vehicle, the poles from modes, which must be
+ * qcar_modes_compute of the same model: no eigen-solver runs here, however
+ * many calls.  The result is continuous in f whatever the spacing or order
+ * of f_hz, starts at low frequency at 0 for displacement ratios (body,
+ * wheel, travel, tire), +90 for velocities and +180 for accelerations, and
+ * is odd in f.  At a frequency where h[i] is 0 the trend itself is
+ * returned.  Errors: QCAR_EINVAL (NULL argument), vehicle errors,
+ * QCAR_ERANGE (f not finite). */
+QCAR_API qcar_status qcar_freq_phase(const qcar_model *model, const qcar_modes *modes,
+                                     qcar_signal sig, const double *f_hz, size_t n,
+                                     const double complex *h, double *phase_deg);
 
 /* Bode data of signal sig by the closed form: |H| into mag, 20 log10 |H|
- * into db, unwrapped phase (qcar_freq_phase) into phase_deg, each n long;
- * any of the three may be NULL.  Errors: those of qcar_freq_closed and
+ * into db, unwrapped phase (qcar_freq_phase, with the poles of modes) into
+ * phase_deg, each n long; any of the three may be NULL, and modes may be
+ * NULL when phase_deg is.  Errors: those of qcar_freq_closed and
  * qcar_freq_phase; QCAR_ENONFINITE also when |H| is 0 and db is asked. */
-QCAR_API qcar_status qcar_freq_bode(const qcar_vehicle *vehicle, qcar_signal sig,
-                                    const double *f_hz, size_t n, double *mag, double *db,
-                                    double *phase_deg);
+QCAR_API qcar_status qcar_freq_bode(const qcar_model *model, const qcar_modes *modes,
+                                    qcar_signal sig, const double *f_hz, size_t n, double *mag,
+                                    double *db, double *phase_deg);
 
 /* Relative tolerance in frequency to which peaks and half-power points are
  * located (a bound on the final bracket; the result is typically at

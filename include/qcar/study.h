@@ -110,6 +110,98 @@ QCAR_API qcar_status qcar_claims_judge(const qcar_evidence *e,
                                        qcar_claim out[QCAR_CLAIM_COUNT]);
 
 /* ---- bode: the frequency-response study of `qcar bode` ---- */
+/*
+ * Transfer functions of the outputs asked for, on a log grid or at given
+ * frequencies: |H|, dB and unwrapped phase by the closed form, checked
+ * against the state-space path; the resonance peaks of each output on the
+ * grid; the modes beside them.  Frequencies in Hz.
+ *
+ *     qcar_bode_options o = qcar_bode_defaults();
+ *     qcar_bode_result r;
+ *     qcar_error err;
+ *     if (qcar_bode_study(&vehicle, &o, &r, &err) == QCAR_OK) {
+ *         ... r.mag[k * r.n + i] ...
+ *         qcar_bode_result_free(&r);
+ *     }
+ */
+#include "freq.h"
+
+/* The range any frequency of the study may take (grid ends, explicit
+ * frequencies), and the most grid points or explicit frequencies. */
+#define QCAR_BODE_FREQ_MIN_HZ 1e-6
+#define QCAR_BODE_FREQ_MAX_HZ 1e9
+#define QCAR_BODE_MAX_POINTS 1000000
+/* Undamped vehicle (C = 0): |H| is infinite at the undamped natural
+ * frequencies, and at a frequency within this relative distance of one
+ * (about sqrt(eps)) the value computed is set by rounding, not by the
+ * vehicle.  The study refuses such a frequency rather than report
+ * hundreds of dB. */
+#define QCAR_BODE_UNDAMPED_RTOL 1.5e-8
+
+typedef struct qcar_bode_options {
+	double fmin_hz, fmax_hz;  /* the log grid: data rows and peak search */
+	size_t points;            /* grid frequencies, both ends included */
+	qcar_signal outputs[QCAR_SIG_COUNT];  /* in the order of the result */
+	size_t n_outputs;         /* 1 to QCAR_SIG_COUNT, each signal once */
+	/* Data rows at these n_freq frequencies, in this order, instead of at
+	 * the grid (the peaks are still sought on the grid); NULL for the
+	 * grid.  Read during the call only. */
+	const double *freq_hz;
+	size_t n_freq;
+	int find_peaks;           /* 0: skip the peak search (n_peaks all 0) */
+} qcar_bode_options;
+
+/* The defaults of `qcar bode`: 0.1 to 100 Hz, 1000 points, outputs body
+ * and wheel, the grid, peaks sought. */
+QCAR_API qcar_bode_options qcar_bode_defaults(void);
+
+typedef struct qcar_bode_result {
+	qcar_vehicle vehicle;
+	double fmin_hz, fmax_hz;  /* the grid of the options */
+	size_t points;
+	size_t n_outputs;
+	qcar_signal outputs[QCAR_SIG_COUNT];
+	size_t n;                 /* data rows */
+	double *f_hz;             /* [n]: the grid ascending, or the explicit list as given */
+	/* [k * n + i]: output k at f_hz[i].  phase_deg is unwrapped
+	 * (qcar_freq_phase). */
+	double *mag, *db, *phase_deg;
+	size_t *order;            /* [n]: row indices by ascending f_hz (ties by index) */
+	/* Closed form against state space, per output k over the n rows: the
+	 * largest |dH| / max(|H_closed|, |H_ss|), the frequency where it
+	 * occurs (f_hz[0] when every difference is 0), and the largest
+	 * |dH| / (|c S| |S^-1 x| + |d|), the scale at which a backward-stable
+	 * solve in the balanced coordinates errs (x the state by the closed
+	 * form, S of qcar_freq_ss_plan_scale; doc/theory-freq.md). */
+	double max_rel[QCAR_SIG_COUNT], max_rel_f_hz[QCAR_SIG_COUNT];
+	double max_scaled[QCAR_SIG_COUNT];
+	/* Resonance peaks of output k on the grid (qcar_freq_peaks), at most
+	 * QCAR_FREQ_MAX_PEAKS kept. */
+	qcar_peak peaks[QCAR_SIG_COUNT][QCAR_FREQ_MAX_PEAKS];
+	size_t n_peaks[QCAR_SIG_COUNT];
+	qcar_modes modes;         /* of the vehicle, as qcar modes */
+} qcar_bode_result;
+
+/* Runs the study of vehicle with options o into *result, which the caller
+ * frees with qcar_bode_result_free.  On failure *result is empty (nothing
+ * to free) and *err says where: field is an option ("fmin", "fmax",
+ * "points", "outputs", "freq"), a stage ("vehicle", "modes",
+ * "state space", "bode") or the name of the output at fault ("body", ...);
+ * message is empty when the status says it all.  Errors: QCAR_EINVAL
+ * (NULL argument; outputs empty, repeated or out of range; freq_hz with
+ * n_freq 0), QCAR_ERANGE (a frequency outside QCAR_BODE_FREQ_MIN_HZ ..
+ * QCAR_BODE_FREQ_MAX_HZ, fmin_hz >= fmax_hz, points or n_freq outside
+ * 2 .. QCAR_BODE_MAX_POINTS or 1 .. QCAR_BODE_MAX_POINTS), vehicle errors
+ * (field "vehicle"), QCAR_ENOMEM, QCAR_ELAPACK (modes, state space),
+ * QCAR_ENONFINITE (C = 0 and a frequency within QCAR_BODE_UNDAMPED_RTOL
+ * of an undamped natural frequency, field "bode"; |H| zero or not finite
+ * at some frequency, field the output), QCAR_ENOCONVERGE (a peak search,
+ * field the output).  err may be NULL. */
+QCAR_API qcar_status qcar_bode_study(const qcar_vehicle *vehicle, const qcar_bode_options *o,
+                                     qcar_bode_result *result, qcar_error *err);
+
+/* Frees the arrays of result and empties it; NULL is a no-op. */
+QCAR_API void qcar_bode_result_free(qcar_bode_result *result);
 /* ---- end bode ---- */
 
 /* ---- pulse: the time-response study of `qcar pulse` ---- */

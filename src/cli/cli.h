@@ -105,6 +105,30 @@ int cli_fft_study(const qcar_vehicle *vehicle, cli_fft_figures *out);
 /* ---- modes ---- */
 /* ---- end modes ---- */
 /* ---- bode ---- */
+/* format_bode.c, format_bode_table.c: what `qcar bode` prints of a
+ * qcar_bode_result, also written by `qcar paper --outdir`. */
+/* The unit of |H| of signal s: "m/m", "1/s" or "1/s^2". */
+const char *cli_bode_unit(qcar_signal s);
+/* f_hz, then X_mag,X_db,X_phase_deg for each output X; rows in the order
+ * of r->f_hz (CONTRACT.md). */
+void cli_bode_write_csv(FILE *f, const qcar_bode_result *r);
+/* One row per peak of each output, with its half-power points and the
+ * nearest mode. */
+void cli_bode_write_peaks_csv(FILE *f, const qcar_bode_result *r);
+/* For people: vehicle, modes, peaks, the closed form against state space. */
+void cli_bode_write_summary(FILE *f, const qcar_bode_result *r);
+/* The data rows as an aligned table. */
+void cli_bode_write_table(FILE *f, const qcar_bode_result *r);
+/* plots/bode.gp into path, rows by ascending frequency: CLI_OK, or the
+ * code of cli_plot. */
+int cli_bode_plot(const qcar_bode_result *r, const char *path);
+/* Everything `qcar bode` writes, in its order: the data (or with
+ * peaks_only the peaks) in format to output (NULL: stdout), then the plot
+ * when plot is not NULL; in table format the summary goes to stdout, after
+ * the file and the plot are complete, so a failure leaves stdout empty.
+ * CLI_OK or the code of the first failure (after cli_error). */
+int cli_bode_write(const qcar_bode_result *r, int format, const char *output, const char *plot,
+                   int peaks_only);
 /* ---- end bode ---- */
 /* ---- pulse ---- */
 /* ---- end pulse ---- */

@@ -217,8 +217,8 @@ static qcar_status compute(fft_result *r, const qcar_sim_plan *plan, const doubl
 
 	if ((st = qcar_spectrum_pulse(o->amplitude, o->start, o->width, r->f_hz, nb, r->q_an)))
 		goto done;
-	if ((st = qcar_freq_closed(&r->vehicle, QCAR_SIG_BODY, r->f_hz, nb, r->h_body)) ||
-	    (st = qcar_freq_closed(&r->vehicle, QCAR_SIG_WHEEL, r->f_hz, nb, r->h_wheel)))
+	if ((st = qcar_freq_closed(&plan->model, QCAR_SIG_BODY, r->f_hz, nb, r->h_body)) ||
+	    (st = qcar_freq_closed(&plan->model, QCAR_SIG_WHEEL, r->f_hz, nb, r->h_wheel)))
 		goto done;
 	/* Masked where either the measured or the analytic excitation is weak
 	 * (they differ under a window, which moves the nulls). */

@@ -94,7 +94,7 @@ static double highest_peak_hz(const qcar_peak *p, size_t n)
 	return best;
 }
 
-static int compute_frequency(study *s)
+static int compute_frequency(study *s, const qcar_model *model)
 {
 	qcar_status st;
 	for (size_t i = 0; i < N_PEAK_SIGNALS; i++) {
@@ -111,8 +111,8 @@ static int compute_frequency(study *s)
 		return cli_status_error(st, "bode");
 	s->bode_diff = 0.0;
 	for (size_t i = 0; i < N_BODE_SIGNALS; i++) {
-		if ((st = qcar_freq_closed(&s->vehicle, bode_signals[i], f, PAPER_POINTS, h)) ||
-		    (st = qcar_freq_ss(&s->vehicle, bode_signals[i], f, PAPER_POINTS, hs)))
+		if ((st = qcar_freq_closed(model, bode_signals[i], f, PAPER_POINTS, h)) ||
+		    (st = qcar_freq_ss(model, bode_signals[i], f, PAPER_POINTS, hs)))
 			return cli_status_error(st, "bode");
 		for (size_t k = 0; k < PAPER_POINTS; k++)
 			s->bode_diff = fmax(s->bode_diff, cabs(hs[k] - h[k]) / cabs(h[k]));
@@ -593,7 +593,7 @@ int cmd_paper(int argc, char **argv)
 	if (!rc)
 		rc = compute_modes(s, &model);
 	if (!rc)
-		rc = compute_frequency(s);
+		rc = compute_frequency(s, &model);
 	if (!rc)
 		rc = compute_pulse(s, &model);
 	if (!rc)

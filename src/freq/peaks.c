@@ -1,4 +1,4 @@
-/* freq_peaks.c - local maxima of |H|, refined beyond the grid, and their
+/* peaks.c - local maxima of |H|, refined beyond the grid, and their
  * half-power bandwidths. */
 #include "freq/freq_private.h"
 

@@ -1,4 +1,5 @@
-/* freq_phase.c - unwrapped phase against the analytic phase trend. */
+/* phase.c - unwrapped phase against the analytic phase trend, whose poles
+ * come from a modal analysis already made (no eigen-solver here). */
 #include "freq/freq_private.h"
 
 #include <math.h>
@@ -42,8 +43,8 @@ static int small_roots(const double *c, int degree, double *re, double *im)
 	return 2;
 }
 
-qcar_status freq_trend_init(freq_trend *t, const qcar_vehicle *vehicle,
-                                 qcar_signal sig)
+void freq_trend_init(freq_trend *t, const qcar_vehicle *vehicle, const qcar_modes *modes,
+                     qcar_signal sig)
 {
 	double num[5], den[5];
 	freq_tf(vehicle, sig, num, den);
@@ -56,25 +57,12 @@ qcar_status freq_trend_init(freq_trend *t, const qcar_vehicle *vehicle,
 	 * turn more for a negative coefficient. */
 	t->phi0_deg = principal_deg(90.0 * lo + (num[lo] / den[0] < 0.0 ? 180.0 : 0.0));
 	t->n_zero = small_roots(num + lo, hi - lo, t->zero_re, t->zero_im);
-
-	qcar_model model;
-	qcar_status st = qcar_model_init(&model, vehicle);
-	if (st != QCAR_OK)
-		return st;
-	enum { N = QCAR_NSTATE };
-	double a[N * N], wr[N], wi[N], vr[N * N], work[256];
-	for (int i = 0; i < N; i++)
-		for (int j = 0; j < N; j++)
-			a[i + j * N] = model.a[i][j];
-	st = core_lapack_dgeev(N, a, wr, wi, vr, work, 256);
-	if (st != QCAR_OK)
-		return st;
-	t->n_pole = N;
-	for (int i = 0; i < N; i++) {
-		t->pole_re[i] = wr[i];
-		t->pole_im[i] = wi[i];
+	/* The poles are the eigenvalues of A, whatever the output. */
+	t->n_pole = QCAR_NSTATE;
+	for (int i = 0; i < QCAR_NSTATE; i++) {
+		t->pole_re[i] = modes->pole[i].re;
+		t->pole_im[i] = modes->pole[i].im;
 	}
-	return QCAR_OK;
 }
 
 /* arg(jw - r) - arg(-r) for a root r = re + j im in the closed left half
@@ -107,18 +95,17 @@ double freq_snap_deg(double complex h, double trend_deg)
 	return p + 360.0 * nearbyint((trend_deg - p) / 360.0);
 }
 
-qcar_status qcar_freq_phase(const qcar_vehicle *vehicle, qcar_signal sig, const double *f_hz,
-                            size_t n, const double complex *h, double *phase_deg)
+qcar_status qcar_freq_phase(const qcar_model *model, const qcar_modes *modes, qcar_signal sig,
+                            const double *f_hz, size_t n, const double complex *h,
+                            double *phase_deg)
 {
-	if (n > 0 && !phase_deg)
+	if (!modes || (n > 0 && !phase_deg))
 		return QCAR_EINVAL;
-	qcar_status st = freq_check_args(vehicle, sig, f_hz, n, h);
+	qcar_status st = freq_check_args(model, sig, f_hz, n, h);
 	if (st != QCAR_OK)
 		return st;
 	freq_trend t;
-	st = freq_trend_init(&t, vehicle, sig);
-	if (st != QCAR_OK)
-		return st;
+	freq_trend_init(&t, &model->vehicle, modes, sig);
 	for (size_t i = 0; i < n; i++)
 		phase_deg[i] = freq_snap_deg(h[i], freq_trend_deg(&t, CORE_TWO_PI * f_hz[i]));
 	return QCAR_OK;

@@ -1,20 +1,23 @@
-/* freq_ss.c - the state-space path C (sI - A)^-1 B + D through a
+/* ss.c - the state-space path C (sI - A)^-1 B + D through a
  * Hessenberg form of A computed once (Laub's method). */
 #include "freq/freq_private.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 enum { N = QCAR_NSTATE };
 
-qcar_status qcar_freq_ss_plan_init(qcar_freq_ss_plan *plan, const qcar_model *model)
+/* Fills *plan from model; plan untouched on failure. */
+static qcar_status plan_init(qcar_freq_ss_plan *plan, const qcar_model *model)
 {
-	if (!plan || !model)
-		return QCAR_EINVAL;
 	double a[N * N], q[N * N], scale[N];
 	for (int i = 0; i < N; i++)
-		for (int j = 0; j < N; j++)
+		for (int j = 0; j < N; j++) {
 			a[i + j * N] = model->a[i][j];   /* column-major */
+			if (!isfinite(a[i + j * N]))
+				return QCAR_ENONFINITE;   /* LAPACK gets finite input only */
+		}
 	/* Balancing first: A's entries span 1 to Kt/m1, and an unbalanced
 	 * sI - A would cost digits in the solve. */
 	qcar_status st = core_lapack_dgebal(N, a, scale);
@@ -49,6 +52,39 @@ qcar_status qcar_freq_ss_plan_init(qcar_freq_ss_plan *plan, const qcar_model *mo
 		p.d[sig] = model->d[sig];
 	}
 	*plan = p;
+	return QCAR_OK;
+}
+
+qcar_status qcar_freq_ss_plan_alloc(const qcar_model *model, qcar_freq_ss_plan **plan)
+{
+	if (!plan)
+		return QCAR_EINVAL;
+	*plan = NULL;
+	if (!model)
+		return QCAR_EINVAL;
+	qcar_freq_ss_plan p;
+	qcar_status st = plan_init(&p, model);
+	if (st != QCAR_OK)
+		return st;
+	qcar_freq_ss_plan *out = malloc(sizeof *out);
+	if (!out)
+		return QCAR_ENOMEM;
+	*out = p;
+	*plan = out;
+	return QCAR_OK;
+}
+
+void qcar_freq_ss_plan_free(qcar_freq_ss_plan *plan)
+{
+	free(plan);
+}
+
+qcar_status qcar_freq_ss_plan_scale(const qcar_freq_ss_plan *plan, double scale[QCAR_NSTATE])
+{
+	if (!plan || !scale)
+		return QCAR_EINVAL;
+	for (int i = 0; i < N; i++)
+		scale[i] = plan->scale[i];
 	return QCAR_OK;
 }
 
@@ -171,19 +207,19 @@ qcar_status qcar_freq_ss_eval(const qcar_freq_ss_plan *plan, const qcar_signal *
 	return bad ? QCAR_ENONFINITE : QCAR_OK;
 }
 
-qcar_status qcar_freq_ss(const qcar_vehicle *vehicle, qcar_signal sig, const double *f_hz,
+qcar_status qcar_freq_ss(const qcar_model *model, qcar_signal sig, const double *f_hz,
                          size_t n, double complex *h)
 {
-	if (!vehicle || (n > 0 && (!f_hz || !h)))
+	if (!model || (n > 0 && (!f_hz || !h)))
 		return QCAR_EINVAL;
 	if ((int)sig < 0 || sig >= QCAR_SIG_COUNT)
 		return QCAR_EINVAL;
-	qcar_model model;
-	qcar_status st = qcar_model_init(&model, vehicle);
+	qcar_status st = qcar_vehicle_validate(&model->vehicle);
 	if (st != QCAR_OK)
 		return st;
+	/* The plan on the stack: this path allocates nothing. */
 	qcar_freq_ss_plan plan;
-	st = qcar_freq_ss_plan_init(&plan, &model);
+	st = plan_init(&plan, model);
 	if (st != QCAR_OK)
 		return st;
 	return qcar_freq_ss_eval(&plan, &sig, 1, f_hz, n, h);

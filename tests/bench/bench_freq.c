@@ -23,32 +23,33 @@ static const qcar_signal contract[5] = { QCAR_SIG_BODY, QCAR_SIG_WHEEL, QCAR_SIG
                                          QCAR_SIG_TRAVEL, QCAR_SIG_TIRE };
 static qcar_vehicle vehicle;
 static qcar_model model;
-static qcar_freq_ss_plan plan;
+static qcar_modes modes;
+static qcar_freq_ss_plan *plan;
 
 typedef void (*job)(int rep);
 
 static void closed_one(int rep)
 {
-	qcar_freq_closed(&vehicle, contract[rep % 5], f, NF, h);
+	qcar_freq_closed(&model, contract[rep % 5], f, NF, h);
 	sink += creal(h[NF / 2]);
 }
 
 static void ss_one(int rep)
 {
-	qcar_freq_ss_eval(&plan, &contract[rep % 5], 1, f, NF, h);
+	qcar_freq_ss_eval(plan, &contract[rep % 5], 1, f, NF, h);
 	sink += creal(h[NF / 2]);
 }
 
 static void ss_five(int rep)
 {
 	(void)rep;
-	qcar_freq_ss_eval(&plan, contract, 5, f, NF, h);
+	qcar_freq_ss_eval(plan, contract, 5, f, NF, h);
 	sink += creal(h[NF / 2]);
 }
 
 static void ss_unplanned(int rep)
 {
-	qcar_freq_ss(&vehicle, contract[rep % 5], f, NF, h);
+	qcar_freq_ss(&model, contract[rep % 5], f, NF, h);
 	sink += creal(h[NF / 2]);
 }
 
@@ -76,7 +77,7 @@ static void zgesv_one(int rep)
 static double phase_deg[NF];
 static void phase_one(int rep)
 {
-	qcar_freq_phase(&vehicle, contract[rep % 5], f, NF, h, phase_deg);
+	qcar_freq_phase(&model, &modes, contract[rep % 5], f, NF, h, phase_deg);
 	sink += phase_deg[NF / 2];
 }
 
@@ -114,9 +115,13 @@ int main(void)
 {
 	vehicle = qcar_vehicle_table1();
 	qcar_model_init(&model, &vehicle);
-	qcar_freq_ss_plan_init(&plan, &model);
+	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
+	if (!ws || qcar_modes_compute(&model, &modes, ws) != QCAR_OK ||
+	    qcar_freq_ss_plan_alloc(&model, &plan) != QCAR_OK)
+		return 1;
+	qcar_modes_workspace_free(ws);
 	qcar_freq_grid_log(0.1, 100.0, NF, f);
-	qcar_freq_closed(&vehicle, QCAR_SIG_BODY, f, NF, h);
+	qcar_freq_closed(&model, QCAR_SIG_BODY, f, NF, h);
 
 	printf("frequency response, Table 1 vehicle, %d log-spaced points 0.1-100 Hz,\n"
 	       "outputs cycled over body, wheel, body_acc, travel, tire; median of %d runs\n\n",
@@ -142,5 +147,6 @@ int main(void)
 	printf("%-52s %10.1f %12.2f\n", "unwrapped phase qcar_freq_phase, 1 output", ph, ph / base);
 	printf("\npeak search qcar_freq_peaks, %d-point grid, 1 output: %.1f us per call\n", NF, pk);
 	printf("targets: closed form <= 10 ns, state space <= 150 ns per point per output\n");
+	qcar_freq_ss_plan_free(plan);
 	return sink == 12345.678 ? 1 : 0;
 }

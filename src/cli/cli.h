@@ -105,7 +105,7 @@ int cli_fft_study(const qcar_vehicle *vehicle, cli_fft_figures *out);
 /* ---- modes ---- */
 /* ---- end modes ---- */
 /* ---- bode ---- */
-/* format_bode.c, format_bode_table.c: what `qcar bode` prints of a
+/* fmt_bode.c, fmt_bode_table.c: what `qcar bode` prints of a
  * qcar_bode_result, also written by `qcar paper --outdir`. */
 /* The unit of |H| of signal s: "m/m", "1/s" or "1/s^2". */
 const char *cli_bode_unit(qcar_signal s);

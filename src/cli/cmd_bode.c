@@ -1,5 +1,5 @@
 /* cmd_bode.c - `qcar bode`: the options of the frequency-response study
- * (qcar_bode_study), the study, its output (format_bode.c). */
+ * (qcar_bode_study), the study, its output (fmt_bode.c). */
 #include "cli.h"
 
 #include <stdlib.h>

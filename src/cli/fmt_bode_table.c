@@ -1,4 +1,4 @@
-/* format_bode_table.c - the table format of a frequency-response study:
+/* fmt_bode_table.c - the table format of a frequency-response study:
  * the summary (modes, peaks, cross-check) and the data rows. */
 #include "cli.h"
 

@@ -1,4 +1,4 @@
-/* format_bode.c - the CSV files and the plot of a frequency-response
+/* fmt_bode.c - the CSV files and the plot of a frequency-response
  * study, and the order in which `qcar bode` writes its outputs. */
 #include "cli.h"
 

@@ -1,163 +1,51 @@
-/* args.c - option parsing, the error record, option values and output. */
+/* args.c - the command line: vehicle, output and command options, --help. */
 #include "cli.h"
 
-#include <stdarg.h>
-#include <stdlib.h>
 #include <string.h>
 
-static struct {
-	int set;
-	char line[512];
-} last_error;
+/* Ids of the options every command takes; a vehicle parameter p has the id
+ * OPT_PARAM + p. */
+enum { OPT_VEHICLE = 1000, OPT_FORMAT, OPT_OUTPUT, OPT_PLOT, OPT_HELP, OPT_PARAM = 2000 };
 
-int cli_error(int code, const char *where, const char *fmt, ...)
-{
-	if (last_error.set)
-		return code;
-	last_error.set = 1;
-	int n = snprintf(last_error.line, sizeof last_error.line, "qcar: error: %s: ", where);
-	if (n < 0 || (size_t)n >= sizeof last_error.line)
-		n = 0;
-	va_list ap;
-	va_start(ap, fmt);
-	vsnprintf(last_error.line + n, sizeof last_error.line - (size_t)n, fmt, ap);
-	va_end(ap);
-	/* One line, whatever the value contained. */
-	for (char *p = last_error.line; *p; p++)
-		if (*p == '\n' || *p == '\r')
-			*p = ' ';
-	return code;
-}
-
-int cli_status_error(qcar_status status, const char *where)
-{
-	int code;
-	switch (status) {
-	case QCAR_EINVAL: case QCAR_EWHEEL_MASS: case QCAR_EBODY_MASS: case QCAR_ESPRING:
-	case QCAR_EDAMPING: case QCAR_ETIRE: case QCAR_ESYNTAX: case QCAR_ERANGE:
-	case QCAR_EFILE: case QCAR_EPARSE:
-		code = CLI_USAGE;
-		break;
-	default:
-		code = CLI_RUNTIME;
-	}
-	return cli_error(code, where, "%s", qcar_strerror(status));
-}
-
-void cli_error_reset(void)
-{
-	last_error.set = 0;
-	last_error.line[0] = '\0';
-}
-
-void cli_report(void)
-{
-	if (last_error.set)
-		fprintf(stderr, "%s\n", last_error.line);
-}
-
-int cli_number(const char *opt, const char *value, double *out)
-{
-	qcar_status st = qcar_number_parse(value, out);
-	if (st == QCAR_ESYNTAX)
-		return cli_error(CLI_USAGE, opt, "expected a decimal number, got '%s'", value);
-	if (st != QCAR_OK)
-		return cli_error(CLI_USAGE, opt, "number out of range: '%s'", value);
-	if (*out == 0.0)
-		*out = 0.0;   /* "-0" means zero */
-	return CLI_OK;
-}
-
-int cli_positive(const char *opt, const char *value, double *out)
-{
-	double x;
-	int rc = cli_number(opt, value, &x);
-	if (rc)
-		return rc;
-	if (!(x > 0.0))
-		return cli_error(CLI_USAGE, opt, "must be > 0, got '%s'", value);
-	*out = x;
-	return CLI_OK;
-}
-
-int cli_nonnegative(const char *opt, const char *value, double *out)
-{
-	double x;
-	int rc = cli_number(opt, value, &x);
-	if (rc)
-		return rc;
-	if (!(x >= 0.0))
-		return cli_error(CLI_USAGE, opt, "must be >= 0, got '%s'", value);
-	*out = x;
-	return CLI_OK;
-}
-
-int cli_count(const char *opt, const char *value, long min, long max, long *out)
-{
-	const char *p = value;
-	if (*p == '+')
-		p++;
-	long n = 0;
-	int digits = 0;
-	for (; *p >= '0' && *p <= '9'; p++, digits++) {
-		if (n > (max - (*p - '0')) / 10) {
-			n = max + 1L;   /* saturate: reported as out of range below */
-			while (p[1] >= '0' && p[1] <= '9')
-				p++;
-			p++;
-			digits++;
-			break;
-		}
-		n = n * 10 + (*p - '0');
-	}
-	if (!digits || *p)
-		return cli_error(CLI_USAGE, opt, "expected a whole number, got '%s'", value);
-	if (n < min || n > max)
-		return cli_error(CLI_USAGE, opt, "must be between %ld and %ld, got '%s'", min, max,
-		                 value);
-	*out = n;
-	return CLI_OK;
-}
-
-enum {
-	OPT_VEHICLE = 1000, OPT_M1, OPT_M2, OPT_K, OPT_C, OPT_KT, OPT_FORMAT, OPT_OUTPUT,
-	OPT_PLOT, OPT_HELP
-};
-
-static const cli_option common_options[] = {
-	{ "vehicle", "FILE", "INI file with a [vehicle] section (keys m1 m2 k c kt)", OPT_VEHICLE },
-	{ "m1", "KG", "wheel (unsprung) mass, default 45.4", OPT_M1 },
-	{ "m2", "KG", "body (sprung) mass, default 317.5", OPT_M2 },
-	{ "k", "N/M", "suspension spring stiffness, default 22000", OPT_K },
-	{ "c", "NS/M", "shock absorber damping, default 1520", OPT_C },
-	{ "kt", "N/M", "tire stiffness, default 192000", OPT_KT },
+static const cli_option output_options[] = {
 	{ "format", "table|csv", "output format, default table", OPT_FORMAT },
 	{ "output", "FILE", "write the data to FILE instead of stdout (also -o)", OPT_OUTPUT },
 	{ "plot", "FILE", "draw with gnuplot into FILE.png, .svg or .pdf", OPT_PLOT },
 	{ "help", NULL, "show this help", OPT_HELP },
-	{ NULL, NULL, NULL, 0 },
 };
+enum { N_OUTPUT = sizeof output_options / sizeof output_options[0] };
 
-static void print_options(const cli_option *opts)
-{
-	for (const cli_option *o = opts; o->name; o++) {
-		char left[64];
-		snprintf(left, sizeof left, "--%s%s%s", o->name, o->arg ? " " : "",
-		         o->arg ? o->arg : "");
-		printf("  %-24s %s\n", left, o->help);
-	}
-}
+/* The options of every command, in the order of --help: --vehicle, one per
+ * row of the parameter table, the output options; terminated by a NULL
+ * name.  help holds the texts made from the table. */
+typedef struct common_options {
+	cli_option opt[1 + QCAR_PARAM_COUNT + N_OUTPUT + 1];
+	char help[1 + QCAR_PARAM_COUNT][128];
+} common_options;
 
-static void print_help(const cli_command *cmd)
+static void common_options_init(common_options *t)
 {
-	printf("usage: qcar %s [OPTIONS]\n\n%s\n", cmd->name, cmd->description);
-	if (cmd->options && cmd->options[0].name) {
-		printf("\n%s options:\n", cmd->name);
-		print_options(cmd->options);
+	memset(t, 0, sizeof *t);
+	char *keys = t->help[0];
+	size_t cap = sizeof t->help[0];
+	snprintf(keys, cap, "INI file with a [vehicle] section (keys");
+	for (int p = 0; p < QCAR_PARAM_COUNT; p++) {
+		size_t n = strlen(keys);
+		snprintf(keys + n, cap - n, " %s", qcar_param_describe((qcar_param)p)->ini_key);
 	}
-	printf("\nvehicle and output options:\n");
-	print_options(common_options);
-	printf("\nExit status: 0 success, 1 runtime failure, 2 usage or input error.\n");
+	size_t n = strlen(keys);
+	snprintf(keys + n, cap - n, ")");
+
+	int k = 0;
+	t->opt[k++] = (cli_option){ "vehicle", "FILE", keys, OPT_VEHICLE };
+	for (int p = 0; p < QCAR_PARAM_COUNT; p++) {
+		const qcar_param_info *info = qcar_param_describe((qcar_param)p);
+		snprintf(t->help[1 + p], sizeof t->help[0], "%s, default %g", info->meaning,
+		         info->table1);
+		t->opt[k++] = (cli_option){ info->option, info->metavar, t->help[1 + p], OPT_PARAM + p };
+	}
+	for (int i = 0; i < N_OUTPUT; i++)
+		t->opt[k++] = output_options[i];
 }
 
 static const cli_option *find(const cli_option *opts, const char *name, size_t len)
@@ -168,16 +56,109 @@ static const cli_option *find(const cli_option *opts, const char *name, size_t l
 	return NULL;
 }
 
+/* The options of opts that shadow does not take over. */
+static void print_options(const cli_option *opts, const cli_option *shadow)
+{
+	for (const cli_option *o = opts; o->name; o++) {
+		if (find(shadow, o->name, strlen(o->name)))
+			continue;
+		char left[64];
+		snprintf(left, sizeof left, "--%s%s%s", o->name, o->arg ? " " : "",
+		         o->arg ? o->arg : "");
+		printf("  %-24s %s\n", left, o->help);
+	}
+}
+
+static void print_help(const cli_command *cmd, const common_options *common)
+{
+	printf("usage: qcar %s [OPTIONS]\n\n%s\n", cmd->name, cmd->description);
+	if (cmd->options && cmd->options[0].name) {
+		printf("\n%s options:\n", cmd->name);
+		print_options(cmd->options, NULL);
+	}
+	printf("\nvehicle and output options:\n");
+	print_options(common->opt, cmd->options);
+	printf("\nExit status: 0 success, 1 runtime failure, 2 usage or input error.\n");
+}
+
+int cli_unexpected_option(const cli_option *opt)
+{
+	char where[80];
+	snprintf(where, sizeof where, "--%s", opt->name);
+	return cli_error(CLI_USAGE, where, "unexpected option");
+}
+
+/* What the command line asked for, before the vehicle file is read:
+ * parameters given as options override the file's wherever they stand. */
+typedef struct request {
+	const char *vehicle_file;
+	double param[QCAR_PARAM_COUNT];
+	int param_set[QCAR_PARAM_COUNT];
+} request;
+
+/* One of the options every command takes; shown is the option as typed. */
+static int on_common(const cli_option *opt, const char *shown, const char *value,
+                     request *req, cli_common *common)
+{
+	if (opt->id >= OPT_PARAM) {
+		qcar_param p = (qcar_param)(opt->id - OPT_PARAM);
+		req->param_set[p] = 1;
+		return cli_param_value(shown, p, value, &req->param[p]);
+	}
+	switch (opt->id) {
+	case OPT_VEHICLE:
+		req->vehicle_file = value;
+		return *value ? CLI_OK : cli_error(CLI_USAGE, shown, "empty file name");
+	case OPT_FORMAT:
+		if (strcmp(value, "table") == 0)
+			common->format = CLI_TABLE;
+		else if (strcmp(value, "csv") == 0)
+			common->format = CLI_CSV;
+		else
+			return cli_error(CLI_USAGE, shown, "expected 'table' or 'csv', got '%s'", value);
+		return CLI_OK;
+	case OPT_OUTPUT:
+		common->output = value;
+		return *value ? CLI_OK : cli_error(CLI_USAGE, shown, "empty file name");
+	case OPT_PLOT:
+		common->plot = value;
+		return cli_plot_check_path(value);
+	}
+	return cli_unexpected_option(opt);
+}
+
+/* The vehicle: *vehicle (Table 1), then the file, then the parameter
+ * options. */
+static int make_vehicle(const request *req, qcar_vehicle *vehicle)
+{
+	if (req->vehicle_file) {
+		qcar_error err;
+		qcar_status st = qcar_vehicle_load(req->vehicle_file, vehicle, &err);
+		if (st != QCAR_OK) {
+			char where[320];
+			if (err.line > 0)
+				snprintf(where, sizeof where, "%s:%d", req->vehicle_file, err.line);
+			else
+				snprintf(where, sizeof where, "%s", req->vehicle_file);
+			return cli_error(st == QCAR_ENOMEM ? CLI_RUNTIME : CLI_USAGE, where, "%s",
+			                 err.message[0] ? err.message : qcar_strerror(st));
+		}
+	}
+	for (int p = 0; p < QCAR_PARAM_COUNT; p++)
+		if (req->param_set[p])
+			qcar_vehicle_set(vehicle, (qcar_param)p, req->param[p]);
+	return CLI_OK;
+}
+
 int cli_parse(int argc, char **argv, const cli_command *cmd, void *ctx, cli_common *common)
 {
 	memset(common, 0, sizeof *common);
 	common->vehicle = qcar_vehicle_table1();
 	common->format = CLI_TABLE;
-	const char *vehicle_file = NULL;
-	/* Parameters given on the command line override the file's, wherever
-	 * they appear, so they are applied after it is read. */
-	double param[5];
-	int param_set[5] = { 0 };
+	common_options options;
+	common_options_init(&options);
+	request req;
+	memset(&req, 0, sizeof req);
 
 	for (int i = 1; i < argc; i++) {
 		const char *arg = argv[i];
@@ -200,12 +181,13 @@ int cli_parse(int argc, char **argv, const cli_command *cmd, void *ctx, cli_comm
 			                 arg[0] == '-' ? cmd->name : arg);
 		}
 		const cli_option *opt = find(cmd->options, name, len);
-		if (!opt)
-			opt = find(common_options, name, len);
-		snprintf(shown, sizeof shown, "%s%.*s", strcmp(arg, "-o") == 0 ? "-" : "--",
-		         (int)len, name);
+		int is_common = !opt;
+		if (is_common)
+			opt = find(options.opt, name, len);
 		if (strcmp(arg, "-o") == 0)
 			snprintf(shown, sizeof shown, "-o");
+		else
+			snprintf(shown, sizeof shown, "--%.*s", (int)len, name);
 		if (!opt)
 			return cli_error(CLI_USAGE, shown, "unknown option (see qcar %s --help)",
 			                 cmd->name);
@@ -217,117 +199,17 @@ int cli_parse(int argc, char **argv, const cli_command *cmd, void *ctx, cli_comm
 			return cli_error(CLI_USAGE, shown, "takes no value, got '%s'", value);
 		}
 
-		int rc = CLI_OK;
-		switch (opt->id) {
-		case OPT_HELP:
-			print_help(cmd);
+		int rc;
+		if (is_common && opt->id == OPT_HELP) {
+			print_help(cmd, &options);
 			return CLI_HELP;
-		case OPT_VEHICLE:
-			if (!*value)
-				rc = cli_error(CLI_USAGE, shown, "empty file name");
-			vehicle_file = value;
-			break;
-		case OPT_M1: case OPT_M2: case OPT_K: case OPT_KT:
-			rc = cli_positive(shown, value, &param[opt->id - OPT_M1]);
-			param_set[opt->id - OPT_M1] = 1;
-			break;
-		case OPT_C:
-			rc = cli_nonnegative(shown, value, &param[opt->id - OPT_M1]);
-			param_set[opt->id - OPT_M1] = 1;
-			break;
-		case OPT_FORMAT:
-			if (strcmp(value, "table") == 0)
-				common->format = CLI_TABLE;
-			else if (strcmp(value, "csv") == 0)
-				common->format = CLI_CSV;
-			else
-				rc = cli_error(CLI_USAGE, shown, "expected 'table' or 'csv', got '%s'",
-				               value);
-			break;
-		case OPT_OUTPUT:
-			if (!*value)
-				rc = cli_error(CLI_USAGE, shown, "empty file name");
-			common->output = value;
-			break;
-		case OPT_PLOT:
-			rc = cli_plot_check_path(value);
-			common->plot = value;
-			break;
-		default:
-			rc = cmd->on_option(ctx, opt, value);
+		} else if (is_common) {
+			rc = on_common(opt, shown, value, &req, common);
+		} else {
+			rc = cmd->on_option ? cmd->on_option(ctx, opt, value) : cli_unexpected_option(opt);
 		}
 		if (rc)
 			return rc;
 	}
-
-	if (vehicle_file) {
-		qcar_error err;
-		qcar_status st = qcar_vehicle_load(vehicle_file, &common->vehicle, &err);
-		if (st != QCAR_OK) {
-			char where[320];
-			if (err.line > 0)
-				snprintf(where, sizeof where, "%s:%d", vehicle_file, err.line);
-			else
-				snprintf(where, sizeof where, "%s", vehicle_file);
-			return cli_error(st == QCAR_ENOMEM ? CLI_RUNTIME : CLI_USAGE, where, "%s",
-			                 err.message[0] ? err.message : qcar_strerror(st));
-		}
-	}
-	double *fields[5] = {
-		&common->vehicle.wheel_mass_kg, &common->vehicle.body_mass_kg,
-		&common->vehicle.spring_n_m, &common->vehicle.damping_ns_m,
-		&common->vehicle.tire_n_m,
-	};
-	for (int k = 0; k < 5; k++)
-		if (param_set[k])
-			*fields[k] = param[k];
-	return CLI_OK;
-}
-
-int cli_out_open(cli_out *out, const char *path)
-{
-	memset(out, 0, sizeof *out);
-	if (!path) {
-		out->stream = stdout;
-		out->where = "stdout";
-		return CLI_OK;
-	}
-	out->where = path;
-	qcar_status st = qcar_outfile_open(path, &out->file);
-	if (st == QCAR_ENOMEM)
-		return cli_error(CLI_RUNTIME, path, "cannot create output file: out of memory");
-	if (st != QCAR_OK)
-		return cli_error(CLI_RUNTIME, path, "cannot create output file");
-	out->stream = qcar_outfile_stream(out->file);
-	return CLI_OK;
-}
-
-int cli_out_close(cli_out *out)
-{
-	if (!out->file) {
-		if (!out->stream)
-			return CLI_OK;
-		int bad = ferror(out->stream) | (fflush(out->stream) != 0);
-		out->stream = NULL;
-		return bad ? cli_error(CLI_RUNTIME, "stdout", "write failed") : CLI_OK;
-	}
-	qcar_status st = qcar_outfile_commit(out->file);
-	out->file = NULL;
-	out->stream = NULL;
-	return st == QCAR_OK ? CLI_OK : cli_error(CLI_RUNTIME, out->where, "write failed");
-}
-
-void cli_out_abort(cli_out *out)
-{
-	if (out->file)
-		qcar_outfile_abort(out->file);
-	out->file = NULL;
-	out->stream = NULL;
-}
-
-void cli_csv_number(FILE *f, double x)
-{
-	if (x == 0.0)
-		x = 0.0;   /* no "-0": the sign of a zero is rounding history */
-	fprintf(f, "%.17g", x);
+	return make_vehicle(&req, &common->vehicle);
 }

@@ -1,0 +1,68 @@
+/* out.c - where the data go: -o FILE, written whole or not at all, or
+ * stdout; and how numbers and the vehicle are written. */
+#include "cli.h"
+
+#include <string.h>
+
+int cli_out_open(cli_out *out, const char *path)
+{
+	memset(out, 0, sizeof *out);
+	if (!path) {
+		out->stream = stdout;
+		out->where = "stdout";
+		return CLI_OK;
+	}
+	out->where = path;
+	qcar_status st = qcar_outfile_open(path, &out->file);
+	if (st == QCAR_ENOMEM)
+		return cli_error(CLI_RUNTIME, path, "cannot create output file: out of memory");
+	if (st != QCAR_OK)
+		return cli_error(CLI_RUNTIME, path, "cannot create output file");
+	out->stream = qcar_outfile_stream(out->file);
+	return CLI_OK;
+}
+
+int cli_out_close(cli_out *out)
+{
+	if (!out->file) {
+		if (!out->stream)
+			return CLI_OK;
+		int bad = ferror(out->stream) | (fflush(out->stream) != 0);
+		out->stream = NULL;
+		return bad ? cli_error(CLI_RUNTIME, "stdout", "write failed") : CLI_OK;
+	}
+	qcar_status st = qcar_outfile_commit(out->file);
+	out->file = NULL;
+	out->stream = NULL;
+	return st == QCAR_OK ? CLI_OK : cli_error(CLI_RUNTIME, out->where, "write failed");
+}
+
+void cli_out_abort(cli_out *out)
+{
+	if (out->file)
+		qcar_outfile_abort(out->file);
+	out->file = NULL;
+	out->stream = NULL;
+}
+
+void cli_csv_number(FILE *f, double x)
+{
+	if (x == 0.0)
+		x = 0.0;   /* no "-0": the sign of a zero is rounding history */
+	fprintf(f, "%.17g", x);
+}
+
+void cli_vehicle_text(const qcar_vehicle *vehicle, char *buf, size_t cap)
+{
+	size_t n = 0;
+	if (cap)
+		buf[0] = '\0';
+	for (int p = 0; p < QCAR_PARAM_COUNT && n < cap; p++) {
+		const qcar_param_info *info = qcar_param_describe((qcar_param)p);
+		int w = snprintf(buf + n, cap - n, "%s%s %g %s", p ? ", " : "", info->symbol,
+		                 qcar_vehicle_get(vehicle, (qcar_param)p), info->unit);
+		if (w < 0)
+			break;
+		n += (size_t)w;
+	}
+}

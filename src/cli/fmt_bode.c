@@ -125,10 +125,7 @@ int cli_bode_plot(const qcar_bode_result *r, const char *path)
 		snprintf(modes_l + b, sizeof modes_l - b, "%s%s", b ? " " : "",
 		         qcar_mode_label_name(p->label));
 	}
-	const qcar_vehicle *v = &r->vehicle;
-	snprintf(title, sizeof title,
-	         "m1 %g kg, m2 %g kg, K %g N/m, C %g N s/m, Kt %g N/m", v->wheel_mass_kg,
-	         v->body_mass_kg, v->spring_n_m, v->damping_ns_m, v->tire_n_m);
+	cli_vehicle_text(&r->vehicle, title, sizeof title);
 	const char *extra[] = { n_out, titles, modes_f, modes_l, title, NULL };
 	return cli_plot("bode", path, write_plot_csv, r, extra);
 }

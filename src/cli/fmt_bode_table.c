@@ -78,9 +78,9 @@ static void write_peaks(FILE *f, const qcar_bode_result *r)
 
 void cli_bode_write_summary(FILE *f, const qcar_bode_result *r)
 {
-	const qcar_vehicle *v = &r->vehicle;
-	fprintf(f, "vehicle: m1 %g kg, m2 %g kg, K %g N/m, C %g N s/m, Kt %g N/m\n", v->wheel_mass_kg,
-	        v->body_mass_kg, v->spring_n_m, v->damping_ns_m, v->tire_n_m);
+	char vehicle[256];
+	cli_vehicle_text(&r->vehicle, vehicle, sizeof vehicle);
+	fprintf(f, "vehicle: %s\n", vehicle);
 	fprintf(f, "peak search: %zu log-spaced frequencies from %g to %g Hz; peaks located to "
 	           "better than %g relative\n\n", r->points, r->fmin_hz, r->fmax_hz,
 	        QCAR_FREQ_PEAK_RTOL);

@@ -35,13 +35,8 @@ static qcar_evidence typical(void)
 	e.body_vel_peak = 3.0;
 	e.wheel_vel_rms = 3.0;
 	e.body_vel_rms = 1.0;
-	e.n_checks = 2;
-	e.check[0].name = "a";
-	e.check[0].value = 1.0;
-	e.check[0].bound = 100.0;
-	e.check[1].name = "b";
-	e.check[1].value = 1e-12;
-	e.check[1].bound = 1e-9;
+	cr_assert_eq(qcar_evidence_add_check(&e, "a", 1.0, 100.0), QCAR_OK);
+	cr_assert_eq(qcar_evidence_add_check(&e, "b", 1e-12, 1e-9), QCAR_OK);
 	return e;
 }
 
@@ -157,4 +152,39 @@ Test(claims, model_valid_needs_every_check)
 	cr_assert_eq(verdict(e, QCAR_CLAIM_MODEL_VALID), QCAR_INCONCLUSIVE);
 	e.n_checks = 0;
 	cr_assert_eq(verdict(e, QCAR_CLAIM_MODEL_VALID), QCAR_INCONCLUSIVE);
+}
+
+/* The check array is bounded: a check beyond QCAR_EVIDENCE_MAX_CHECKS is
+ * refused and changes nothing; a count out of range is refused by both. */
+Test(claims, checks_are_bounded)
+{
+	qcar_evidence e = typical();
+	cr_assert_eq(e.n_checks, 2);
+	cr_assert_str_eq(e.check[1].name, "b");
+	cr_assert_eq(e.check[1].value, 1e-12);
+	cr_assert_eq(e.check[1].bound, 1e-9);
+	while (e.n_checks < QCAR_EVIDENCE_MAX_CHECKS)
+		cr_assert_eq(qcar_evidence_add_check(&e, "more", 0.5, 1.0), QCAR_OK);
+	qcar_evidence full = e;
+	cr_assert_eq(qcar_evidence_add_check(&e, "one too many", 2.0, 1.0), QCAR_ERANGE);
+	cr_assert_eq(memcmp(&e, &full, sizeof e), 0);
+	qcar_claim c[QCAR_CLAIM_COUNT];
+	cr_assert_eq(qcar_claims_judge(&e, c), QCAR_OK);
+	cr_assert_eq(c[QCAR_CLAIM_MODEL_VALID].verdict, QCAR_CONFIRMED);
+	char want[64];
+	snprintf(want, sizeof want, "%d of %d cross-checks within bounds", QCAR_EVIDENCE_MAX_CHECKS,
+	         QCAR_EVIDENCE_MAX_CHECKS);
+	cr_assert(strstr(c[QCAR_CLAIM_MODEL_VALID].measured, want), "%s",
+	          c[QCAR_CLAIM_MODEL_VALID].measured);
+
+	cr_assert_eq(qcar_evidence_add_check(NULL, "x", 0.0, 1.0), QCAR_EINVAL);
+	e = typical();
+	cr_assert_eq(qcar_evidence_add_check(&e, NULL, 0.0, 1.0), QCAR_EINVAL);
+	cr_assert_eq(e.n_checks, 2);
+	e.n_checks = QCAR_EVIDENCE_MAX_CHECKS + 1;
+	cr_assert_eq(qcar_evidence_add_check(&e, "x", 0.0, 1.0), QCAR_EINVAL);
+	cr_assert_eq(qcar_claims_judge(&e, c), QCAR_EINVAL);
+	e.n_checks = -1;
+	cr_assert_eq(qcar_evidence_add_check(&e, "x", 0.0, 1.0), QCAR_EINVAL);
+	cr_assert_eq(qcar_claims_judge(&e, c), QCAR_EINVAL);
 }

@@ -33,6 +33,16 @@ typedef enum qcar_verdict {
 /* "confirmed", "refuted", "inconclusive"; NULL when out of range. */
 QCAR_API const char *qcar_verdict_name(qcar_verdict verdict);
 
+/* Room for cross-checks in a qcar_evidence. */
+#define QCAR_EVIDENCE_MAX_CHECKS 16
+
+/* One cross-check: the largest disagreement value of a result with its
+ * independent route, and the bound it must meet (value <= bound). */
+typedef struct qcar_check {
+	const char *name;    /* static string, e.g. "eigen residual (eps)" */
+	double value, bound;
+} qcar_check;
+
 /* Frequencies in Hz, displacements in m, velocities in m/s, times in s from
  * the start of the simulation.  A frequency of 0 means "not found" (no
  * peak, no identified mode): that piece of evidence is then missing. */
@@ -61,13 +71,18 @@ typedef struct qcar_evidence {
 	double wheel_vel_peak, body_vel_peak;   /* max |z1'|, max |z2'| */
 	double wheel_vel_rms, body_vel_rms;
 	/* Cross-checks: each the largest disagreement of a result with its
-	 * independent route, and the bound it must meet. */
+	 * independent route, and the bound it must meet; filled by
+	 * qcar_evidence_add_check, in the order added. */
 	int n_checks;
-	struct {
-		const char *name;    /* static string, e.g. "poles vs polynomial" */
-		double value, bound;
-	} check[8];
+	qcar_check check[QCAR_EVIDENCE_MAX_CHECKS];
 } qcar_evidence;
+
+/* Appends the cross-check (name, value, bound) to e.  name must outlive e
+ * (a static string).  QCAR_EINVAL for NULL e or name, or an n_checks out
+ * of 0 .. QCAR_EVIDENCE_MAX_CHECKS; QCAR_ERANGE when e already holds
+ * QCAR_EVIDENCE_MAX_CHECKS checks (e is then unchanged). */
+QCAR_API qcar_status qcar_evidence_add_check(qcar_evidence *e, const char *name, double value,
+                                             double bound);
 
 /* Paper figures and decision thresholds, named so they can be quoted. */
 #define QCAR_PAPER_BODY_PEAK_M 1.25
@@ -105,7 +120,8 @@ typedef struct qcar_claim {
 } qcar_claim;
 
 /* Judges every claim from e into out[0 .. QCAR_CLAIM_COUNT-1], in the
- * order of qcar_claim_id.  QCAR_EINVAL on NULL arguments. */
+ * order of qcar_claim_id.  QCAR_EINVAL on NULL arguments or an n_checks
+ * out of 0 .. QCAR_EVIDENCE_MAX_CHECKS. */
 QCAR_API qcar_status qcar_claims_judge(const qcar_evidence *e,
                                        qcar_claim out[QCAR_CLAIM_COUNT]);
 

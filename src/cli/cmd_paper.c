@@ -176,10 +176,7 @@ static int compute_pulse(study *s, const qcar_model *model)
 
 static void add_check(qcar_evidence *e, const char *name, double value, double bound)
 {
-	int i = e->n_checks++;
-	e->check[i].name = name;
-	e->check[i].value = value;
-	e->check[i].bound = bound;
+	qcar_evidence_add_check(e, name, value, bound);
 }
 
 static void gather_evidence(study *s)

@@ -162,7 +162,7 @@ static void judge_model_valid(const qcar_evidence *e, qcar_claim *c)
 {
 	int failed = 0, worst = -1;
 	double worst_ratio = 0.0;
-	for (int i = 0; i < e->n_checks && i < 8; i++) {
+	for (int i = 0; i < e->n_checks; i++) {
 		double ratio = e->check[i].value / e->check[i].bound;
 		failed += !(e->check[i].value <= e->check[i].bound);
 		if (worst < 0 || !(ratio <= worst_ratio)) {
@@ -186,9 +186,23 @@ static void judge_model_valid(const qcar_evidence *e, qcar_claim *c)
 	         "stated bound; a failed check leaves the claim inconclusive");
 }
 
+qcar_status qcar_evidence_add_check(qcar_evidence *e, const char *name, double value,
+                                    double bound)
+{
+	if (!e || !name || e->n_checks < 0 || e->n_checks > QCAR_EVIDENCE_MAX_CHECKS)
+		return QCAR_EINVAL;
+	if (e->n_checks == QCAR_EVIDENCE_MAX_CHECKS)
+		return QCAR_ERANGE;
+	qcar_check *c = &e->check[e->n_checks++];
+	c->name = name;
+	c->value = value;
+	c->bound = bound;
+	return QCAR_OK;
+}
+
 qcar_status qcar_claims_judge(const qcar_evidence *e, qcar_claim out[QCAR_CLAIM_COUNT])
 {
-	if (!e || !out)
+	if (!e || !out || e->n_checks < 0 || e->n_checks > QCAR_EVIDENCE_MAX_CHECKS)
 		return QCAR_EINVAL;
 	static const char *const names[QCAR_CLAIM_COUNT] = {
 		"low_high", "body_peak", "body_settle", "wheel_follows", "wheel_faster", "model_valid",

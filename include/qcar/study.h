@@ -227,6 +227,119 @@ QCAR_API void qcar_bode_result_free(qcar_bode_result *result);
 /* ---- end fft ---- */
 
 /* ---- paper: the study of `qcar paper` ---- */
+/*
+ * The paper's study re-done on one vehicle: modes and their sensitivity,
+ * transmissibility peaks, the frequency-response study of `qcar bode`, the
+ * response to the paper's pulse with its two cross-checks, the spectrum of
+ * that response, every cross-check against its bound, and the verdicts.
+ *
+ *     qcar_paper_result r;
+ *     if (qcar_paper_study(&vehicle, &r, &err) == QCAR_OK) {
+ *         ... fill r.spectrum ...
+ *         qcar_paper_judge(&r);
+ *         ... r.claims ...
+ *         qcar_paper_result_free(&r);
+ *     }
+ */
+#include "spectrum.h"
+#include "time.h"
+
+/* The transmissibility peaks the study reports, in its order: body,
+ * wheel, travel, tire; and the outputs of its frequency-response study:
+ * body, wheel, body_acc, travel, tire (the contract's five). */
+#define QCAR_PAPER_PEAK_OUTPUTS 4
+#define QCAR_PAPER_BODE_OUTPUTS 5
+/* Relative step of the central differences that check the sensitivities
+ * (error O(h^2) + O(eps / h), smallest near 1e-6). */
+#define QCAR_PAPER_SENS_STEP 1e-6
+/* The pulse response: qcar_input_paper() over this long, at this step. */
+#define QCAR_PAPER_DT_S 0.001
+#define QCAR_PAPER_DURATION_S 5.0
+
+/* Bounds of the cross-checks, in the order the study adds them.
+ * Residuals in units of eps are of order one for a backward-stable
+ * solver; the polynomial one grows with the spread of the roots of an
+ * overdamped vehicle, hence 1000 for it. */
+#define QCAR_PAPER_BOUND_POLY_EPS 1000.0   /* poles in the characteristic polynomial */
+#define QCAR_PAPER_BOUND_EIG_EPS 100.0     /* eigen residual */
+/* Product and sum of the poles against det A and trace A, relative. */
+#define QCAR_PAPER_BOUND_TRACE_DET 1e-12
+/* Closed form against state space: the largest |dH| / |H| of the
+ * frequency-response study over its five outputs (about 1e-12 seen). */
+#define QCAR_PAPER_BOUND_BODE 1e-9
+/* The two exact time-domain routes (zero-order hold, modal) agree to
+ * rounding: a few hundred eps of the peak over 5000 steps. */
+#define QCAR_PAPER_BOUND_MODAL 1e-9
+/* Dormand-Prince: 1000 times its relative tolerance. */
+#define QCAR_PAPER_BOUND_DOPRI (1000 * QCAR_SIM_DOPRI_RTOL)
+/* The FFT of the 5 s record against H(j2pif) Q(f), body and wheel up to
+ * the band: the truncation of the body's tail (about 2 %) within 5 %. */
+#define QCAR_PAPER_BOUND_FFT 0.05
+/* Sensitivities, analytic against central differences. */
+#define QCAR_PAPER_BOUND_SENS 1e-6
+
+/* The figures of the spectrum of the pulse response the paper quotes
+ * (those of `qcar fft` with its defaults): index 0 the road q, 1 the body,
+ * 2 the wheel. */
+typedef struct qcar_paper_spectrum {
+	double band_hz;
+	double max_rel[3];       /* largest |dt DFT| vs |H Q| difference up to the band */
+	double f_at_max_hz[3];
+	const char *limit[3];    /* what limits it (static text) */
+	int truncated;           /* a response had not decayed by the end of the record */
+	size_t n_found;
+	qcar_identified_mode found[QCAR_NSTATE / 2];
+} qcar_paper_spectrum;
+
+typedef struct qcar_paper_result {
+	qcar_vehicle vehicle;
+	qcar_modes modes;
+	qcar_undamped undamped;
+	/* Analytic sensitivities of the oscillatory modes, ascending, and the
+	 * largest difference from central differences over all of them. */
+	int n_sens;
+	qcar_sensitivity sens[2];
+	double sens_diff;
+	/* Peaks of |H| of peak_outputs[i] on qcar bode's grid (at most
+	 * QCAR_FREQ_MAX_PEAKS kept). */
+	qcar_signal peak_outputs[QCAR_PAPER_PEAK_OUTPUTS];
+	qcar_peak peaks[QCAR_PAPER_PEAK_OUTPUTS][QCAR_FREQ_MAX_PEAKS];
+	size_t n_peaks[QCAR_PAPER_PEAK_OUTPUTS];
+	/* qcar_bode_study of the five outputs on qcar bode's grid, without
+	 * its peak search; bode_diff the largest of its max_rel. */
+	qcar_bode_result bode;
+	double bode_diff;
+	/* The pulse response and its cross-checks against the modal solution
+	 * and against Dormand-Prince (QCAR_SIM_DOPRI_RTOL, _ATOL). */
+	qcar_input input;
+	double dt_s, duration_s;
+	qcar_sim_summary pulse;
+	qcar_sim_check modal, dopri;
+	/* Filled by the caller before qcar_paper_judge. */
+	qcar_paper_spectrum spectrum;
+	/* Filled by qcar_paper_judge. */
+	qcar_evidence evidence;
+	qcar_claim claims[QCAR_CLAIM_COUNT];
+} qcar_paper_result;
+
+/* Runs every stage but the spectrum on vehicle into *result, which the
+ * caller frees with qcar_paper_result_free.  On failure *result is empty
+ * and *err names the stage ("vehicle", "modes", "peaks", "bode", "pulse")
+ * with the message of the failure (empty when the status says it all).
+ * Errors: QCAR_EINVAL (NULL vehicle or result), vehicle errors, QCAR_ENOMEM,
+ * QCAR_ELAPACK, QCAR_ENONFINITE and the others of the stages.  err may be
+ * NULL. */
+QCAR_API qcar_status qcar_paper_study(const qcar_vehicle *vehicle, qcar_paper_result *result,
+                                      qcar_error *err);
+
+/* Gathers result->evidence from the figures of result (the spectrum
+ * among them; a truncated record's modes are no evidence), with the
+ * cross-checks and their QCAR_PAPER_BOUND_* bounds, and judges the claims
+ * into result->claims.  QCAR_EINVAL on NULL. */
+QCAR_API qcar_status qcar_paper_judge(qcar_paper_result *result);
+
+/* Frees what result holds and empties it; NULL is a no-op. */
+QCAR_API void qcar_paper_result_free(qcar_paper_result *result);
 /* ---- end paper ---- */
 
 #endif

@@ -176,6 +176,16 @@ int cli_bode_write(const qcar_bode_result *r, int format, const char *output, co
 /* ---- end pulse ---- */
 /* ---- fft ---- */
 /* ---- end fft ---- */
+/* ---- paper ---- */
+/* fmt_paper.c, fmt_paper_report.c: what `qcar paper` writes of its study. */
+/* id,claim,paper_value,measured,verdict,criterion, one row per claim. */
+void cli_paper_write_claims_csv(FILE *f, const qcar_paper_result *r);
+/* The full table: parameters, modes, peaks, pulse, spectrum, sensitivity,
+ * cross-checks, claims. */
+void cli_paper_write_table(FILE *f, const qcar_paper_result *r);
+/* report.md of --outdir, naming the files written beside it. */
+void cli_paper_write_report(FILE *f, const qcar_paper_result *r);
+/* ---- end paper ---- */
 
 /* Commands. */
 int cmd_modes(int argc, char **argv);

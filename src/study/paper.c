@@ -1,0 +1,248 @@
+/* paper.c - the study of `qcar paper`: every figure the paper's claims are
+ * judged from, each cross-checked against an independent route. */
+#include "core/core_private.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const qcar_signal peak_outputs[QCAR_PAPER_PEAK_OUTPUTS] = {
+	QCAR_SIG_BODY, QCAR_SIG_WHEEL, QCAR_SIG_TRAVEL, QCAR_SIG_TIRE,
+};
+static const qcar_signal bode_outputs[QCAR_PAPER_BODE_OUTPUTS] = {
+	QCAR_SIG_BODY, QCAR_SIG_WHEEL, QCAR_SIG_BODY_ACC, QCAR_SIG_TRAVEL, QCAR_SIG_TIRE,
+};
+
+/* Records the stage at fault, with no message beyond the status. */
+static qcar_status fail_at(qcar_error *err, qcar_status st, const char *field)
+{
+	if (err) {
+		err->line = 0;
+		err->field = field;
+		err->message[0] = '\0';
+	}
+	return st;
+}
+
+/* Modes, undamped modes, and the sensitivity of each oscillatory mode by
+ * both routes. */
+static qcar_status stage_modes(qcar_paper_result *r, const qcar_model *model, qcar_error *err)
+{
+	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
+	if (!ws) {
+		fail_at(err, QCAR_ENOMEM, "modes");
+		if (err)
+			snprintf(err->message, sizeof err->message, "cannot set up the eigen-solver "
+			         "workspace (out of memory, or the LAPACK workspace query failed)");
+		return QCAR_ENOMEM;
+	}
+	qcar_status st = qcar_modes_compute(model, &r->modes, ws);
+	if (st == QCAR_OK)
+		st = qcar_modes_undamped(model, &r->undamped);
+	r->n_sens = 0;
+	r->sens_diff = 0.0;
+	for (int i = 0; st == QCAR_OK && i < QCAR_NSTATE && r->n_sens < 2; i++) {
+		const qcar_pole *p = &r->modes.pole[i];
+		if (p->im <= 0.0)
+			continue;
+		qcar_sensitivity *an = &r->sens[r->n_sens], num;
+		st = qcar_sensitivity_analytic(&r->vehicle, p->re, p->im, an);
+		if (st == QCAR_OK)
+			st = qcar_sensitivity_numeric(&r->vehicle, p->mode, QCAR_PAPER_SENS_STEP, ws, &num);
+		for (int k = 0; st == QCAR_OK && k < QCAR_PARAM_COUNT; k++) {
+			r->sens_diff = fmax(r->sens_diff, fabs(num.dln_fn[k] - an->dln_fn[k]));
+			r->sens_diff = fmax(r->sens_diff, fabs(num.dzeta[k] - an->dzeta[k]));
+		}
+		r->n_sens++;
+	}
+	qcar_modes_workspace_free(ws);
+	return st == QCAR_OK ? QCAR_OK : fail_at(err, st, "modes");
+}
+
+/* The peaks on qcar bode's grid, then the frequency-response study of the
+ * five outputs for the closed form against state space (and the data of
+ * bode.csv). */
+static qcar_status stage_frequency(qcar_paper_result *r, qcar_error *err)
+{
+	qcar_bode_options o = qcar_bode_defaults();
+	qcar_status st;
+	for (size_t i = 0; i < QCAR_PAPER_PEAK_OUTPUTS; i++) {
+		r->peak_outputs[i] = peak_outputs[i];
+		st = qcar_freq_peaks(&r->vehicle, peak_outputs[i], o.fmin_hz, o.fmax_hz, o.points,
+		                     r->peaks[i], QCAR_FREQ_MAX_PEAKS, &r->n_peaks[i]);
+		if (st != QCAR_OK)
+			return fail_at(err, st, "peaks");
+		if (r->n_peaks[i] > QCAR_FREQ_MAX_PEAKS)
+			r->n_peaks[i] = QCAR_FREQ_MAX_PEAKS;
+	}
+	o.n_outputs = QCAR_PAPER_BODE_OUTPUTS;
+	memcpy(o.outputs, bode_outputs, sizeof bode_outputs);
+	o.find_peaks = 0;   /* the peaks above are the paper's */
+	if ((st = qcar_bode_study(&r->vehicle, &o, &r->bode, NULL)) != QCAR_OK)
+		return fail_at(err, st, "bode");
+	r->bode_diff = 0.0;
+	for (size_t k = 0; k < r->bode.n_outputs; k++)
+		r->bode_diff = fmax(r->bode_diff, r->bode.max_rel[k]);
+	return QCAR_OK;
+}
+
+/* The paper's pulse by the exact zero-order hold, summarised, and checked
+ * against the modal solution and against Dormand-Prince. */
+static qcar_status stage_pulse(qcar_paper_result *r, const qcar_model *model, qcar_error *err)
+{
+	r->input = qcar_input_paper();
+	r->dt_s = QCAR_PAPER_DT_S;
+	r->duration_s = QCAR_PAPER_DURATION_S;
+	qcar_sim_plan plan;
+	qcar_status st = qcar_sim_plan_init(&plan, model, &r->input, r->dt_s, r->duration_s, NULL);
+	if (st != QCAR_OK)
+		return fail_at(err, st, "pulse");
+	size_t n = qcar_sim_plan_samples(&plan);
+	double *q = malloc(n * sizeof *q), *y = malloc(n * QCAR_SIG_COUNT * sizeof *y);
+	if (!q || !y)
+		st = QCAR_ENOMEM;
+	if (st == QCAR_OK)
+		st = qcar_sim_plan_run(&plan, q, y);
+	if (st == QCAR_OK)
+		st = qcar_sim_summarize_arrays(&plan, q, y, &r->pulse);
+	free(q);
+	free(y);
+	qcar_modes_workspace *ws = st == QCAR_OK ? qcar_modes_workspace_alloc() : NULL;
+	if (st == QCAR_OK)
+		st = ws ? qcar_sim_check_modal(&plan, &r->modal, ws) : QCAR_ENOMEM;
+	qcar_modes_workspace_free(ws);
+	if (st == QCAR_OK)
+		st = qcar_sim_check_dopri(&plan, QCAR_SIM_DOPRI_RTOL, QCAR_SIM_DOPRI_ATOL, &r->dopri);
+	return st == QCAR_OK ? QCAR_OK : fail_at(err, st, "pulse");
+}
+
+qcar_status qcar_paper_study(const qcar_vehicle *vehicle, qcar_paper_result *result,
+                             qcar_error *err)
+{
+	fail_at(err, QCAR_OK, NULL);
+	if (result)
+		memset(result, 0, sizeof *result);
+	if (!vehicle || !result)
+		return fail_at(err, QCAR_EINVAL, "paper");
+	result->vehicle = *vehicle;
+	qcar_model model;
+	qcar_status st = qcar_model_init(&model, vehicle);
+	if (st != QCAR_OK)
+		fail_at(err, st, "vehicle");
+	if (st == QCAR_OK)
+		st = stage_modes(result, &model, err);
+	if (st == QCAR_OK)
+		st = stage_frequency(result, err);
+	if (st == QCAR_OK)
+		st = stage_pulse(result, &model, err);
+	if (st != QCAR_OK)
+		qcar_paper_result_free(result);
+	return st;
+}
+
+/* Frequency of the highest of n peaks; 0 ("not found") when there is
+ * none, or an unbounded one leaves no finite peak to rank. */
+static double highest_peak_hz(const qcar_peak *p, size_t n)
+{
+	double best = 0.0, gain = 0.0;
+	for (size_t i = 0; i < n; i++) {
+		if (p[i].unbounded)
+			return 0.0;
+		if (p[i].gain > gain) {
+			gain = p[i].gain;
+			best = p[i].f_hz;
+		}
+	}
+	return best;
+}
+
+/* The figures of the spectrum and of the pulse the claims read. */
+static void gather_time_and_spectrum(const qcar_paper_result *r, qcar_evidence *e)
+{
+	/* A spectrum of a record that has not decayed is not accurate: its
+	 * modes are no evidence. */
+	const qcar_paper_spectrum *sp = &r->spectrum;
+	for (size_t i = 0; !sp->truncated && i < sp->n_found; i++) {
+		const qcar_identified_mode *m = &sp->found[i];
+		if (m->label == QCAR_MODE_BODY && e->fft_body_hz == 0.0)
+			e->fft_body_hz = m->peak.f_hz;
+		if (m->label == QCAR_MODE_WHEEL_HOP && e->fft_wheel_hz == 0.0)
+			e->fft_wheel_hz = m->peak.f_hz;
+	}
+	const qcar_signal_summary *body = &r->pulse.signal[QCAR_SIG_BODY];
+	const qcar_signal_summary *wheel = &r->pulse.signal[QCAR_SIG_WHEEL];
+	e->pulse_amplitude_m = r->input.amplitude_m;
+	e->pulse_start_s = r->input.start_s;
+	e->pulse_end_s = r->pulse.input_end_s;
+	e->body_peak_m = body->max;
+	e->body_settle_s = body->settle_time_s;
+	e->settle_band_m = body->settle_band;
+	e->body_extrema_after_end = body->extrema_outside_band;
+	e->wheel_follow_rms = r->pulse.wheel_follow_rms;
+	e->body_follow_rms = r->pulse.body_follow_rms;
+	e->wheel_settle_s = wheel->settle_time_s;
+	e->wheel_vel_peak = fabs(r->pulse.signal[QCAR_SIG_WHEEL_VEL].peak);
+	e->body_vel_peak = fabs(r->pulse.signal[QCAR_SIG_BODY_VEL].peak);
+	e->wheel_vel_rms = r->pulse.signal[QCAR_SIG_WHEEL_VEL].rms;
+	e->body_vel_rms = r->pulse.signal[QCAR_SIG_BODY_VEL].rms;
+}
+
+/* Every cross-check with its bound; QCAR_ERANGE should they outgrow the
+ * evidence. */
+static qcar_status add_checks(const qcar_paper_result *r, qcar_evidence *e)
+{
+	const qcar_modes *m = &r->modes;
+	const struct { const char *name; double value, bound; } checks[] = {
+		{ "poles in the characteristic polynomial (eps)", m->max_poly_residual,
+		  QCAR_PAPER_BOUND_POLY_EPS },
+		{ "eigen residual (eps)", m->max_eig_residual, QCAR_PAPER_BOUND_EIG_EPS },
+		{ "trace and determinant of A", fmax(m->trace_rel_error, m->det_rel_error),
+		  QCAR_PAPER_BOUND_TRACE_DET },
+		{ "Bode: closed form vs state space", r->bode_diff, QCAR_PAPER_BOUND_BODE },
+		{ "pulse: exact vs modal solution", r->modal.max_rel_diff, QCAR_PAPER_BOUND_MODAL },
+		{ "pulse: exact vs Dormand-Prince", r->dopri.max_rel_diff, QCAR_PAPER_BOUND_DOPRI },
+		{ "FFT vs H(j2pif)Q(f), body and wheel to 20 Hz",
+		  fmax(r->spectrum.max_rel[1], r->spectrum.max_rel[2]), QCAR_PAPER_BOUND_FFT },
+		{ "sensitivity: analytic vs central differences", r->sens_diff,
+		  QCAR_PAPER_BOUND_SENS },
+	};
+	for (size_t i = 0; i < sizeof checks / sizeof checks[0]; i++) {
+		qcar_status st = qcar_evidence_add_check(e, checks[i].name, checks[i].value,
+		                                         checks[i].bound);
+		if (st != QCAR_OK)
+			return st;
+	}
+	return QCAR_OK;
+}
+
+qcar_status qcar_paper_judge(qcar_paper_result *r)
+{
+	if (!r)
+		return QCAR_EINVAL;
+	qcar_evidence *e = &r->evidence;
+	memset(e, 0, sizeof *e);
+	for (int i = 0; i < QCAR_NSTATE && e->n_oscillatory < 2; i++) {
+		const qcar_pole *p = &r->modes.pole[i];
+		if (p->im <= 0.0)
+			continue;
+		int k = e->n_oscillatory++;
+		e->mode_fn_hz[k] = p->fn_hz;
+		e->mode_label[k] = p->label;
+		e->mode_body_energy[k] = p->body_energy;
+	}
+	e->bode_body_peak_hz = highest_peak_hz(r->peaks[0], r->n_peaks[0]);
+	e->bode_wheel_peak_hz = highest_peak_hz(r->peaks[1], r->n_peaks[1]);
+	gather_time_and_spectrum(r, e);
+	qcar_status st = add_checks(r, e);
+	if (st == QCAR_OK)
+		st = qcar_claims_judge(e, r->claims);
+	return st;
+}
+
+void qcar_paper_result_free(qcar_paper_result *result)
+{
+	if (!result)
+		return;
+	qcar_bode_result_free(&result->bode);
+	memset(result, 0, sizeof *result);
+}

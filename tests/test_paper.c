@@ -1,0 +1,188 @@
+/* test_paper.c - the study of `qcar paper` (qcar_paper_study and
+ * qcar_paper_judge): its figures against the calls they come from and
+ * against independent ones, the cross-checks with their named bounds, the
+ * evidence rules, and its errors. */
+#include <criterion/criterion.h>
+#include <float.h>
+#include <math.h>
+
+#include "qcar.h"
+#include "testutil.h"
+
+static qcar_paper_result table1(void)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_paper_result r;
+	qcar_error err;
+	cr_assert_eq(qcar_paper_study(&v, &r, &err), QCAR_OK, "%s: %s", err.field, err.message);
+	return r;
+}
+
+Test(paper_study, figures_come_from_their_studies)
+{
+	qcar_paper_result r = table1();
+	/* Peaks: qcar_freq_peaks on qcar bode's grid, body wheel travel tire. */
+	const qcar_signal want[QCAR_PAPER_PEAK_OUTPUTS] = { QCAR_SIG_BODY, QCAR_SIG_WHEEL,
+	                                                     QCAR_SIG_TRAVEL, QCAR_SIG_TIRE };
+	for (int i = 0; i < QCAR_PAPER_PEAK_OUTPUTS; i++) {
+		cr_assert_eq(r.peak_outputs[i], want[i]);
+		qcar_peak pk[QCAR_FREQ_MAX_PEAKS];
+		size_t n;
+		cr_assert_eq(qcar_freq_peaks(&r.vehicle, want[i], 0.1, 100.0, 1000, pk,
+		                             QCAR_FREQ_MAX_PEAKS, &n), QCAR_OK);
+		cr_assert_eq(r.n_peaks[i], n);
+		for (size_t j = 0; j < n; j++)
+			cr_assert_eq(r.peaks[i][j].f_hz, pk[j].f_hz);
+	}
+	/* The frequency-response study: the contract's five outputs, the
+	 * default grid, bode_diff its largest relative difference. */
+	const qcar_signal five[QCAR_PAPER_BODE_OUTPUTS] = { QCAR_SIG_BODY, QCAR_SIG_WHEEL,
+	                                                     QCAR_SIG_BODY_ACC, QCAR_SIG_TRAVEL,
+	                                                     QCAR_SIG_TIRE };
+	cr_assert_eq(r.bode.n_outputs, QCAR_PAPER_BODE_OUTPUTS);
+	cr_assert_eq(r.bode.n, 1000);
+	double worst = 0.0;
+	for (int k = 0; k < QCAR_PAPER_BODE_OUTPUTS; k++) {
+		cr_assert_eq(r.bode.outputs[k], five[k]);
+		worst = fmax(worst, r.bode.max_rel[k]);
+	}
+	cr_assert_eq(r.bode_diff, worst);
+	cr_assert(r.bode_diff > 0.0 && r.bode_diff <= QCAR_PAPER_BOUND_BODE);
+	/* Two oscillatory modes, each with its sensitivities. */
+	cr_assert_eq(r.n_sens, 2);
+	cr_assert(r.sens_diff <= QCAR_PAPER_BOUND_SENS);
+	/* The paper's pulse. */
+	qcar_input paper = qcar_input_paper();
+	cr_assert_eq(r.input.amplitude_m, paper.amplitude_m);
+	cr_assert_eq(r.dt_s, QCAR_PAPER_DT_S);
+	cr_assert_eq(r.duration_s, QCAR_PAPER_DURATION_S);
+	qcar_paper_result_free(&r);
+}
+
+/* The body's peak of the pulse response by an independent route (the
+ * modal solution), against the figure the study reports. */
+Test(paper_study, body_peak_by_the_modal_solution)
+{
+	qcar_paper_result r = table1();
+	qcar_model model;
+	qcar_model_init(&model, &r.vehicle);
+	qcar_input in = qcar_input_paper();
+	qcar_sim_plan plan;
+	cr_assert_eq(qcar_sim_plan_init(&plan, &model, &in, QCAR_PAPER_DT_S, QCAR_PAPER_DURATION_S,
+	                                NULL), QCAR_OK);
+	size_t n = qcar_sim_plan_samples(&plan);
+	double *y = malloc(n * QCAR_SIG_COUNT * sizeof *y);
+	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
+	cr_assert_eq(qcar_sim_modal_run(&plan, y, NULL, ws), QCAR_OK);
+	qcar_modes_workspace_free(ws);
+	double peak = 0.0;
+	for (size_t k = 0; k < n; k++)
+		peak = fmax(peak, y[k * QCAR_SIG_COUNT + QCAR_SIG_BODY]);
+	free(y);
+	cr_assert(fabs(r.pulse.signal[QCAR_SIG_BODY].max - peak) <= QCAR_PAPER_BOUND_MODAL * peak,
+	          "%.17g vs %.17g", r.pulse.signal[QCAR_SIG_BODY].max, peak);
+	qcar_paper_result_free(&r);
+}
+
+/* Eight cross-checks in their order, each with its named bound; all within
+ * it for Table 1 (the spectrum's figure given here). */
+Test(paper_study, cross_checks_and_their_bounds)
+{
+	qcar_paper_result r = table1();
+	r.spectrum.max_rel[1] = 0.02;
+	r.spectrum.max_rel[2] = 0.03;
+	cr_assert_eq(qcar_paper_judge(&r), QCAR_OK);
+	const qcar_evidence *e = &r.evidence;
+	static const char *const names[] = {
+		"poles in the characteristic polynomial (eps)", "eigen residual (eps)",
+		"trace and determinant of A", "Bode: closed form vs state space",
+		"pulse: exact vs modal solution", "pulse: exact vs Dormand-Prince",
+		"FFT vs H(j2pif)Q(f), body and wheel to 20 Hz",
+		"sensitivity: analytic vs central differences",
+	};
+	const double bounds[] = {
+		QCAR_PAPER_BOUND_POLY_EPS, QCAR_PAPER_BOUND_EIG_EPS, QCAR_PAPER_BOUND_TRACE_DET,
+		QCAR_PAPER_BOUND_BODE, QCAR_PAPER_BOUND_MODAL, QCAR_PAPER_BOUND_DOPRI,
+		QCAR_PAPER_BOUND_FFT, QCAR_PAPER_BOUND_SENS,
+	};
+	cr_assert_eq(e->n_checks, 8);
+	for (int i = 0; i < 8; i++) {
+		cr_assert_str_eq(e->check[i].name, names[i]);
+		cr_assert_eq(e->check[i].bound, bounds[i]);
+		cr_assert(e->check[i].value <= e->check[i].bound, "%s: %g", names[i],
+		          e->check[i].value);
+	}
+	cr_assert_eq(e->check[3].value, r.bode_diff);
+	cr_assert_eq(e->check[6].value, 0.03);
+	cr_assert_eq(r.claims[QCAR_CLAIM_MODEL_VALID].verdict, QCAR_CONFIRMED);
+	/* A check beyond its bound leaves the model claim open. */
+	r.spectrum.max_rel[1] = 2 * QCAR_PAPER_BOUND_FFT;
+	cr_assert_eq(qcar_paper_judge(&r), QCAR_OK);
+	cr_assert_eq(r.evidence.n_checks, 8);   /* gathered afresh, not appended */
+	cr_assert_eq(r.claims[QCAR_CLAIM_MODEL_VALID].verdict, QCAR_INCONCLUSIVE);
+	qcar_paper_result_free(&r);
+}
+
+/* The evidence: modes ascending, the highest peaks, the spectrum's modes
+ * unless its record was truncated. */
+Test(paper_study, evidence_rules)
+{
+	qcar_paper_result r = table1();
+	r.spectrum.n_found = 2;
+	r.spectrum.found[0].label = QCAR_MODE_BODY;
+	r.spectrum.found[0].peak.f_hz = 1.2;
+	r.spectrum.found[1].label = QCAR_MODE_WHEEL_HOP;
+	r.spectrum.found[1].peak.f_hz = 9.5;
+	cr_assert_eq(qcar_paper_judge(&r), QCAR_OK);
+	const qcar_evidence *e = &r.evidence;
+	cr_assert_eq(e->n_oscillatory, 2);
+	cr_assert(e->mode_fn_hz[0] < e->mode_fn_hz[1]);
+	cr_assert_eq(e->mode_label[0], QCAR_MODE_BODY);
+	cr_assert_eq(e->fft_body_hz, 1.2);
+	cr_assert_eq(e->fft_wheel_hz, 9.5);
+	double best = 0.0, f = 0.0;
+	for (size_t j = 0; j < r.n_peaks[0]; j++)
+		if (r.peaks[0][j].gain > best) {
+			best = r.peaks[0][j].gain;
+			f = r.peaks[0][j].f_hz;
+		}
+	cr_assert_eq(e->bode_body_peak_hz, f);
+	cr_assert_eq(e->body_peak_m, r.pulse.signal[QCAR_SIG_BODY].max);
+	r.spectrum.truncated = 1;
+	cr_assert_eq(qcar_paper_judge(&r), QCAR_OK);
+	cr_assert_eq(r.evidence.fft_body_hz, 0.0);
+	cr_assert_eq(r.evidence.fft_wheel_hz, 0.0);
+	qcar_paper_result_free(&r);
+
+	/* Undamped: the peaks are unbounded, no finite peak to rank. */
+	qcar_vehicle v = qcar_vehicle_table1();
+	v.damping_ns_m = 0.0;
+	cr_assert_eq(qcar_paper_study(&v, &r, NULL), QCAR_OK);
+	cr_assert_eq(qcar_paper_judge(&r), QCAR_OK);
+	cr_assert_eq(r.evidence.bode_body_peak_hz, 0.0);
+	cr_assert_eq(r.evidence.bode_wheel_peak_hz, 0.0);
+	qcar_paper_result_free(&r);
+}
+
+Test(paper_study, errors)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_paper_result r;
+	qcar_error err;
+	cr_assert_eq(qcar_paper_study(NULL, &r, &err), QCAR_EINVAL);
+	cr_assert_str_eq(err.field, "paper");
+	cr_assert_eq(qcar_paper_study(&v, NULL, &err), QCAR_EINVAL);
+	cr_assert_eq(qcar_paper_study(&v, NULL, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_paper_judge(NULL), QCAR_EINVAL);
+	v.body_mass_kg = -1.0;
+	cr_assert_eq(qcar_paper_study(&v, &r, &err), QCAR_EBODY_MASS);
+	cr_assert_str_eq(err.field, "vehicle");
+	cr_assert_str_eq(err.message, "");
+	cr_assert_null(r.bode.f_hz);
+	v = qcar_vehicle_table1();
+	v.wheel_mass_kg = 1e-310;   /* K / m1 overflows: no model */
+	cr_assert_eq(qcar_paper_study(&v, &r, &err), QCAR_ENONFINITE);
+	cr_assert_str_eq(err.field, "vehicle");
+	qcar_paper_result_free(NULL);
+	qcar_paper_result_free(&r);
+}

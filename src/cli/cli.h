@@ -147,7 +147,8 @@ void cli_modes_write_table(FILE *f, const qcar_vehicle *vehicle, const qcar_mode
 int cli_modes_plot(const char *path, const qcar_modes *modes);
 /* ---- end modes ---- */
 /* ---- bode ---- */
-/* fmt_bode.c, fmt_bode_table.c: what `qcar bode` prints of a
+/* fmt_bode.c (CSV, plot, the order of the outputs) on fmt_bode_table.c
+ * (unit, summary, data table): what `qcar bode` prints of a
  * qcar_bode_result, also written by `qcar paper --outdir`. */
 /* The unit of |H| of signal s: "m/m", "1/s" or "1/s^2". */
 const char *cli_bode_unit(qcar_signal s);

@@ -5,15 +5,6 @@
 #include <math.h>
 #include <string.h>
 
-const char *cli_bode_unit(qcar_signal s)
-{
-	switch (s) {
-	case QCAR_SIG_WHEEL_VEL: case QCAR_SIG_BODY_VEL: return "1/s";
-	case QCAR_SIG_WHEEL_ACC: case QCAR_SIG_BODY_ACC: return "1/s^2";
-	default: return "m/m";
-	}
-}
-
 static const char *meaning_of(qcar_signal s)
 {
 	switch (s) {

@@ -1,9 +1,19 @@
-/* fmt_bode_table.c - the table format of a frequency-response study:
- * the summary (modes, peaks, cross-check) and the data rows. */
+/* fmt_bode_table.c - the table format of a frequency-response study: the
+ * unit of each output, the summary (modes, peaks, cross-check) and the
+ * data rows. */
 #include "cli.h"
 
 #include <float.h>
 #include <math.h>
+
+const char *cli_bode_unit(qcar_signal s)
+{
+	switch (s) {
+	case QCAR_SIG_WHEEL_VEL: case QCAR_SIG_BODY_VEL: return "1/s";
+	case QCAR_SIG_WHEEL_ACC: case QCAR_SIG_BODY_ACC: return "1/s^2";
+	default: return "m/m";
+	}
+}
 
 /* x rounded to 1/scale, without a "-0". */
 static double tidy(double x, double scale)

@@ -1,5 +1,5 @@
 /* test_paper.c - the study of `qcar paper` (qcar_paper_study and
- * qcar_paper_judge): its figures against the calls they come from and
+ * qcar_paper_judge): its figures against the studies they come from and
  * against independent ones, the cross-checks with their named bounds, the
  * evidence rules, and its errors. */
 #include <criterion/criterion.h>
@@ -9,18 +9,19 @@
 #include "qcar.h"
 #include "testutil.h"
 
-static qcar_paper_result table1(void)
+/* The result is filled in place: it holds a pulse result, not to be
+ * copied. */
+static void table1(qcar_paper_result *r)
 {
 	qcar_vehicle v = qcar_vehicle_table1();
-	qcar_paper_result r;
 	qcar_error err;
-	cr_assert_eq(qcar_paper_study(&v, &r, &err), QCAR_OK, "%s: %s", err.field, err.message);
-	return r;
+	cr_assert_eq(qcar_paper_study(&v, r, &err), QCAR_OK, "%s: %s", err.field, err.message);
 }
 
 Test(paper_study, figures_come_from_their_studies)
 {
-	qcar_paper_result r = table1();
+	qcar_paper_result r;
+	table1(&r);
 	/* Peaks: qcar_freq_peaks on qcar bode's grid, body wheel travel tire. */
 	const qcar_signal want[QCAR_PAPER_PEAK_OUTPUTS] = { QCAR_SIG_BODY, QCAR_SIG_WHEEL,
 	                                                     QCAR_SIG_TRAVEL, QCAR_SIG_TIRE };
@@ -51,11 +52,20 @@ Test(paper_study, figures_come_from_their_studies)
 	/* Two oscillatory modes, each with its sensitivities. */
 	cr_assert_eq(r.n_sens, 2);
 	cr_assert(r.sens_diff <= QCAR_PAPER_BOUND_SENS);
-	/* The paper's pulse. */
+	/* The paper's pulse, summarised and checked, and its spectrum. */
 	qcar_input paper = qcar_input_paper();
-	cr_assert_eq(r.input.amplitude_m, paper.amplitude_m);
-	cr_assert_eq(r.dt_s, QCAR_PAPER_DT_S);
-	cr_assert_eq(r.duration_s, QCAR_PAPER_DURATION_S);
+	cr_assert_eq(r.pulse.input.kind, QCAR_INPUT_PULSE);
+	cr_assert_eq(r.pulse.input.amplitude_m, paper.amplitude_m);
+	cr_assert_eq(r.pulse.dt_s, QCAR_PULSE_DEFAULT_DT_S);
+	cr_assert_eq(r.pulse.duration_s, QCAR_PULSE_DEFAULT_DURATION_S);
+	cr_assert(r.pulse.has_summary && r.pulse.has_checks);
+	cr_assert_eq(r.pulse.modal_status, QCAR_OK);
+	cr_assert_eq(r.fft.options.band_hz, QCAR_FFT_DEFAULT_BAND_HZ);
+	cr_assert_eq(r.fft.n_found, 2);
+	/* The claims are judged. */
+	for (int i = 0; i < QCAR_CLAIM_COUNT; i++)
+		cr_assert_eq(r.claims[i].id, (qcar_claim_id)i);
+	cr_assert_eq(r.claims[QCAR_CLAIM_MODEL_VALID].verdict, QCAR_CONFIRMED);
 	qcar_paper_result_free(&r);
 }
 
@@ -63,13 +73,14 @@ Test(paper_study, figures_come_from_their_studies)
  * modal solution), against the figure the study reports. */
 Test(paper_study, body_peak_by_the_modal_solution)
 {
-	qcar_paper_result r = table1();
+	qcar_paper_result r;
+	table1(&r);
 	qcar_model model;
 	qcar_model_init(&model, &r.vehicle);
 	qcar_input in = qcar_input_paper();
 	qcar_sim_plan plan;
-	cr_assert_eq(qcar_sim_plan_init(&plan, &model, &in, QCAR_PAPER_DT_S, QCAR_PAPER_DURATION_S,
-	                                NULL), QCAR_OK);
+	cr_assert_eq(qcar_sim_plan_init(&plan, &model, &in, QCAR_PULSE_DEFAULT_DT_S,
+	                                QCAR_PULSE_DEFAULT_DURATION_S, NULL), QCAR_OK);
 	size_t n = qcar_sim_plan_samples(&plan);
 	double *y = malloc(n * QCAR_SIG_COUNT * sizeof *y);
 	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
@@ -79,19 +90,18 @@ Test(paper_study, body_peak_by_the_modal_solution)
 	for (size_t k = 0; k < n; k++)
 		peak = fmax(peak, y[k * QCAR_SIG_COUNT + QCAR_SIG_BODY]);
 	free(y);
-	cr_assert(fabs(r.pulse.signal[QCAR_SIG_BODY].max - peak) <= QCAR_PAPER_BOUND_MODAL * peak,
-	          "%.17g vs %.17g", r.pulse.signal[QCAR_SIG_BODY].max, peak);
+	const double got = r.pulse.summary.signal[QCAR_SIG_BODY].max;
+	cr_assert(fabs(got - peak) <= QCAR_PAPER_BOUND_MODAL * peak, "%.17g vs %.17g", got, peak);
+	cr_assert_eq(r.evidence.body_peak_m, got);
 	qcar_paper_result_free(&r);
 }
 
 /* Eight cross-checks in their order, each with its named bound; all within
- * it for Table 1 (the spectrum's figure given here). */
+ * it for Table 1. */
 Test(paper_study, cross_checks_and_their_bounds)
 {
-	qcar_paper_result r = table1();
-	r.spectrum.max_rel[1] = 0.02;
-	r.spectrum.max_rel[2] = 0.03;
-	cr_assert_eq(qcar_paper_judge(&r), QCAR_OK);
+	qcar_paper_result r;
+	table1(&r);
 	const qcar_evidence *e = &r.evidence;
 	static const char *const names[] = {
 		"poles in the characteristic polynomial (eps)", "eigen residual (eps)",
@@ -113,10 +123,14 @@ Test(paper_study, cross_checks_and_their_bounds)
 		          e->check[i].value);
 	}
 	cr_assert_eq(e->check[3].value, r.bode_diff);
-	cr_assert_eq(e->check[6].value, 0.03);
+	cr_assert_eq(e->check[4].value, r.pulse.modal.max_rel_diff);
+	cr_assert_eq(e->check[5].value, r.pulse.dopri.max_rel_diff);
+	cr_assert_eq(e->check[6].value, fmax(r.fft.agreement[QCAR_FFT_BODY].max_rel,
+	                                     r.fft.agreement[QCAR_FFT_WHEEL].max_rel));
+	cr_assert_eq(e->check[7].value, r.sens_diff);
 	cr_assert_eq(r.claims[QCAR_CLAIM_MODEL_VALID].verdict, QCAR_CONFIRMED);
 	/* A check beyond its bound leaves the model claim open. */
-	r.spectrum.max_rel[1] = 2 * QCAR_PAPER_BOUND_FFT;
+	r.fft.agreement[QCAR_FFT_BODY].max_rel = 2 * QCAR_PAPER_BOUND_FFT;
 	cr_assert_eq(qcar_paper_judge(&r), QCAR_OK);
 	cr_assert_eq(r.evidence.n_checks, 8);   /* gathered afresh, not appended */
 	cr_assert_eq(r.claims[QCAR_CLAIM_MODEL_VALID].verdict, QCAR_INCONCLUSIVE);
@@ -127,12 +141,13 @@ Test(paper_study, cross_checks_and_their_bounds)
  * unless its record was truncated. */
 Test(paper_study, evidence_rules)
 {
-	qcar_paper_result r = table1();
-	r.spectrum.n_found = 2;
-	r.spectrum.found[0].label = QCAR_MODE_BODY;
-	r.spectrum.found[0].peak.f_hz = 1.2;
-	r.spectrum.found[1].label = QCAR_MODE_WHEEL_HOP;
-	r.spectrum.found[1].peak.f_hz = 9.5;
+	qcar_paper_result r;
+	table1(&r);
+	r.fft.n_found = 2;
+	r.fft.found[0].label = QCAR_MODE_BODY;
+	r.fft.found[0].peak.f_hz = 1.2;
+	r.fft.found[1].label = QCAR_MODE_WHEEL_HOP;
+	r.fft.found[1].peak.f_hz = 9.5;
 	cr_assert_eq(qcar_paper_judge(&r), QCAR_OK);
 	const qcar_evidence *e = &r.evidence;
 	cr_assert_eq(e->n_oscillatory, 2);
@@ -147,8 +162,8 @@ Test(paper_study, evidence_rules)
 			f = r.peaks[0][j].f_hz;
 		}
 	cr_assert_eq(e->bode_body_peak_hz, f);
-	cr_assert_eq(e->body_peak_m, r.pulse.signal[QCAR_SIG_BODY].max);
-	r.spectrum.truncated = 1;
+	cr_assert_eq(e->body_peak_m, r.pulse.summary.signal[QCAR_SIG_BODY].max);
+	r.fft.truncated = 1;
 	cr_assert_eq(qcar_paper_judge(&r), QCAR_OK);
 	cr_assert_eq(r.evidence.fft_body_hz, 0.0);
 	cr_assert_eq(r.evidence.fft_wheel_hz, 0.0);
@@ -158,7 +173,6 @@ Test(paper_study, evidence_rules)
 	qcar_vehicle v = qcar_vehicle_table1();
 	v.damping_ns_m = 0.0;
 	cr_assert_eq(qcar_paper_study(&v, &r, NULL), QCAR_OK);
-	cr_assert_eq(qcar_paper_judge(&r), QCAR_OK);
 	cr_assert_eq(r.evidence.bode_body_peak_hz, 0.0);
 	cr_assert_eq(r.evidence.bode_wheel_peak_hz, 0.0);
 	qcar_paper_result_free(&r);
@@ -179,6 +193,7 @@ Test(paper_study, errors)
 	cr_assert_str_eq(err.field, "vehicle");
 	cr_assert_str_eq(err.message, "");
 	cr_assert_null(r.bode.f_hz);
+	cr_assert_null(r.fft.f_hz);
 	v = qcar_vehicle_table1();
 	v.wheel_mass_kg = 1e-310;   /* K / m1 overflows: no model */
 	cr_assert_eq(qcar_paper_study(&v, &r, &err), QCAR_ENONFINITE);

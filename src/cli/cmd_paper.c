@@ -67,37 +67,6 @@ static int make_dirs(const char *dir)
 	return CLI_OK;
 }
 
-typedef struct vehicle_args {
-	char value[5][32];
-	const char *argv[10];
-} vehicle_args;
-
-static void vehicle_argv(const qcar_vehicle *v, vehicle_args *a)
-{
-	static const char *const names[5] = { "--m1", "--m2", "--k", "--c", "--kt" };
-	const double x[5] = { v->wheel_mass_kg, v->body_mass_kg, v->spring_n_m, v->damping_ns_m,
-	                      v->tire_n_m };
-	for (int i = 0; i < 5; i++) {
-		snprintf(a->value[i], sizeof a->value[i], "%.17g", x[i]);
-		a->argv[2 * i] = names[i];
-		a->argv[2 * i + 1] = a->value[i];
-	}
-}
-
-/* Runs one command with argv = base..., vehicle options, NULL. */
-static int run_command(int (*cmd)(int, char **), const char *const *base, int n_base,
-                       const vehicle_args *va)
-{
-	const char *argv[32];
-	int argc = 0;
-	for (int i = 0; i < n_base; i++)
-		argv[argc++] = base[i];
-	for (int i = 0; i < 10; i++)
-		argv[argc++] = va->argv[i];
-	argv[argc] = NULL;
-	return cmd(argc, (char **)argv);
-}
-
 typedef void (*paper_writer)(FILE *f, const qcar_paper_result *r);
 
 static int write_file(const char *path, paper_writer writer, const qcar_paper_result *r)
@@ -110,6 +79,23 @@ static int write_file(const char *path, paper_writer writer, const qcar_paper_re
 	return cli_out_close(&out);
 }
 
+/* pulse.csv and pulse.png as `qcar pulse --format csv -o ... --plot ...`
+ * writes them: the plot first. */
+static int write_pulse(const char *csv, const char *png, const qcar_pulse_result *r)
+{
+	int rc = cli_pulse_plot(png, r);
+	cli_out out;
+	if (rc || (rc = cli_out_open(&out, csv)))
+		return rc;
+	if ((rc = cli_pulse_write_csv(out.stream, r, out.where)) != CLI_OK) {
+		cli_out_abort(&out);
+		return rc;
+	}
+	return cli_out_close(&out);
+}
+
+/* Every study's CSV and plot, each as its command writes it with
+ * --format csv -o FILE --plot IMAGE, then the paper's own files. */
 static int write_outdir(const char *dir, const qcar_paper_result *r)
 {
 	int rc = make_dirs(dir);
@@ -122,23 +108,19 @@ static int write_outdir(const char *dir, const qcar_paper_result *r)
 	char path[N_FILES][4200];
 	for (int i = 0; i < N_FILES; i++)
 		snprintf(path[i], sizeof path[i], "%s/%s", dir, names[i]);
-	/* As `qcar modes --format csv -o modes.csv --plot poles.png` and
-	 * `qcar bode --outputs body,wheel,body_acc,travel,tire` alike. */
 	cli_out out;
 	if ((rc = cli_out_open(&out, path[0])))
 		return rc;
 	cli_modes_write_csv(out.stream, &r->modes);
 	if ((rc = cli_out_close(&out)) || (rc = cli_modes_plot(path[1], &r->modes)) ||
-	    (rc = cli_bode_write(&r->bode, CLI_CSV, path[2], path[3], 0)))
+	    (rc = cli_bode_write(&r->bode, CLI_CSV, path[2], path[3], 0)) ||
+	    (rc = write_pulse(path[4], path[5], &r->pulse)))
 		return rc;
-	vehicle_args va;
-	vehicle_argv(&r->vehicle, &va);
-	const char *pulse[] = { "pulse", "--format", "csv", "-o", path[4], "--plot", path[5] };
-	const char *fft[] = { "fft", "--format", "csv", "-o", path[6], "--plot", path[7] };
-	if ((rc = run_command(cmd_pulse, pulse, 7, &va)) ||
-	    (rc = run_command(cmd_fft, fft, 7, &va)))
+	if ((rc = cli_out_open(&out, path[6])))
 		return rc;
-	if ((rc = write_file(path[8], cli_paper_write_claims_csv, r)) ||
+	cli_fft_write_csv(out.stream, &r->fft);
+	if ((rc = cli_out_close(&out)) || (rc = cli_fft_plot(path[7], &r->fft)) ||
+	    (rc = write_file(path[8], cli_paper_write_claims_csv, r)) ||
 	    (rc = write_file(path[9], cli_paper_write_table, r)) ||
 	    (rc = write_file(path[10], cli_paper_write_report, r)))
 		return rc;
@@ -171,22 +153,7 @@ int cmd_paper(int argc, char **argv)
 	qcar_error err;
 	qcar_status st = qcar_paper_study(&common.vehicle, &r, &err);
 	if (st != QCAR_OK)
-		return study_error(st, &err);
-	cli_fft_figures fig;
-	rc = cli_fft_study(&r.vehicle, &fig);
-	if (!rc) {
-		r.spectrum.band_hz = fig.band_hz;
-		for (int i = 0; i < 3; i++) {
-			r.spectrum.max_rel[i] = fig.max_rel[i];
-			r.spectrum.f_at_max_hz[i] = fig.f_at_max_hz[i];
-			r.spectrum.limit[i] = fig.limit[i];
-		}
-		r.spectrum.truncated = fig.truncated;
-		r.spectrum.n_found = fig.n_found;
-		memcpy(r.spectrum.found, fig.found, sizeof r.spectrum.found);
-		if ((st = qcar_paper_judge(&r)) != QCAR_OK)
-			rc = cli_status_error(st, "paper");
-	}
+		rc = study_error(st, &err);
 	/* The directory first: a failure there must leave stdout empty. */
 	if (!rc && o.outdir)
 		rc = write_outdir(o.outdir, &r);

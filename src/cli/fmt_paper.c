@@ -97,17 +97,18 @@ void cli_paper_write_table(FILE *f, const qcar_paper_result *s)
 		}
 	}
 
-	const qcar_sim_summary *ps = &s->pulse;
+	const qcar_pulse_result *pr = &s->pulse;
+	const qcar_sim_summary *ps = &pr->summary;
 	const qcar_signal_summary *body = &ps->signal[QCAR_SIG_BODY];
 	const qcar_signal_summary *wheel = &ps->signal[QCAR_SIG_WHEEL];
 	const qcar_signal_summary *bv = &ps->signal[QCAR_SIG_BODY_VEL];
 	const qcar_signal_summary *wv = &ps->signal[QCAR_SIG_WHEEL_VEL];
 	fprintf(f, "\n4. Pulse response (road pulse %.3g m from %.3g s to %.3g s, %.3g s, dt %.3g s, "
-	           "exact zero-order hold)\n", s->input.amplitude_m, s->input.start_s,
-	        ps->input_end_s, s->duration_s, s->dt_s);
+	           "exact zero-order hold)\n", pr->input.amplitude_m, pr->input.start_s,
+	        ps->input_end_s, pr->duration_s, pr->dt_s);
 	fprintf(f, "   body   peak %.5g m at %.4g s (%.1f%% above the input); flat (+-%.3g m) from "
 	           "%.4g s; %d extrema outside the band after the pulse\n",
-	        body->max, body->max_time_s, 100 * (body->max / s->input.amplitude_m - 1),
+	        body->max, body->max_time_s, 100 * (body->max / pr->input.amplitude_m - 1),
 	        body->settle_band, body->settle_time_s, body->extrema_outside_band);
 	fprintf(f, "   wheel  peak %.5g m at %.4g s; flat from %.4g s; RMS |z - q|/a in the "
 	           "pulse: wheel %.3g, body %.3g\n", wheel->max, wheel->max_time_s,
@@ -115,13 +116,14 @@ void cli_paper_write_table(FILE *f, const qcar_paper_result *s)
 	fprintf(f, "   velocity  wheel peak %.4g m/s, RMS %.4g m/s; body peak %.4g m/s, RMS %.4g m/s\n",
 	        fabs(wv->peak), wv->rms, fabs(bv->peak), bv->rms);
 
-	const qcar_paper_spectrum *ff = &s->spectrum;
+	const qcar_fft_result *ff = &s->fft;
 	static const char *const rec[3] = { "road q", "body", "wheel" };
 	fprintf(f, "\n5. Spectrum of the pulse response (|dt DFT| against |H(j2pif) Q(f)| up to %.3g Hz)\n",
-	        ff->band_hz);
+	        ff->options.band_hz);
 	for (int i = 0; i < 3; i++)
 		fprintf(f, "   %-7s largest relative difference %.3g at %.4g Hz, limited by %s\n", rec[i],
-		        ff->max_rel[i], ff->f_at_max_hz[i], ff->limit[i]);
+		        ff->agreement[i].max_rel, ff->agreement[i].f_at_max_hz,
+		        qcar_fft_limit_name(ff->limit[i]));
 	if (ff->truncated)
 		fprintf(f, "   warning: a response has not decayed by the end of the record\n");
 	fprintf(f, "   modes identified from the FFT transmissibility:\n");

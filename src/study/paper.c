@@ -3,7 +3,7 @@
 #include "core/core_private.h"
 
 #include <math.h>
-#include <stdlib.h>
+#include <stdio.h>
 #include <string.h>
 
 static const qcar_signal peak_outputs[QCAR_PAPER_PEAK_OUTPUTS] = {
@@ -86,34 +86,21 @@ static qcar_status stage_frequency(qcar_paper_result *r, qcar_error *err)
 	return QCAR_OK;
 }
 
-/* The paper's pulse by the exact zero-order hold, summarised, and checked
- * against the modal solution and against Dormand-Prince. */
-static qcar_status stage_pulse(qcar_paper_result *r, const qcar_model *model, qcar_error *err)
+/* The pulse and spectrum studies with their defaults: the paper's pulse.
+ * The modal check is part of the paper's evidence: a vehicle without a
+ * modal solution fails the stage. */
+static qcar_status stage_time(qcar_paper_result *r, qcar_error *err)
 {
-	r->input = qcar_input_paper();
-	r->dt_s = QCAR_PAPER_DT_S;
-	r->duration_s = QCAR_PAPER_DURATION_S;
-	qcar_sim_plan plan;
-	qcar_status st = qcar_sim_plan_init(&plan, model, &r->input, r->dt_s, r->duration_s, NULL);
+	qcar_pulse_options po = qcar_pulse_options_default();
+	qcar_status st = qcar_pulse_study(&r->vehicle, &po, &r->pulse, NULL);
+	if (st == QCAR_OK)
+		st = r->pulse.modal_status;
 	if (st != QCAR_OK)
 		return fail_at(err, st, "pulse");
-	size_t n = qcar_sim_plan_samples(&plan);
-	double *q = malloc(n * sizeof *q), *y = malloc(n * QCAR_SIG_COUNT * sizeof *y);
-	if (!q || !y)
-		st = QCAR_ENOMEM;
-	if (st == QCAR_OK)
-		st = qcar_sim_plan_run(&plan, q, y);
-	if (st == QCAR_OK)
-		st = qcar_sim_summarize_arrays(&plan, q, y, &r->pulse);
-	free(q);
-	free(y);
-	qcar_modes_workspace *ws = st == QCAR_OK ? qcar_modes_workspace_alloc() : NULL;
-	if (st == QCAR_OK)
-		st = ws ? qcar_sim_check_modal(&plan, &r->modal, ws) : QCAR_ENOMEM;
-	qcar_modes_workspace_free(ws);
-	if (st == QCAR_OK)
-		st = qcar_sim_check_dopri(&plan, QCAR_SIM_DOPRI_RTOL, QCAR_SIM_DOPRI_ATOL, &r->dopri);
-	return st == QCAR_OK ? QCAR_OK : fail_at(err, st, "pulse");
+	qcar_fft_options fo = qcar_fft_options_default();
+	if ((st = qcar_fft_study(&r->vehicle, &fo, &r->fft, NULL)) != QCAR_OK)
+		return fail_at(err, st, "fft");
+	return QCAR_OK;
 }
 
 qcar_status qcar_paper_study(const qcar_vehicle *vehicle, qcar_paper_result *result,
@@ -134,7 +121,9 @@ qcar_status qcar_paper_study(const qcar_vehicle *vehicle, qcar_paper_result *res
 	if (st == QCAR_OK)
 		st = stage_frequency(result, err);
 	if (st == QCAR_OK)
-		st = stage_pulse(result, &model, err);
+		st = stage_time(result, err);
+	if (st == QCAR_OK && (st = qcar_paper_judge(result)) != QCAR_OK)
+		fail_at(err, st, "paper");
 	if (st != QCAR_OK)
 		qcar_paper_result_free(result);
 	return st;
@@ -161,7 +150,7 @@ static void gather_time_and_spectrum(const qcar_paper_result *r, qcar_evidence *
 {
 	/* A spectrum of a record that has not decayed is not accurate: its
 	 * modes are no evidence. */
-	const qcar_paper_spectrum *sp = &r->spectrum;
+	const qcar_fft_result *sp = &r->fft;
 	for (size_t i = 0; !sp->truncated && i < sp->n_found; i++) {
 		const qcar_identified_mode *m = &sp->found[i];
 		if (m->label == QCAR_MODE_BODY && e->fft_body_hz == 0.0)
@@ -169,22 +158,23 @@ static void gather_time_and_spectrum(const qcar_paper_result *r, qcar_evidence *
 		if (m->label == QCAR_MODE_WHEEL_HOP && e->fft_wheel_hz == 0.0)
 			e->fft_wheel_hz = m->peak.f_hz;
 	}
-	const qcar_signal_summary *body = &r->pulse.signal[QCAR_SIG_BODY];
-	const qcar_signal_summary *wheel = &r->pulse.signal[QCAR_SIG_WHEEL];
-	e->pulse_amplitude_m = r->input.amplitude_m;
-	e->pulse_start_s = r->input.start_s;
-	e->pulse_end_s = r->pulse.input_end_s;
+	const qcar_sim_summary *ps = &r->pulse.summary;
+	const qcar_signal_summary *body = &ps->signal[QCAR_SIG_BODY];
+	const qcar_signal_summary *wheel = &ps->signal[QCAR_SIG_WHEEL];
+	e->pulse_amplitude_m = r->pulse.input.amplitude_m;
+	e->pulse_start_s = r->pulse.input.start_s;
+	e->pulse_end_s = ps->input_end_s;
 	e->body_peak_m = body->max;
 	e->body_settle_s = body->settle_time_s;
 	e->settle_band_m = body->settle_band;
 	e->body_extrema_after_end = body->extrema_outside_band;
-	e->wheel_follow_rms = r->pulse.wheel_follow_rms;
-	e->body_follow_rms = r->pulse.body_follow_rms;
+	e->wheel_follow_rms = ps->wheel_follow_rms;
+	e->body_follow_rms = ps->body_follow_rms;
 	e->wheel_settle_s = wheel->settle_time_s;
-	e->wheel_vel_peak = fabs(r->pulse.signal[QCAR_SIG_WHEEL_VEL].peak);
-	e->body_vel_peak = fabs(r->pulse.signal[QCAR_SIG_BODY_VEL].peak);
-	e->wheel_vel_rms = r->pulse.signal[QCAR_SIG_WHEEL_VEL].rms;
-	e->body_vel_rms = r->pulse.signal[QCAR_SIG_BODY_VEL].rms;
+	e->wheel_vel_peak = fabs(ps->signal[QCAR_SIG_WHEEL_VEL].peak);
+	e->body_vel_peak = fabs(ps->signal[QCAR_SIG_BODY_VEL].peak);
+	e->wheel_vel_rms = ps->signal[QCAR_SIG_WHEEL_VEL].rms;
+	e->body_vel_rms = ps->signal[QCAR_SIG_BODY_VEL].rms;
 }
 
 /* Every cross-check with its bound; QCAR_ERANGE should they outgrow the
@@ -199,10 +189,13 @@ static qcar_status add_checks(const qcar_paper_result *r, qcar_evidence *e)
 		{ "trace and determinant of A", fmax(m->trace_rel_error, m->det_rel_error),
 		  QCAR_PAPER_BOUND_TRACE_DET },
 		{ "Bode: closed form vs state space", r->bode_diff, QCAR_PAPER_BOUND_BODE },
-		{ "pulse: exact vs modal solution", r->modal.max_rel_diff, QCAR_PAPER_BOUND_MODAL },
-		{ "pulse: exact vs Dormand-Prince", r->dopri.max_rel_diff, QCAR_PAPER_BOUND_DOPRI },
+		{ "pulse: exact vs modal solution", r->pulse.modal.max_rel_diff,
+		  QCAR_PAPER_BOUND_MODAL },
+		{ "pulse: exact vs Dormand-Prince", r->pulse.dopri.max_rel_diff,
+		  QCAR_PAPER_BOUND_DOPRI },
 		{ "FFT vs H(j2pif)Q(f), body and wheel to 20 Hz",
-		  fmax(r->spectrum.max_rel[1], r->spectrum.max_rel[2]), QCAR_PAPER_BOUND_FFT },
+		  fmax(r->fft.agreement[QCAR_FFT_BODY].max_rel,
+		       r->fft.agreement[QCAR_FFT_WHEEL].max_rel), QCAR_PAPER_BOUND_FFT },
 		{ "sensitivity: analytic vs central differences", r->sens_diff,
 		  QCAR_PAPER_BOUND_SENS },
 	};
@@ -244,5 +237,7 @@ void qcar_paper_result_free(qcar_paper_result *result)
 	if (!result)
 		return;
 	qcar_bode_result_free(&result->bode);
+	qcar_pulse_result_free(&result->pulse);
+	qcar_fft_result_free(&result->fft);
 	memset(result, 0, sizeof *result);
 }

@@ -161,17 +161,27 @@ Test(cli_paper, outdir_holds_every_file, .timeout = 60)
 		cr_assert(len > 1000 && memcmp(img, "\x89PNG", 4) == 0, "%s not a PNG", path);
 		free(img);
 	}
-	/* Each CSV is what its own command writes. */
-	const char *csv[][2] = { { "modes.csv", "modes" }, { "claims.csv", "paper" } };
-	for (int i = 0; i < 2; i++) {
+	/* Each data file is what its own command writes, byte for byte: the
+	 * same study through the same formatter. */
+	static const struct { const char *file; const char *argv[8]; } same[] = {
+		{ "modes.csv", { "qcar", "modes", "--format", "csv", NULL } },
+		{ "bode.csv", { "qcar", "bode", "--outputs", "body,wheel,body_acc,travel,tire",
+		                "--format", "csv", NULL } },
+		{ "pulse.csv", { "qcar", "pulse", "--format", "csv", NULL } },
+		{ "fft.csv", { "qcar", "fft", "--format", "csv", NULL } },
+		{ "claims.csv", { "qcar", "paper", "--format", "csv", NULL } },
+		{ "paper.txt", { "qcar", "paper", NULL } },
+	};
+	for (size_t i = 0; i < sizeof same / sizeof same[0]; i++) {
 		char path[128];
-		snprintf(path, sizeof path, "%s/%s", dir, csv[i][0]);
+		snprintf(path, sizeof path, "%s/%s", dir, same[i].file);
 		size_t len;
 		char *content = tu_slurp(path, &len);
-		cr_assert_not_null(content);
-		run_result c = RUN(csv[i][1], "--format", "csv");
-		cr_assert_str_eq(content, c.out, "%s differs from qcar %s --format csv", csv[i][0],
-		                 csv[i][1]);
+		cr_assert_not_null(content, "%s missing", path);
+		run_result c = tu_run(same[i].argv);
+		cr_assert_eq(c.status, 0, "%s", c.err);
+		cr_assert(len == c.out_len && memcmp(content, c.out, len) == 0,
+		          "%s differs from qcar %s", same[i].file, same[i].argv[1]);
 		free(content);
 		tu_free(&c);
 	}

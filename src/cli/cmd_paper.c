@@ -21,11 +21,11 @@ typedef struct paper_opts {
 static int on_option(void *ctx, const cli_option *opt, const char *value)
 {
 	paper_opts *o = ctx;
-	if (opt->id == OPT_OUTDIR) {
-		if (!*value)
-			return cli_error(CLI_USAGE, "--outdir", "empty directory name");
-		o->outdir = value;
-	}
+	if (opt->id != OPT_OUTDIR)
+		return cli_unexpected_option(opt);
+	if (!*value)
+		return cli_error(CLI_USAGE, "--outdir", "empty directory name");
+	o->outdir = value;
 	return CLI_OK;
 }
 

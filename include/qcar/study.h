@@ -33,6 +33,16 @@ typedef enum qcar_verdict {
 /* "confirmed", "refuted", "inconclusive"; NULL when out of range. */
 QCAR_API const char *qcar_verdict_name(qcar_verdict verdict);
 
+/* Room for cross-checks in a qcar_evidence. */
+#define QCAR_EVIDENCE_MAX_CHECKS 16
+
+/* One cross-check: the largest disagreement value of a result with its
+ * independent route, and the bound it must meet (value <= bound). */
+typedef struct qcar_check {
+	const char *name;    /* static string, e.g. "eigen residual (eps)" */
+	double value, bound;
+} qcar_check;
+
 /* Frequencies in Hz, displacements in m, velocities in m/s, times in s from
  * the start of the simulation.  A frequency of 0 means "not found" (no
  * peak, no identified mode): that piece of evidence is then missing. */
@@ -61,13 +71,18 @@ typedef struct qcar_evidence {
 	double wheel_vel_peak, body_vel_peak;   /* max |z1'|, max |z2'| */
 	double wheel_vel_rms, body_vel_rms;
 	/* Cross-checks: each the largest disagreement of a result with its
-	 * independent route, and the bound it must meet. */
+	 * independent route, and the bound it must meet; filled by
+	 * qcar_evidence_add_check, in the order added. */
 	int n_checks;
-	struct {
-		const char *name;    /* static string, e.g. "poles vs polynomial" */
-		double value, bound;
-	} check[8];
+	qcar_check check[QCAR_EVIDENCE_MAX_CHECKS];
 } qcar_evidence;
+
+/* Appends the cross-check (name, value, bound) to e.  name must outlive e
+ * (a static string).  QCAR_EINVAL for NULL e or name, or an n_checks out
+ * of 0 .. QCAR_EVIDENCE_MAX_CHECKS; QCAR_ERANGE when e already holds
+ * QCAR_EVIDENCE_MAX_CHECKS checks (e is then unchanged). */
+QCAR_API qcar_status qcar_evidence_add_check(qcar_evidence *e, const char *name, double value,
+                                             double bound);
 
 /* Paper figures and decision thresholds, named so they can be quoted. */
 #define QCAR_PAPER_BODY_PEAK_M 1.25
@@ -105,11 +120,104 @@ typedef struct qcar_claim {
 } qcar_claim;
 
 /* Judges every claim from e into out[0 .. QCAR_CLAIM_COUNT-1], in the
- * order of qcar_claim_id.  QCAR_EINVAL on NULL arguments. */
+ * order of qcar_claim_id.  QCAR_EINVAL on NULL arguments or an n_checks
+ * out of 0 .. QCAR_EVIDENCE_MAX_CHECKS. */
 QCAR_API qcar_status qcar_claims_judge(const qcar_evidence *e,
                                        qcar_claim out[QCAR_CLAIM_COUNT]);
 
 /* ---- bode: the frequency-response study of `qcar bode` ---- */
+/*
+ * Transfer functions of the outputs asked for, on a log grid or at given
+ * frequencies: |H|, dB and unwrapped phase by the closed form, checked
+ * against the state-space path; the resonance peaks of each output on the
+ * grid; the modes beside them.  Frequencies in Hz.
+ *
+ *     qcar_bode_options o = qcar_bode_defaults();
+ *     qcar_bode_result r;
+ *     qcar_error err;
+ *     if (qcar_bode_study(&vehicle, &o, &r, &err) == QCAR_OK) {
+ *         ... r.mag[k * r.n + i] ...
+ *         qcar_bode_result_free(&r);
+ *     }
+ */
+#include "freq.h"
+
+/* The range any frequency of the study may take (grid ends, explicit
+ * frequencies), and the most grid points or explicit frequencies. */
+#define QCAR_BODE_FREQ_MIN_HZ 1e-6
+#define QCAR_BODE_FREQ_MAX_HZ 1e9
+#define QCAR_BODE_MAX_POINTS 1000000
+/* Undamped vehicle (C = 0): |H| is infinite at the undamped natural
+ * frequencies, and at a frequency within this relative distance of one
+ * (about sqrt(eps)) the value computed is set by rounding, not by the
+ * vehicle.  The study refuses such a frequency rather than report
+ * hundreds of dB. */
+#define QCAR_BODE_UNDAMPED_RTOL 1.5e-8
+
+typedef struct qcar_bode_options {
+	double fmin_hz, fmax_hz;  /* the log grid: data rows and peak search */
+	size_t points;            /* grid frequencies, both ends included */
+	qcar_signal outputs[QCAR_SIG_COUNT];  /* in the order of the result */
+	size_t n_outputs;         /* 1 to QCAR_SIG_COUNT, each signal once */
+	/* Data rows at these n_freq frequencies, in this order, instead of at
+	 * the grid (the peaks are still sought on the grid); NULL for the
+	 * grid.  Read during the call only. */
+	const double *freq_hz;
+	size_t n_freq;
+	int find_peaks;           /* 0: skip the peak search (n_peaks all 0) */
+} qcar_bode_options;
+
+/* The defaults of `qcar bode`: 0.1 to 100 Hz, 1000 points, outputs body
+ * and wheel, the grid, peaks sought. */
+QCAR_API qcar_bode_options qcar_bode_defaults(void);
+
+typedef struct qcar_bode_result {
+	qcar_vehicle vehicle;
+	double fmin_hz, fmax_hz;  /* the grid of the options */
+	size_t points;
+	size_t n_outputs;
+	qcar_signal outputs[QCAR_SIG_COUNT];
+	size_t n;                 /* data rows */
+	double *f_hz;             /* [n]: the grid ascending, or the explicit list as given */
+	/* [k * n + i]: output k at f_hz[i].  phase_deg is unwrapped
+	 * (qcar_freq_phase). */
+	double *mag, *db, *phase_deg;
+	size_t *order;            /* [n]: row indices by ascending f_hz (ties by index) */
+	/* Closed form against state space, per output k over the n rows: the
+	 * largest |dH| / max(|H_closed|, |H_ss|), the frequency where it
+	 * occurs (f_hz[0] when every difference is 0), and the largest
+	 * |dH| / (|c S| |S^-1 x| + |d|), the scale at which a backward-stable
+	 * solve in the balanced coordinates errs (x the state by the closed
+	 * form, S of qcar_freq_ss_plan_scale; doc/theory-freq.md). */
+	double max_rel[QCAR_SIG_COUNT], max_rel_f_hz[QCAR_SIG_COUNT];
+	double max_scaled[QCAR_SIG_COUNT];
+	/* Resonance peaks of output k on the grid (qcar_freq_peaks), at most
+	 * QCAR_FREQ_MAX_PEAKS kept. */
+	qcar_peak peaks[QCAR_SIG_COUNT][QCAR_FREQ_MAX_PEAKS];
+	size_t n_peaks[QCAR_SIG_COUNT];
+	qcar_modes modes;         /* of the vehicle, as qcar modes */
+} qcar_bode_result;
+
+/* Runs the study of vehicle with options o into *result, which the caller
+ * frees with qcar_bode_result_free.  On failure *result is empty (nothing
+ * to free) and *err says where: field is an option ("fmin", "fmax",
+ * "points", "outputs", "freq"), a stage ("vehicle", "modes",
+ * "state space", "bode") or the name of the output at fault ("body", ...);
+ * message is empty when the status says it all.  Errors: QCAR_EINVAL
+ * (NULL argument; outputs empty, repeated or out of range; freq_hz with
+ * n_freq 0), QCAR_ERANGE (a frequency outside QCAR_BODE_FREQ_MIN_HZ ..
+ * QCAR_BODE_FREQ_MAX_HZ, fmin_hz >= fmax_hz, points or n_freq outside
+ * 2 .. QCAR_BODE_MAX_POINTS or 1 .. QCAR_BODE_MAX_POINTS), vehicle errors
+ * (field "vehicle"), QCAR_ENOMEM, QCAR_ELAPACK (modes, state space),
+ * QCAR_ENONFINITE (C = 0 and a frequency within QCAR_BODE_UNDAMPED_RTOL
+ * of an undamped natural frequency, field "bode"; |H| zero or not finite
+ * at some frequency, field the output), QCAR_ENOCONVERGE (a peak search,
+ * field the output).  err may be NULL. */
+QCAR_API qcar_status qcar_bode_study(const qcar_vehicle *vehicle, const qcar_bode_options *o,
+                                     qcar_bode_result *result, qcar_error *err);
+
+/* Frees the arrays of result and empties it; NULL is a no-op. */
+QCAR_API void qcar_bode_result_free(qcar_bode_result *result);
 /* ---- end bode ---- */
 
 /* ---- pulse: the time-response study of `qcar pulse` ---- */
@@ -345,6 +453,97 @@ QCAR_API void qcar_fft_result_free(qcar_fft_result *result);
 /* ---- end fft ---- */
 
 /* ---- paper: the study of `qcar paper` ---- */
+/*
+ * The paper's study re-done on one vehicle: modes and their sensitivity,
+ * transmissibility peaks, the frequency-response study of `qcar bode`, the
+ * pulse study and the spectrum study with their defaults (the paper's
+ * pulse), every cross-check against its bound, and the verdicts.
+ *
+ *     qcar_paper_result r;
+ *     qcar_error err;
+ *     if (qcar_paper_study(&vehicle, &r, &err) == QCAR_OK)
+ *         ... r.claims[QCAR_CLAIM_BODY_PEAK].verdict ...
+ *     qcar_paper_result_free(&r);     // also after a failure
+ */
+
+/* The transmissibility peaks the study reports, in its order: body,
+ * wheel, travel, tire; and the outputs of its frequency-response study:
+ * body, wheel, body_acc, travel, tire (the contract's five). */
+#define QCAR_PAPER_PEAK_OUTPUTS 4
+#define QCAR_PAPER_BODE_OUTPUTS 5
+/* Relative step of the central differences that check the sensitivities
+ * (error O(h^2) + O(eps / h), smallest near 1e-6). */
+#define QCAR_PAPER_SENS_STEP 1e-6
+
+/* Bounds of the cross-checks, in the order the study adds them.
+ * Residuals in units of eps are of order one for a backward-stable
+ * solver; the polynomial one grows with the spread of the roots of an
+ * overdamped vehicle, hence 1000 for it. */
+#define QCAR_PAPER_BOUND_POLY_EPS 1000.0   /* poles in the characteristic polynomial */
+#define QCAR_PAPER_BOUND_EIG_EPS 100.0     /* eigen residual */
+/* Product and sum of the poles against det A and trace A, relative. */
+#define QCAR_PAPER_BOUND_TRACE_DET 1e-12
+/* Closed form against state space: the largest |dH| / |H| of the
+ * frequency-response study over its five outputs (about 1e-12 seen). */
+#define QCAR_PAPER_BOUND_BODE 1e-9
+/* The two exact time-domain routes (zero-order hold, modal) agree to
+ * rounding: a few hundred eps of the peak over 5000 steps. */
+#define QCAR_PAPER_BOUND_MODAL 1e-9
+/* Dormand-Prince: 1000 times its relative tolerance. */
+#define QCAR_PAPER_BOUND_DOPRI (1000 * QCAR_SIM_DOPRI_RTOL)
+/* The FFT of the 5 s record against H(j2pif) Q(f), body and wheel up to
+ * the band: the truncation of the body's tail (about 2 %) within 5 %. */
+#define QCAR_PAPER_BOUND_FFT 0.05
+/* Sensitivities, analytic against central differences. */
+#define QCAR_PAPER_BOUND_SENS 1e-6
+
+/* Not to be copied: pulse is a qcar_pulse_result. */
+typedef struct qcar_paper_result {
+	qcar_vehicle vehicle;
+	qcar_modes modes;
+	qcar_undamped undamped;
+	/* Analytic sensitivities of the oscillatory modes, ascending, and the
+	 * largest difference from central differences over all of them. */
+	int n_sens;
+	qcar_sensitivity sens[2];
+	double sens_diff;
+	/* Peaks of |H| of peak_outputs[i] on qcar bode's grid (at most
+	 * QCAR_FREQ_MAX_PEAKS kept). */
+	qcar_signal peak_outputs[QCAR_PAPER_PEAK_OUTPUTS];
+	qcar_peak peaks[QCAR_PAPER_PEAK_OUTPUTS][QCAR_FREQ_MAX_PEAKS];
+	size_t n_peaks[QCAR_PAPER_PEAK_OUTPUTS];
+	/* qcar_bode_study of the five outputs on qcar bode's grid, without
+	 * its peak search; bode_diff the largest of its max_rel. */
+	qcar_bode_result bode;
+	double bode_diff;
+	/* qcar_pulse_study and qcar_fft_study with their defaults: the
+	 * paper's pulse, its summary, its two cross-checks, its spectrum. */
+	qcar_pulse_result pulse;
+	qcar_fft_result fft;
+	qcar_evidence evidence;
+	qcar_claim claims[QCAR_CLAIM_COUNT];
+} qcar_paper_result;
+
+/* Runs the study on vehicle into *result, which the caller releases with
+ * qcar_paper_result_free, on failure too.  err (may be NULL) names the
+ * stage at fault: "vehicle" (the status of qcar_model_init), "modes"
+ * (message: the eigen-solver workspace could not be set up, or empty),
+ * "peaks", "bode", "pulse" (the modal check included: a vehicle without a
+ * modal solution fails it), "fft", with an empty message beyond the
+ * status; "paper" for NULL arguments (QCAR_EINVAL) and for evidence that
+ * outgrows its checks (QCAR_ERANGE). */
+QCAR_API qcar_status qcar_paper_study(const qcar_vehicle *vehicle, qcar_paper_result *result,
+                                      qcar_error *err);
+
+/* Gathers result->evidence afresh from the figures in result (the
+ * spectrum's modes only when its records decayed), with the cross-checks
+ * and their QCAR_PAPER_BOUND_* bounds, and judges the claims into
+ * result->claims; qcar_paper_study ends with it.  QCAR_EINVAL on NULL,
+ * QCAR_ERANGE should the checks outgrow QCAR_EVIDENCE_MAX_CHECKS. */
+QCAR_API qcar_status qcar_paper_judge(qcar_paper_result *result);
+
+/* Frees what result holds and empties it; NULL is a no-op. */
+QCAR_API void qcar_paper_result_free(qcar_paper_result *result);
 /* ---- end paper ---- */
 
 #endif

@@ -133,6 +133,31 @@ void cli_modes_write_table(FILE *f, const qcar_vehicle *vehicle, const qcar_mode
 int cli_modes_plot(const char *path, const qcar_modes *modes);
 /* ---- end modes ---- */
 /* ---- bode ---- */
+/* fmt_bode.c (CSV, plot, the order of the outputs) on fmt_bode_table.c
+ * (unit, summary, data table): what `qcar bode` prints of a
+ * qcar_bode_result, also written by `qcar paper --outdir`. */
+/* The unit of |H| of signal s: "m/m", "1/s" or "1/s^2". */
+const char *cli_bode_unit(qcar_signal s);
+/* f_hz, then X_mag,X_db,X_phase_deg for each output X; rows in the order
+ * of r->f_hz (CONTRACT.md). */
+void cli_bode_write_csv(FILE *f, const qcar_bode_result *r);
+/* One row per peak of each output, with its half-power points and the
+ * nearest mode. */
+void cli_bode_write_peaks_csv(FILE *f, const qcar_bode_result *r);
+/* For people: vehicle, modes, peaks, the closed form against state space. */
+void cli_bode_write_summary(FILE *f, const qcar_bode_result *r);
+/* The data rows as an aligned table. */
+void cli_bode_write_table(FILE *f, const qcar_bode_result *r);
+/* plots/bode.gp into path, rows by ascending frequency: CLI_OK, or the
+ * code of cli_plot. */
+int cli_bode_plot(const qcar_bode_result *r, const char *path);
+/* Everything `qcar bode` writes, in its order: the data (or with
+ * peaks_only the peaks) in format to output (NULL: stdout), then the plot
+ * when plot is not NULL; in table format the summary goes to stdout, after
+ * the file and the plot are complete, so a failure leaves stdout empty.
+ * CLI_OK or the code of the first failure (after cli_error). */
+int cli_bode_write(const qcar_bode_result *r, int format, const char *output, const char *plot,
+                   int peaks_only);
 /* ---- end bode ---- */
 /* ---- pulse ---- */
 /* The road input's options, one table for qcar pulse and qcar fft: the
@@ -198,6 +223,16 @@ void cli_fft_write_csv(FILE *f, const qcar_fft_result *r);
 void cli_fft_write_table(FILE *f, const qcar_fft_result *r);
 int cli_fft_plot(const char *path, const qcar_fft_result *r);
 /* ---- end fft ---- */
+/* ---- paper ---- */
+/* fmt_paper.c, fmt_paper_report.c: what `qcar paper` writes of its study. */
+/* id,claim,paper_value,measured,verdict,criterion, one row per claim. */
+void cli_paper_write_claims_csv(FILE *f, const qcar_paper_result *r);
+/* The full table: parameters, modes, peaks, pulse, spectrum, sensitivity,
+ * cross-checks, claims. */
+void cli_paper_write_table(FILE *f, const qcar_paper_result *r);
+/* report.md of --outdir, naming the files written beside it. */
+void cli_paper_write_report(FILE *f, const qcar_paper_result *r);
+/* ---- end paper ---- */
 
 /* Commands. */
 int cmd_modes(int argc, char **argv);

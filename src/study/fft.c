@@ -173,8 +173,8 @@ static qcar_status spectra(qcar_fft_result *r, const qcar_model *model, scratch 
 	const qcar_input *in = &o->input;
 	if ((st = qcar_spectrum_pulse(in->amplitude_m, in->start_s, in->width_s, r->f_hz, nb,
 	                              r->q_analytic)) ||
-	    (st = qcar_freq_closed(&model->vehicle, QCAR_SIG_BODY, r->f_hz, nb, r->h_body)) ||
-	    (st = qcar_freq_closed(&model->vehicle, QCAR_SIG_WHEEL, r->f_hz, nb, r->h_wheel)))
+	    (st = qcar_freq_closed(model, QCAR_SIG_BODY, r->f_hz, nb, r->h_body)) ||
+	    (st = qcar_freq_closed(model, QCAR_SIG_WHEEL, r->f_hz, nb, r->h_wheel)))
 		return st;
 	/* Masked where either the measured or the analytic excitation is weak
 	 * (they differ under a window, which moves the nulls). */

@@ -39,6 +39,13 @@ typedef struct cli_option {
 	int id;                 /* passed back to the command's handler */
 } cli_option;
 
+/* A study's failure (include/qcar/study.h) as the one error line: WHERE is
+ * the field the study names in err -- shown as --NAME when it is one of
+ * options (a table ending with a NULL name, or NULL) -- else stage; WHAT is
+ * err's message, else the status's text.  The code as cli_status_error. */
+int cli_study_error(qcar_status status, const qcar_error *err, const char *stage,
+                    const cli_option *options);
+
 /* What every command accepts: --vehicle FILE, one option per row of the
  * parameter table (include/qcar/model.h: --m1 ... --kt, checked by
  * qcar_param_check), --format, -o/--output, --plot, --help.  A command
@@ -201,7 +208,7 @@ int cli_pulse_on_option(cli_pulse_args *a, const cli_option *opt, const char *va
 int cli_pulse_fail(const cli_pulse_args *a, const qcar_pulse_result *r, qcar_status st,
                    const qcar_error *err);
 
-/* Formatters of a pulse result (pulse_format.c).  The CSV rows t, q, then
+/* Formatters of a pulse result (fmt_pulse.c).  The CSV rows t, q, then
  * r->column, streamed from r->plan: CLI_OK, or after cli_error CLI_RUNTIME
  * naming where (the output) for a write error. */
 int cli_pulse_write_csv(FILE *f, const qcar_pulse_result *r, const char *where);
@@ -216,7 +223,7 @@ int cli_pulse_plot(const char *path, const qcar_pulse_result *r);
 int cli_fft_fail(const cli_pulse_args *a, const qcar_fft_options *o, qcar_status st,
                  const qcar_error *err);
 
-/* Formatters of a spectrum result (fft_format.c).  The CSV of the contract,
+/* Formatters of a spectrum result (fmt_fft.c).  The CSV of the contract,
  * one row per bin (a write error shows in ferror(f)); the table; the plot
  * (script fft.gp). */
 void cli_fft_write_csv(FILE *f, const qcar_fft_result *r);

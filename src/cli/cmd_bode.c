@@ -153,23 +153,6 @@ static const cli_command bode_command = {
 	bode_options, on_option,
 };
 
-/* The study's error in its own words, with the exit code cli_status_error
- * gives its status; an option the study names is shown as the option. */
-static int study_error(qcar_status st, const qcar_error *err)
-{
-	static const char *const options[] = { "fmin", "fmax", "points", "outputs", "freq" };
-	char where[32];
-	snprintf(where, sizeof where, "%s", err->field ? err->field : "bode");
-	for (size_t i = 0; i < sizeof options / sizeof options[0]; i++)
-		if (strcmp(where, options[i]) == 0)
-			snprintf(where, sizeof where, "--%s", options[i]);
-	int code = cli_status_error(st, where);
-	if (!err->message[0])
-		return code;
-	cli_error_reset();
-	return cli_error(code, where, "%s", err->message);
-}
-
 int cmd_bode(int argc, char **argv)
 {
 	bode_opts o;
@@ -196,7 +179,7 @@ int cmd_bode(int argc, char **argv)
 	qcar_error err;
 	qcar_status st = qcar_bode_study(&common.vehicle, &o.study, &r, &err);
 	if (st != QCAR_OK) {
-		rc = study_error(st, &err);
+		rc = cli_study_error(st, &err, "bode", bode_options);
 		goto done;
 	}
 	rc = cli_bode_write(&r, common.format, common.output, common.plot, o.peaks_only);

@@ -127,18 +127,6 @@ static int write_outdir(const char *dir, const qcar_paper_result *r)
 	return CLI_OK;
 }
 
-/* The study's error in its own words, with the exit code cli_status_error
- * gives its status. */
-static int study_error(qcar_status st, const qcar_error *err)
-{
-	const char *where = err->field ? err->field : "paper";
-	int code = cli_status_error(st, where);
-	if (!err->message[0])
-		return code;
-	cli_error_reset();
-	return cli_error(code, where, "%s", err->message);
-}
-
 int cmd_paper(int argc, char **argv)
 {
 	paper_opts o = { NULL };
@@ -153,7 +141,7 @@ int cmd_paper(int argc, char **argv)
 	qcar_error err;
 	qcar_status st = qcar_paper_study(&common.vehicle, &r, &err);
 	if (st != QCAR_OK)
-		rc = study_error(st, &err);
+		rc = cli_study_error(st, &err, "paper", NULL);
 	/* The directory first: a failure there must leave stdout empty. */
 	if (!rc && o.outdir)
 		rc = write_outdir(o.outdir, &r);

@@ -3,6 +3,7 @@
 #include "cli.h"
 
 #include <stdarg.h>
+#include <string.h>
 
 static struct {
 	int set;
@@ -48,6 +49,20 @@ int cli_status_error(qcar_status status, const char *where)
 {
 	return cli_error(is_input_error(status) ? CLI_USAGE : CLI_RUNTIME, where, "%s",
 	                 qcar_strerror(status));
+}
+
+int cli_study_error(qcar_status status, const qcar_error *err, const char *stage,
+                    const cli_option *options)
+{
+	char where[64];
+	snprintf(where, sizeof where, "%s", err && err->field ? err->field : stage);
+	for (const cli_option *o = options; o && o->name; o++)
+		if (strcmp(where, o->name) == 0)
+			snprintf(where, sizeof where, "--%s", o->name);
+	int code = is_input_error(status) ? CLI_USAGE : CLI_RUNTIME;
+	if (err && err->message[0])
+		return cli_error(code, where, "%s", err->message);
+	return cli_error(code, where, "%s", qcar_strerror(status));
 }
 
 void cli_error_reset(void)

@@ -1,4 +1,4 @@
-/* pulse_format.c - a pulse result as CSV, as the table of qcar pulse, and
+/* fmt_pulse.c - a pulse result as CSV, as the table of qcar pulse, and
  * as the plot. */
 #include "cli.h"
 

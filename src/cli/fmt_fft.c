@@ -1,4 +1,4 @@
-/* fft_format.c - a spectrum result as the CSV of the contract, as the
+/* fmt_fft.c - a spectrum result as the CSV of the contract, as the
  * table of qcar fft, and as the plot. */
 #include "cli.h"
 

@@ -25,6 +25,18 @@ static inline double complex core_cmplx_(double re, double im)
 #define CORE_PI 3.14159265358979323846264338327950288
 #define CORE_TWO_PI (2.0 * CORE_PI)
 
+/* core/error.c: filling a qcar_error (any of them may be NULL: then only
+ * the status is returned).  clear empties it; at records the field at
+ * fault with no message; set records field and a one-line message; line
+ * records the 1-based line of an input file and a message.  Each but clear
+ * returns st, so that a failure reads `return core_error_set(err, st, ...)`. */
+void core_error_clear(qcar_error *err);
+qcar_status core_error_at(qcar_error *err, qcar_status st, const char *field);
+qcar_status core_error_set(qcar_error *err, qcar_status st, const char *field, const char *fmt,
+                           ...) __attribute__((format(printf, 4, 5)));
+qcar_status core_error_line(qcar_error *err, qcar_status st, long line, const char *fmt, ...)
+	__attribute__((format(printf, 4, 5)));
+
 /* core/lapack.c: the only file that calls LAPACKE.  Column-major arguments.
  * Each returns QCAR_OK, QCAR_EINVAL for bad sizes or QCAR_ELAPACK. */
 

@@ -4,7 +4,6 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,22 +12,6 @@
 
 /* The message quotes the line limit as written here. */
 _Static_assert(QCAR_PROFILE_MAX_LINE == 4096, "the message says 4096 bytes");
-
-static qcar_status fail(qcar_error *err, qcar_status st, long line, const char *fmt, ...)
-	__attribute__((format(printf, 4, 5)));
-
-static qcar_status fail(qcar_error *err, qcar_status st, long line, const char *fmt, ...)
-{
-	if (!err)
-		return st;
-	err->line = (int)line;
-	err->field = NULL;
-	va_list ap;
-	va_start(ap, fmt);
-	vsnprintf(err->message, sizeof err->message, fmt, ap);
-	va_end(ap);
-	return st;
-}
 
 /* Room for one more row in t and q (both of *cap doubles). */
 static int grow(double **t, double **q, size_t *cap)
@@ -75,10 +58,10 @@ static qcar_status read_rows(FILE *f, size_t max_rows, double **t, double **q, s
 		 * than it consumed means the line holds a NUL byte. */
 		long after = ftell(f);
 		if (before >= 0 && after >= 0 && (size_t)(after - before) != len)
-			return fail(err, QCAR_EPARSE, lineno, "NUL byte in the line");
+			return core_error_line(err, QCAR_EPARSE, lineno, "NUL byte in the line");
 		before = after;
 		if (len == sizeof line - 1 && line[len - 1] != '\n')
-			return fail(err, QCAR_EPARSE, lineno, "line longer than 4096 bytes");
+			return core_error_line(err, QCAR_EPARSE, lineno, "line longer than 4096 bytes");
 		line[strcspn(line, "\r\n")] = '\0';
 		if (!line[0] || line[0] == '#')
 			continue;
@@ -94,43 +77,39 @@ static qcar_status read_rows(FILE *f, size_t max_rows, double **t, double **q, s
 		if (!ok) {
 			if (*n == 0 && lineno == 1)
 				continue;   /* a header */
-			return fail(err, QCAR_EPARSE, lineno, "expected two numbers t,q, got '%s'", line);
+			return core_error_line(err, QCAR_EPARSE, lineno, "expected two numbers t,q, got '%s'", line);
 		}
 		if (*n >= max_rows) {
 			char limit[32];
 			count_text(max_rows, limit, sizeof limit);
-			return fail(err, QCAR_EPARSE, lineno, "more than %s rows", limit);
+			return core_error_line(err, QCAR_EPARSE, lineno, "more than %s rows", limit);
 		}
 		if (*n == cap && !grow(t, q, &cap))
-			return fail(err, QCAR_ENOMEM, 0, "out of memory");
+			return core_error_line(err, QCAR_ENOMEM, 0, "out of memory");
 		/* Times from 0 with the spacing of the first two. */
 		const double h = *n >= 2 ? (*t)[1] : 0.0;
 		if (*n == 0 && tv != 0.0)
-			return fail(err, QCAR_EPARSE, lineno, "first time must be 0, got '%s'", line);
+			return core_error_line(err, QCAR_EPARSE, lineno, "first time must be 0, got '%s'", line);
 		if (*n == 1 && !(tv > 0.0))
-			return fail(err, QCAR_EPARSE, lineno, "times must increase, got '%s'", line);
+			return core_error_line(err, QCAR_EPARSE, lineno, "times must increase, got '%s'", line);
 		if (*n >= 2 && fabs(tv - (double)*n * h) > QCAR_PROFILE_SPACING_TOL * h)
-			return fail(err, QCAR_EPARSE, lineno,
-			            "times are not uniformly spaced: t = %.10g where %.10g was expected",
-			            tv, (double)*n * h);
+			return core_error_line(err, QCAR_EPARSE, lineno,
+					       "times are not uniformly spaced: t = %.10g where %.10g was expected",
+					       tv, (double)*n * h);
 		(*t)[*n] = tv;
 		(*q)[*n] = qv;
 		(*n)++;
 	}
 	if (ferror(f))
-		return fail(err, QCAR_EFILE, 0, "read error");
+		return core_error_line(err, QCAR_EFILE, 0, "read error");
 	if (*n < 2)
-		return fail(err, QCAR_EPARSE, 0, "needs at least two rows t,q");
+		return core_error_line(err, QCAR_EPARSE, 0, "needs at least two rows t,q");
 	return QCAR_OK;
 }
 
 qcar_status qcar_profile_read(const char *path, qcar_profile *profile, qcar_error *err)
 {
-	if (err) {
-		err->line = 0;
-		err->field = NULL;
-		err->message[0] = '\0';
-	}
+	core_error_clear(err);
 	if (profile)
 		memset(profile, 0, sizeof *profile);
 	if (!path || !profile)
@@ -139,17 +118,17 @@ qcar_status qcar_profile_read(const char *path, qcar_profile *profile, qcar_erro
 	 * open; only a regular file is read. */
 	int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
 	if (fd < 0)
-		return fail(err, QCAR_EFILE, 0, "cannot open: %s", strerror(errno));
+		return core_error_line(err, QCAR_EFILE, 0, "cannot open: %s", strerror(errno));
 	struct stat sb;
 	if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
 		close(fd);
-		return fail(err, QCAR_EFILE, 0, "not a regular file");
+		return core_error_line(err, QCAR_EFILE, 0, "not a regular file");
 	}
 	FILE *f = fdopen(fd, "r");
 	if (!f) {
 		int e = errno;
 		close(fd);
-		return fail(err, QCAR_EFILE, 0, "cannot open: %s", strerror(e));
+		return core_error_line(err, QCAR_EFILE, 0, "cannot open: %s", strerror(e));
 	}
 	qcar_status st = io_profile_parse(f, (size_t)QCAR_PROFILE_MAX_ROWS, profile, err);
 	fclose(f);
@@ -158,11 +137,7 @@ qcar_status qcar_profile_read(const char *path, qcar_profile *profile, qcar_erro
 
 qcar_status io_profile_parse(FILE *f, size_t max_rows, qcar_profile *profile, qcar_error *err)
 {
-	if (err) {
-		err->line = 0;
-		err->field = NULL;
-		err->message[0] = '\0';
-	}
+	core_error_clear(err);
 	if (profile)
 		memset(profile, 0, sizeof *profile);
 	if (!f || !profile)

@@ -4,7 +4,6 @@
 #include "core/core_private.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,30 +22,6 @@ qcar_bode_options qcar_bode_defaults(void)
 	return o;
 }
 
-/* Records where the study failed; the status says the rest. */
-static qcar_status fail_at(qcar_error *err, qcar_status st, const char *field)
-{
-	if (err) {
-		err->line = 0;
-		err->field = field;
-		err->message[0] = '\0';
-	}
-	return st;
-}
-
-__attribute__((format(printf, 4, 5)))
-static qcar_status fail(qcar_error *err, qcar_status st, const char *field, const char *fmt, ...)
-{
-	fail_at(err, st, field);
-	if (err) {
-		va_list ap;
-		va_start(ap, fmt);
-		vsnprintf(err->message, sizeof err->message, fmt, ap);
-		va_end(ap);
-	}
-	return st;
-}
-
 static int in_band(double f_hz)
 {
 	return f_hz >= QCAR_BODE_FREQ_MIN_HZ && f_hz <= QCAR_BODE_FREQ_MAX_HZ;
@@ -56,38 +31,38 @@ static qcar_status check_options(const qcar_bode_options *o, qcar_error *err)
 {
 	static const char band[] = "must be between %g and %g Hz, got %.17g";
 	if (!in_band(o->fmin_hz))
-		return fail(err, QCAR_ERANGE, "fmin", band, QCAR_BODE_FREQ_MIN_HZ,
-		            QCAR_BODE_FREQ_MAX_HZ, o->fmin_hz);
+		return core_error_set(err, QCAR_ERANGE, "fmin", band, QCAR_BODE_FREQ_MIN_HZ,
+				      QCAR_BODE_FREQ_MAX_HZ, o->fmin_hz);
 	if (!in_band(o->fmax_hz))
-		return fail(err, QCAR_ERANGE, "fmax", band, QCAR_BODE_FREQ_MIN_HZ,
-		            QCAR_BODE_FREQ_MAX_HZ, o->fmax_hz);
+		return core_error_set(err, QCAR_ERANGE, "fmax", band, QCAR_BODE_FREQ_MIN_HZ,
+				      QCAR_BODE_FREQ_MAX_HZ, o->fmax_hz);
 	if (!(o->fmin_hz < o->fmax_hz))
-		return fail(err, QCAR_ERANGE, "fmax", "must be greater than fmin (%g Hz), got %.17g",
-		            o->fmin_hz, o->fmax_hz);
+		return core_error_set(err, QCAR_ERANGE, "fmax", "must be greater than fmin (%g Hz), got %.17g",
+				      o->fmin_hz, o->fmax_hz);
 	if (o->points < 2 || o->points > QCAR_BODE_MAX_POINTS)
-		return fail(err, QCAR_ERANGE, "points", "must be between 2 and %d, got %zu",
-		            QCAR_BODE_MAX_POINTS, o->points);
+		return core_error_set(err, QCAR_ERANGE, "points", "must be between 2 and %d, got %zu",
+				      QCAR_BODE_MAX_POINTS, o->points);
 	if (o->n_outputs == 0 || o->n_outputs > QCAR_SIG_COUNT)
-		return fail(err, QCAR_EINVAL, "outputs", "between 1 and %d outputs, got %zu",
-		            QCAR_SIG_COUNT, o->n_outputs);
+		return core_error_set(err, QCAR_EINVAL, "outputs", "between 1 and %d outputs, got %zu",
+				      QCAR_SIG_COUNT, o->n_outputs);
 	for (size_t k = 0; k < o->n_outputs; k++) {
 		if ((int)o->outputs[k] < 0 || o->outputs[k] >= QCAR_SIG_COUNT)
-			return fail(err, QCAR_EINVAL, "outputs", "output %zu is not a signal", k + 1);
+			return core_error_set(err, QCAR_EINVAL, "outputs", "output %zu is not a signal", k + 1);
 		for (size_t j = 0; j < k; j++)
 			if (o->outputs[j] == o->outputs[k])
-				return fail(err, QCAR_EINVAL, "outputs", "output '%s' given twice",
-				            qcar_signal_name(o->outputs[k]));
+				return core_error_set(err, QCAR_EINVAL, "outputs", "output '%s' given twice",
+						      qcar_signal_name(o->outputs[k]));
 	}
 	if (!o->freq_hz != !o->n_freq)
-		return fail(err, QCAR_EINVAL, "freq", "freq_hz and n_freq disagree");
+		return core_error_set(err, QCAR_EINVAL, "freq", "freq_hz and n_freq disagree");
 	if (o->n_freq > QCAR_BODE_MAX_POINTS)
-		return fail(err, QCAR_ERANGE, "freq", "more than %d frequencies",
-		            QCAR_BODE_MAX_POINTS);
+		return core_error_set(err, QCAR_ERANGE, "freq", "more than %d frequencies",
+				      QCAR_BODE_MAX_POINTS);
 	for (size_t i = 0; i < o->n_freq; i++)
 		if (!in_band(o->freq_hz[i]))
-			return fail(err, QCAR_ERANGE, "freq", "frequencies must be between %g and %g Hz, "
-			            "got %.17g", QCAR_BODE_FREQ_MIN_HZ, QCAR_BODE_FREQ_MAX_HZ,
-			            o->freq_hz[i]);
+			return core_error_set(err, QCAR_ERANGE, "freq", "frequencies must be between %g and %g Hz, "
+					      "got %.17g", QCAR_BODE_FREQ_MIN_HZ, QCAR_BODE_FREQ_MAX_HZ,
+					      o->freq_hz[i]);
 	return QCAR_OK;
 }
 
@@ -101,14 +76,14 @@ static qcar_status undamped_guard(const qcar_bode_result *r, const qcar_model *m
 	qcar_undamped u;
 	qcar_status st = qcar_modes_undamped(model, &u);
 	if (st != QCAR_OK)
-		return fail_at(err, st, "modes");
+		return core_error_at(err, st, "modes");
 	for (size_t i = 0; i < r->n; i++)
 		for (int j = 0; j < 2; j++)
 			if (fabs(r->f_hz[i] - u.fn_hz[j]) <= QCAR_BODE_UNDAMPED_RTOL * u.fn_hz[j])
-				return fail(err, QCAR_ENONFINITE, "bode",
-				            "|H| is unbounded at %.17g Hz, the undamped %s "
-				            "natural frequency (C = 0)",
-				            r->f_hz[i], qcar_mode_label_name(u.label[j]));
+				return core_error_set(err, QCAR_ENONFINITE, "bode",
+						      "|H| is unbounded at %.17g Hz, the undamped %s "
+						      "natural frequency (C = 0)",
+						      r->f_hz[i], qcar_mode_label_name(u.label[j]));
 	return QCAR_OK;
 }
 
@@ -147,15 +122,15 @@ static qcar_status one_output(qcar_bode_result *r, size_t k, const qcar_model *m
 	const char *name = qcar_signal_name(s);
 	qcar_status st = qcar_freq_closed(model, s, r->f_hz, n, hc);
 	if (st != QCAR_OK)
-		return fail(err, st, name, "%s (a frequency at an undamped pole?)", qcar_strerror(st));
+		return core_error_set(err, st, name, "%s (a frequency at an undamped pole?)", qcar_strerror(st));
 	for (size_t i = 0; i < n; i++)
 		if (!(cabs(hc[i]) > 0.0))
-			return fail(err, QCAR_ENONFINITE, name, "|H| is zero or not finite at %.17g Hz",
-			            r->f_hz[i]);
+			return core_error_set(err, QCAR_ENONFINITE, name, "|H| is zero or not finite at %.17g Hz",
+					      r->f_hz[i]);
 	st = qcar_freq_bode(model, &r->modes, s, r->f_hz, n, r->mag + k * n, r->db + k * n,
 	                    r->phase_deg + k * n);
 	if (st != QCAR_OK)
-		return fail(err, st, name, "%s (a frequency at an undamped pole?)", qcar_strerror(st));
+		return core_error_set(err, st, name, "%s (a frequency at an undamped pole?)", qcar_strerror(st));
 
 	double cnorm = 0.0;
 	for (int j = 0; j < QCAR_NSTATE; j++)
@@ -183,7 +158,7 @@ static qcar_status one_output(qcar_bode_result *r, size_t k, const qcar_model *m
 	st = qcar_freq_peaks(&r->vehicle, s, r->fmin_hz, r->fmax_hz, r->points, r->peaks[k],
 	                     QCAR_FREQ_MAX_PEAKS, &np);
 	if (st != QCAR_OK)
-		return fail(err, st, name, "peak search: %s", qcar_strerror(st));
+		return core_error_set(err, st, name, "peak search: %s", qcar_strerror(st));
 	r->n_peaks[k] = np < QCAR_FREQ_MAX_PEAKS ? np : QCAR_FREQ_MAX_PEAKS;
 	return QCAR_OK;
 }
@@ -193,40 +168,40 @@ static qcar_status compute(qcar_bode_result *r, int find_peaks, qcar_error *err)
 	qcar_model model;
 	qcar_status st = qcar_model_init(&model, &r->vehicle);
 	if (st != QCAR_OK)
-		return fail_at(err, st, "vehicle");
+		return core_error_at(err, st, "vehicle");
 	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
 	if (!ws)
-		return fail(err, QCAR_ENOMEM, "bode", "cannot set up the eigen-solver workspace "
-		            "(out of memory, or the LAPACK workspace query failed)");
+		return core_error_set(err, QCAR_ENOMEM, "bode", "cannot set up the eigen-solver workspace "
+				      "(out of memory, or the LAPACK workspace query failed)");
 	st = qcar_modes_compute(&model, &r->modes, ws);
 	qcar_modes_workspace_free(ws);
 	if (st != QCAR_OK)
-		return fail_at(err, st, "modes");
+		return core_error_at(err, st, "modes");
 	if ((st = undamped_guard(r, &model, err)) != QCAR_OK)
 		return st;
 
 	qcar_freq_ss_plan *plan;
 	st = qcar_freq_ss_plan_alloc(&model, &plan);
 	if (st != QCAR_OK)
-		return fail_at(err, st, "state space");
+		return core_error_at(err, st, "state space");
 	const size_t n = r->n;
 	double complex *hc = malloc(n * sizeof *hc), *hs = malloc(n * r->n_outputs * sizeof *hs);
 	double *xnorm = malloc(n * sizeof *xnorm);
 	double scale[QCAR_NSTATE];
 	if (!hc || !hs || !xnorm) {
-		st = fail_at(err, QCAR_ENOMEM, "bode");
+		st = core_error_at(err, QCAR_ENOMEM, "bode");
 		goto done;
 	}
 	qcar_freq_ss_plan_scale(plan, scale);
 	st = qcar_freq_ss_eval(plan, r->outputs, r->n_outputs, r->f_hz, n, hs);
 	if (st != QCAR_OK) {
-		fail(err, st, "state space", "%s (a frequency at an undamped pole?)",
-		     qcar_strerror(st));
+		core_error_set(err, st, "state space", "%s (a frequency at an undamped pole?)",
+			       qcar_strerror(st));
 		goto done;
 	}
 	st = state_norms(r, &model, scale, hc, xnorm);
 	if (st != QCAR_OK) {
-		fail(err, st, "bode", "%s (a frequency at an undamped pole?)", qcar_strerror(st));
+		core_error_set(err, st, "bode", "%s (a frequency at an undamped pole?)", qcar_strerror(st));
 		goto done;
 	}
 	for (size_t k = 0; k < r->n_outputs && st == QCAR_OK; k++)
@@ -257,7 +232,7 @@ static qcar_status sort_rows(qcar_bode_result *r, int explicit_list, qcar_error 
 		return QCAR_OK;
 	double *pairs = malloc(2 * r->n * sizeof *pairs);
 	if (!pairs)
-		return fail_at(err, QCAR_ENOMEM, "bode");
+		return core_error_at(err, QCAR_ENOMEM, "bode");
 	for (size_t i = 0; i < r->n; i++) {
 		pairs[2 * i] = r->f_hz[i];
 		pairs[2 * i + 1] = (double)i;
@@ -272,16 +247,16 @@ static qcar_status sort_rows(qcar_bode_result *r, int explicit_list, qcar_error 
 qcar_status qcar_bode_study(const qcar_vehicle *vehicle, const qcar_bode_options *o,
                             qcar_bode_result *result, qcar_error *err)
 {
-	fail_at(err, QCAR_OK, NULL);
+	core_error_at(err, QCAR_OK, NULL);
 	if (result)
 		memset(result, 0, sizeof *result);
 	if (!vehicle || !o || !result)
-		return fail_at(err, QCAR_EINVAL, "bode");
+		return core_error_at(err, QCAR_EINVAL, "bode");
 	qcar_status st = check_options(o, err);
 	if (st != QCAR_OK)
 		return st;
 	if ((st = qcar_vehicle_validate(vehicle)) != QCAR_OK)
-		return fail_at(err, st, "vehicle");
+		return core_error_at(err, st, "vehicle");
 
 	qcar_bode_result r;
 	memset(&r, 0, sizeof r);
@@ -294,7 +269,7 @@ qcar_status qcar_bode_study(const qcar_vehicle *vehicle, const qcar_bode_options
 	r.n = o->freq_hz ? o->n_freq : o->points;
 	r.f_hz = malloc(r.n * sizeof *r.f_hz);
 	if (!r.f_hz)
-		return fail_at(err, QCAR_ENOMEM, o->freq_hz ? "freq" : "points");
+		return core_error_at(err, QCAR_ENOMEM, o->freq_hz ? "freq" : "points");
 	if (o->freq_hz)
 		memcpy(r.f_hz, o->freq_hz, r.n * sizeof *r.f_hz);
 	else
@@ -305,7 +280,7 @@ qcar_status qcar_bode_study(const qcar_vehicle *vehicle, const qcar_bode_options
 	r.phase_deg = malloc(cells * sizeof *r.phase_deg);
 	r.order = malloc(r.n * sizeof *r.order);
 	if (!r.mag || !r.db || !r.phase_deg || !r.order)
-		st = fail_at(err, QCAR_ENOMEM, "bode");
+		st = core_error_at(err, QCAR_ENOMEM, "bode");
 	if (st == QCAR_OK)
 		st = compute(&r, o->find_peaks, err);
 	if (st == QCAR_OK)

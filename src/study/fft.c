@@ -5,7 +5,6 @@
 #include "core/core_private.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,39 +42,23 @@ qcar_fft_options qcar_fft_options_default(void)
 	return o;
 }
 
-static qcar_status fail(qcar_error *err, qcar_status st, const char *field, const char *fmt,
-                        ...) __attribute__((format(printf, 4, 5)));
-
-static qcar_status fail(qcar_error *err, qcar_status st, const char *field, const char *fmt, ...)
-{
-	if (err) {
-		err->line = 0;
-		err->field = field;
-		va_list ap;
-		va_start(ap, fmt);
-		vsnprintf(err->message, sizeof err->message, fmt, ap);
-		va_end(ap);
-	}
-	return st;
-}
-
 /* The options that are the study's own (the pulse is judged by
  * qcar_input_validate). */
 static qcar_status check_options(const qcar_fft_options *o, qcar_error *err)
 {
 	if (o->input.kind != QCAR_INPUT_PULSE)
-		return fail(err, QCAR_EINVAL, "kind", "the spectrum study takes a pulse");
+		return core_error_set(err, QCAR_EINVAL, "kind", "the spectrum study takes a pulse");
 	/* A zero input has a zero spectrum: no transmissibility to show. */
 	if (o->input.amplitude_m == 0.0)
-		return fail(err, QCAR_EINVAL, "amplitude", "must not be 0");
+		return core_error_set(err, QCAR_EINVAL, "amplitude", "must not be 0");
 	if (o->pad < 1 || o->pad > QCAR_FFT_MAX_PAD)
-		return fail(err, QCAR_EINVAL, "pad", "must be between 1 and %ld", QCAR_FFT_MAX_PAD);
+		return core_error_set(err, QCAR_EINVAL, "pad", "must be between 1 and %ld", QCAR_FFT_MAX_PAD);
 	if (!qcar_window_name(o->window))
-		return fail(err, QCAR_EINVAL, "window", "unknown window %d", (int)o->window);
+		return core_error_set(err, QCAR_EINVAL, "window", "unknown window %d", (int)o->window);
 	if (!isfinite(o->band_hz) || !(o->band_hz > 0.0))
-		return fail(err, QCAR_EINVAL, "band", "must be finite and > 0");
+		return core_error_set(err, QCAR_EINVAL, "band", "must be finite and > 0");
 	if (!(o->mask >= 0.0 && o->mask < 1.0))
-		return fail(err, QCAR_EINVAL, "mask", "must be in [0, 1)");
+		return core_error_set(err, QCAR_EINVAL, "mask", "must be in [0, 1)");
 	return QCAR_OK;
 }
 
@@ -85,11 +68,11 @@ static qcar_status check_size(const qcar_fft_options *o, qcar_error *err)
 {
 	double samples = floor(o->duration_s / o->dt_s + 1e-9) + 1.0;
 	if (samples > (double)QCAR_FFT_MAX_POINTS)
-		return fail(err, QCAR_ERANGE, "dt", "%.0f samples exceed the limit of %ld (about "
-		            "0.4 GB); raise dt or shorten the duration", samples, QCAR_FFT_MAX_POINTS);
+		return core_error_set(err, QCAR_ERANGE, "dt", "%.0f samples exceed the limit of %ld (about "
+				      "0.4 GB); raise dt or shorten the duration", samples, QCAR_FFT_MAX_POINTS);
 	if (samples * (double)o->pad > (double)QCAR_FFT_MAX_POINTS)
-		return fail(err, QCAR_ERANGE, "pad", "%.0f samples x %ld exceed the limit of %ld "
-		            "points (about 0.4 GB)", samples, o->pad, QCAR_FFT_MAX_POINTS);
+		return core_error_set(err, QCAR_ERANGE, "pad", "%.0f samples x %ld exceed the limit of %ld "
+				      "points (about 0.4 GB)", samples, o->pad, QCAR_FFT_MAX_POINTS);
 	return QCAR_OK;
 }
 
@@ -268,11 +251,11 @@ static qcar_status decay(qcar_fft_result *r, const qcar_model *model, const scra
 {
 	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
 	if (!ws)
-		return fail(err, QCAR_ENOMEM, "modes", "cannot set up the eigen-solver");
+		return core_error_set(err, QCAR_ENOMEM, "modes", "cannot set up the eigen-solver");
 	qcar_status st = qcar_modes_compute(model, &r->modes, ws);
 	qcar_modes_workspace_free(ws);
 	if (st)
-		return fail(err, st, "modes", "%s", qcar_strerror(st));
+		return core_error_set(err, st, "modes", "%s", qcar_strerror(st));
 	r->tau_slow_s = 0.0;
 	for (int i = 0; i < QCAR_NSTATE; i++)
 		if (isfinite(r->modes.pole[i].tau_s))
@@ -282,7 +265,7 @@ static qcar_status decay(qcar_fft_result *r, const qcar_model *model, const scra
 	for (int s = QCAR_FFT_BODY; s < QCAR_FFT_RECORDS; s++) {
 		if ((st = qcar_spectrum_decay(rec[s], r->n_samples, r->options.dt_s,
 		                              QCAR_DECAY_END_FRACTION, r->tau_slow_s, &r->decay[s])))
-			return fail(err, st, "spectrum", "%s", qcar_strerror(st));
+			return core_error_set(err, st, "spectrum", "%s", qcar_strerror(st));
 		r->truncated |= r->decay[s].truncation > QCAR_TRUNCATION_TOL;
 	}
 	return QCAR_OK;
@@ -299,30 +282,26 @@ static qcar_status analyse(qcar_fft_result *r, const qcar_sim_plan *plan, scratc
 	}
 	qcar_status st;
 	if ((st = spectra(r, &plan->model, w)) || (st = agreement(r, plan, w)))
-		return fail(err, st, "spectrum", "%s", qcar_strerror(st));
+		return core_error_set(err, st, "spectrum", "%s", qcar_strerror(st));
 	if ((st = decay(r, &plan->model, w, err)))
 		return st;
 	if (r->n_band >= 3 &&
 	    (st = qcar_spectrum_identify_modes(r->f_hz, r->body_frf, r->wheel_frf, r->masked,
 	                                       r->n_band, r->found, &r->n_found)))
-		return fail(err, st, "spectrum", "%s", qcar_strerror(st));
+		return core_error_set(err, st, "spectrum", "%s", qcar_strerror(st));
 	const double complex *check[] = { r->q_fft, r->body_fft, r->wheel_fft, r->q_analytic,
 	                                  r->h_body, r->h_wheel, r->body_frf, r->wheel_frf };
 	for (size_t i = 0; i < sizeof check / sizeof check[0]; i++)
 		if (!all_finite(check[i], nb))
-			return fail(err, QCAR_ENONFINITE, "spectrum", "%s",
-			            qcar_strerror(QCAR_ENONFINITE));
+			return core_error_set(err, QCAR_ENONFINITE, "spectrum", "%s",
+					      qcar_strerror(QCAR_ENONFINITE));
 	return QCAR_OK;
 }
 
 qcar_status qcar_fft_study(const qcar_vehicle *vehicle, const qcar_fft_options *options,
                            qcar_fft_result *result, qcar_error *err)
 {
-	if (err) {
-		err->line = 0;
-		err->field = NULL;
-		err->message[0] = '\0';
-	}
+	core_error_clear(err);
 	if (result)
 		memset(result, 0, sizeof *result);
 	if (!vehicle || !options || !result)
@@ -334,7 +313,7 @@ qcar_status qcar_fft_study(const qcar_vehicle *vehicle, const qcar_fft_options *
 	qcar_model model;
 	qcar_status st = qcar_model_init(&model, vehicle);
 	if (st != QCAR_OK)
-		return fail(err, st, "vehicle", "%s", qcar_strerror(st));
+		return core_error_set(err, st, "vehicle", "%s", qcar_strerror(st));
 	if ((st = check_options(o, err)) ||
 	    (st = qcar_input_validate(&o->input, o->dt_s, o->duration_s, err)) ||
 	    (st = check_size(o, err)))
@@ -351,9 +330,9 @@ qcar_status qcar_fft_study(const qcar_vehicle *vehicle, const qcar_fft_options *
 	scratch w;
 	memset(&w, 0, sizeof w);
 	if ((st = alloc_arrays(r, &w)))
-		st = fail(err, st, "simulation", "%s", qcar_strerror(st));
+		st = core_error_set(err, st, "simulation", "%s", qcar_strerror(st));
 	else if ((st = qcar_sim_plan_run(&plan, w.q, w.y)))
-		st = fail(err, st, "simulation", "%s", qcar_strerror(st));
+		st = core_error_set(err, st, "simulation", "%s", qcar_strerror(st));
 	else
 		st = analyse(r, &plan, &w, err);
 	scratch_free(&w);

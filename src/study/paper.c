@@ -13,27 +13,14 @@ static const qcar_signal bode_outputs[QCAR_PAPER_BODE_OUTPUTS] = {
 	QCAR_SIG_BODY, QCAR_SIG_WHEEL, QCAR_SIG_BODY_ACC, QCAR_SIG_TRAVEL, QCAR_SIG_TIRE,
 };
 
-/* Records the stage at fault, with no message beyond the status. */
-static qcar_status fail_at(qcar_error *err, qcar_status st, const char *field)
-{
-	if (err) {
-		err->line = 0;
-		err->field = field;
-		err->message[0] = '\0';
-	}
-	return st;
-}
-
 /* Modes, undamped modes, and the sensitivity of each oscillatory mode by
  * both routes. */
 static qcar_status stage_modes(qcar_paper_result *r, const qcar_model *model, qcar_error *err)
 {
 	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
 	if (!ws) {
-		fail_at(err, QCAR_ENOMEM, "modes");
-		if (err)
-			snprintf(err->message, sizeof err->message, "cannot set up the eigen-solver "
-			         "workspace (out of memory, or the LAPACK workspace query failed)");
+		core_error_set(err, QCAR_ENOMEM, "modes", "cannot set up the eigen-solver "
+		               "workspace (out of memory, or the LAPACK workspace query failed)");
 		return QCAR_ENOMEM;
 	}
 	qcar_status st = qcar_modes_compute(model, &r->modes, ws);
@@ -56,7 +43,7 @@ static qcar_status stage_modes(qcar_paper_result *r, const qcar_model *model, qc
 		r->n_sens++;
 	}
 	qcar_modes_workspace_free(ws);
-	return st == QCAR_OK ? QCAR_OK : fail_at(err, st, "modes");
+	return st == QCAR_OK ? QCAR_OK : core_error_at(err, st, "modes");
 }
 
 /* The peaks on qcar bode's grid, then the frequency-response study of the
@@ -71,7 +58,7 @@ static qcar_status stage_frequency(qcar_paper_result *r, qcar_error *err)
 		st = qcar_freq_peaks(&r->vehicle, peak_outputs[i], o.fmin_hz, o.fmax_hz, o.points,
 		                     r->peaks[i], QCAR_FREQ_MAX_PEAKS, &r->n_peaks[i]);
 		if (st != QCAR_OK)
-			return fail_at(err, st, "peaks");
+			return core_error_at(err, st, "peaks");
 		if (r->n_peaks[i] > QCAR_FREQ_MAX_PEAKS)
 			r->n_peaks[i] = QCAR_FREQ_MAX_PEAKS;
 	}
@@ -79,7 +66,7 @@ static qcar_status stage_frequency(qcar_paper_result *r, qcar_error *err)
 	memcpy(o.outputs, bode_outputs, sizeof bode_outputs);
 	o.find_peaks = 0;   /* the peaks above are the paper's */
 	if ((st = qcar_bode_study(&r->vehicle, &o, &r->bode, NULL)) != QCAR_OK)
-		return fail_at(err, st, "bode");
+		return core_error_at(err, st, "bode");
 	r->bode_diff = 0.0;
 	for (size_t k = 0; k < r->bode.n_outputs; k++)
 		r->bode_diff = fmax(r->bode_diff, r->bode.max_rel[k]);
@@ -96,26 +83,26 @@ static qcar_status stage_time(qcar_paper_result *r, qcar_error *err)
 	if (st == QCAR_OK)
 		st = r->pulse.modal_status;
 	if (st != QCAR_OK)
-		return fail_at(err, st, "pulse");
+		return core_error_at(err, st, "pulse");
 	qcar_fft_options fo = qcar_fft_options_default();
 	if ((st = qcar_fft_study(&r->vehicle, &fo, &r->fft, NULL)) != QCAR_OK)
-		return fail_at(err, st, "fft");
+		return core_error_at(err, st, "fft");
 	return QCAR_OK;
 }
 
 qcar_status qcar_paper_study(const qcar_vehicle *vehicle, qcar_paper_result *result,
                              qcar_error *err)
 {
-	fail_at(err, QCAR_OK, NULL);
+	core_error_at(err, QCAR_OK, NULL);
 	if (result)
 		memset(result, 0, sizeof *result);
 	if (!vehicle || !result)
-		return fail_at(err, QCAR_EINVAL, "paper");
+		return core_error_at(err, QCAR_EINVAL, "paper");
 	result->vehicle = *vehicle;
 	qcar_model model;
 	qcar_status st = qcar_model_init(&model, vehicle);
 	if (st != QCAR_OK)
-		fail_at(err, st, "vehicle");
+		core_error_at(err, st, "vehicle");
 	if (st == QCAR_OK)
 		st = stage_modes(result, &model, err);
 	if (st == QCAR_OK)
@@ -123,7 +110,7 @@ qcar_status qcar_paper_study(const qcar_vehicle *vehicle, qcar_paper_result *res
 	if (st == QCAR_OK)
 		st = stage_time(result, err);
 	if (st == QCAR_OK && (st = qcar_paper_judge(result)) != QCAR_OK)
-		fail_at(err, st, "paper");
+		core_error_at(err, st, "paper");
 	if (st != QCAR_OK)
 		qcar_paper_result_free(result);
 	return st;

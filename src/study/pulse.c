@@ -3,7 +3,6 @@
 #include "core/core_private.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -47,35 +46,19 @@ qcar_status qcar_pulse_add_column(qcar_pulse_options *o, qcar_signal column)
 	return QCAR_OK;
 }
 
-static qcar_status fail(qcar_error *err, qcar_status st, const char *field, const char *fmt,
-                        ...) __attribute__((format(printf, 4, 5)));
-
-static qcar_status fail(qcar_error *err, qcar_status st, const char *field, const char *fmt, ...)
-{
-	if (err) {
-		err->line = 0;
-		err->field = field;
-		va_list ap;
-		va_start(ap, fmt);
-		vsnprintf(err->message, sizeof err->message, fmt, ap);
-		va_end(ap);
-	}
-	return st;
-}
-
 /* The columns of the run, after checking the extra ones. */
 static qcar_status set_columns(qcar_pulse_result *r, qcar_error *err)
 {
 	const qcar_pulse_options *o = &r->options;
 	if (o->n_extra < 0 || o->n_extra > QCAR_SIG_COUNT - QCAR_PULSE_BASE_COLUMNS)
-		return fail(err, QCAR_EINVAL, "extra", "%d extra columns", o->n_extra);
+		return core_error_set(err, QCAR_EINVAL, "extra", "%d extra columns", o->n_extra);
 	for (int i = 0; i < o->n_extra; i++) {
 		if (!column_free(o->extra, i, o->extra[i])) {
 			const char *name = qcar_signal_name(o->extra[i]);
-			return name ? fail(err, QCAR_EINVAL, "extra", "signal '%s' is already a column",
-			                   name)
-			            : fail(err, QCAR_EINVAL, "extra", "unknown signal %d",
-			                   (int)o->extra[i]);
+			return name ? core_error_set(err, QCAR_EINVAL, "extra", "signal '%s' is already a column",
+						     name)
+						     : core_error_set(err, QCAR_EINVAL, "extra", "unknown signal %d",
+						     (int)o->extra[i]);
 		}
 	}
 	r->n_columns = 0;
@@ -100,8 +83,8 @@ static qcar_status resolve_input(qcar_pulse_result *r, qcar_error *err)
 	}
 	const qcar_profile *pr = &r->profile;
 	if (o->duration_s > 0.0 && o->duration_s > pr->span_s * (1.0 + QCAR_PULSE_SPAN_TOL))
-		return fail(err, QCAR_EINVAL, "duration", "longer than the profile (%.10g s)",
-		            pr->span_s);
+		return core_error_set(err, QCAR_EINVAL, "duration", "longer than the profile (%.10g s)",
+				      pr->span_s);
 	r->duration_s = o->duration_s > 0.0 ? o->duration_s : pr->span_s;
 	r->dt_s = pr->dt_s;
 	memset(&r->input, 0, sizeof r->input);
@@ -122,18 +105,18 @@ static qcar_status run_checks(qcar_pulse_result *r, qcar_error *err)
 	if (k == QCAR_INPUT_STEP || k == QCAR_INPUT_PULSE) {
 		qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
 		if (!ws)
-			return fail(err, QCAR_ENOMEM, "modal check", "cannot set up the eigen-solver");
+			return core_error_set(err, QCAR_ENOMEM, "modal check", "cannot set up the eigen-solver");
 		r->modal_status = qcar_sim_check_modal(&r->plan, &r->modal, ws);
 		qcar_modes_workspace_free(ws);
 		/* A defective A has no modal solution: reported, not an error. */
 		if (r->modal_status != QCAR_OK && r->modal_status != QCAR_ELAPACK)
-			return fail(err, r->modal_status, "modal check", "%s",
-			            qcar_strerror(r->modal_status));
+			return core_error_set(err, r->modal_status, "modal check", "%s",
+					      qcar_strerror(r->modal_status));
 	}
 	qcar_status st = qcar_sim_check_dopri(&r->plan, QCAR_SIM_DOPRI_RTOL, QCAR_SIM_DOPRI_ATOL,
 	                                      &r->dopri);
 	if (st != QCAR_OK)
-		return fail(err, st, "Dormand-Prince check", "%s", qcar_strerror(st));
+		return core_error_set(err, st, "Dormand-Prince check", "%s", qcar_strerror(st));
 	r->has_checks = 1;
 	return QCAR_OK;
 }
@@ -141,11 +124,7 @@ static qcar_status run_checks(qcar_pulse_result *r, qcar_error *err)
 qcar_status qcar_pulse_study(const qcar_vehicle *vehicle, const qcar_pulse_options *options,
                              qcar_pulse_result *result, qcar_error *err)
 {
-	if (err) {
-		err->line = 0;
-		err->field = NULL;
-		err->message[0] = '\0';
-	}
+	core_error_clear(err);
 	if (result)
 		memset(result, 0, sizeof *result);
 	if (!vehicle || !options || !result)
@@ -160,7 +139,7 @@ qcar_status qcar_pulse_study(const qcar_vehicle *vehicle, const qcar_pulse_optio
 	qcar_model model;
 	qcar_status st = qcar_model_init(&model, vehicle);
 	if (st != QCAR_OK)
-		return fail(err, st, "vehicle", "%s", qcar_strerror(st));
+		return core_error_set(err, st, "vehicle", "%s", qcar_strerror(st));
 	if ((st = set_columns(r, err)) != QCAR_OK || (st = resolve_input(r, err)) != QCAR_OK)
 		return st;
 	st = qcar_sim_plan_init(&r->plan, &model, &r->input, r->dt_s, r->duration_s, err);
@@ -171,7 +150,7 @@ qcar_status qcar_pulse_study(const qcar_vehicle *vehicle, const qcar_pulse_optio
 	}
 	if (options->summary) {
 		if ((st = qcar_sim_summarize(&r->plan, &r->summary)) != QCAR_OK)
-			return fail(err, st, "summary", "%s", qcar_strerror(st));
+			return core_error_set(err, st, "summary", "%s", qcar_strerror(st));
 		r->has_summary = 1;
 	}
 	if (options->checks && (st = run_checks(r, err)) != QCAR_OK)

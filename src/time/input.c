@@ -3,7 +3,6 @@
 #include "time/time_private.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -76,30 +75,17 @@ size_t time_sim_steps(double dt, double duration)
 	return (size_t)floor(duration / dt + TIME_GRID_SNAP);
 }
 
-qcar_status time_fail(qcar_error *err, qcar_status st, const char *field, const char *fmt, ...)
-{
-	if (err) {
-		err->line = 0;
-		err->field = field;
-		va_list ap;
-		va_start(ap, fmt);
-		vsnprintf(err->message, sizeof err->message, fmt, ap);
-		va_end(ap);
-	}
-	return st;
-}
-
 /* The check of a sampled input: enough finite samples for the run. */
 static qcar_status validate_samples(const qcar_input *in, double dt, double duration,
                                     qcar_error *err)
 {
 	size_t need = time_sim_steps(dt, duration) + 1;
 	if (!in->samples || in->n_samples < need)
-		return time_fail(err, QCAR_EINVAL, "samples", "%zu given where the run needs %zu",
-		                 in->samples ? in->n_samples : 0, need);
+		return core_error_set(err, QCAR_EINVAL, "samples", "%zu given where the run needs %zu",
+				      in->samples ? in->n_samples : 0, need);
 	for (size_t k = 0; k < need; k++)
 		if (!isfinite(in->samples[k]))
-			return time_fail(err, QCAR_EINVAL, "samples", "sample %zu is not finite", k);
+			return core_error_set(err, QCAR_EINVAL, "samples", "sample %zu is not finite", k);
 	return QCAR_OK;
 }
 
@@ -109,25 +95,25 @@ static qcar_status validate_shape(const qcar_input *in, double dt, double durati
 {
 	const char *kind = kind_names[in->kind];
 	if (!isfinite(in->start_s) || in->start_s < 0.0 || in->start_s >= duration)
-		return time_fail(err, QCAR_EINVAL, "start", "the input must start inside [0, %g) s",
-		                 duration);
+		return core_error_set(err, QCAR_EINVAL, "start", "the input must start inside [0, %g) s",
+				      duration);
 	if (in->kind == QCAR_INPUT_PULSE || in->kind == QCAR_INPUT_BUMP) {
 		if (!isfinite(in->width_s) || !(in->width_s > 0.0))
-			return time_fail(err, QCAR_EINVAL, "width", "must be finite and > 0");
+			return core_error_set(err, QCAR_EINVAL, "width", "must be finite and > 0");
 		if (in->start_s + in->width_s > duration * (1.0 + 1e-12))
-			return time_fail(err, QCAR_ERANGE, "width", "the %s from %g s to %g s ends "
-			                 "after the duration %g s", kind, in->start_s,
-			                 in->start_s + in->width_s, duration);
+			return core_error_set(err, QCAR_ERANGE, "width", "the %s from %g s to %g s ends "
+					      "after the duration %g s", kind, in->start_s,
+					      in->start_s + in->width_s, duration);
 		if (in->kind == QCAR_INPUT_BUMP && in->width_s < 2.0 * dt)
-			return time_fail(err, QCAR_ERANGE, "width", "a bump needs at least 2 dt = %g s",
-			                 2.0 * dt);
+			return core_error_set(err, QCAR_ERANGE, "width", "a bump needs at least 2 dt = %g s",
+					      2.0 * dt);
 	}
 	if (in->kind == QCAR_INPUT_SINE) {
 		if (!isfinite(in->frequency_hz) || !(in->frequency_hz > 0.0))
-			return time_fail(err, QCAR_EINVAL, "frequency", "must be finite and > 0");
+			return core_error_set(err, QCAR_EINVAL, "frequency", "must be finite and > 0");
 		if (!(CORE_TWO_PI * in->frequency_hz * dt < CORE_PI))
-			return time_fail(err, QCAR_ERANGE, "frequency", "must be below the Nyquist "
-			                 "frequency 1/(2 dt) = %g Hz", 0.5 / dt);
+			return core_error_set(err, QCAR_ERANGE, "frequency", "must be below the Nyquist "
+					      "frequency 1/(2 dt) = %g Hz", 0.5 / dt);
 	}
 	return QCAR_OK;
 }
@@ -135,28 +121,24 @@ static qcar_status validate_shape(const qcar_input *in, double dt, double durati
 qcar_status qcar_input_validate(const qcar_input *in, double dt, double duration,
                                 qcar_error *err)
 {
-	if (err) {
-		err->line = 0;
-		err->field = NULL;
-		err->message[0] = '\0';
-	}
+	core_error_clear(err);
 	if (!in)
 		return QCAR_EINVAL;
 	if (!isfinite(dt) || !(dt > 0.0))
-		return time_fail(err, QCAR_EINVAL, "dt", "must be finite and > 0");
+		return core_error_set(err, QCAR_EINVAL, "dt", "must be finite and > 0");
 	if (!isfinite(duration) || !(duration > 0.0))
-		return time_fail(err, QCAR_EINVAL, "duration", "must be finite and > 0");
+		return core_error_set(err, QCAR_EINVAL, "duration", "must be finite and > 0");
 	if (dt > duration)
-		return time_fail(err, QCAR_EINVAL, "dt", "must not exceed the duration %g s",
-		                 duration);
+		return core_error_set(err, QCAR_EINVAL, "dt", "must not exceed the duration %g s",
+				      duration);
 	if (!(duration / dt + 1.0 <= (double)QCAR_SIM_MAX_STEPS))
-		return time_fail(err, QCAR_ERANGE, "duration", "%.6g s at dt %.6g s is %.4g steps, "
-		                 "more than the limit of %ld", duration, dt, duration / dt,
-		                 QCAR_SIM_MAX_STEPS);
+		return core_error_set(err, QCAR_ERANGE, "duration", "%.6g s at dt %.6g s is %.4g steps, "
+				      "more than the limit of %ld", duration, dt, duration / dt,
+				      QCAR_SIM_MAX_STEPS);
 	if ((int)in->kind < 0 || (int)in->kind >= N_KINDS)
-		return time_fail(err, QCAR_EINVAL, "kind", "unknown input kind %d", (int)in->kind);
+		return core_error_set(err, QCAR_EINVAL, "kind", "unknown input kind %d", (int)in->kind);
 	if (!isfinite(in->amplitude_m))
-		return time_fail(err, QCAR_EINVAL, "amplitude", "must be finite");
+		return core_error_set(err, QCAR_EINVAL, "amplitude", "must be finite");
 	return in->kind == QCAR_INPUT_SAMPLES ? validate_samples(in, dt, duration, err)
 	                                      : validate_shape(in, dt, duration, err);
 }

@@ -60,18 +60,14 @@ qcar_status qcar_sim_plan_init(qcar_sim_plan *plan, const qcar_model *model,
                                const qcar_input *input, double dt_s, double duration_s,
                                qcar_error *err)
 {
-	if (err) {
-		err->line = 0;
-		err->field = NULL;
-		err->message[0] = '\0';
-	}
+	core_error_clear(err);
 	if (!plan || !model || !input)
 		return QCAR_EINVAL;
 	qcar_status st = qcar_input_validate(input, dt_s, duration_s, err);
 	if (st != QCAR_OK)
 		return st;
 	if ((st = qcar_vehicle_validate(&model->vehicle)) != QCAR_OK)
-		return time_fail(err, st, "vehicle", "%s", qcar_strerror(st));
+		return core_error_set(err, st, "vehicle", "%s", qcar_strerror(st));
 	qcar_sim_plan p;
 	memset(&p, 0, sizeof p);
 	p.model = *model;
@@ -90,7 +86,7 @@ qcar_status qcar_sim_plan_init(qcar_sim_plan *plan, const qcar_model *model,
 	else
 		st = qcar_discrete_init_sine(&p.disc, model, dt_s, omega);
 	if (st != QCAR_OK)
-		return time_fail(err, st, NULL, "the discretisation failed: %s", qcar_strerror(st));
+		return core_error_set(err, st, NULL, "the discretisation failed: %s", qcar_strerror(st));
 
 	p.input_ends = 1;
 	switch (kind) {
@@ -132,7 +128,7 @@ qcar_status qcar_sim_plan_init(qcar_sim_plan *plan, const qcar_model *model,
 	}
 	}
 	if (st != QCAR_OK)
-		return time_fail(err, st, NULL, "the discretisation failed: %s", qcar_strerror(st));
+		return core_error_set(err, st, NULL, "the discretisation failed: %s", qcar_strerror(st));
 	*plan = p;
 	return QCAR_OK;
 }

@@ -20,8 +20,6 @@ qcar_status time_discrete_sine_part(const qcar_model *model, double tau_s, doubl
  * a failure with err (may be NULL) naming field and saying why. */
 #define TIME_GRID_SNAP 1e-9
 size_t time_sim_steps(double dt, double duration);
-qcar_status time_fail(qcar_error *err, qcar_status st, const char *field, const char *fmt, ...)
-	__attribute__((format(printf, 4, 5)));
 
 /* sim_check.c: accumulating a qcar_sim_check over samples (begin, add per
  * sample k with the exact and the other QCAR_SIG_COUNT outputs, end). */

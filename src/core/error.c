@@ -1,0 +1,55 @@
+/* error.c - filling a qcar_error: the one way the library says what, beyond
+ * the status, went wrong. */
+#include "core/core_private.h"
+
+#include <stdarg.h>
+#include <limits.h>
+#include <stdio.h>
+
+void core_error_clear(qcar_error *err)
+{
+	if (!err)
+		return;
+	err->line = 0;
+	err->field = NULL;
+	err->message[0] = '\0';
+}
+
+qcar_status core_error_at(qcar_error *err, qcar_status st, const char *field)
+{
+	core_error_clear(err);
+	if (err)
+		err->field = field;
+	return st;
+}
+
+static void vformat(qcar_error *err, const char *fmt, va_list ap)
+{
+	vsnprintf(err->message, sizeof err->message, fmt, ap);
+}
+
+qcar_status core_error_set(qcar_error *err, qcar_status st, const char *field, const char *fmt,
+                           ...)
+{
+	core_error_at(err, st, field);
+	if (err) {
+		va_list ap;
+		va_start(ap, fmt);
+		vformat(err, fmt, ap);
+		va_end(ap);
+	}
+	return st;
+}
+
+qcar_status core_error_line(qcar_error *err, qcar_status st, long line, const char *fmt, ...)
+{
+	core_error_clear(err);
+	if (err) {
+		err->line = line > 0 && line <= (long)INT_MAX ? (int)line : 0;
+		va_list ap;
+		va_start(ap, fmt);
+		vformat(err, fmt, ap);
+		va_end(ap);
+	}
+	return st;
+}

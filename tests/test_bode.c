@@ -14,34 +14,6 @@
 #define TWO_PI (2.0 * 3.14159265358979323846)
 #define EPS DBL_EPSILON
 
-/* Equation (1) at s = j 2 pi f by Cramer's rule, each output from its
- * definition; *scale the size of the terms it is formed from. */
-static double complex direct(const qcar_vehicle *v, qcar_signal sig, double f_hz, double *scale)
-{
-	const double complex s = CMPLX(0.0, TWO_PI * f_hz);
-	const double m1 = v->wheel_mass_kg, m2 = v->body_mass_kg, k = v->spring_n_m;
-	const double c = v->damping_ns_m, kt = v->tire_n_m;
-	const double complex a11 = m1 * s * s + c * s + k + kt, a12 = -(c * s + k);
-	const double complex a22 = m2 * s * s + c * s + k, det = a11 * a22 - a12 * a12;
-	const double complex z1 = kt * a22 / det, z2 = -a12 * kt / det;
-	double complex h = 0.0;
-	*scale = 0.0;
-	switch (sig) {
-	case QCAR_SIG_WHEEL: h = z1; break;
-	case QCAR_SIG_BODY: h = z2; break;
-	case QCAR_SIG_WHEEL_VEL: h = s * z1; break;
-	case QCAR_SIG_BODY_VEL: h = s * z2; break;
-	case QCAR_SIG_WHEEL_ACC: h = s * s * z1; break;
-	case QCAR_SIG_BODY_ACC: h = s * s * z2; break;
-	case QCAR_SIG_TRAVEL: h = z2 - z1; *scale = cabs(z1) + cabs(z2); break;
-	case QCAR_SIG_TIRE: h = z1 - 1.0; *scale = cabs(z1) + 1.0; break;
-	default: break;
-	}
-	if (*scale == 0.0)
-		*scale = cabs(h);
-	return h;
-}
-
 static qcar_bode_options all_outputs(size_t points)
 {
 	qcar_bode_options o = qcar_bode_defaults();
@@ -103,7 +75,7 @@ Test(bode_study, rows_match_equation_1)
 			cr_assert_eq(s, (qcar_signal)k);
 			for (size_t i = 0; i < r.n; i++) {
 				double scale;
-				const double complex h = direct(&v, s, r.f_hz[i], &scale);
+				const double complex h = tu_freq_direct(&v, s, r.f_hz[i], &scale);
 				const double mag = r.mag[k * r.n + i], db = r.db[k * r.n + i];
 				const double ph = r.phase_deg[k * r.n + i];
 				cr_assert(fabs(mag - cabs(h)) <= 1e-12 * scale, "C %g %s %g: %g vs %g",

@@ -14,38 +14,6 @@
 #define TWO_PI (2.0 * 3.14159265358979323846)
 #define EPS DBL_EPSILON
 
-/* Equation (1) at s = j w, solved by Cramer's rule for (z1, z2) per unit
- * q, then every output from its definition.  *scale is the size of the
- * terms an output is formed from (|z1| + |z2| + 1 for differences). */
-static double complex reference(const qcar_vehicle *v, qcar_signal sig, double f_hz,
-                                double *scale)
-{
-	const double w = TWO_PI * f_hz;
-	const double complex s = CMPLX(0.0, w);
-	const double complex a11 = v->wheel_mass_kg * s * s + v->damping_ns_m * s + v->spring_n_m +
-	                           v->tire_n_m;
-	const double complex a12 = -(v->damping_ns_m * s + v->spring_n_m);
-	const double complex a22 = v->body_mass_kg * s * s + v->damping_ns_m * s + v->spring_n_m;
-	const double complex det = a11 * a22 - a12 * a12;
-	const double complex z1 = v->tire_n_m * a22 / det, z2 = -a12 * v->tire_n_m / det;
-	double complex h = 0.0;
-	*scale = 0.0;
-	switch (sig) {
-	case QCAR_SIG_WHEEL: h = z1; break;
-	case QCAR_SIG_BODY: h = z2; break;
-	case QCAR_SIG_WHEEL_VEL: h = s * z1; break;
-	case QCAR_SIG_BODY_VEL: h = s * z2; break;
-	case QCAR_SIG_WHEEL_ACC: h = s * s * z1; break;
-	case QCAR_SIG_BODY_ACC: h = s * s * z2; break;
-	case QCAR_SIG_TRAVEL: h = z2 - z1; *scale = cabs(z1) + cabs(z2); break;
-	case QCAR_SIG_TIRE: h = z1 - 1.0; *scale = cabs(z1) + 1.0; break;
-	default: break;
-	}
-	if (*scale == 0.0)
-		*scale = cabs(h);
-	return h;
-}
-
 static qcar_vehicle with_damping(double c)
 {
 	qcar_vehicle v = qcar_vehicle_table1();
@@ -106,7 +74,7 @@ Test(freq_closed, matches_equation_1_for_every_output)
 			cr_assert_eq(qcar_freq_closed(&m, (qcar_signal)s, f, 300, h), QCAR_OK);
 			for (int i = 0; i < 300; i++) {
 				double scale;
-				double complex ref = reference(&v, (qcar_signal)s, f[i], &scale);
+				double complex ref = tu_freq_direct(&v, (qcar_signal)s, f[i], &scale);
 				/* Both sides are a few operations from the same
 				 * data; C = 0 near a pole loses what |det| does. */
 				cr_assert(cabs(h[i] - ref) <= 1e-12 * scale,
@@ -287,7 +255,7 @@ static void check_ss_bound(const qcar_vehicle *v, double *worst)
 		const qcar_signal st[4] = { QCAR_SIG_WHEEL, QCAR_SIG_BODY, QCAR_SIG_WHEEL_VEL,
 		                            QCAR_SIG_BODY_VEL };
 		for (int j = 0; j < 4; j++) {
-			double complex x = reference(v, st[j], f[i], &dummy);
+			double complex x = tu_freq_direct(v, st[j], f[i], &dummy);
 			xb += creal(x * conj(x)) / (sc[j] * sc[j]);
 		}
 		xb = sqrt(xb);
@@ -573,10 +541,10 @@ static double level_crossing(const qcar_vehicle *v, qcar_signal s, double a, dou
                              double level)
 {
 	double scale;
-	const int a_above = cabs(reference(v, s, a, &scale)) > level;
+	const int a_above = cabs(tu_freq_direct(v, s, a, &scale)) > level;
 	for (int it = 0; it < 200 && fabs(b - a) > 2 * EPS * fabs(a); it++) {
 		const double m = 0.5 * (a + b);
-		if ((cabs(reference(v, s, m, &scale)) > level) == a_above)
+		if ((cabs(tu_freq_direct(v, s, m, &scale)) > level) == a_above)
 			a = m;
 		else
 			b = m;
@@ -590,17 +558,17 @@ static double level_crossing(const qcar_vehicle *v, qcar_signal s, double a, dou
 static void check_half_power(const qcar_vehicle *v, qcar_signal s, const qcar_peak *pk)
 {
 	double scale;
-	const double level = cabs(reference(v, s, pk->f_hz, &scale)) / sqrt(2.0);
+	const double level = cabs(tu_freq_direct(v, s, pk->f_hz, &scale)) / sqrt(2.0);
 	const double side[2] = { pk->f_lo_hz, pk->f_hi_hz };
 	cr_assert(pk->has_lo && pk->has_hi);
 	for (int k = 0; k < 2; k++) {
 		const double sign = k ? 1.0 : -1.0;
 		const double in = side[k] * (1.0 - sign * 1e-6), out = side[k] * (1.0 + sign * 1e-6);
-		cr_assert(cabs(reference(v, s, out, &scale)) < level, "%s %g: beyond %g",
+		cr_assert(cabs(tu_freq_direct(v, s, out, &scale)) < level, "%s %g: beyond %g",
 		          qcar_signal_name(s), pk->f_hz, side[k]);
 		for (int i = 0; i <= 100; i++) {
 			const double f = pk->f_hz + (in - pk->f_hz) * i / 100.0;
-			cr_assert(cabs(reference(v, s, f, &scale)) > level, "%s %g: dips at %g",
+			cr_assert(cabs(tu_freq_direct(v, s, f, &scale)) > level, "%s %g: dips at %g",
 			          qcar_signal_name(s), pk->f_hz, f);
 		}
 		const double x = level_crossing(v, s, in, out, level);

@@ -292,4 +292,36 @@ static inline int tu_close_rel(double a, double b, double tol)
 	return fabs(a - b) <= tol * scale;
 }
 
+/* The frequency-response oracle: equation (1) at s = j w, solved by Cramer's rule for (z1, z2) per unit
+ * q, then every output from its definition.  *scale is the size of the
+ * terms an output is formed from (|z1| + |z2| + 1 for differences). */
+static inline double complex tu_freq_direct(const qcar_vehicle *v, qcar_signal sig,
+                                            double f_hz, double *scale)
+{
+	const double w = 2.0 * 3.14159265358979323846 * f_hz;
+	const double complex s = CMPLX(0.0, w);
+	const double complex a11 = v->wheel_mass_kg * s * s + v->damping_ns_m * s + v->spring_n_m +
+	                           v->tire_n_m;
+	const double complex a12 = -(v->damping_ns_m * s + v->spring_n_m);
+	const double complex a22 = v->body_mass_kg * s * s + v->damping_ns_m * s + v->spring_n_m;
+	const double complex det = a11 * a22 - a12 * a12;
+	const double complex z1 = v->tire_n_m * a22 / det, z2 = -a12 * v->tire_n_m / det;
+	double complex h = 0.0;
+	*scale = 0.0;
+	switch (sig) {
+	case QCAR_SIG_WHEEL: h = z1; break;
+	case QCAR_SIG_BODY: h = z2; break;
+	case QCAR_SIG_WHEEL_VEL: h = s * z1; break;
+	case QCAR_SIG_BODY_VEL: h = s * z2; break;
+	case QCAR_SIG_WHEEL_ACC: h = s * s * z1; break;
+	case QCAR_SIG_BODY_ACC: h = s * s * z2; break;
+	case QCAR_SIG_TRAVEL: h = z2 - z1; *scale = cabs(z1) + cabs(z2); break;
+	case QCAR_SIG_TIRE: h = z1 - 1.0; *scale = cabs(z1) + 1.0; break;
+	default: break;
+	}
+	if (*scale == 0.0)
+		*scale = cabs(h);
+	return h;
+}
+
 #endif

@@ -21,6 +21,20 @@ CPPFLAGS    += -Iinclude -D_POSIX_C_SOURCE=200809L -DQCAR_VERSION='"$(VERSION)"'
 CFLAGS      += $(OPT) $(WARN) -fPIC -fvisibility=hidden $(SAN)
 LDFLAGS     += $(SAN)
 DEPLIBS     := -llapacke -llapack -lblas -lfftw3 -linih -lm
+# The program (and the tests and benchmarks, so that they run what it runs)
+# carries its numerical libraries inside: reference LAPACK and BLAS, FFTW
+# and inih linked statically, only libc and libm from the system.  A 4 x 4
+# eigenproblem gains nothing from an optimised BLAS, and loading one (any
+# system where OpenBLAS is the BLAS alternative: 36 MB, 17,000 relocations,
+# a thread started before main) costs more than the whole paper study
+# (doc/performance.md).  Debian's liblapack.a and libblas.a are themselves
+# alternatives, so the reference archives are named by path where they
+# exist.  The shared library keeps DEPLIBS: it honours the system's choice.
+MULTIARCH   := $(shell $(CC) -print-multiarch 2>/dev/null)
+REF_LAPACK  := $(firstword $(wildcard /usr/lib/$(MULTIARCH)/lapack/liblapack.a) -llapack)
+REF_BLAS    := $(firstword $(wildcard /usr/lib/$(MULTIARCH)/blas/libblas.a) -lblas)
+PROGLIBS    := -static-libgcc -Wl,-Bstatic -llapacke $(REF_LAPACK) $(REF_BLAS) -lgfortran \
+               -lquadmath -lfftw3 -linih -Wl,-Bdynamic -lm
 TESTLIBS    := -lcriterion
 
 # One folder per stage of the pipeline under src/ (doc/architecture.md);
@@ -87,6 +101,12 @@ $(BUILD)/libqcar.so: $(SHARED)
 	ln -sf libqcar.so.$(VERSION) $@
 
 $(QCAR): $(CLI_OBJ) $(STATIC)
+	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(PROGLIBS)
+
+# The same program linked against the shared LAPACKE and FFTW, for the tests
+# that preload the failure-injection shim in front of them (a call inside
+# the executable cannot be interposed).
+$(BUILD)/tests/qcar-dynamic: $(CLI_OBJ) $(STATIC) | $(BUILD)/tests
 	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(DEPLIBS)
 
 # Tests may include src/ headers to reach internal routines; they link the
@@ -94,10 +114,10 @@ $(QCAR): $(CLI_OBJ) $(STATIC)
 # from -MMD too, into TEST.d.
 $(BUILD)/tests/%: tests/%.c $(STATIC) | $(BUILD)/tests
 	$(CC) $(CPPFLAGS) -Isrc -DQCAR_BUILD_DIR='"$(BUILD)"' $(CFLAGS) -MMD -MP -MF $@.d -MT $@ \
-	  $(LDFLAGS) -o $@ $< $(STATIC) $(TESTLIBS) $(DEPLIBS)
+	  $(LDFLAGS) -o $@ $< $(STATIC) $(TESTLIBS) $(PROGLIBS)
 
 $(BUILD)/bench/%: tests/bench/%.c $(STATIC) | $(BUILD)/bench
-	$(CC) $(CPPFLAGS) -Isrc $(CFLAGS) -MMD -MP -MF $@.d -MT $@ $(LDFLAGS) -o $@ $< $(STATIC) $(DEPLIBS)
+	$(CC) $(CPPFLAGS) -Isrc $(CFLAGS) -MMD -MP -MF $@.d -MT $@ $(LDFLAGS) -o $@ $< $(STATIC) $(PROGLIBS)
 
 -include $(TEST_BIN:=.d) $(BENCH_BIN:=.d)
 
@@ -121,7 +141,7 @@ run: deps
 test: deps
 	@$(MAKE) --no-print-directory -j2 check-tests
 
-check-tests: all examples $(TEST_BIN) $(BUILD)/tests/libfailshim.so
+check-tests: all examples $(TEST_BIN) $(BUILD)/tests/libfailshim.so $(BUILD)/tests/qcar-dynamic
 	@sh tests/run.sh $(BUILD) $(TEST_BIN)
 	@sh tests/golden/run.sh $(QCAR)
 	@CC='$(CC)' sh tests/test_layers.sh
@@ -201,7 +221,7 @@ $(BUILD)/qcar.pc: Makefile | $(BUILD)/obj/cli
 	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include' '' \
 	  'Name: qcar' 'Description: modal and frequency-domain analysis of the quarter-car suspension' \
 	  'Version: $(VERSION)' 'Requires.private: lapacke fftw3 inih' \
-	  'Libs: -L$${libdir} -lqcar' 'Libs.private: -llapacke -llapack -lblas -lfftw3 -linih -lm' \
+	  'Libs: -L$${libdir} -lqcar' 'Libs.private: -llapacke -llapack -lblas -lgfortran -lquadmath -lfftw3 -linih -lm' \
 	  'Cflags: -I$${includedir}' > $@
 
 install: all $(BUILD)/qcar.pc

@@ -59,6 +59,10 @@ static inline char *tu_slurp(const char *path, size_t *len)
 }
 
 #define RL_SHIM QCAR_BUILD_DIR "/tests/libfailshim.so"
+/* build/qcar carries LAPACK and FFTW inside, where a preloaded library
+ * cannot reach them: the shim runs in front of the same objects linked
+ * against the shared libraries (the Makefile's tests/qcar-dynamic). */
+#define RL_SHIM_BIN QCAR_BUILD_DIR "/tests/qcar-dynamic"
 
 typedef struct rl_opts {
 	const char *const *env;   /* extra NAME=VALUE entries, NULL-terminated, or NULL */
@@ -86,7 +90,7 @@ static inline run_result rl_run(const char *const *argv, const rl_opts *o)
 	if (!getcwd(cwd, sizeof cwd))
 		cwd[0] = '\0';
 	snprintf(preload, sizeof preload, "%s/%s", cwd, RL_SHIM);
-	snprintf(bin, sizeof bin, "%s/%s", cwd, QCAR_BIN);
+	snprintf(bin, sizeof bin, "%s/%s", cwd, o && o->preload_shim ? RL_SHIM_BIN : QCAR_BIN);
 	/* User nobody may not reach the build tree (a checkout under a 0700
 	 * directory): it runs a copy in a directory of its own. */
 	char copy_dir[] = "/tmp/qcar-rl-bin-XXXXXX";

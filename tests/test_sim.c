@@ -170,6 +170,79 @@ Test(sim, exact_matches_the_modal_solution_to_rounding)
 	model = saved;
 }
 
+/* The modal solution carries e^{l t} from sample to sample by e^{l dt},
+ * re-evaluated every QCAR_SIM_MODAL_ANCHOR samples.  Over 10^6 samples of
+ * an undamped car (|e^{l t}| = 1: nothing decays, nothing hides a drift)
+ * it stays within its stated bound of the exponentials evaluated directly
+ * in long double, sample by sample: the direct double route's own error
+ * |l| t eps (rounding l t) plus 3 QCAR_SIM_MODAL_ANCHOR eps of each modal
+ * term, plus the few eps of forming the sum.  The reference owes nothing
+ * to the library but the eigenvectors: c = V^-1 x_s by the test's own
+ * solve, the exponentials by cexpl.  A recurrence never re-anchored would
+ * drift by about k eps and fail within a few thousand samples. */
+Test(sim, modal_recurrence_stays_within_its_bound_over_a_million_samples)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	v.damping_ns_m = 0.0;
+	qcar_model m;
+	qcar_model_init(&m, &v);
+	qcar_input in = qcar_input_paper();
+	in.kind = QCAR_INPUT_STEP;
+	in.amplitude_m = 1.0;
+	in.start_s = 0.0;
+	const double dt = 1e-4;
+	qcar_sim_plan p;
+	cr_assert_eq(qcar_sim_plan_init(&p, &m, &in, dt, 100.0, NULL), QCAR_OK);
+	const size_t n = qcar_sim_plan_samples(&p);
+	cr_assert_geq(n, 1000000);
+	double *y = malloc(n * S * sizeof *y);
+	cr_assert_not_null(y);
+	cr_assert_eq(qcar_sim_modal_run(&p, y, NULL, ws), QCAR_OK);
+
+	qcar_modes modes;
+	cr_assert_eq(qcar_modes_compute(&m, &modes, ws), QCAR_OK);
+	double complex vm[16], c[4] = { 1.0, 1.0, 0.0, 0.0 };
+	int ipiv[4];
+	for (int i = 0; i < 4; i++)
+		for (int j = 0; j < 4; j++)
+			vm[j + 4 * i] = CMPLX(modes.pole[i].vec_re[j], modes.pole[i].vec_im[j]);
+	cr_assert_eq(tu_zgesv(4, 1, vm, ipiv, c), 0);
+	long double complex lam[4], cv[4][4];
+	double lmax = 0.0, scale[4] = { 0, 0, 0, 0 };
+	for (int i = 0; i < 4; i++) {
+		lam[i] = CMPLXL(modes.pole[i].re, modes.pole[i].im);
+		lmax = fmax(lmax, cabs(CMPLX(modes.pole[i].re, modes.pole[i].im)));
+		for (int j = 0; j < 4; j++) {
+			cv[i][j] = (long double complex)c[i] *
+			           CMPLXL(modes.pole[i].vec_re[j], modes.pole[i].vec_im[j]);
+			scale[j] += (double)cabsl(cv[i][j]);   /* no term exceeds it: |e^{l t}| <= 1 */
+		}
+	}
+	const double xs[4] = { 1.0, 1.0, 0.0, 0.0 };
+	double worst = 0.0;   /* largest error over its bound */
+	size_t worst_k = 0;
+	for (size_t k = 0; k < n; k++) {
+		long double t = (long double)k * (long double)dt;
+		long double complex e[4];
+		for (int i = 0; i < 4; i++)
+			e[i] = cexpl(lam[i] * t);
+		const double bound = (lmax * (double)t + 3.0 * QCAR_SIM_MODAL_ANCHOR + 16.0) * EPS;
+		for (int j = 0; j < 4; j++) {
+			long double complex sum = 0;
+			for (int i = 0; i < 4; i++)
+				sum += cv[i][j] * e[i];
+			double ref = (double)(xs[j] - creall(sum));
+			double r = fabs(y[AT(k, j)] - ref) / (scale[j] * bound);
+			if (r > worst) {
+				worst = r;
+				worst_k = k;
+			}
+		}
+	}
+	cr_expect(worst <= 1.0, "error %.3g of its bound at sample %zu of %zu", worst, worst_k, n);
+	free(y);
+}
+
 Test(sim, modal_and_integrator_runs_fill_arrays_consistent_with_their_checks)
 {
 	qcar_input in = qcar_input_paper();

@@ -309,10 +309,22 @@ typedef struct qcar_sim_check {
 	long steps, rejected, evaluations; /* Dormand-Prince counters, 0 for modal */
 } qcar_sim_check;
 
+/* Samples between direct evaluations of the modal solution's exponentials
+ * (qcar_sim_check_modal): in between, e^{l (t + dt)} = e^{l t} e^{l dt}.
+ * Each product adds at most about 3 eps of relative error (the complex
+ * product's rounding and that of e^{l dt}, carried along), so the
+ * recurrence adds at most 3 QCAR_SIM_MODAL_ANCHOR eps (4.3e-14) to the
+ * relative error of each modal term, however long the run (tested over
+ * 10^6 samples); a direct evaluation's own error, from rounding l t, is
+ * about |l| t eps.  One cexp in 64 instead of one per sample. */
+#define QCAR_SIM_MODAL_ANCHOR 64
+
 /* The analytic solution from the eigen-decomposition A = V diag(l) V^-1:
  * the step response x(t) = (I - V e^{l t} V^-1) x_s with x_s = [1 1 0 0]
  * (static deflection of a unit step), and a pulse as a step at start minus
- * a step at start + width; each exponential evaluated directly at t_k.
+ * a step at start + width; each exponential evaluated directly (cexp) at
+ * every QCAR_SIM_MODAL_ANCHOR-th sample after its step, and carried to
+ * the samples in between by the factor e^{l dt}.
  * Step and pulse only (others: QCAR_EINVAL).  ws is the caller's eigen-
  * solver workspace (qcar_modes_workspace_alloc), used and left for reuse;
  * nothing is allocated.  Statuses of qcar_modes_compute, QCAR_ELAPACK if

@@ -10,45 +10,77 @@ typedef struct modal_ctx {
 	const qcar_sim_plan *plan;
 	double complex lambda[QCAR_NSTATE];
 	double complex cv[QCAR_NSTATE][QCAR_NSTATE];   /* c_i v_i: [mode][state] */
+	double complex w[QCAR_NSTATE];                 /* e^{lambda_i dt} */
+	/* e^{lambda_i tau_k} of each jump at the current sample, carried from
+	 * sample to sample by w and evaluated afresh every
+	 * QCAR_SIM_MODAL_ANCHOR samples after the jump. */
+	double complex e[2][QCAR_NSTATE];
 	qcar_sim_check *check;
 	double *y_out;     /* NULL, or where the modal outputs go */
 } modal_ctx;
 
-/* The state at tau >= 0 after a unit step at tau = 0, from rest:
- * x(tau) = x_s - sum_i c_i v_i e^{lambda_i tau} with V c = x_s. */
-static void unit_step(const modal_ctx *c, double tau, double x[QCAR_NSTATE])
+/* The complex product, written out: the rounding the bound of
+ * QCAR_SIM_MODAL_ANCHOR counts, with no special-value path. */
+static double complex mul(double complex a, double complex b)
 {
-	double complex s[QCAR_NSTATE] = { 0 };
-	for (int i = 0; i < QCAR_NSTATE; i++) {
-		double complex e = cexp(c->lambda[i] * tau);
-		for (int j = 0; j < QCAR_NSTATE; j++)
-			s[j] += c->cv[i][j] * e;
+	return CMPLX(creal(a) * creal(b) - cimag(a) * cimag(b),
+	             creal(a) * cimag(b) + cimag(a) * creal(b));
+}
+
+/* e^{lambda_i tau} of jump j at sample k (on or after the jump's first
+ * sample): directly at the anchors, else the previous sample's times w.
+ * The samples come in order, so the previous one is the one before k. */
+static void advance(modal_ctx *c, int j, size_t k)
+{
+	const qcar_sim_plan *p = c->plan;
+	const size_t since = k - p->priv.jump_index[j];
+	if (since % QCAR_SIM_MODAL_ANCHOR == 0) {
+		double tau = p->priv.jump_on_grid[j] ? (double)since * p->dt_s
+		                                     : (double)k * p->dt_s - p->priv.jump_time_s[j];
+		for (int i = 0; i < QCAR_NSTATE; i++)
+			c->e[j][i] = cexp(c->lambda[i] * tau);
+	} else {
+		for (int i = 0; i < QCAR_NSTATE; i++)
+			c->e[j][i] = mul(c->e[j][i], c->w[i]);
+	}
+}
+
+/* The state at sample k, from rest, the steps that have begun superposed:
+ * x = sum_e a_e (x_s - sum_i c_i v_i e^{lambda_i tau_e}) with V c = x_s,
+ * a_e the size of step e; the modes' factors summed over the steps first. */
+static void state(modal_ctx *c, size_t k, double x[QCAR_NSTATE])
+{
+	const qcar_sim_plan *p = c->plan;
+	double a = 0.0;
+	double complex g[QCAR_NSTATE] = { 0 };
+	for (int e = 0; e < p->priv.n_jumps; e++) {
+		if (k < p->priv.jump_index[e])
+			continue;
+		advance(c, e, k);
+		const double size = p->priv.jump_size[e];
+		a += size;
+		for (int i = 0; i < QCAR_NSTATE; i++)
+			g[i] += size * c->e[e][i];
 	}
 	/* Static deflection of a unit step: both masses rise by 1, at rest. */
 	const double xs[QCAR_NSTATE] = { 1.0, 1.0, 0.0, 0.0 };
-	for (int j = 0; j < QCAR_NSTATE; j++)
-		x[j] = xs[j] - creal(s[j]);
+	for (int j = 0; j < QCAR_NSTATE; j++) {
+		double s = 0.0;
+		for (int i = 0; i < QCAR_NSTATE; i++)
+			s += creal(c->cv[i][j]) * creal(g[i]) - cimag(c->cv[i][j]) * cimag(g[i]);
+		x[j] = a * xs[j] - s;
+	}
 }
 
 static qcar_status modal_sink(void *vctx, size_t k0, size_t count, const double *q,
                               const double *y)
 {
-	const modal_ctx *c = vctx;
-	const qcar_sim_plan *p = c->plan;
-	const qcar_model *m = &p->model;
+	modal_ctx *c = vctx;
+	const qcar_model *m = &c->plan->model;
 	for (size_t i = 0; i < count; i++) {
 		const size_t k = k0 + i;
-		double x[QCAR_NSTATE] = { 0.0, 0.0, 0.0, 0.0 };
-		for (int e = 0; e < p->priv.n_jumps; e++) {
-			if (k < p->priv.jump_index[e])
-				continue;
-			double tau = p->priv.jump_on_grid[e] ? (double)(k - p->priv.jump_index[e]) * p->dt_s
-			                                : (double)k * p->dt_s - p->priv.jump_time_s[e];
-			double xu[QCAR_NSTATE];
-			unit_step(c, tau, xu);
-			for (int j = 0; j < QCAR_NSTATE; j++)
-				x[j] += p->priv.jump_size[e] * xu[j];
-		}
+		double x[QCAR_NSTATE];
+		state(c, k, x);
 		double other[QCAR_SIG_COUNT];
 		for (int s = 0; s < QCAR_SIG_COUNT; s++) {
 			double v = m->d[s] * q[i];
@@ -81,6 +113,7 @@ static qcar_status modal(const qcar_sim_plan *plan, double *y_out, qcar_sim_chec
 	int ipiv[N];
 	for (int i = 0; i < N; i++) {
 		c.lambda[i] = CMPLX(modes.pole[i].re, modes.pole[i].im);
+		c.w[i] = cexp(c.lambda[i] * plan->dt_s);
 		for (int j = 0; j < N; j++)   /* column-major: column i is v_i */
 			v[j + i * N] = CMPLX(modes.pole[i].vec_re[j], modes.pole[i].vec_im[j]);
 	}

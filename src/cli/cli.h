@@ -1,8 +1,9 @@
 /* cli.h - shared parts of the qcar program: options, errors, output, plots.
  * The program uses only the public API of libqcar.  Files: error.c (the
  * error record) is used by all; args.c (the command line), values.c (option
- * values), out.c (the data destination), plot.c (gnuplot); main.c
- * dispatches to the commands cmd_*.c, which format with fmt_*.c. */
+ * values), csv.c (CSV numbers), out.c (the data destination), plot.c
+ * (gnuplot); main.c dispatches to the commands cmd_*.c, which format with
+ * fmt_*.c. */
 #ifndef QCAR_CLI_H
 #define QCAR_CLI_H
 
@@ -90,6 +91,28 @@ int cli_count(const char *opt, const char *value, long min, long max, long *out)
 /* A value of vehicle parameter param: finite and within its bound
  * ("must be > 0, got 'VALUE'" otherwise). */
 int cli_param_value(const char *opt, qcar_param param, const char *value, double *out);
+
+/* csv.c: numbers as the CSV files write them, the bytes of
+ * cli_csv_number at a fraction of the cost (doc/performance.md). */
+
+/* Bytes a CSV number may take, with its terminating NUL. */
+#define CLI_CSV_NUMBER_MAX 32
+/* x as %.17g, a zero of either sign as "0", into buf (CLI_CSV_NUMBER_MAX
+ * bytes), NUL-terminated; returns the length. */
+size_t cli_csv_format(char *buf, double x);
+
+/* CSV text gathered in memory and written with fwrite in large pieces:
+ * begin, put numbers and characters, end (which writes what is left; the
+ * stream's error flag tells whether writing failed). */
+typedef struct cli_csv_line {
+	FILE *f;
+	size_t n;
+	char buf[4096];
+} cli_csv_line;
+void cli_csv_begin(cli_csv_line *l, FILE *f);
+void cli_csv_put(cli_csv_line *l, double x);    /* cli_csv_format of x */
+void cli_csv_char(cli_csv_line *l, char c);     /* a separator: ',' or '\n' */
+void cli_csv_end(cli_csv_line *l);
 
 /* out.c: the data destination and how numbers are written. */
 

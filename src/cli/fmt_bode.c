@@ -29,26 +29,29 @@ static void write_csv_header(FILE *f, const qcar_bode_result *r)
 	fputc('\n', f);
 }
 
-static void write_csv_row(FILE *f, const qcar_bode_result *r, size_t i)
+static void write_csv_row(cli_csv_line *l, const qcar_bode_result *r, size_t i)
 {
-	cli_csv_number(f, r->f_hz[i]);
+	cli_csv_put(l, r->f_hz[i]);
 	for (size_t k = 0; k < r->n_outputs; k++) {
 		const size_t j = k * r->n + i;
-		fputc(',', f);
-		cli_csv_number(f, r->mag[j]);
-		fputc(',', f);
-		cli_csv_number(f, r->db[j]);
-		fputc(',', f);
-		cli_csv_number(f, r->phase_deg[j]);
+		cli_csv_char(l, ',');
+		cli_csv_put(l, r->mag[j]);
+		cli_csv_char(l, ',');
+		cli_csv_put(l, r->db[j]);
+		cli_csv_char(l, ',');
+		cli_csv_put(l, r->phase_deg[j]);
 	}
-	fputc('\n', f);
+	cli_csv_char(l, '\n');
 }
 
 void cli_bode_write_csv(FILE *f, const qcar_bode_result *r)
 {
 	write_csv_header(f, r);
+	cli_csv_line l;
+	cli_csv_begin(&l, f);
 	for (size_t i = 0; i < r->n; i++)
-		write_csv_row(f, r, i);
+		write_csv_row(&l, r, i);
+	cli_csv_end(&l);
 }
 
 /* For gnuplot: the same columns, rows by ascending frequency. */
@@ -56,8 +59,11 @@ static int write_plot_csv(FILE *f, const void *data)
 {
 	const qcar_bode_result *r = data;
 	write_csv_header(f, r);
+	cli_csv_line l;
+	cli_csv_begin(&l, f);
 	for (size_t i = 0; i < r->n; i++)
-		write_csv_row(f, r, r->order[i]);
+		write_csv_row(&l, r, r->order[i]);
+	cli_csv_end(&l);
 	return ferror(f) ? cli_error(CLI_RUNTIME, "--plot", "cannot write the plot data") : CLI_OK;
 }
 

@@ -13,6 +13,8 @@ void cli_fft_write_csv(FILE *f, const qcar_fft_result *r)
 {
 	fprintf(f, "f_hz,q_fft,q_analytic,body_fft,body_analytic,wheel_fft,wheel_analytic,"
 	           "body_frf,body_frf_analytic,wheel_frf,wheel_frf_analytic,masked\n");
+	cli_csv_line l;
+	cli_csv_begin(&l, f);
 	for (size_t k = 0; k < r->n_bins; k++) {
 		double q = cabs(r->q_analytic[k]);
 		double v[] = {
@@ -20,20 +22,23 @@ void cli_fft_write_csv(FILE *f, const qcar_fft_result *r)
 			cabs(r->wheel_fft[k]), cabs(r->h_wheel[k]) * q,
 		};
 		for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
-			cli_csv_number(f, v[i]);
-			fputc(',', f);
+			cli_csv_put(&l, v[i]);
+			cli_csv_char(&l, ',');
 		}
 		if (!r->masked[k])
-			cli_csv_number(f, cabs(r->body_frf[k]));
-		fputc(',', f);
-		cli_csv_number(f, cabs(r->h_body[k]));
-		fputc(',', f);
+			cli_csv_put(&l, cabs(r->body_frf[k]));
+		cli_csv_char(&l, ',');
+		cli_csv_put(&l, cabs(r->h_body[k]));
+		cli_csv_char(&l, ',');
 		if (!r->masked[k])
-			cli_csv_number(f, cabs(r->wheel_frf[k]));
-		fputc(',', f);
-		cli_csv_number(f, cabs(r->h_wheel[k]));
-		fprintf(f, ",%d\n", r->masked[k] ? 1 : 0);
+			cli_csv_put(&l, cabs(r->wheel_frf[k]));
+		cli_csv_char(&l, ',');
+		cli_csv_put(&l, cabs(r->h_wheel[k]));
+		cli_csv_char(&l, ',');
+		cli_csv_char(&l, r->masked[k] ? '1' : '0');
+		cli_csv_char(&l, '\n');
 	}
+	cli_csv_end(&l);
 }
 
 static int write_plot_csv(FILE *f, const void *data)

@@ -31,25 +31,30 @@ static qcar_status csv_sink(void *ctx, size_t k0, size_t count, const double *q,
 {
 	const writer *w = ctx;
 	const qcar_sim_plan *p = &w->r->plan;
+	cli_csv_line l;
+	cli_csv_begin(&l, w->f);
 	for (size_t i = 0; i < count; i++) {
 		size_t k = k0 + i;
 		if (k % w->every != 0 && k != p->steps)
 			continue;
 		const double *row = y + i * QCAR_SIG_COUNT;
-		if (!isfinite(q[i]))
-			return QCAR_ENONFINITE;
+		int finite = isfinite(q[i]);
 		for (int s = 0; s < QCAR_SIG_COUNT; s++)
-			if (!isfinite(row[s]))
-				return QCAR_ENONFINITE;
-		cli_csv_number(w->f, (double)k * p->dt_s);
-		fputc(',', w->f);
-		cli_csv_number(w->f, q[i]);
-		for (int c = 0; c < w->ncol; c++) {
-			fputc(',', w->f);
-			cli_csv_number(w->f, row[w->r->column[c]]);
+			finite &= isfinite(row[s]) != 0;
+		if (!finite) {   /* the rows before it are written, as they were */
+			cli_csv_end(&l);
+			return QCAR_ENONFINITE;
 		}
-		fputc('\n', w->f);
+		cli_csv_put(&l, (double)k * p->dt_s);
+		cli_csv_char(&l, ',');
+		cli_csv_put(&l, q[i]);
+		for (int c = 0; c < w->ncol; c++) {
+			cli_csv_char(&l, ',');
+			cli_csv_put(&l, row[w->r->column[c]]);
+		}
+		cli_csv_char(&l, '\n');
 	}
+	cli_csv_end(&l);
 	return ferror(w->f) ? QCAR_EIO : QCAR_OK;
 }
 

@@ -245,6 +245,63 @@ Test(spectrum, measure_plan_agrees_with_estimate_plan)
 	qcar_spectrum_free(m);
 }
 
+/* One FFTW plan per length and planner, shared while it has users: the
+ * same handle for the same length, another for another length or
+ * planner, and each user's transform unchanged by the others coming and
+ * going, bit for bit. */
+Test(spectrum, one_plan_per_length_shared_by_its_users)
+{
+	const size_t n = 5001, nb = n / 2 + 1;
+	double *in = core_fftw_alloc_real(n);
+	double complex *out = core_fftw_alloc_complex(nb);
+	cr_assert(in && out);
+	core_fftw_plan *p1, *p2, *p4;
+	cr_assert_eq(core_fftw_r2c_plan(n, in, out, 0, &p1), QCAR_OK);
+	cr_assert_eq(core_fftw_r2c_plan(n, in, out, 0, &p2), QCAR_OK);
+	cr_assert_eq(core_fftw_r2c_plan(n - 1, in, out, 0, &p4), QCAR_OK);
+	cr_expect_eq(p1, p2, "a second plan of the same length was made");
+	cr_expect_neq(p1, p4);
+	core_fftw_destroy(p1);   /* p2 still holds it */
+	core_fftw_destroy(p4);
+
+	uint64_t seed = 11;
+	double *x = malloc(n * sizeof *x);
+	double complex *solo = malloc(nb * sizeof *solo), *X = malloc(nb * sizeof *X);
+	for (size_t i = 0; i < n; i++)
+		x[i] = uniform(&seed);
+	for (size_t i = 0; i < n; i++)
+		in[i] = x[i];
+	core_fftw_r2c_execute(p2, in, out);   /* the survivor still works */
+	core_fftw_destroy(p2);
+
+	qcar_spectrum *a = make(n, n, 1e-3, QCAR_WINDOW_NONE, 0);
+	qcar_spectrum_execute(a, x, solo);
+	for (size_t k = 0; k < nb; k++)
+		cr_expect(solo[k] == 1e-3 * out[k], "bin %zu", k);
+	qcar_spectrum *hann = make(n, n, 1e-3, QCAR_WINDOW_HANN, 0);
+	qcar_spectrum *other = make(4096, 4096, 1e-3, QCAR_WINDOW_NONE, 0);
+	qcar_spectrum_free(a);   /* the plan's first user goes first */
+	double complex *H = malloc(nb * sizeof *H);
+	qcar_spectrum_execute(hann, x, H);
+	qcar_spectrum_free(hann);
+	qcar_spectrum_free(other);
+	qcar_spectrum *again = make(n, n, 1e-3, QCAR_WINDOW_HANN, 0);
+	qcar_spectrum_execute(again, x, X);
+	cr_expect_eq(memcmp(X, H, nb * sizeof *X), 0, "shared and fresh plans differ");
+	qcar_spectrum_free(again);
+	/* Last: FFTW keeps what MEASURE found and later ESTIMATE plans of the
+	 * length take it (the bits may change), so it comes after the checks. */
+	core_fftw_plan *pe, *pm;
+	cr_assert_eq(core_fftw_r2c_plan(n, in, out, 0, &pe), QCAR_OK);
+	cr_assert_eq(core_fftw_r2c_plan(n, in, out, 1, &pm), QCAR_OK);
+	cr_expect_neq(pe, pm, "the measured plan is its own");
+	core_fftw_destroy(pe);
+	core_fftw_destroy(pm);
+	core_fftw_free(in);
+	core_fftw_free(out);
+	free(x); free(solo); free(X); free(H);
+}
+
 Test(spectrum, frequencies_are_k_over_n_dt)
 {
 	qcar_spectrum *sp = make(5001, 5001, 0.001, QCAR_WINDOW_NONE, 0);

@@ -47,7 +47,9 @@ QCAR_API qcar_status qcar_window_from_name(const char *name, qcar_window *window
 
 /* A planned spectrum of records of n_samples samples, transformed at
  * length n_fft: plan once, execute on many records, free.  Owns its
- * FFTW plan and aligned buffers.  Making and freeing one is not
+ * aligned buffers; the FFTW plan is made once per n_fft and planner and
+ * shared by the spectra of that length alive at the time (a windowed and
+ * a plain one, say), freed with the last.  Making and freeing one is not
  * thread-safe (FFTW's planner is global to the process); executing
  * distinct objects from distinct threads is. */
 typedef struct qcar_spectrum qcar_spectrum;

@@ -64,8 +64,8 @@ qcar_status core_lapack_zgesv(int n, int nrhs, double _Complex *a, int *ipiv,
                               double _Complex *b);
 
 /* core/fftw.c: the only file that calls FFTW.  Sizes are at most INT_MAX.
- * Planning and destroying are not thread-safe (FFTW's planner is global);
- * executing a plan is. */
+ * Planning and destroying are not thread-safe (FFTW's planner and the
+ * table of shared plans are global); executing a plan is. */
 typedef struct core_fftw_plan core_fftw_plan;
 
 /* SIMD-aligned arrays of n doubles / complex doubles; NULL when out of
@@ -75,8 +75,10 @@ double _Complex *core_fftw_alloc_complex(size_t n);
 void core_fftw_free(void *p);
 /* Plan of the length-n real-to-complex DFT from in to out (n/2+1 values),
  * unnormalised: out[k] = sum_j in[j] exp(-2 pi i j k / n).  measure selects
- * FFTW_MEASURE (which overwrites in and out) over FFTW_ESTIMATE.
- * QCAR_EINVAL, QCAR_EFFTW. */
+ * FFTW_MEASURE (which overwrites in and out) over FFTW_ESTIMATE.  Planned
+ * once per length and planner: while a plan of n lives, asking again
+ * returns it (counted; in and out untouched), each destroy releases one.
+ * QCAR_EINVAL, QCAR_ENOMEM, QCAR_EFFTW. */
 qcar_status core_fftw_r2c_plan(size_t n, double *in, double _Complex *out, int measure,
                                core_fftw_plan **plan);
 /* Executes plan on in and out, which must have the alignment of the arrays

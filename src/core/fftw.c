@@ -3,6 +3,7 @@
 
 #include <complex.h>
 #include <limits.h>
+#include <stdlib.h>
 #include <fftw3.h>
 
 /* fftw_complex is double _Complex because <complex.h> comes first. */
@@ -23,24 +24,57 @@ void core_fftw_free(void *p)
 		fftw_free(p);
 }
 
+/* One FFTW plan per length and planner, shared by every spectrum of that
+ * length alive at the time (the windowed and the plain transform of qcar
+ * fft --window, say): planned with the first one's arrays, executed on
+ * each one's own, destroyed with the last user.  FFTW's new-array execute
+ * needs only the same alignment and the same in/out placement, which
+ * core_fftw_alloc_* and out-of-place transforms give. */
+struct core_fftw_plan {
+	size_t n;
+	int measure;
+	unsigned users;
+	fftw_plan plan;
+	struct core_fftw_plan *next;
+};
+static struct core_fftw_plan *shared;   /* FFTW's planner is global anyway */
+
 qcar_status core_fftw_r2c_plan(size_t n, double *in, double complex *out, int measure,
                                core_fftw_plan **plan)
 {
 	if (!plan || !in || !out || n < 1 || n > (size_t)INT_MAX)
 		return QCAR_EINVAL;
+	measure = measure != 0;
+	for (core_fftw_plan *p = shared; p; p = p->next) {
+		if (p->n == n && p->measure == measure) {
+			p->users++;
+			*plan = p;
+			return QCAR_OK;
+		}
+	}
+	core_fftw_plan *p = malloc(sizeof *p);
+	if (!p)
+		return QCAR_ENOMEM;
 	/* FFTW_MEASURE overwrites in and out while planning; callers plan
 	 * before filling them.  r2c preserves its input by default. */
 	unsigned flags = (measure ? FFTW_MEASURE : FFTW_ESTIMATE) | FFTW_PRESERVE_INPUT;
-	fftw_plan p = fftw_plan_dft_r2c_1d((int)n, in, out, flags);
-	if (!p)
+	p->plan = fftw_plan_dft_r2c_1d((int)n, in, out, flags);
+	if (!p->plan) {
+		free(p);
 		return QCAR_EFFTW;
-	*plan = (core_fftw_plan *)p;
+	}
+	p->n = n;
+	p->measure = measure;
+	p->users = 1;
+	p->next = shared;
+	shared = p;
+	*plan = p;
 	return QCAR_OK;
 }
 
 void core_fftw_r2c_execute(core_fftw_plan *plan, double *in, double complex *out)
 {
-	fftw_execute_dft_r2c((fftw_plan)plan, in, out);
+	fftw_execute_dft_r2c(plan->plan, in, out);
 }
 
 int core_fftw_same_alignment(const void *a, const void *b)
@@ -51,6 +85,14 @@ int core_fftw_same_alignment(const void *a, const void *b)
 
 void core_fftw_destroy(core_fftw_plan *plan)
 {
-	if (plan)
-		fftw_destroy_plan((fftw_plan)plan);
+	if (!plan || --plan->users > 0)
+		return;
+	for (core_fftw_plan **p = &shared; *p; p = &(*p)->next) {
+		if (*p == plan) {
+			*p = plan->next;
+			break;
+		}
+	}
+	fftw_destroy_plan(plan->plan);
+	free(plan);
 }

@@ -55,7 +55,7 @@ STATIC      := $(BUILD)/libqcar.a
 SHARED      := $(BUILD)/libqcar.so.$(VERSION)
 QCAR        := $(BUILD)/qcar
 
-.PHONY: all run test bench examples install uninstall deps clean help check-tests \
+.PHONY: all run test bench bench-peers examples install uninstall deps clean help check-tests \
         check-layers test-layers test-san test-valgrind test-O0 fuzz fuzz-build
 .DELETE_ON_ERROR:
 
@@ -66,6 +66,7 @@ help:
 	@echo 'make run      set up dependencies, build, run the paper study into plots/out'
 	@echo 'make test     set up dependencies, build, run the whole test suite'
 	@echo 'make bench    build and run the benchmarks (figures, no pass/fail)'
+	@echo 'make bench-peers   the paper study in SciPy and Octave, timed beside qcar paper'
 	@echo 'make install  PREFIX=$(PREFIX) DESTDIR=... install binary, libraries, headers, qcar.pc, man page, plot scripts'
 	@echo 'make check-layers   no file cycle, no edge up the pipeline $(LAYERS) (nm)'
 	@echo 'make test-san       the suite under ASan+UBSan: gcc into $(SAN_DIR)/, clang into $(SANC_DIR)/'
@@ -214,8 +215,15 @@ fuzz: fuzz-build
 	    $(FUZZ_DIR)/corpus-$$h tests/fuzz/corpus-$$h || exit 1; \
 	done
 
+# Figures, never pass/fail (doc/performance.md); bench_startup times the
+# built program.  bench-peers: the same study in SciPy and Octave, when
+# they are installed ("not measured" otherwise).
 bench: all $(BENCH_BIN)
-	@for b in $(BENCH_BIN); do echo "== $$b"; $$b || exit 1; done
+	@for b in $(BENCH_BIN); do echo "== $$b"; \
+	  case $$b in */bench_startup) $$b $(QCAR) ;; *) $$b ;; esac || exit 1; done
+
+bench-peers: all $(BUILD)/bench/bench_startup
+	@sh tests/bench/peers/run.sh $(BUILD)/bench/bench_startup $(QCAR)
 
 $(BUILD)/qcar.pc: Makefile | $(BUILD)/obj/cli
 	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include' '' \

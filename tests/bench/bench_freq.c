@@ -1,9 +1,11 @@
 /* bench_freq.c - cost of the frequency-response paths, in nanoseconds per
  * frequency point per output: closed form, state space through the
- * Hessenberg plan (one and five outputs per call), and the baseline the
+ * Hessenberg plan (one and five outputs per call), and the baselines the
  * plan replaces, LAPACK's zgesv of (jwI - A) x = B at every frequency
- * (called directly, not through the library's gateway).
- * Figures only; medians of several runs measured in the same process. */
+ * (called directly, not through the library's gateway): once per output,
+ * and -- the fair one -- once per frequency for all five outputs, since
+ * x gives every output as C x + D.  Figures only; medians of several runs
+ * measured in the same process. */
 #include "bench.h"
 #include <complex.h>
 #include <math.h>
@@ -77,6 +79,32 @@ static void zgesv_one(int rep)
 	sink += creal(h[NF / 2]);
 }
 
+/* One solve per frequency serves every output: y_s = C_s x + D_s. */
+static void zgesv_all(int rep)
+{
+	(void)rep;
+	for (int i = 0; i < NF; i++) {
+		double complex m[16], x[4];
+		int ipiv[4];
+		const double w = 2.0 * CORE_PI * f[i];
+		for (int r = 0; r < 4; r++) {
+			for (int c = 0; c < 4; c++)
+				m[r + 4 * c] = (r == c ? CMPLX(0.0, w) : 0.0) - model.a[r][c];
+			x[r] = model.b[r];
+		}
+		LAPACKE_zgesv_work(LAPACK_COL_MAJOR, 4, 1, (lapack_complex_double *)m, 4, ipiv,
+		                   (lapack_complex_double *)x, 4);
+		for (int o = 0; o < 5; o++) {
+			const qcar_signal s = contract[o];
+			double complex y = model.d[s];
+			for (int j = 0; j < 4; j++)
+				y += model.c[s][j] * x[j];
+			h[(size_t)o * NF + (size_t)i] = y;
+		}
+	}
+	sink += creal(h[NF / 2]);
+}
+
 static double phase_deg[NF];
 static void phase_one(int rep)
 {
@@ -130,6 +158,7 @@ int main(void)
 	       "outputs cycled over body, wheel, body_acc, travel, tire; median of %d runs\n\n",
 	       NF, RUNS);
 	const double base = time_per_call(zgesv_one) / NF * 1e9;
+	const double fair = time_per_call(zgesv_all) / (5.0 * NF) * 1e9;
 	const double closed = time_per_call(closed_one) / NF * 1e9;
 	const double ss1 = time_per_call(ss_one) / NF * 1e9;
 	const double ss5 = time_per_call(ss_five) / (5.0 * NF) * 1e9;
@@ -137,18 +166,25 @@ int main(void)
 	const double ph = time_per_call(phase_one) / NF * 1e9;
 	const double pk = time_per_call(peaks_one) * 1e6;
 
-	printf("%-52s %10s %12s\n", "path", "ns/point", "vs zgesv");
-	printf("%-52s %10.1f %12.2f\n", "baseline: zgesv (LAPACK) per frequency, 1 output", base, 1.0);
-	printf("%-52s %10.1f %12.2f\n", "closed form qcar_freq_closed, 1 output", closed,
-	       closed / base);
-	printf("%-52s %10.1f %12.2f\n", "state space, Hessenberg plan, 1 output per call", ss1,
-	       ss1 / base);
-	printf("%-52s %10.1f %12.2f\n", "state space, Hessenberg plan, 5 outputs (per output)",
-	       ss5, ss5 / base);
-	printf("%-52s %10.1f %12.2f\n", "state space qcar_freq_ss (plan per call), 1 output", ssu,
-	       ssu / base);
-	printf("%-52s %10.1f %12.2f\n", "unwrapped phase qcar_freq_phase, 1 output", ph, ph / base);
-	printf("\npeak search qcar_freq_peaks, %d-point grid, 1 output: %.1f us per call\n", NF, pk);
+	printf("%-54s %10s %10s %10s\n", "path", "ns/point", "vs zgesv", "vs zgesv");
+	printf("%-54s %10s %10s %10s\n", "", "/output", "per output", "for all 5");
+	printf("%-54s %10.1f %10.2f %10.2f\n", "baseline: zgesv per frequency and output", base, 1.0,
+	       base / fair);
+	printf("%-54s %10.1f %10.2f %10.2f\n", "baseline: one zgesv per frequency for all 5 outputs",
+	       fair, fair / base, 1.0);
+	printf("%-54s %10.1f %10.2f %10.2f\n", "closed form qcar_freq_closed, 1 output", closed,
+	       closed / base, closed / fair);
+	printf("%-54s %10.1f %10.2f %10.2f\n", "state space, Hessenberg plan, 1 output per call", ss1,
+	       ss1 / base, ss1 / fair);
+	printf("%-54s %10.1f %10.2f %10.2f\n", "state space, Hessenberg plan, 5 outputs per call",
+	       ss5, ss5 / base, ss5 / fair);
+	printf("%-54s %10.1f %10.2f %10.2f\n", "state space qcar_freq_ss (plan per call), 1 output",
+	       ssu, ssu / base, ssu / fair);
+	printf("%-54s %10.1f %10.2f %10.2f\n", "unwrapped phase qcar_freq_phase, 1 output", ph,
+	       ph / base, ph / fair);
+	printf("\nthe fair speed-up of the Hessenberg plan: one zgesv for all 5 outputs / the plan "
+	       "with 5 outputs = %.1fx\n", fair / ss5);
+	printf("peak search qcar_freq_peaks, %d-point grid, 1 output: %.1f us per call\n", NF, pk);
 	printf("targets: closed form <= 10 ns, state space <= 150 ns per point per output\n");
 	qcar_freq_ss_plan_free(plan);
 	return sink == 12345.678 ? 1 : 0;

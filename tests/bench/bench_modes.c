@@ -1,50 +1,79 @@
-/* bench_modes.c - modal analyses per second on one core, over a sweep of C. */
+/* bench_modes.c - modal analyses per second on one core, over random
+ * designs drawn (fixed seed) uniformly across realistic ranges: m1 20-200
+ * kg, m2 100-2000 kg, K 5e3-2e5 N/m, C 0-2e4 N s/m, Kt 5e4-1e6 N/m.  Both
+ * regimes occur: oscillatory pairs and, for heavy damping on light
+ * springs, real poles; the share of each is printed.  The model build
+ * alone is timed on the same designs for scale.  Figures only. */
 #include "bench.h"
 #include <qcar.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
+
+enum { DESIGNS = 20000, RUNS = 7 };
+
+/* xorshift64*, fixed seed: the same designs on every run and machine. */
+static double uniform(uint64_t *s, double lo, double hi)
+{
+	*s ^= *s >> 12;
+	*s ^= *s << 25;
+	*s ^= *s >> 27;
+	uint64_t r = *s * 2685821657736338717ULL;
+	return lo + (hi - lo) * ((double)(r >> 11) * 0x1.0p-53);
+}
+
+static qcar_model models[DESIGNS];
 
 int main(void)
 {
-	enum { SWEEP = 20000, RUNS = 7 };
+	uint64_t seed = 20240601;
+	for (int i = 0; i < DESIGNS; i++) {
+		qcar_vehicle v;
+		v.wheel_mass_kg = uniform(&seed, 20.0, 200.0);
+		v.body_mass_kg = uniform(&seed, 100.0, 2000.0);
+		v.spring_n_m = uniform(&seed, 5e3, 2e5);
+		v.damping_ns_m = uniform(&seed, 0.0, 2e4);
+		v.tire_n_m = uniform(&seed, 5e4, 1e6);
+		if (qcar_model_init(&models[i], &v) != QCAR_OK)
+			return 1;
+	}
 	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
 	if (!ws)
 		return 1;
-	qcar_vehicle v = qcar_vehicle_table1();
 	double rate[RUNS], build[RUNS], sink = 0.0;
+	int real_poles = 0;
 	for (int r = 0; r < RUNS; r++) {
-		/* Baseline in the same run: building the model alone. */
 		double t0 = bench_now_s();
-		for (int i = 0; i < SWEEP; i++) {
-			v.damping_ns_m = 100.0 + 5.0 * i;
+		for (int i = 0; i < DESIGNS; i++) {
 			qcar_model m;
-			qcar_model_init(&m, &v);
+			qcar_model_init(&m, &models[i].vehicle);
 			sink += m.a[2][2];
 		}
 		double t1 = bench_now_s();
-		for (int i = 0; i < SWEEP; i++) {
-			v.damping_ns_m = 100.0 + 5.0 * i;   /* 100 .. 100100 N s/m */
-			qcar_model m;
+		for (int i = 0; i < DESIGNS; i++) {
 			qcar_modes modes;
-			qcar_model_init(&m, &v);
-			if (qcar_modes_compute(&m, &modes, ws) != QCAR_OK)
+			if (qcar_modes_compute(&models[i], &modes, ws) != QCAR_OK)
 				return 1;
 			sink += modes.pole[0].fn_hz;
+			if (r == 0)
+				for (int p = 0; p < QCAR_NSTATE; p++)
+					real_poles += modes.pole[p].label == QCAR_MODE_REAL;
 		}
 		double t2 = bench_now_s();
-		build[r] = (t1 - t0) / SWEEP * 1e9;
-		rate[r] = SWEEP / (t2 - t1);
+		build[r] = (t1 - t0) / DESIGNS * 1e9;
+		rate[r] = DESIGNS / (t2 - t1);
 	}
 	qsort(rate, RUNS, sizeof rate[0], bench_cmp);
 	qsort(build, RUNS, sizeof build[0], bench_cmp);
-	printf("modal analysis (dgeev, eigenvectors, labels, residuals), sweep of %d C values:\n",
-	       SWEEP);
+	printf("modal analysis (dgeev, eigenvectors, labels, residuals), %d random designs\n"
+	       "(m1 20-200 kg, m2 100-2000 kg, K 5e3-2e5 N/m, C 0-2e4 N s/m, Kt 5e4-1e6 N/m;\n"
+	       " %.1f %% of the poles real, the rest in oscillatory pairs):\n",
+	       DESIGNS, 100.0 * real_poles / (4.0 * DESIGNS));
 	printf("  median %.0f analyses/s on one core (min %.0f, max %.0f over %d runs)\n",
 	       rate[RUNS / 2], rate[0], rate[RUNS - 1], RUNS);
 	printf("  = %.0f ns per analysis; model build alone %.1f ns (median)\n",
 	       1e9 / rate[RUNS / 2], build[RUNS / 2]);
-	printf("  target >= 300000/s; for scale SciPy eigvals ~55000/s, Octave damp ~2800/s\n");
+	printf("  target >= 300000/s; peers: make bench-peers\n");
 	qcar_modes_workspace_free(ws);
 	return sink == 0.0 ? 1 : 0;
 }

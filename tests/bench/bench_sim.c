@@ -167,7 +167,6 @@ int main(void)
 	printf("  Dormand-Prince, rtol 1e-10           %8.1f   %6.1fx the exact run; largest "
 	       "relative difference %.2e, %ld steps\n", dd, dd / t.array_ns, c2.max_rel_diff,
 	       c2.steps);
-	printf("\n(for scale: SciPy 1.10 lsim ~4700 ns and GNU Octave 7 lsim\n"
-	       " ~11000 ns per step on this machine; not measured here)\n");
+	printf("\npeers (SciPy, Octave) on this machine: make bench-peers\n");
 	return sink_guard == 12345.678 ? 1 : 0;
 }

@@ -1,20 +1,41 @@
-/* bench_startup.c - whole processes: `qcar --version` (start-up alone) and
- * `qcar paper` (the study, no plots) against `/bin/true` (what any process
- * costs here), as paired medians: each round runs the three in turn, in an
- * order that rotates, so that a slow spell of the machine hits all three;
- * the ratio of a round is taken within the round, and the median of the
- * rounds' ratios is reported beside the medians of the times.
- * Usage: bench_startup [QCAR [ROUNDS]].  Figures only, no pass/fail. */
+/* bench_startup.c - whole processes against /bin/true (what any process
+ * costs on this machine), as paired medians: each round runs every
+ * command once, in an order that rotates from round to round, so that a
+ * slow spell of the machine hits them all; a command's ratios to the
+ * first and to the second command, and its difference to the first, are
+ * taken within each round, and their medians reported beside the medians
+ * of the times.
+ *
+ *   bench_startup [QCAR [ROUNDS]]
+ *       /bin/true, qcar --version (start-up alone), qcar paper, qcar fft,
+ *       qcar bode --outputs body,wheel,body_acc,travel,tire --format csv
+ *       -o FILE (1000 points), with the targets of doc/performance.md.
+ *   bench_startup --rounds N -- CMD ARGS... [-- CMD ARGS...]...
+ *       the same for any commands (make bench-peers: /bin/true, qcar paper,
+ *       then the peers).
+ * Output to /dev/null.  Figures only, no pass/fail. */
 #include "bench.h"
 
 #include <fcntl.h>
 #include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 extern char **environ;
+
+enum { MAX_CMDS = 8, MAX_ROUNDS = 1001, MAX_ARGS = 16 };
+
+typedef struct command {
+	char *argv[MAX_ARGS + 1];
+	char label[96];
+	double t[MAX_ROUNDS], ratio[MAX_ROUNDS], ratio2[MAX_ROUNDS], extra[MAX_ROUNDS];
+} command;
+
+static command cmds[MAX_CMDS];
+static int ncmds;
 
 /* Seconds for one run of argv, stdout and stderr to /dev/null; -1 when it
  * cannot be run or fails. */
@@ -26,7 +47,7 @@ static double run_once(char *const *argv)
 	posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
 	double t0 = bench_now_s();
 	pid_t pid;
-	int ok = posix_spawn(&pid, argv[0], &fa, NULL, argv, environ) == 0;
+	int ok = posix_spawnp(&pid, argv[0], &fa, NULL, argv, environ) == 0;
 	int ws = 0;
 	if (ok)
 		ok = waitpid(pid, &ws, 0) == pid && WIFEXITED(ws) && WEXITSTATUS(ws) == 0;
@@ -35,45 +56,108 @@ static double run_once(char *const *argv)
 	return ok ? t : -1.0;
 }
 
-enum { PROGS = 3, MAX_ROUNDS = 1001 };
+static void add(const char *label, char *const *argv)
+{
+	command *c = &cmds[ncmds++];
+	int n = 0;
+	for (; argv[n] && n < MAX_ARGS; n++)
+		c->argv[n] = argv[n];
+	c->argv[n] = NULL;
+	if (label) {
+		snprintf(c->label, sizeof c->label, "%s", label);
+	} else {
+		size_t len = 0;
+		for (int i = 0; i < n && len < sizeof c->label; i++)
+			len += (size_t)snprintf(c->label + len, sizeof c->label - len, "%s%s",
+			                        i ? " " : "", argv[i]);
+	}
+}
+
+/* Runs every command in each of rounds rounds; 0 on success. */
+static int measure(int rounds)
+{
+	int warm = rounds >= 11 ? 3 : 1;
+	for (int w = 0; w < warm; w++)   /* page cache and predictors warm */
+		for (int p = 0; p < ncmds; p++)
+			if (run_once(cmds[p].argv) < 0) {
+				fprintf(stderr, "bench_startup: cannot run %s\n", cmds[p].label);
+				return 1;
+			}
+	for (int r = 0; r < rounds; r++) {
+		for (int i = 0; i < ncmds; i++) {
+			command *c = &cmds[(r + i) % ncmds];
+			if ((c->t[r] = run_once(c->argv)) < 0) {
+				fprintf(stderr, "bench_startup: %s failed\n", c->label);
+				return 1;
+			}
+		}
+		for (int p = 0; p < ncmds; p++) {
+			cmds[p].ratio[r] = cmds[p].t[r] / cmds[0].t[r];
+			cmds[p].ratio2[r] = cmds[p].t[r] / cmds[ncmds > 1].t[r];
+			cmds[p].extra[r] = cmds[p].t[r] - cmds[0].t[r];
+		}
+	}
+	printf("whole processes, %d paired rounds (order rotating), medians:\n", rounds);
+	printf("%-50s %9s %8s %8s %8s %9s %8s\n", "command", "median ms", "min ms", "max ms",
+	       "x 1st", "+ms 1st", "x 2nd");
+	for (int p = 0; p < ncmds; p++) {
+		command *c = &cmds[p];
+		double med = bench_median(c->t, rounds);
+		printf("%-50s %9.2f %8.2f %8.2f %8.2f %9.2f %8.2f\n", c->label, 1e3 * med,
+		       1e3 * c->t[0], 1e3 * c->t[rounds - 1], bench_median(c->ratio, rounds),
+		       1e3 * bench_median(c->extra, rounds), bench_median(c->ratio2, rounds));
+	}
+	return 0;
+}
 
 int main(int argc, char **argv)
 {
+	if (argc > 1 && strcmp(argv[1], "--rounds") == 0) {
+		int rounds = argc > 2 ? atoi(argv[2]) : 0;
+		if (rounds < 1 || rounds > MAX_ROUNDS || argc < 5 || strcmp(argv[3], "--") != 0) {
+			fprintf(stderr, "usage: bench_startup --rounds N -- CMD ARGS... [-- CMD...]\n");
+			return 2;
+		}
+		for (int i = 4; i < argc && ncmds < MAX_CMDS; i++) {
+			int j = i;
+			while (j < argc && strcmp(argv[j], "--") != 0)
+				j++;
+			argv[j < argc ? j : argc] = NULL;   /* ends this command's argv */
+			add(NULL, argv + i);
+			i = j;
+		}
+		return measure(rounds);
+	}
+
 	const char *qcar = argc > 1 ? argv[1] : "build/qcar";
 	int rounds = argc > 2 ? atoi(argv[2]) : 101;
 	if (rounds < 3 || rounds > MAX_ROUNDS)
 		rounds = 101;
-	char *cmd[PROGS][3] = { { "/bin/true", NULL, NULL },
-	                        { (char *)qcar, "--version", NULL },
-	                        { (char *)qcar, "paper", NULL } };
-	const char *name[PROGS] = { "/bin/true", "qcar --version", "qcar paper" };
-	static double t[PROGS][MAX_ROUNDS], ratio[PROGS][MAX_ROUNDS];
-
-	for (int w = 0; w < 5; w++)   /* page cache and branch predictors warm */
-		for (int p = 0; p < PROGS; p++)
-			if (run_once(cmd[p]) < 0) {
-				fprintf(stderr, "bench_startup: cannot run %s\n", cmd[p][0]);
-				return 1;
-			}
-	for (int r = 0; r < rounds; r++) {
-		for (int i = 0; i < PROGS; i++) {
-			int p = (r + i) % PROGS;
-			if ((t[p][r] = run_once(cmd[p])) < 0) {
-				fprintf(stderr, "bench_startup: %s failed\n", name[p]);
-				return 1;
-			}
-		}
-		for (int p = 0; p < PROGS; p++)
-			ratio[p][r] = t[p][r] / t[0][r];
-	}
-	printf("whole processes, %d paired rounds (order rotating), medians:\n", rounds);
-	printf("%-16s %10s %10s %10s %14s\n", "command", "median ms", "min ms", "max ms",
-	       "x /bin/true");
-	for (int p = 0; p < PROGS; p++) {
-		double med = bench_median(t[p], rounds);
-		printf("%-16s %10.3f %10.3f %10.3f %14.2f\n", name[p], 1e3 * med, 1e3 * t[p][0],
-		       1e3 * t[p][rounds - 1], bench_median(ratio[p], rounds));
-	}
-	printf("targets: qcar --version <= 1.5x /bin/true, qcar paper <= 5x /bin/true\n");
+	char dir[] = "/tmp/qcar-bench-XXXXXX";
+	if (!mkdtemp(dir))
+		return 1;
+	char out[64];
+	snprintf(out, sizeof out, "%s/bode.csv", dir);
+	char *q = (char *)qcar;
+	char *truth[] = { "/bin/true", NULL };
+	char *version[] = { q, "--version", NULL };
+	char *paper[] = { q, "paper", NULL };
+	char *fft[] = { q, "fft", NULL };
+	char *bode[] = { q, "bode", "--outputs", "body,wheel,body_acc,travel,tire", "--format",
+	                 "csv", "-o", out, NULL };
+	add(NULL, truth);
+	add("qcar --version", version);
+	add("qcar paper", paper);
+	add("qcar fft", fft);
+	add("qcar bode --outputs (5) --format csv -o FILE", bode);
+	int rc = measure(rounds);
+	unlink(out);
+	rmdir(dir);
+	if (rc)
+		return rc;
+	printf("\"+ms 1st\" of qcar fft less that of qcar --version is its compute; "
+	       "\"x 2nd\" is against qcar --version.\n");
+	printf("targets: qcar --version <= 1.5x /bin/true; qcar paper <= 5x /bin/true; qcar bode "
+	       "csv <= 5 ms;\n         qcar fft <= 2 ms of compute\n");
 	return 0;
 }

@@ -1,0 +1,40 @@
+#!/bin/sh
+# make bench-peers: the paper study (modes, Bode, pulse response, spectrum)
+# in SciPy (paper.py) and in GNU Octave with the control package (paper.m),
+# measured on this machine as whole processes against /bin/true and qcar
+# paper, paired medians (bench_startup --rounds), then each script's own
+# split between start-up (interpreter, imports, package) and compute.  A
+# peer that is not installed is reported "not measured", never estimated.
+#   run.sh BENCH_STARTUP QCAR [ROUNDS]
+set -u
+bench=$1 qcar=$2 rounds=${3:-11}
+here=$(dirname "$0")
+
+python=""
+for p in ${PYTHON:-} python3 /usr/bin/python3; do
+	if "$p" -c 'import numpy, scipy' >/dev/null 2>&1; then python=$p; break; fi
+done
+octave=""
+for o in ${OCTAVE:-} octave-cli octave; do
+	if "$o" --norc --quiet --eval 'pkg load control' >/dev/null 2>&1; then octave=$o; break; fi
+done
+
+set -- /bin/true -- "$qcar" paper
+[ -n "$python" ] && set -- "$@" -- "$python" "$here/paper.py"
+[ -n "$octave" ] && set -- "$@" -- "$octave" --norc --quiet "$here/paper.m"
+echo "the paper study, whole processes (x 2nd: against qcar paper):"
+"$bench" --rounds "$rounds" -- "$@" || exit 1
+
+echo
+if [ -n "$python" ]; then
+	echo "SciPy: $("$python" -c 'import sys, numpy, scipy; print("Python %d.%d, NumPy %s, SciPy %s" % (sys.version_info[0], sys.version_info[1], numpy.__version__, scipy.__version__))')"
+	for i in 1 2 3 4 5; do "$python" "$here/paper.py"; done
+else
+	echo "SciPy: not measured (no python3 with numpy and scipy; Debian: apt-get install python3-scipy)"
+fi
+if [ -n "$octave" ]; then
+	echo "Octave: $("$octave" --version | head -n 1), control $("$octave" --norc --quiet --eval 'p = pkg("list", "control"); disp(p{1}.version)' 2>/dev/null)"
+	for i in 1 2 3 4 5; do "$octave" --norc --quiet "$here/paper.m" 2>/dev/null; done
+else
+	echo "Octave: not measured (no octave with the control package; Debian: apt-get install octave octave-control)"
+fi

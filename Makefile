@@ -110,6 +110,20 @@ $(QCAR): $(CLI_OBJ) $(STATIC)
 $(BUILD)/tests/qcar-dynamic: $(CLI_OBJ) $(STATIC) | $(BUILD)/tests
 	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(DEPLIBS)
 
+# FFTW wisdom for the default record's plan, made on this machine by the
+# FFTW the program links (tools/fftw_wisdom.c, doc/performance.md): the
+# plan FFTW_ESTIMATE finds, without the search.  If the tool cannot run
+# (cross-compiling), the wisdom is empty and FFTW plans as it would anyway.
+$(BUILD)/gen/fftw_wisdom: tools/fftw_wisdom.c src/core/fftw.c src/core/core_private.h
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) -Isrc -std=c11 -O2 -o $@ tools/fftw_wisdom.c -Wl,-Bstatic -lfftw3 \
+	  -Wl,-Bdynamic -lm
+$(BUILD)/gen/fftw_wisdom.h: $(BUILD)/gen/fftw_wisdom
+	$< > $@.tmp || printf 'static const char core_fftw_wisdom[] = "";\n' > $@.tmp
+	mv $@.tmp $@
+$(BUILD)/obj/core/fftw.o: $(BUILD)/gen/fftw_wisdom.h
+$(BUILD)/obj/core/fftw.o: CPPFLAGS += -I$(BUILD)/gen
+
 # Tests may include src/ headers to reach internal routines; they link the
 # static library so those symbols resolve.  Their header dependencies come
 # from -MMD too, into TEST.d.

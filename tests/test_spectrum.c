@@ -11,6 +11,7 @@
 #include <stdlib.h>
 
 #include "core/core_private.h"
+#include <fftw3.h>
 #include "testutil.h"
 
 /* Fixed-seed xorshift64*: uniform in [-1, 1). */
@@ -300,6 +301,36 @@ Test(spectrum, one_plan_per_length_shared_by_its_users)
 	core_fftw_free(in);
 	core_fftw_free(out);
 	free(x); free(solo); free(X); free(H);
+}
+
+/* The wisdom the library carries for the paper's record (5001 samples,
+ * tools/fftw_wisdom.c) rebuilds the very plan FFTW_ESTIMATE finds by
+ * searching: the library's transform equals, bit for bit, a bare FFTW
+ * plan made after FFTW has forgotten all wisdom. */
+Test(spectrum, the_default_records_wisdom_gives_the_searched_plan)
+{
+	const size_t n = 5001, nb = n / 2 + 1;
+	const double dt = 1e-3;
+	uint64_t seed = 13;
+	double *x = fftw_alloc_real(n);
+	double complex *X = fftw_alloc_complex(nb), *Y = fftw_alloc_complex(nb);
+	cr_assert(x && X && Y);
+	for (size_t i = 0; i < n; i++)
+		x[i] = uniform(&seed);
+	qcar_spectrum *sp = make(n, n, dt, QCAR_WINDOW_NONE, 0);
+	qcar_spectrum_execute(sp, x, X);
+	qcar_spectrum_free(sp);
+	fftw_forget_wisdom();
+	fftw_plan p = fftw_plan_dft_r2c_1d((int)n, x, Y, FFTW_ESTIMATE | FFTW_PRESERVE_INPUT);
+	cr_assert_not_null(p);
+	fftw_execute(p);
+	fftw_destroy_plan(p);
+	for (size_t k = 0; k < nb; k++)
+		cr_expect(X[k] == dt * Y[k], "bin %zu: %a%+ai against %a%+ai", k, creal(X[k]),
+		          cimag(X[k]), creal(dt * Y[k]), cimag(dt * Y[k]));
+	fftw_free(x);
+	fftw_free(X);
+	fftw_free(Y);
 }
 
 Test(spectrum, frequencies_are_k_over_n_dt)

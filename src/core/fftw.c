@@ -6,6 +6,14 @@
 #include <stdlib.h>
 #include <fftw3.h>
 
+/* The wisdom of the default record's plan, made at build time by
+ * tools/fftw_wisdom.c (which compiles this file without it). */
+#ifdef CORE_FFTW_NO_WISDOM
+static const char core_fftw_wisdom[] = "";
+#else
+#include "fftw_wisdom.h"
+#endif
+
 /* fftw_complex is double _Complex because <complex.h> comes first. */
 
 double *core_fftw_alloc_real(size_t n)
@@ -51,6 +59,17 @@ qcar_status core_fftw_r2c_plan(size_t n, double *in, double complex *out, int me
 			*plan = p;
 			return QCAR_OK;
 		}
+	}
+	/* FFTW_ESTIMATE searches its algorithms for each new length, and for
+	 * the paper's record that search is most of the first plan's cost;
+	 * the wisdom names the plan it finds.  FFTW takes it whole or not at
+	 * all (another FFTW, a machine without its codelets), and never for
+	 * FFTW_MEASURE, which wants measured wisdom. */
+	static int wisdom_tried;
+	if (!wisdom_tried) {
+		wisdom_tried = 1;
+		if (core_fftw_wisdom[0])
+			fftw_import_wisdom_from_string(core_fftw_wisdom);
 	}
 	core_fftw_plan *p = malloc(sizeof *p);
 	if (!p)

@@ -1,9 +1,10 @@
 /* bench_spectrum.c - the spectrum step of qcar fft at the sizes qcar really
  * uses and at 2^20:
  *   - the first plan in a process, as every run of qcar fft and qcar paper
- *     pays it: a fresh process (this program, re-run) times
+ *     pays it: a fresh process (this program, re-run) times, in CPU time,
  *     qcar_spectrum_alloc and the three transforms of the study (road,
- *     body, wheel), beside a bare FFTW plan of the same length;
+ *     body, wheel), beside a bare FFTW plan of the same length (which
+ *     searches, where the library's plan of 5001 comes from its wisdom);
  *   - the paper's record, 5001 = 3 x 1667 samples (FFTW: Rader's algorithm
  *     for the prime), beside 5040 = 2^4 3^2 5 7, the next 7-smooth length,
  *     as what a padded record would cost (qcar does not pad: see
@@ -41,9 +42,18 @@ static void fill(double *x, size_t n, double dt)
 
 static double sink;   /* keeps the results alive */
 
+/* CPU time of this process, seconds: what the machine's other jobs do
+ * to a wall clock matters less to it. */
+static double cpu_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 /* In the child: the first plan of this process and the study's three
  * transforms, through the library (qcar) or bare FFTW (bare); prints the
- * two times in microseconds. */
+ * two CPU times in microseconds. */
 static int first_plan(const char *how, size_t n)
 {
 	double *x = fftw_alloc_real(n);
@@ -51,24 +61,24 @@ static int first_plan(const char *how, size_t n)
 	if (!x || !X)
 		return 1;
 	fill(x, n, 1e-3);
-	double t0 = bench_now_s(), t1, t2;
+	double t0 = cpu_s(), t1, t2;
 	if (strcmp(how, "qcar") == 0) {
 		qcar_spectrum *sp = NULL;
 		if (qcar_spectrum_alloc(n, n, 1e-3, QCAR_WINDOW_NONE, 0, &sp) != QCAR_OK)
 			return 1;
-		t1 = bench_now_s();
+		t1 = cpu_s();
 		for (int r = 0; r < STUDY_RECORDS; r++)
 			qcar_spectrum_execute(sp, x, X);
-		t2 = bench_now_s();
+		t2 = cpu_s();
 		qcar_spectrum_free(sp);
 	} else {
 		fftw_plan p = fftw_plan_dft_r2c_1d((int)n, x, X, FFTW_ESTIMATE | FFTW_PRESERVE_INPUT);
 		if (!p)
 			return 1;
-		t1 = bench_now_s();
+		t1 = cpu_s();
 		for (int r = 0; r < STUDY_RECORDS; r++)
 			fftw_execute(p);
-		t2 = bench_now_s();
+		t2 = cpu_s();
 		fftw_destroy_plan(p);
 	}
 	printf("%.1f %.1f %g\n", 1e6 * (t1 - t0), 1e6 * (t2 - t1), creal(X[1]));
@@ -107,8 +117,9 @@ static int spawn_first(const char *self, const char *how, size_t n, double *plan
 static void first_plans(const char *self)
 {
 	static const size_t len[] = { 5001, 5040 };
-	printf("first plan in a fresh process (FFTW_ESTIMATE), then the study's %d transforms;\n"
-	       "medians of %d processes, microseconds:\n", STUDY_RECORDS, FIRST_RUNS);
+	printf("first plan in a fresh process (FFTW_ESTIMATE; qcar's with the wisdom it carries\n"
+	       "for 5001 samples, bare FFTW's searched), then the study's %d transforms;\n"
+	       "medians of %d processes, CPU microseconds:\n", STUDY_RECORDS, FIRST_RUNS);
 	printf("%-28s %10s %12s %10s %12s\n", "length", "qcar plan", "qcar 3 exec", "bare plan",
 	       "bare 3 exec");
 	for (size_t l = 0; l < sizeof len / sizeof len[0]; l++) {

@@ -35,6 +35,13 @@ REF_LAPACK  := $(firstword $(wildcard /usr/lib/$(MULTIARCH)/lapack/liblapack.a) 
 REF_BLAS    := $(firstword $(wildcard /usr/lib/$(MULTIARCH)/blas/libblas.a) -lblas)
 PROGLIBS    := -static-libgcc -Wl,-Bstatic -llapacke $(REF_LAPACK) $(REF_BLAS) -lgfortran \
                -lquadmath -lfftw3 -linih -Wl,-Bdynamic -lm
+# The program is linked at a fixed address: as a position-independent
+# executable its loader would first rewrite FFTW's tables of solvers (3,600
+# pointers, 17 pages) in every run, --version included, about a third of
+# what start-up costs beyond /bin/true here (doc/performance.md).  The
+# libraries it loads keep their randomised addresses.  PROG_PIE= builds a
+# PIE again.
+PROG_PIE    ?= -no-pie
 TESTLIBS    := -lcriterion
 
 # One folder per stage of the pipeline under src/ (doc/architecture.md);
@@ -102,7 +109,7 @@ $(BUILD)/libqcar.so: $(SHARED)
 	ln -sf libqcar.so.$(VERSION) $@
 
 $(QCAR): $(CLI_OBJ) $(STATIC)
-	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(PROGLIBS)
+	$(CC) $(LDFLAGS) $(PROG_PIE) -o $@ $(CLI_OBJ) $(STATIC) $(PROGLIBS)
 
 # The same program linked against the shared LAPACKE and FFTW, for the tests
 # that preload the failure-injection shim in front of them (a call inside

@@ -96,6 +96,17 @@ static int digits17(double x, uint64_t *d, int *k)
 }
 #endif
 
+/* The 8 decimal digits of v < 10^8, two at a time. */
+static void eight_digits(char *out, uint32_t v)
+{
+	static const char pairs[] =
+		"00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+		"40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+		"8081828384858687888990919293949596979899";
+	for (int i = 6; i >= 0; i -= 2, v /= 100)
+		memcpy(out + i, pairs + 2 * (v % 100), 2);
+}
+
 size_t cli_csv_format(char *buf, double x)
 {
 	if (x == 0.0) {   /* no "-0": the sign of a zero is rounding history */
@@ -108,8 +119,10 @@ size_t cli_csv_format(char *buf, double x)
 	if (!digits17(fabs(x), &d, &k))
 		return (size_t)snprintf(buf, CLI_CSV_NUMBER_MAX, "%.17g", x);
 	char dig[17];
-	for (int i = 16; i >= 0; i--, d /= 10)
-		dig[i] = (char)('0' + d % 10);
+	dig[0] = (char)('0' + d / E16);
+	d %= E16;
+	eight_digits(dig + 1, (uint32_t)(d / 100000000u));
+	eight_digits(dig + 9, (uint32_t)(d % 100000000u));
 	int last = 16;   /* %g drops trailing zeros */
 	while (last > 0 && dig[last] == '0')
 		last--;

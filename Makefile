@@ -22,8 +22,9 @@ CFLAGS      += $(OPT) $(WARN) -fPIC -fvisibility=hidden $(SAN)
 LDFLAGS     += $(SAN)
 DEPLIBS     := -llapacke -llapack -lblas -lfftw3 -linih -lm
 # The program (and the tests and benchmarks, so that they run what it runs)
-# carries its numerical libraries inside: reference LAPACK and BLAS, FFTW
-# and inih linked statically, only libc and libm from the system.  A 4 x 4
+# carries its numerical libraries inside: LAPACKE, reference LAPACK and BLAS
+# (with the Fortran run-time they need), FFTW and inih linked statically,
+# only libc and libm from the system.  A 4 x 4
 # eigenproblem gains nothing from an optimised BLAS, and loading one (any
 # system where OpenBLAS is the BLAS alternative: 36 MB, 17,000 relocations,
 # a thread started before main) costs more than the whole paper study
@@ -37,10 +38,9 @@ PROGLIBS    := -static-libgcc -Wl,-Bstatic -llapacke $(REF_LAPACK) $(REF_BLAS) -
                -lquadmath -lfftw3 -linih -Wl,-Bdynamic -lm
 # The program is linked at a fixed address: as a position-independent
 # executable its loader would first rewrite FFTW's tables of solvers (3,600
-# pointers, 17 pages) in every run, --version included, about a third of
-# what start-up costs beyond /bin/true here (doc/performance.md).  The
-# libraries it loads keep their randomised addresses.  PROG_PIE= builds a
-# PIE again.
+# pointers, 17 pages) in every run, --version included: 18 of the 45 page
+# faults it took beyond /bin/true's (doc/performance.md).  The libraries it
+# loads keep their randomised addresses.  PROG_PIE= builds a PIE again.
 PROG_PIE    ?= -no-pie
 TESTLIBS    := -lcriterion
 

@@ -159,6 +159,23 @@ Test(bode_study, cross_check_figures)
 	qcar_bode_result_free(&r);
 }
 
+/* Field by field (a struct's padding is not part of its value); NaN
+ * matches NaN, for the half-power points that are absent. */
+static int same_double(double a, double b)
+{
+	return a == b || (isnan(a) && isnan(b));
+}
+
+static int same_peak(const qcar_peak *a, const qcar_peak *b)
+{
+	return same_double(a->f_hz, b->f_hz) && same_double(a->f_rel_err, b->f_rel_err) &&
+	       same_double(a->gain, b->gain) && a->unbounded == b->unbounded &&
+	       a->has_lo == b->has_lo && a->has_hi == b->has_hi &&
+	       same_double(a->f_lo_hz, b->f_lo_hz) && same_double(a->f_hi_hz, b->f_hi_hz) &&
+	       same_double(a->bandwidth_hz, b->bandwidth_hz) &&
+	       same_double(a->zeta_hp, b->zeta_hp);
+}
+
 Test(bode_study, peaks_and_modes_are_those_of_the_library_calls)
 {
 	qcar_vehicle v = qcar_vehicle_table1();
@@ -177,7 +194,7 @@ Test(bode_study, peaks_and_modes_are_those_of_the_library_calls)
 		cr_assert_eq(r.n_peaks[k], n);
 		cr_assert(n >= 1);
 		for (size_t j = 0; j < n; j++)
-			cr_assert_eq(memcmp(&r.peaks[k][j], &pk[j], sizeof pk[j]), 0);
+			cr_assert(same_peak(&r.peaks[k][j], &pk[j]), "output %zu, peak %zu", k, j);
 	}
 	qcar_model m;
 	qcar_modes modes;

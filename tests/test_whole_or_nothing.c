@@ -142,8 +142,10 @@ Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 90)
 	}
 
 	int runs = 0, absent = 0, old = 0, complete = 0, finished = 0, strays = 0, bad = 0;
-	double t_end = now_s() + 6.0;
-	while (runs < 300 && now_s() < t_end) {
+	/* About 6 s, but at least 40 runs however slow the machine (a
+	 * sanitizer build on loaded cores), within 120 s. */
+	double t_start = now_s(), t_end = t_start + 6.0, t_hard = t_start + 120.0;
+	while (runs < 300 && (now_s() < t_end || (runs < 40 && now_s() < t_hard))) {
 		size_t k = (size_t)runs % N_KILL_ROWS;
 		int had_target = rng_uniform() < 0.5;
 		unlink(target);
@@ -209,7 +211,7 @@ Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 90)
 	       N_KILL_ROWS, absent, old, complete, finished, strays, bad);
 	cr_log_info("sigkill: %d runs, absent %d, old %d, complete %d, finished %d, strays %d, "
 	            "bad %d", runs, absent, old, complete, finished, strays, bad);
-	cr_expect_geq(runs, 40, "too few runs in the time allowed");
+	cr_expect_geq(runs, 40, "too few runs in 120 s");
 	cr_expect_eq(bad, 0);
 	cr_expect_leq(strays, runs / 20, "the link-rename window is hit far too often");
 	/* Some kills landed before and some after the file was complete. */

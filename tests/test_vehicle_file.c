@@ -161,3 +161,187 @@ Test(vehicle_file, unreadable_inputs)
 	cr_assert_eq(qcar_vehicle_load(NULL, &v, &err), QCAR_EINVAL);
 	cr_assert_eq(qcar_vehicle_load("x", NULL, &err), QCAR_EINVAL);
 }
+
+static void accepted(const char *content, const qcar_vehicle *want)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_error err;
+	cr_assert_eq(load(content, &v, &err), QCAR_OK, "refused '%s': line %d: %s", content,
+	             err.line, err.message);
+	cr_assert(memcmp(&v, want, sizeof v) == 0, "wrong values from '%s'", content);
+}
+
+static qcar_vehicle table1_with(qcar_param p, double x)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_vehicle_set(&v, p, x);
+	return v;
+}
+
+/* Blanks at the start of a line are not a continuation: an indented key is
+ * a key of its own, on its own line. */
+Test(vehicle_file, indented_lines_are_lines_of_their_own)
+{
+	qcar_vehicle want = qcar_vehicle_table1();
+	want.wheel_mass_kg = 40.0;
+	want.body_mass_kg = 300.0;
+	want.spring_n_m = 20000.0;
+	accepted("[vehicle]\nm1 = 40\n  m2 = 300\n\tk = 2e4\n", &want);
+	accepted("  [vehicle]\n    m1 = 40\n      m2 = 300 ; indented\n \t k=20000\n", &want);
+	want = table1_with(QCAR_PARAM_M1, 40.0);
+	accepted("[vehicle]\nm1 = 40\n   ; an indented comment\n\t# and another\n  \n", &want);
+	refused("[vehicle]\nm1 = 40\n  m1 = 50\n", 3, "duplicate key 'm1'");
+	refused("[vehicle]\nm1 = 40\n  mass = 50\n", 3, "unknown key 'mass'");
+	refused("[vehicle]\nm1 = 40\n  50\n", 3, "expected 'key = value'");
+}
+
+/* A comment starts at a ';' after white space, on section lines too; after
+ * the ']' nothing else may follow. */
+Test(vehicle_file, comments_after_a_section_and_a_value)
+{
+	qcar_vehicle want = table1_with(QCAR_PARAM_M1, 40.0);
+	accepted("[vehicle] ; the car\nm1 = 40\n", &want);
+	accepted("[vehicle]\t;the car\r\nm1 = 40\t; kg\r\n", &want);
+	accepted("[vehicle]   \nm1 = 40 ;; two\n", &want);
+	refused("[vehicle] the car\nm1 = 40\n", 1, "unexpected text after ']': 'the car'");
+	refused("[vehicle] # the car\n", 1, "unexpected text after ']': '# the car'");
+	refused("[vehicle];car\n", 1, "unexpected text after ']': ';car'");
+	refused("[vehicle]]\n", 1, "unexpected text after ']'");
+	refused("[vehicle ; the car]\n", 1, "expected ']' to close the section name");
+	refused("[ vehicle ]\n", 1, "unknown section '[ vehicle ]'");
+	refused("[vehicle]\nm1 = 40;kg\n", 2, "m1: not a decimal number: '40;kg'");
+	refused("[vehicle]\nm1 = 40 # kg\n", 2, "m1: not a decimal number: '40 # kg'");
+}
+
+/* '=' is the only separator: a line without one is an error, and a ':'
+ * before it is part of the key. */
+Test(vehicle_file, colon_is_no_separator)
+{
+	refused("[vehicle]\nm1 : 50\n", 2, "expected 'key = value', '[vehicle]' or a comment");
+	refused("[vehicle]\nm1 = 40\nm1 : 50\n", 3, "expected 'key = value'");
+	refused("[vehicle]\nm1:50\n", 2, "expected 'key = value'");
+	refused("[vehicle]\nm1 ; = 50\n", 2, "expected 'key = value'");
+	refused("[vehicle]\nm1 : 5 = 3\n", 2, "unknown key 'm1 : 5' (expected m1, m2, k, c or kt)");
+	refused("[vehicle]\nm1 = 5 = 3\n", 2, "m1: not a decimal number: '5 = 3'");
+	refused("[vehicle]\nm1 = 5 : 3\n", 2, "m1: not a decimal number: '5 : 3'");
+}
+
+/* The first error in the order of the lines, for each of the two kinds
+ * (lines and sections, then keys and values). */
+Test(vehicle_file, errors_name_their_own_line)
+{
+	refused("[vehicle]\njunk\nmass = 5\n", 2, "expected 'key = value'");
+	refused("[vehicle]\nmass = 5\njunk\n", 3, "expected 'key = value'");
+	refused("[vehicle]\nmass = 5\nm1 : 1 = 2\n", 2, "unknown key 'mass'");
+	refused("[vehicle]\nm1 : 1 = 2\nmass = 5\n", 2, "unknown key 'm1 : 1'");
+	refused("[vehicle]\nm1 = 1e\n[road]\n", 3, "unknown section '[road]'");
+}
+
+/* Standard input ("-"), a pipe named /dev/fd/N, a FIFO without a writer;
+ * devices and directories are refused. */
+static void feed_stdin(const char *content, size_t len)
+{
+	int p[2];
+	cr_assert_eq(pipe(p), 0);
+	cr_assert_leq(len, 4096, "a pipe holds this much without a reader");
+	cr_assert_eq(write(p[1], content, len), (ssize_t)len);
+	close(p[1]);
+	cr_assert_eq(dup2(p[0], 0), 0);
+	close(p[0]);
+}
+
+Test(vehicle_file, standard_input_and_pipes)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_error err;
+	const char *text = "[vehicle]\nm1 = 40\n";
+	feed_stdin(text, strlen(text));
+	cr_assert_eq(qcar_vehicle_load("-", &v, &err), QCAR_OK, "%s", err.message);
+	cr_assert_eq(v.wheel_mass_kg, 40.0);
+
+	text = "[vehicle]\nm1 = 41\nm1 = 42\n";
+	feed_stdin(text, strlen(text));
+	v = qcar_vehicle_table1();
+	cr_assert_eq(qcar_vehicle_load("-", &v, &err), QCAR_EPARSE);
+	cr_assert_eq(err.line, 3);
+	cr_assert_str_eq(err.message, "duplicate key 'm1'");
+	cr_assert_eq(v.wheel_mass_kg, 45.4, "vehicle changed on failure");
+
+	/* A regular file as standard input. */
+	write_file("[vehicle]\nkt = 2e5\n", 19);
+	int fd = open(path, O_RDONLY);
+	cr_assert_eq(dup2(fd, 0), 0);
+	close(fd);
+	unlink(path);
+	cr_assert_eq(qcar_vehicle_load("-", &v, &err), QCAR_OK, "%s", err.message);
+	cr_assert_eq(v.tire_n_m, 200000.0);
+
+	/* A pipe by name. */
+	int p[2];
+	cr_assert_eq(pipe(p), 0);
+	text = "[vehicle]\r\n  c = 0 ; undamped\r\n";
+	cr_assert_eq(write(p[1], text, strlen(text)), (ssize_t)strlen(text));
+	close(p[1]);
+	char name[32];
+	snprintf(name, sizeof name, "/dev/fd/%d", p[0]);
+	cr_assert_eq(qcar_vehicle_load(name, &v, &err), QCAR_OK, "%s", err.message);
+	cr_assert_eq(v.damping_ns_m, 0.0);
+	close(p[0]);
+
+	/* A FIFO that nobody writes reads as empty, at once. */
+	char fifo[64];
+	snprintf(fifo, sizeof fifo, "/tmp/qcar-fifo-%d", (int)getpid());
+	cr_assert_eq(mkfifo(fifo, 0600), 0);
+	cr_assert_eq(qcar_vehicle_load(fifo, &v, &err), QCAR_EPARSE);
+	cr_assert_str_eq(err.message, "no [vehicle] section");
+	unlink(fifo);
+
+	cr_assert_eq(qcar_vehicle_load("/dev/null", &v, &err), QCAR_EFILE);
+	cr_assert_str_eq(err.message, "not a regular file or pipe");
+	cr_assert_eq(qcar_vehicle_load("/tmp", &v, &err), QCAR_EFILE);
+	cr_assert_str_eq(err.message, "not a regular file or pipe");
+}
+
+/* A pipe longer than QCAR_INI_MAX_SIZE is refused after that many bytes;
+ * one just within it is read whole. */
+Test(vehicle_file, long_pipes)
+{
+	for (int over = 0; over <= 1; over++) {
+		int p[2];
+		cr_assert_eq(pipe(p), 0);
+		size_t total = (size_t)QCAR_INI_MAX_SIZE + (size_t)over;
+		pid_t writer = fork();
+		if (writer == 0) {
+			close(p[0]);
+			static char block[4096];
+			memset(block, '\n', sizeof block);
+			memcpy(block, "[vehicle]\nm1 = 40\n", 18);
+			for (size_t sent = 0; sent < total;) {
+				size_t n = total - sent < sizeof block ? total - sent : sizeof block;
+				ssize_t w = write(p[1], block, n);
+				if (w <= 0)
+					_exit(1);
+				sent += (size_t)w;
+				memset(block, '\n', 18);
+			}
+			_exit(0);
+		}
+		close(p[1]);
+		cr_assert_eq(dup2(p[0], 0), 0);
+		close(p[0]);
+		qcar_vehicle v = qcar_vehicle_table1();
+		qcar_error err;
+		qcar_status st = qcar_vehicle_load("-", &v, &err);
+		int null = open("/dev/null", O_RDONLY);   /* the pipe's end goes, fd 0 stays taken */
+		dup2(null, 0);
+		close(null);
+		waitpid(writer, NULL, 0);
+		if (over) {
+			cr_assert_eq(st, QCAR_EPARSE);
+			cr_assert_str_eq(err.message, "larger than 1048576 bytes");
+		} else {
+			cr_assert_eq(st, QCAR_OK, "%s", err.message);
+			cr_assert_eq(v.wheel_mass_kg, 40.0);
+		}
+	}
+}

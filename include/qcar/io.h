@@ -9,16 +9,33 @@
 
 /* Reads an INI vehicle file: one section [vehicle] whose keys are the
  * ini_key of the parameter table (m1, m2, k, c, kt; include/qcar/model.h),
- * values in the table's units, each key at most once.  Keys present replace
- * the fields of *vehicle; absent keys leave them.  Blank lines and lines
- * starting with ';' or '#' are comments; a UTF-8 byte-order mark and CRLF
- * line ends are accepted.  Refused: unknown sections or keys, duplicate
- * keys, a key outside [vehicle], a line without '=', a value refused by
- * qcar_number_parse or by qcar_param_check, a NUL byte, a line
- * longer than QCAR_INI_MAX_LINE bytes, a file without [vehicle].
- * Returns QCAR_EFILE (cannot open or read, or not a regular file) or
- * QCAR_EPARSE, with err->line and err->message saying where and what;
- * *vehicle is untouched on failure.  err may be NULL. */
+ * values in the table's units, each key at most once (also across two
+ * [vehicle] sections).  Keys present replace the fields of *vehicle; absent
+ * keys leave them.  The format, line by line:
+ *   - blanks and tabs at the start and end of a line, and around names and
+ *     values, are ignored: an indented line is a line of its own (there
+ *     are no continuation lines); CRLF line ends and a UTF-8 byte-order
+ *     mark at the start are accepted;
+ *   - a blank line, or one whose first non-blank character is ';' or '#',
+ *     is a comment; on any other line a ';' that follows white space
+ *     starts a comment to the end of the line ('#' there does not);
+ *   - a section line is '[vehicle]', nothing but a comment after the ']';
+ *   - every other line is "key = value", split at the first '=' (':' is
+ *     no separator: "m1 : 50" is a line without '=').
+ * Refused: unknown sections or keys, duplicate keys, a key outside
+ * [vehicle], a line without '=', text after a section's ']', a value
+ * refused by qcar_number_parse or by qcar_param_check, a NUL byte, a line
+ * longer than QCAR_INI_MAX_LINE bytes, more than QCAR_INI_MAX_SIZE bytes,
+ * a file without [vehicle].  Errors of the lines and sections (NUL bytes,
+ * long lines, sections, lines without '=') are found first, then those of
+ * the keys and values, each kind in the order of the lines.
+ * path "-" reads standard input to its end, whatever it is; a named pipe
+ * (also /dev/stdin or /dev/fd/N when they are pipes) is read to its end
+ * too, a FIFO with no writer when it is opened reading as empty; a
+ * directory or a device is refused.
+ * Returns QCAR_EFILE (cannot open or read, or neither a regular file nor a
+ * pipe) or QCAR_EPARSE, with err->line and err->message saying where and
+ * what; *vehicle is untouched on failure.  err may be NULL. */
 #define QCAR_INI_MAX_LINE 190
 #define QCAR_INI_MAX_SIZE (1L << 20)
 QCAR_API qcar_status qcar_vehicle_load(const char *path, qcar_vehicle *vehicle,

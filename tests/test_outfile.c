@@ -89,3 +89,43 @@ Test(outfile, write_errors_are_reported)
 	cr_assert_eq(qcar_outfile_open(NULL, &of), QCAR_EINVAL);
 	cr_assert_eq(qcar_outfile_commit(NULL), QCAR_EINVAL);
 }
+
+/* A failed open says why in errno, for the message "cannot create output
+ * file: REASON". */
+Test(outfile, open_failures_set_errno)
+{
+	qcar_outfile *of;
+	char path[256];
+	errno = 0;
+	cr_assert_eq(qcar_outfile_open("/nonexistent-dir/x.csv", &of), QCAR_EIO);
+	cr_expect_eq(errno, ENOENT, "errno %d", errno);
+	errno = 0;
+	cr_assert_eq(qcar_outfile_open(dir, &of), QCAR_EIO);
+	cr_expect_eq(errno, EISDIR, "errno %d", errno);
+	snprintf(path, sizeof path, "%s/file", dir);
+	FILE *f = fopen(path, "w");
+	fclose(f);
+	snprintf(path, sizeof path, "%s/file/x.csv", dir);
+	errno = 0;
+	cr_assert_eq(qcar_outfile_open(path, &of), QCAR_EIO);
+	cr_expect_eq(errno, ENOTDIR, "errno %d", errno);
+
+	/* A directory without write permission (root would ignore it: the
+	 * attempt runs as user nobody then). */
+	chmod(dir, 0755);
+	char ro[160];
+	snprintf(ro, sizeof ro, "%s/ro", dir);
+	cr_assert_eq(mkdir(ro, 0555), 0);
+	snprintf(path, sizeof path, "%s/x.csv", ro);
+	pid_t pid = fork();
+	if (pid == 0) {
+		if (getuid() == 0 && (setgid(65534) != 0 || setuid(65534) != 0))
+			_exit(2);
+		errno = 0;
+		int st = qcar_outfile_open(path, &of);
+		_exit(st == QCAR_EIO && errno == EACCES ? 0 : 1);
+	}
+	int ws;
+	waitpid(pid, &ws, 0);
+	cr_expect(WIFEXITED(ws) && WEXITSTATUS(ws) == 0, "no EACCES for a read-only directory");
+}

@@ -59,16 +59,45 @@ QCAR_API qcar_status qcar_vehicle_load(const char *path, qcar_vehicle *vehicle,
  */
 typedef struct qcar_outfile qcar_outfile;
 
-/* QCAR_EIO if the temporary file cannot be created; QCAR_ENOMEM. */
+/* QCAR_EIO if the temporary file cannot be created, with errno saying why
+ * (ENOENT: no such directory, EACCES, EISDIR: path is a directory, EROFS,
+ * ...); QCAR_ENOMEM. */
 QCAR_API qcar_status qcar_outfile_open(const char *path, qcar_outfile **out);
 /* The stream to write to; owned by of. */
 QCAR_API FILE *qcar_outfile_stream(qcar_outfile *of);
 /* Path of the temporary file (for a program that writes it itself, such as
  * a plotter); owned by of.  Equals the target when written directly.  Data
  * written to the stream are flushed first, and an unnamed temporary (see
- * qcar_outfile_open) is given its name now.  NULL if that fails or of is
- * NULL. */
+ * qcar_outfile_open) is given its name now.  NULL if that fails (errno
+ * says why) or of is NULL. */
 QCAR_API const char *qcar_outfile_temp_path(qcar_outfile *of);
+/* Image formats qcar_outfile_check_image can judge. */
+typedef enum qcar_image_format {
+	QCAR_IMAGE_PNG = 0,
+	QCAR_IMAGE_SVG,
+	QCAR_IMAGE_PDF,
+	QCAR_IMAGE_FORMAT_COUNT
+} qcar_image_format;
+/* How far before the end of an SVG or PDF file its closing marks are
+ * looked for (PDF readers look for %%EOF within the last 1024 bytes). */
+#define QCAR_OUTFILE_TAIL 1024
+/* Whether the temporary file of of holds a complete image, as another
+ * program wrote it (a plotter can exit 0 after a write failed on a full
+ * disk): to be called before qcar_outfile_commit.  Data written to the
+ * stream are flushed first.  Complete means:
+ *   PNG: the signature, then chunks from IHDR to IEND whose lengths agree
+ *        with the file size and whose CRCs are right; IEND ends the file.
+ *   SVG: "<?xml" or "<svg" at the start (after a byte-order mark and
+ *        blanks), "</svg>" at the end (white space after it allowed).
+ *   PDF: "%PDF-" at the start, "%%EOF" at the end (an end of line after it
+ *        allowed) after "startxref" and an offset that points into the
+ *        file at a cross-reference table or stream.
+ * Returns QCAR_OK; QCAR_EPARSE if the image is not complete, *why (when
+ * why is not NULL) then a static one-line reason ("empty file", "not a PNG
+ * file", "cut off in a chunk", ...); QCAR_EIO if the file cannot be read
+ * (errno says why); QCAR_EINVAL for a NULL of or an unknown format. */
+QCAR_API qcar_status qcar_outfile_check_image(qcar_outfile *of, qcar_image_format format,
+                                              const char **why);
 /* Completes the file and frees of.  On any write, flush or close error the
  * temporary file is removed, the target left as it was, and QCAR_EIO
  * returned. */

@@ -2,6 +2,7 @@
  * stdout; and how numbers and the vehicle are written. */
 #include "cli.h"
 
+#include <errno.h>
 #include <string.h>
 
 int cli_out_open(cli_out *out, const char *path)
@@ -17,7 +18,7 @@ int cli_out_open(cli_out *out, const char *path)
 	if (st == QCAR_ENOMEM)
 		return cli_error(CLI_RUNTIME, path, "cannot create output file: out of memory");
 	if (st != QCAR_OK)
-		return cli_error(CLI_RUNTIME, path, "cannot create output file");
+		return cli_error(CLI_RUNTIME, path, "cannot create output file: %s", strerror(errno));
 	out->stream = qcar_outfile_stream(out->file);
 	return CLI_OK;
 }

@@ -7,7 +7,9 @@
 #include <spawn.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,20 +18,20 @@ extern char **environ;
 static const struct {
 	const char *ext;
 	const char *terminal;      /* gnuplot "set terminal" arguments */
-	const char *magic;
-	size_t magic_len;
+	qcar_image_format format;
 } kinds[] = {
-	{ ".png", "pngcairo size 1200,900 enhanced font 'DejaVu Sans,12'", "\x89PNG", 4 },
-	{ ".svg", "svg size 1200,900 dynamic enhanced font 'DejaVu Sans,12'", "<?xml", 5 },
-	{ ".pdf", "pdfcairo size 8in,6in enhanced font 'DejaVu Sans,10'", "%PDF", 4 },
+	{ ".png", "pngcairo size 1200,900 enhanced font 'DejaVu Sans,12'", QCAR_IMAGE_PNG },
+	{ ".svg", "svg size 1200,900 dynamic enhanced font 'DejaVu Sans,12'", QCAR_IMAGE_SVG },
+	{ ".pdf", "pdfcairo size 8in,6in enhanced font 'DejaVu Sans,10'", QCAR_IMAGE_PDF },
 };
 
+/* The extension in any case: X.PNG is a PNG. */
 static int kind_of(const char *path)
 {
 	size_t n = strlen(path);
 	for (int i = 0; i < 3; i++) {
 		size_t e = strlen(kinds[i].ext);
-		if (n > e && strcmp(path + n - e, kinds[i].ext) == 0)
+		if (n > e && strcasecmp(path + n - e, kinds[i].ext) == 0)
 			return i;
 	}
 	return -1;
@@ -44,29 +46,37 @@ int cli_plot_check_path(const char *out_path)
 }
 
 /* plots/ beside the build directory, or share/qcar/plots of an install;
- * QCAR_PLOTS overrides both. */
-static int find_script(const char *script, char *path, size_t cap)
+ * QCAR_PLOTS overrides both.  When none has the script, *where says which
+ * directories were looked in. */
+static int find_script(const char *script, char *path, size_t cap, char *where, size_t wcap)
 {
 	const char *env = getenv("QCAR_PLOTS");
 	if (env && *env) {
 		snprintf(path, cap, "%s/%s.gp", env, script);
+		snprintf(where, wcap, "in %s (from QCAR_PLOTS)", env);
 		return access(path, R_OK) == 0;
 	}
+	snprintf(where, wcap, "(the program's location is unknown); set QCAR_PLOTS");
 	char exe[PATH_MAX];
 	ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
 	if (n <= 0)
 		return 0;
 	exe[n] = '\0';
-	char *slash = strrchr(exe, '/');
-	if (!slash)
-		return 0;
-	*slash = '\0';
-	static const char *const rel[] = { "/../plots/", "/../share/qcar/plots/" };
+	/* The directory above the program's: the tree or the PREFIX. */
+	for (int up = 0; up < 2; up++) {
+		char *slash = strrchr(exe, '/');
+		if (!slash)
+			return 0;
+		*slash = '\0';
+	}
+	static const char *const rel[] = { "/plots", "/share/qcar/plots" };
 	for (int i = 0; i < 2; i++) {
-		snprintf(path, cap, "%s%s%s.gp", exe, rel[i], script);
+		snprintf(path, cap, "%s%s/%s.gp", exe, rel[i], script);
 		if (access(path, R_OK) == 0)
 			return 1;
 	}
+	snprintf(where, wcap, "in %s%s or %s%s; set QCAR_PLOTS to the directory of the scripts",
+	         exe, rel[0], exe, rel[1]);
 	return 0;
 }
 
@@ -86,15 +96,11 @@ static void last_line(const char *file, char *buf, size_t cap)
 	fclose(f);
 }
 
-static int has_magic(const char *path, const char *magic, size_t len)
+/* " (the file system is full)" when it is, for a cut-off image. */
+static const char *full_hint(const char *path)
 {
-	char head[8] = { 0 };
-	FILE *f = fopen(path, "rb");
-	if (!f)
-		return 0;
-	size_t got = fread(head, 1, len, f);
-	fclose(f);
-	return got == len && memcmp(head, magic, len) == 0;
+	struct statvfs fs;
+	return statvfs(path, &fs) == 0 && fs.f_bavail == 0 ? " (the file system is full)" : "";
 }
 
 int cli_plot(const char *script, const char *out_path,
@@ -104,9 +110,10 @@ int cli_plot(const char *script, const char *out_path,
 	int kind = kind_of(out_path);
 	if (kind < 0)
 		return cli_plot_check_path(out_path);
-	char script_path[PATH_MAX + 64];
-	if (!find_script(script, script_path, sizeof script_path))
-		return cli_error(CLI_RUNTIME, "--plot", "gnuplot script %s.gp not found", script);
+	char script_path[PATH_MAX + 64], where[2 * PATH_MAX + 96];
+	if (!find_script(script, script_path, sizeof script_path, where, sizeof where))
+		return cli_error(CLI_RUNTIME, "--plot", "gnuplot script %s.gp not found %s", script,
+		                 where);
 
 	const char *tmpdir = getenv("TMPDIR");
 	char dir[PATH_MAX];
@@ -129,14 +136,11 @@ int cli_plot(const char *script, const char *out_path,
 		rc = cli_error(CLI_RUNTIME, "--plot", "cannot write the plot data");
 	if (rc)
 		goto done;
-	if (qcar_outfile_open(out_path, &image) != QCAR_OK) {
-		rc = cli_error(CLI_RUNTIME, out_path, "cannot create output file");
-		goto done;
-	}
-
-	const char *image_path = qcar_outfile_temp_path(image);
+	qcar_status st = qcar_outfile_open(out_path, &image);
+	const char *image_path = st == QCAR_OK ? qcar_outfile_temp_path(image) : NULL;
 	if (!image_path) {
-		rc = cli_error(CLI_RUNTIME, out_path, "cannot create output file");
+		rc = cli_error(CLI_RUNTIME, out_path, "cannot create output file: %s",
+		               st == QCAR_ENOMEM ? "out of memory" : strerror(errno));
 		goto done;
 	}
 	const char *argv[16] = { "gnuplot", "-c", script_path, csv, image_path,
@@ -177,9 +181,16 @@ int cli_plot(const char *script, const char *out_path,
 		rc = cli_error(CLI_RUNTIME, "--plot", "gnuplot failed%s%s", why[0] ? ": " : "", why);
 		goto done;
 	}
-	if (!has_magic(image_path, kinds[kind].magic, kinds[kind].magic_len)) {
-		rc = cli_error(CLI_RUNTIME, "--plot", "gnuplot wrote no valid %s image%s%s",
-		               kinds[kind].ext + 1, why[0] ? ": " : "", why);
+	/* gnuplot exits 0 after a failed write (a full disk): judge the image
+	 * whole before it replaces anything. */
+	const char *problem = NULL;
+	st = qcar_outfile_check_image(image, kinds[kind].format, &problem);
+	if (st != QCAR_OK) {
+		if (!problem)
+			problem = strerror(errno);
+		rc = cli_error(CLI_RUNTIME, "--plot", "gnuplot wrote no valid %s image: %s%s%s%s",
+		               kinds[kind].ext + 1, problem, full_hint(image_path),
+		               why[0] ? "; gnuplot said: " : "", why);
 		goto done;
 	}
 	if (qcar_outfile_commit(image) != QCAR_OK)

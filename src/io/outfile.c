@@ -107,13 +107,16 @@ qcar_status qcar_outfile_open(const char *path, qcar_outfile **out)
 		/* A device or pipe cannot be replaced by rename: write through. */
 		if (S_ISDIR(sb.st_mode)) {
 			outfile_free(of);
+			errno = EISDIR;
 			return QCAR_EIO;
 		}
 		of->direct = 1;
 		of->temp = of->target;
 		of->stream = fopen(path, "w");
 		if (!of->stream) {
+			int why = errno;
 			outfile_free(of);
+			errno = why;
 			return QCAR_EIO;
 		}
 		*out = of;
@@ -153,12 +156,14 @@ qcar_status qcar_outfile_open(const char *path, qcar_outfile **out)
 			break;
 	}
 	if (fd < 0 || !(of->stream = fdopen(fd, "w"))) {
+		int why = errno;
 		if (fd >= 0) {
 			close(fd);
 			if (!of->anonymous)
 				unlink(of->temp);
 		}
 		outfile_free(of);
+		errno = why;
 		return QCAR_EIO;
 	}
 	*out = of;
@@ -201,6 +206,172 @@ const char *qcar_outfile_temp_path(qcar_outfile *of)
 	if (of->anonymous && (fflush(of->stream) != 0 || name_anonymous(of) != 0))
 		return NULL;
 	return of->temp;
+}
+
+/* Image checks.  Each returns NULL when the image in f (size bytes) is
+ * complete, else the reason. */
+
+/* CRC-32 of PNG (ISO 3309, polynomial 0xEDB88320 reflected), continued
+ * from crc over n bytes; table built by the caller. */
+static uint32_t crc_update(const uint32_t table[256], uint32_t crc, const unsigned char *p,
+                           size_t n)
+{
+	while (n--)
+		crc = table[(crc ^ *p++) & 0xFFu] ^ (crc >> 8);
+	return crc;
+}
+
+static uint32_t be32(const unsigned char *p)
+{
+	return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3];
+}
+
+static const char *png_problem(FILE *f, long size)
+{
+	static const unsigned char signature[8] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n' };
+	unsigned char head[8];
+	if (fread(head, 1, 8, f) != 8 || memcmp(head, signature, 8) != 0)
+		return "not a PNG file";
+	uint32_t table[256];
+	for (uint32_t n = 0; n < 256; n++) {
+		uint32_t c = n;
+		for (int k = 0; k < 8; k++)
+			c = c & 1u ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+		table[n] = c;
+	}
+	long at = 8;
+	for (int first = 1;; first = 0) {
+		if (at == size)
+			return "cut off before the IEND chunk";
+		unsigned char hdr[8];
+		if (size - at < 12 || fread(hdr, 1, 8, f) != 8)
+			return "cut off in a chunk header";
+		uint32_t len = be32(hdr);
+		if (len > 0x7FFFFFFFu)
+			return "bad chunk length";
+		if ((long)len > size - at - 12)
+			return "cut off in a chunk";
+		if (first && memcmp(hdr + 4, "IHDR", 4) != 0)
+			return "the first chunk is not IHDR";
+		uint32_t crc = crc_update(table, 0xFFFFFFFFu, hdr + 4, 4);
+		unsigned char buf[4096];
+		for (uint32_t left = len; left > 0;) {
+			size_t n = left < sizeof buf ? left : sizeof buf;
+			if (fread(buf, 1, n, f) != n)
+				return "cut off in a chunk";
+			crc = crc_update(table, crc, buf, n);
+			left -= (uint32_t)n;
+		}
+		unsigned char stored[4];
+		if (fread(stored, 1, 4, f) != 4)
+			return "cut off in a chunk";
+		if ((crc ^ 0xFFFFFFFFu) != be32(stored))
+			return "CRC error in a chunk";
+		at += 12 + (long)len;
+		if (memcmp(hdr + 4, "IEND", 4) == 0)
+			return at == size ? NULL : "data after the IEND chunk";
+	}
+}
+
+/* The last at most QCAR_OUTFILE_TAIL bytes of f without trailing white
+ * space: *n bytes into buf, from offset *from. */
+static void read_tail(FILE *f, long size, char *buf, size_t *n, long *from)
+{
+	*from = size > QCAR_OUTFILE_TAIL ? size - QCAR_OUTFILE_TAIL : 0;
+	*n = fseek(f, *from, SEEK_SET) == 0 ? fread(buf, 1, (size_t)(size - *from), f) : 0;
+	while (*n && strchr(" \t\r\n", buf[*n - 1]))
+		(*n)--;
+}
+
+static int ends_with(const char *buf, size_t n, const char *mark)
+{
+	size_t m = strlen(mark);
+	return n >= m && memcmp(buf + n - m, mark, m) == 0;
+}
+
+static const char *svg_problem(FILE *f, long size)
+{
+	char buf[QCAR_OUTFILE_TAIL];
+	size_t n = fread(buf, 1, 64, f), i = 0;
+	if (n >= 3 && memcmp(buf, "\xEF\xBB\xBF", 3) == 0)
+		i = 3;
+	while (i < n && strchr(" \t\r\n", buf[i]))
+		i++;
+	if (!(n - i >= 5 && memcmp(buf + i, "<?xml", 5) == 0) &&
+	    !(n - i >= 4 && memcmp(buf + i, "<svg", 4) == 0))
+		return "not an SVG file";
+	long from;
+	read_tail(f, size, buf, &n, &from);
+	return ends_with(buf, n, "</svg>") ? NULL : "cut off before </svg>";
+}
+
+static const char *pdf_problem(FILE *f, long size)
+{
+	char buf[QCAR_OUTFILE_TAIL + 1];
+	if (fread(buf, 1, 5, f) != 5 || memcmp(buf, "%PDF-", 5) != 0)
+		return "not a PDF file";
+	size_t n;
+	long from;
+	read_tail(f, size, buf, &n, &from);
+	if (!ends_with(buf, n, "%%EOF"))
+		return "cut off before %%EOF";
+	buf[n] = '\0';
+	char *sx = NULL;
+	for (char *p = buf; (p = strstr(p, "startxref")); p++)
+		sx = p;
+	if (!sx)
+		return "no startxref before %%EOF";
+	char *end;
+	long offset = strtol(sx + 9, &end, 10);
+	while (*end && strchr(" \t\r\n", *end))
+		end++;
+	if (end == sx + 9 || strcmp(end, "%%EOF") != 0 || offset <= 0 || offset >= from + (sx - buf))
+		return "startxref does not point into the file";
+	/* A cross-reference table ("xref") or stream ("N G obj"). */
+	char at[8] = { 0 };
+	if (fseek(f, offset, SEEK_SET) != 0 || fread(at, 1, 4, f) != 4 ||
+	    (memcmp(at, "xref", 4) != 0 && !(at[0] >= '0' && at[0] <= '9')))
+		return "startxref does not point at a cross-reference";
+	return NULL;
+}
+
+qcar_status qcar_outfile_check_image(qcar_outfile *of, qcar_image_format format,
+                                     const char **why)
+{
+	static const char *(*const check[QCAR_IMAGE_FORMAT_COUNT])(FILE *, long) = {
+		png_problem, svg_problem, pdf_problem,
+	};
+	const char *scratch;
+	if (!why)
+		why = &scratch;
+	*why = NULL;
+	if (!of || (unsigned)format >= QCAR_IMAGE_FORMAT_COUNT)
+		return QCAR_EINVAL;
+	if (fflush(of->stream) != 0)
+		return QCAR_EIO;
+	/* An unnamed temporary is reached through its descriptor. */
+	char proc[64];
+	const char *path = of->temp;
+	if (of->anonymous) {
+		snprintf(proc, sizeof proc, "/proc/self/fd/%d", fileno(of->stream));
+		path = proc;
+	}
+	FILE *f = fopen(path, "rb");
+	if (!f)
+		return QCAR_EIO;
+	struct stat sb;
+	if (fstat(fileno(f), &sb) != 0) {
+		int e = errno;
+		fclose(f);
+		errno = e;
+		return QCAR_EIO;
+	}
+	if (sb.st_size == 0 || !S_ISREG(sb.st_mode))
+		*why = sb.st_size == 0 ? "empty file" : "not a regular file";
+	else
+		*why = check[format](f, (long)sb.st_size);
+	fclose(f);
+	return *why ? QCAR_EPARSE : QCAR_OK;
 }
 
 qcar_status qcar_outfile_commit(qcar_outfile *of)

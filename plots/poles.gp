@@ -1,53 +1,68 @@
-# poles.gp - pole map in the s-plane with lines of constant damping ratio.
+# poles.gp - pole map in the s-plane with rays of constant damping ratio.
 # gnuplot -c poles.gp DATA.csv OUTPUT TERMINAL
-# DATA is the CSV of `qcar modes --format csv`.
+# DATA is what `qcar modes --plot` writes for it: tab-separated rows
+# kind x y text, with
+# kind "frame" (two corners of the graph), "body", "wheel-hop" or "real" (a
+# pole at x + jy), "ray" (where a ray of constant damping ratio leaves the
+# graph; drawn with its mirror image), "pole_left", "pole_right" (a pole's
+# label anchored at its left or right end), "zeta_left" (a ray's label
+# inside the graph), "zeta_top" (a ray's label above the graph, centred
+# over the given point of the top edge).  The layout is made by qcar so that no
+# label covers a pole or another label; the key sits below the graph.  The
+# graph box is fixed on the page, as that layout assumes.
 eval("set terminal ".ARG3)
+set encoding utf8
 set output ARG2
-set datafile separator ','
+set datafile separator "\t"
 set datafile columnheaders
 
-stats ARG1 using "pole_re" nooutput
-remin = STATS_min
-stats ARG1 using "pole_im" nooutput
-immax = STATS_max
-xl = (remin < 0 ? remin : -1) * 1.25
-yl = (immax > 0 ? immax : 1) * 1.2
+is(k) = strcol("kind") eq k
+stats ARG1 using (is("frame") ? column("x") : NaN) nooutput
+xmin = STATS_min
+xmax = STATS_max
+stats ARG1 using (is("frame") ? column("y") : NaN) nooutput
+ymin = STATS_min
+ymax = STATS_max
+stats ARG1 using (is("body") ? 1 : 0) nooutput
+n_body = STATS_sum
+stats ARG1 using (is("wheel-hop") ? 1 : 0) nooutput
+n_wheel = STATS_sum
+stats ARG1 using (is("real") ? 1 : 0) nooutput
+n_real = STATS_sum
+stats ARG1 using (is("ray") ? 1 : 0) nooutput
+n_ray = STATS_sum
 
-set title "Poles of the quarter-car in the s-plane"
+set title "Poles of the quarter-car in the s-plane" offset 0,1.2
 set xlabel "real part  sigma  (1/s)"
 set ylabel "imaginary part  omega  (rad/s)"
-set xrange [xl:-0.04*xl]
-set yrange [-yl:yl]
+set lmargin at screen 0.10
+set rmargin at screen 0.97
+set tmargin at screen 0.90
+set bmargin at screen 0.15
+set xrange [xmin:xmax]
+set yrange [ymin:ymax]
 set grid
-set key bottom left opaque box
+set key at screen 0.5, 0.015 center bottom horizontal samplen 2 spacing 1 width 1
 set xzeroaxis lt -1
 set yzeroaxis lt -1
+set style textbox opaque noborder margins 1, 1
 
-# A ray from the origin at angle acos(zeta) from the negative imaginary axis side.
-zetas = "0.05 0.1 0.2 0.3 0.5 0.7"
-set samples 2
-do for [i=1:words(zetas)] {
-    z = real(word(zetas, i))
-    t = sqrt(1 - z*z) / z
-    x0 = -yl / t
-    if (x0 < xl) { x0 = xl }
-    set label i sprintf("zeta %.2g", z) at x0, x0*(-t) left offset 0.5,-0.5 tc rgb "#777777" font ",9"
-}
-set parametric
-set trange [0:1]
-plot for [i=1:words(zetas)] t*xl, -t*xl*sqrt(1-real(word(zetas,i))**2)/real(word(zetas,i)) \
-        lc rgb "#bbbbbb" dt 2 title (i == 1 ? "constant damping ratio" : ""), \
-     for [i=1:words(zetas)] t*xl, t*xl*sqrt(1-real(word(zetas,i))**2)/real(word(zetas,i)) \
-        lc rgb "#bbbbbb" dt 2 notitle, \
-     ARG1 using "pole_re":(strcol("label") eq "body" ? column("pole_im") : NaN) \
-        with points pt 2 ps 2.5 lw 3 lc rgb "#1f5fbf" title "body mode", \
-     ARG1 using "pole_re":(strcol("label") eq "wheel-hop" ? column("pole_im") : NaN) \
-        with points pt 2 ps 2.5 lw 3 lc rgb "#d0502a" title "wheel-hop mode", \
-     ARG1 using "pole_re":(strcol("label") eq "real" ? column("pole_im") : NaN) \
-        with points pt 6 ps 2 lw 2 lc rgb "#2a9d3a" title "real pole", \
-     ARG1 using "pole_re":(column("pole_im") >= 0 && column("pole_re") < xl/2 ? column("pole_im") : NaN): \
-        (sprintf("%s  %.3g Hz, zeta %.3f", strcol("label"), column("fn_hz"), column("zeta"))) \
-        with labels left offset 1.2,1.0 font ",11" notitle, \
-     ARG1 using "pole_re":(column("pole_im") >= 0 && column("pole_re") >= xl/2 ? column("pole_im") : NaN): \
-        (sprintf("%s  %.3g Hz, zeta %.3f", strcol("label"), column("fn_hz"), column("zeta"))) \
-        with labels right offset -1.2,1.0 font ",11" notitle
+plot ARG1 using (0):(0):(is("ray") ? column("x") : NaN):"y" \
+        with vectors nohead lc rgb "#bbbbbb" dt 2 \
+        title (n_ray > 0 ? "constant damping ratio" : ""), \
+     ARG1 using (0):(0):(is("ray") ? column("x") : NaN):(-column("y")) \
+        with vectors nohead lc rgb "#bbbbbb" dt 2 notitle, \
+     ARG1 using "x":(is("body") ? column("y") : NaN) \
+        with points pt 2 ps 2.5 lw 3 lc rgb "#1f5fbf" title (n_body > 0 ? "body mode" : ""), \
+     ARG1 using "x":(is("wheel-hop") ? column("y") : NaN) \
+        with points pt 2 ps 2.5 lw 3 lc rgb "#d0502a" title (n_wheel > 0 ? "wheel-hop mode" : ""), \
+     ARG1 using "x":(is("real") ? column("y") : NaN) \
+        with points pt 6 ps 2 lw 2 lc rgb "#2a9d3a" title (n_real > 0 ? "real pole" : ""), \
+     ARG1 using "x":(is("zeta_left") ? column("y") : NaN):"text" \
+        with labels left boxed font ",10" tc rgb "#777777" notitle, \
+     ARG1 using "x":(is("zeta_top") ? column("y") : NaN):"text" \
+        with labels center offset 0,0.9 font ",10" tc rgb "#777777" notitle, \
+     ARG1 using "x":(is("pole_left") ? column("y") : NaN):"text" \
+        with labels left boxed font ",10" notitle, \
+     ARG1 using "x":(is("pole_right") ? column("y") : NaN):"text" \
+        with labels right boxed font ",10" notitle

@@ -1,5 +1,6 @@
-/* fmt_modes.c - how the result of `qcar modes` is written: CSV, table and
- * pole map, shared by `qcar modes` and `qcar paper --outdir`. */
+/* fmt_modes.c - how the result of `qcar modes` is written: CSV and table,
+ * shared by `qcar modes` and `qcar paper --outdir` (the pole map is
+ * fmt_poles.c). */
 #include "cli.h"
 
 #include <math.h>
@@ -107,15 +108,4 @@ void cli_modes_write_table(FILE *f, const qcar_vehicle *v, const qcar_modes *m,
 	           "  sum of poles against trace A, relative difference:          %.3g\n"
 	           "  product of poles against K Kt/(m1 m2), relative difference: %.3g\n",
 	        m->max_eig_residual, m->max_poly_residual, m->trace_rel_error, m->det_rel_error);
-}
-
-static int plot_data(FILE *f, const void *data)
-{
-	cli_modes_write_csv(f, data);
-	return CLI_OK;
-}
-
-int cli_modes_plot(const char *path, const qcar_modes *m)
-{
-	return cli_plot("poles", path, plot_data, m, NULL);
 }

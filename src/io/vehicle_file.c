@@ -1,4 +1,5 @@
-/* vehicle_file.c - the [vehicle] INI file, read with inih. */
+/* vehicle_file.c - the [vehicle] INI file (a file, a pipe or standard input),
+ * read with inih. */
 #include "io/io_private.h"
 
 #include <ctype.h>

@@ -35,6 +35,8 @@ typedef struct image {
 
 static void put(image *m, const void *p, size_t n)
 {
+	if (n == 0)
+		return;   /* memcpy from or to NULL is undefined even for 0 bytes */
 	if (m->n + n > m->cap) {
 		m->cap = 2 * (m->n + n) + 256;
 		m->b = realloc(m->b, m->cap);

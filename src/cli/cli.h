@@ -136,7 +136,8 @@ void cli_modes_write_csv(FILE *f, const qcar_modes *modes);
  * classical estimates and cross-checks. */
 void cli_modes_write_table(FILE *f, const qcar_vehicle *vehicle, const qcar_modes *modes,
                            const qcar_undamped *undamped);
-/* The pole map (plots/poles.gp) into path, as cli_plot. */
+/* The pole map (plots/poles.gp, labels laid out by fmt_poles.c) into path,
+ * as cli_plot. */
 int cli_modes_plot(const char *path, const qcar_modes *modes);
 /* ---- end modes ---- */
 /* ---- bode ---- */

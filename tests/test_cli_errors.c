@@ -327,7 +327,9 @@ static int is_table(const struct dirent *e)
 	return strncmp(e->d_name, "errors-", 7) == 0 && n > 4 && strcmp(e->d_name + n - 4, ".txt") == 0;
 }
 
-Test(cli_errors, every_row_of_every_table, .timeout = 60)
+/* The timeouts catch a hang, not slowness: under the sanitizers on two
+ * busy cores these rows take minutes. */
+Test(cli_errors, every_row_of_every_table, .timeout = 600)
 {
 	struct dirent **list;
 	int n = scandir(CASES_DIR, &list, is_table, by_name);

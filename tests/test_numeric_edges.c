@@ -322,7 +322,7 @@ static const edge_row edge_rows[] = {
 	{ NOT_FINITE, { "paper", "--m1", "1e-310" } },
 };
 
-Test(numeric_edges, every_edge_row_gives_what_it_states, .timeout = 60)
+Test(numeric_edges, every_edge_row_gives_what_it_states, .timeout = 600)
 {
 	/* The detector itself. */
 	cr_assert(has_nan_or_inf("a,b\n1,-nan\n") && has_nan_or_inf("a,b\n1,inf\n") &&
@@ -345,8 +345,9 @@ Test(numeric_edges, every_edge_row_gives_what_it_states, .timeout = 60)
  * 49 (a step coprime to every axis length, so every value of each axis
  * appears), in both formats: finite numbers when it succeeds, else exit 1
  * with one of its two refusals (an overflowing state matrix, or a result
- * out of double precision). */
-Test(numeric_edges, grid_sample_prints_only_finite_numbers, .timeout = 60)
+ * out of double precision).  The timeout catches a hang, not slowness: a
+ * sanitizer build on two busy cores takes about a minute. */
+Test(numeric_edges, grid_sample_prints_only_finite_numbers, .timeout = 600)
 {
 	int ok = 0, refused = 0;
 	for (int n = 0; n < GRID_SIZE; n += 49) {

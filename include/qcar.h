@@ -12,6 +12,7 @@
 #include "qcar/freq.h"
 #include "qcar/time.h"
 #include "qcar/spectrum.h"
+#include "qcar/road.h"
 #include "qcar/study.h"
 
 #endif

@@ -1,0 +1,274 @@
+/* qcar/road.h - the quarter car on a random road: the ISO 8608 road
+ * profile, the ISO 2631-1 Wk comfort weighting, and the RMS ride metrics
+ * by two exact routes, the Lyapunov equation and quadrature of the
+ * response PSD.  Folder src/road/.  Theory, derivations and the error
+ * bounds: doc/theory-road.md.
+ *
+ * Conventions, everywhere:
+ * - PSDs are one-sided: the variance of a signal is the integral of its
+ *   PSD over 0 < f < infinity (or 0 < n < infinity for the spatial one).
+ * - The road is a stationary random profile q(x) with the spatial PSD of
+ *   ISO 8608, driven over at constant speed v.
+ * - The car is equation (1) of include/qcar/model.h, written for the road
+ *   with the relative states  tire deflection z1 - q, travel z2 - z1, z1',
+ *   z2'  and the road velocity q' as input: a road with w = 2 has
+ *   unbounded displacement but white velocity, and these states stay
+ *   stationary.
+ * - Every function is reentrant (no static state); nothing allocates
+ *   unless it says so. */
+#ifndef QCAR_ROAD_H
+#define QCAR_ROAD_H
+
+#include <complex.h>
+
+#include "core.h"
+#include "model.h"
+
+/* ---- the road: ISO 8608 ---- */
+
+/* Reference spatial frequency n0 of ISO 8608, cycles/m. */
+#define QCAR_ROAD_N0_CYC_M 0.1
+/* Gd(n0) of class A, m^3; each further class multiplies it by 4. */
+#define QCAR_ROAD_GD0_CLASS_A_M3 16e-6
+/* The waviness accepted: 0 < w < QCAR_ROAD_WAVINESS_MAX.  Every response
+ * of the car falls as f^2 towards f = 0 (|H|^2 ~ f^4 from the road
+ * displacement), so the variance on an unbounded road converges at low
+ * frequency exactly for w < 5. */
+#define QCAR_ROAD_WAVINESS_MAX 5.0
+/* Standard gravity of tire_load_ratio, m/s^2. */
+#define QCAR_ROAD_G_M_S2 9.80665
+
+typedef enum qcar_road_class {
+	QCAR_ROAD_CLASS_A = 0, QCAR_ROAD_CLASS_B, QCAR_ROAD_CLASS_C, QCAR_ROAD_CLASS_D,
+	QCAR_ROAD_CLASS_E, QCAR_ROAD_CLASS_F, QCAR_ROAD_CLASS_G, QCAR_ROAD_CLASS_H,
+	QCAR_ROAD_CLASS_COUNT
+} qcar_road_class;
+
+/* "A" ... "H"; NULL when out of range. */
+QCAR_API const char *qcar_road_class_name(qcar_road_class cls);
+/* Looks name ("A" ... "H", upper case) up.  QCAR_EINVAL if unknown or NULL. */
+QCAR_API qcar_status qcar_road_class_from_name(const char *name, qcar_road_class *cls);
+/* The geometric mean Gd(n0) of the class, 16e-6 * 4^cls m^3; NaN when out
+ * of range. */
+QCAR_API double qcar_road_class_gd0(qcar_road_class cls);
+/* The class whose span [Gd/2, 2 Gd) (ISO 8608: the class limits are the
+ * geometric means of neighbouring classes) holds gd0_m3; gd0 below class
+ * A's span reads A, above H's reads H.  QCAR_EINVAL for a NULL cls or
+ * gd0 not finite and > 0. */
+QCAR_API qcar_status qcar_road_class_of(double gd0_m3, qcar_road_class *cls);
+
+/* The road as the routes see it.  The spatial PSD is
+ *
+ *     Gd(n) = gd0 (n / n0)^-w   for band_lo <= n <= band_hi,  0 outside,
+ *
+ * n in cycles/m.  band_lo = 0 and band_hi = INFINITY: no band. */
+typedef struct qcar_road {
+	double gd0_m3;          /* Gd(n0), m^3, finite and > 0 */
+	double waviness;        /* w, in (0, QCAR_ROAD_WAVINESS_MAX) */
+	double speed_m_s;       /* v, finite and > 0 */
+	double band_lo_cyc_m;   /* >= 0, finite */
+	double band_hi_cyc_m;   /* > band_lo, may be INFINITY */
+} qcar_road;
+
+/* Class cls at speed_m_s, w = 2, no band (what the Lyapunov route takes).
+ * gd0_m3 is NaN when cls is out of range (qcar_road_check refuses it). */
+QCAR_API qcar_road qcar_road_iso(qcar_road_class cls, double speed_m_s);
+
+/* QCAR_OK when road describes a road on which every metric of the car has
+ * a finite variance; otherwise QCAR_ERANGE (QCAR_EINVAL for NULL road)
+ * with err (may be NULL) naming the first fault: field "gd0", "speed",
+ * "waviness" or "band" (static strings), and a one-line message.  The
+ * variance diverges, besides w >= 5, where the band does not bound the
+ * spatial frequency above and w <= 1: the tire deflection tends to the
+ * road itself at high frequency.  field is then "waviness" when the road
+ * has no band at all, "band" when it has one open above. */
+QCAR_API qcar_status qcar_road_check(const qcar_road *road, qcar_error *err);
+
+/* Nonzero when the road velocity is white (w = 2 exactly, no band): the
+ * case of the Lyapunov route.  0 for NULL. */
+QCAR_API int qcar_road_velocity_is_white(const qcar_road *road);
+
+/* Gd(n) of the formula above, m^3 (cycles/m)^-1; 0 outside the band, NaN
+ * for NULL road or n not finite and > 0. */
+QCAR_API double qcar_road_psd_spatial(const qcar_road *road, double n_cyc_m);
+
+/* The temporal PSD of q(t) = q(v t): G(f) = Gd(f / v) / v, m^2/Hz, for
+ * f > 0 Hz; NaN for NULL road or f not finite and > 0. */
+QCAR_API double qcar_road_psd_temporal(const qcar_road *road, double f_hz);
+
+/* The one-sided PSD of the road velocity q', (2 pi f)^2 G(f), (m/s)^2/Hz;
+ * at w = 2 (inside the band) the constant 4 pi^2 n0^2 Gd(n0) v
+ * (class C at 20 m/s: 2.0213e-3 m^2/s).  NaN as qcar_road_psd_temporal. */
+QCAR_API double qcar_road_psd_velocity(const qcar_road *road, double f_hz);
+
+/* ---- ISO 2631-1 frequency weighting Wk (vertical, seated) ----
+ *
+ *     Wk(s) = Hh(s) Hl(s) Ht(s) Hs(s)
+ *     Hh = s^2 / (s^2 + w1 s / Q1 + w1^2)            high-pass, Q1 = 1/sqrt 2
+ *     Hl = w2^2 / (s^2 + w2 s / Q1 + w2^2)           low-pass
+ *     Ht = (1 + s / w3) / (1 + s / (Q4 w4) + s^2 / w4^2)
+ *     Hs = (s^2 + w5 s / Q5 + w5^2) / (s^2 + w6 s / Q6 + w6^2)
+ *
+ * wi = 2 pi fi.  Hs steps up from (f5 / f6)^2 below f5 to 1 above f6. */
+#define QCAR_WK_F1_HZ 0.4     /* band-limiting high-pass */
+#define QCAR_WK_F2_HZ 100.0   /* band-limiting low-pass */
+#define QCAR_WK_F3_HZ 12.5    /* acceleration-velocity transition, zero */
+#define QCAR_WK_F4_HZ 12.5    /* acceleration-velocity transition, poles */
+#define QCAR_WK_Q4 0.63
+#define QCAR_WK_F5_HZ 2.37    /* upward step, zeros */
+#define QCAR_WK_Q5 0.91
+#define QCAR_WK_F6_HZ 3.35    /* upward step, poles */
+#define QCAR_WK_Q6 0.91
+/* States of the realisation of Wk: four second-order sections. */
+#define QCAR_WK_NSTATE 8
+
+/* Wk(j 2 pi f), dimensionless; f_hz >= 0 finite (NaN otherwise). */
+QCAR_API double complex qcar_wk_eval(double f_hz);
+
+/* A state-space realisation of Wk, x' = A x + B u, y = C x + D u,
+ * A upper block triangular with 2x2 diagonal blocks in the real Schur
+ * canonical form [[sigma, omega], [-omega, sigma]] (one block per
+ * section; the section fed by u is the last block).  Row-major.
+ * Wk is strictly proper: D = 0. */
+typedef struct qcar_wk {
+	double a[QCAR_WK_NSTATE][QCAR_WK_NSTATE];
+	double b[QCAR_WK_NSTATE];
+	double c[QCAR_WK_NSTATE];
+	double d;
+} qcar_wk;
+
+/* Fills *wk (QCAR_EINVAL for NULL). */
+QCAR_API qcar_status qcar_wk_state_space(qcar_wk *wk);
+
+/* The comfort reading of ISO 2631-1 Annex C for a weighted RMS
+ * acceleration.  The bands overlap, m/s^2:
+ *     not uncomfortable       < 0.315
+ *     a little uncomfortable  0.315 .. 0.63
+ *     fairly uncomfortable    0.5 .. 1
+ *     uncomfortable           0.8 .. 1.6
+ *     very uncomfortable      1.25 .. 2.5
+ *     extremely uncomfortable > 2
+ * (bounds inclusive except the two open ends). */
+typedef enum qcar_comfort {
+	QCAR_COMFORT_NOT = 0, QCAR_COMFORT_A_LITTLE, QCAR_COMFORT_FAIRLY,
+	QCAR_COMFORT_UNCOMFORTABLE, QCAR_COMFORT_VERY, QCAR_COMFORT_EXTREMELY,
+	QCAR_COMFORT_COUNT
+} qcar_comfort;
+
+/* "not uncomfortable", "a little uncomfortable", ..., "extremely
+ * uncomfortable"; NULL when out of range. */
+QCAR_API const char *qcar_comfort_name(qcar_comfort comfort);
+/* The bands that hold awk_m_s2: *first <= *last, equal when one band does,
+ * consecutive when two do (never more).  QCAR_EINVAL for NULL outputs or
+ * awk not finite and >= 0. */
+QCAR_API qcar_status qcar_comfort_of(double awk_m_s2, qcar_comfort *first, qcar_comfort *last);
+
+/* ---- the ride metrics ---- */
+
+/* The metrics, in the order of the command's rows.  Each is an RMS value
+ * (standard deviation) of the stationary response. */
+typedef enum qcar_road_metric {
+	QCAR_ROAD_BODY_ACC = 0,     /* z2'', m/s^2 */
+	QCAR_ROAD_BODY_ACC_WK,      /* z2'' weighted by Wk, m/s^2 */
+	QCAR_ROAD_TRAVEL,           /* z2 - z1, m */
+	QCAR_ROAD_TIRE,             /* z1 - q, m */
+	QCAR_ROAD_TIRE_LOAD,        /* Kt (z1 - q), N */
+	QCAR_ROAD_TIRE_LOAD_RATIO,  /* tire_load / ((m1 + m2) g), 1 */
+	QCAR_ROAD_METRIC_COUNT
+} qcar_road_metric;
+
+/* "body_acc", "body_acc_wk", "travel", "tire", "tire_load",
+ * "tire_load_ratio"; NULL when out of range. */
+QCAR_API const char *qcar_road_metric_name(qcar_road_metric metric);
+/* "m/s^2", "m/s^2", "m", "m", "N", "1"; NULL when out of range. */
+QCAR_API const char *qcar_road_metric_unit(qcar_road_metric metric);
+
+/* The one-sided PSD of every metric at f_hz > 0, |H(j 2 pi f)|^2 G(f),
+ * unit^2/Hz, into psd[QCAR_ROAD_METRIC_COUNT] (0 outside the band).
+ * QCAR_EINVAL for NULL arguments or f not finite and > 0; QCAR_ERANGE for
+ * a road refused by qcar_road_check; QCAR_ENONFINITE when a PSD is not
+ * finite (C = 0 at an undamped resonance). */
+QCAR_API qcar_status qcar_road_psd_response(const qcar_model *model, const qcar_road *road,
+                                            double f_hz, double psd[QCAR_ROAD_METRIC_COUNT]);
+
+/* The Gaussian probability that the dynamic tire load exceeds the static
+ * load in magnitude, P(|F| > (m1 + m2) g) = erfc(1 / (ratio sqrt 2)),
+ * ratio the tire_load_ratio; NaN for ratio not finite and >= 0. */
+QCAR_API double qcar_road_contact_loss_probability(double tire_load_ratio);
+/* The tire_load_ratio above which permanent tire contact is doubtful:
+ * the static load is less than three standard deviations of the dynamic
+ * one (|F| beyond it 0.27 % of the time or more). */
+#define QCAR_ROAD_CONTACT_RATIO_MAX (1.0 / 3.0)
+
+/* ---- route 1: the Lyapunov equation ----
+ *
+ * The car's 4 road states with the 8 states of Wk appended (fed by z2''),
+ * driven by the white road velocity of two-sided intensity W = Gv / 2
+ * (Gv = qcar_road_psd_velocity), have the stationary covariance P of
+ *
+ *     A P + P A^T + B W B^T = 0,
+ *
+ * solved by Bartels-Stewart: the car's block to real Schur form (LAPACK
+ * dgees), Wk's already in it (qcar_wk), then one quasi-triangular
+ * Sylvester solve (dtrsyl).  rms[m] = sqrt(c_m P c_m^T).
+ *
+ * residual (may be NULL) receives ||A P + P A^T + B W B^T||_F /
+ * (2 ||A||_F ||P||_F + ||B W B^T||_F), in the Schur basis: a backward
+ * error, about DBL_EPSILON for a solve that went well (compare with
+ * QCAR_ROAD_LYAPUNOV_RESIDUAL_MAX).
+ *
+ * QCAR_EINVAL for NULL model, road or rms, or a road that is not
+ * qcar_road_velocity_is_white; QCAR_ERANGE for a road refused by
+ * qcar_road_check; QCAR_ENONFINITE for C = 0 (the undamped car has poles
+ * on the imaginary axis: its stationary variance is infinite; callers that
+ * name the damping test C = 0 first) and for a solution not finite;
+ * QCAR_ELAPACK.  rms untouched on failure.  Does not allocate. */
+QCAR_API qcar_status qcar_road_lyapunov(const qcar_model *model, const qcar_road *road,
+                                        double rms[QCAR_ROAD_METRIC_COUNT], double *residual);
+
+/* A backward error of the Lyapunov solve beyond which it is not to be
+ * trusted (a few hundred ulps; Bartels-Stewart is backward stable). */
+#define QCAR_ROAD_LYAPUNOV_RESIDUAL_MAX (256 * 2.220446049250313e-16)
+
+/* ---- route 2: quadrature of the response PSD ----
+ *
+ * variance_m = integral over the band of |H_m(j 2 pi f)|^2 G(f) df, any w
+ * and band that qcar_road_check accepts.  In u = ln f, globally adaptive
+ * Gauss-Kronrod (7-15 points) on the frequencies between the tails, the
+ * initial intervals cut at every pole frequency of the car and of Wk; an
+ * interval is bisected until the sum of its error estimates |K15 - G7| is
+ * at most QCAR_ROAD_QUAD_REL_TOL of each variance.  Where the band is
+ * open, the tails below delta r and above R / delta (r, R bounds on the
+ * smallest and largest pole and zero, delta = QCAR_ROAD_QUAD_TAIL_DELTA)
+ * are integrated as the power laws the PSD has there, with the bound
+ * ((1 + delta) / (1 - delta))^(2 QCAR_ROAD_QUAD_TAIL_FACTORS) - 1 on
+ * their relative error (doc/theory-road.md). */
+#define QCAR_ROAD_QUAD_REL_TOL 1e-12
+#define QCAR_ROAD_QUAD_TAIL_DELTA 1e-8
+/* An upper bound on the poles and nonzero zeros of any metric's transfer
+ * function from the road velocity: 4 poles of the car, at most 2 zeros of
+ * its numerator, 8 poles and 3 nonzero zeros of Wk. */
+#define QCAR_ROAD_QUAD_TAIL_FACTORS 17
+/* The most intervals the adaptive rule may hold; past it, the error
+ * target was not met: QCAR_ENOCONVERGE. */
+#define QCAR_ROAD_QUAD_MAX_INTERVALS 1024
+
+typedef struct qcar_road_quad {
+	double rms[QCAR_ROAD_METRIC_COUNT];
+	/* Bound on |rms - exact rms|, unit of the metric: the bound on the
+	 * variance (Kronrod estimates plus tail bounds) over 2 rms. */
+	double rms_err[QCAR_ROAD_METRIC_COUNT];
+	int intervals;          /* intervals of the final partition */
+	int evaluations;        /* points at which H was evaluated */
+} qcar_road_quad;
+
+/* Integrates as above into *out.  QCAR_EINVAL for NULL arguments;
+ * QCAR_ERANGE for a road refused by qcar_road_check; QCAR_ENONFINITE for
+ * C = 0 (as qcar_road_lyapunov) or an integrand not finite; QCAR_ENOCONVERGE when QCAR_ROAD_QUAD_MAX_INTERVALS
+ * did not reach QCAR_ROAD_QUAD_REL_TOL (*out then holds the estimates
+ * reached, with their bounds).  *out untouched for the other failures.
+ * Does not allocate (the intervals live on the stack, about 80 kB). */
+QCAR_API qcar_status qcar_road_quadrature(const qcar_model *model, const qcar_road *road,
+                                          qcar_road_quad *out);
+
+#endif

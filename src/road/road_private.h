@@ -1,0 +1,65 @@
+/* road_private.h - what the files of src/road/ share: the car written for
+ * the road (relative states, road velocity in), its transfer functions,
+ * and the step from the variances of the four base signals to the six
+ * metrics. */
+#ifndef ROAD_PRIVATE_H
+#define ROAD_PRIVATE_H
+
+#include "core/core_private.h"
+
+/* States of the car on the road (doc/theory-road.md):
+ *   x' = A x + b q',   q' the road velocity. */
+enum {
+	ROAD_X_TIRE = 0,      /* z1 - q, tire deflection, m */
+	ROAD_X_TRAVEL = 1,    /* z2 - z1, suspension travel, m */
+	ROAD_X_WHEEL_VEL = 2, /* z1', m/s */
+	ROAD_X_BODY_VEL = 3,  /* z2', m/s */
+	ROAD_NX = 4
+};
+
+/* The signals every route computes; the metrics follow from them. */
+enum {
+	ROAD_OUT_BODY_ACC = 0,   /* z2'' */
+	ROAD_OUT_BODY_ACC_WK,    /* Wk z2'' */
+	ROAD_OUT_TRAVEL,
+	ROAD_OUT_TIRE,
+	ROAD_NOUT
+};
+
+/* The car's outputs without Wk: rows of road_car.c. */
+enum { ROAD_ROW_BODY_ACC = 0, ROAD_ROW_TRAVEL, ROAD_ROW_TIRE, ROAD_NROW };
+
+/* A column-major (a[i + ROAD_NX * j]), b, and the output rows; none of the
+ * outputs has a direct term in q'. */
+typedef struct road_car {
+	double a[ROAD_NX * ROAD_NX];
+	double b[ROAD_NX];
+	double c[ROAD_NROW][ROAD_NX];
+} road_car;
+
+/* Builds *car from model->vehicle.  QCAR_EINVAL for NULL; QCAR_ENONFINITE
+ * for C = 0 (no finite stationary response) or an entry not finite. */
+qcar_status road_car_build(const qcar_model *model, road_car *car);
+
+/* h[r] = c_r (j w I - A)^-1 b for the ROAD_NROW rows, at w = omega_rad_s;
+ * a 4x4 complex elimination with partial pivoting (a LAPACK call per
+ * frequency would cost more than the solve).  QCAR_ENONFINITE when
+ * j w I - A is singular (an undamped resonance). */
+qcar_status road_car_tf(const road_car *car, double omega_rad_s, double complex h[ROAD_NROW]);
+
+/* |Wk(j w)|^2 in real arithmetic (for the quadrature's inner loop). */
+double road_wk_gain2(double omega_rad_s);
+
+/* rms of the six metrics from the variances of the ROAD_NOUT signals (m
+ * the vehicle).  QCAR_ENONFINITE
+ * when a result is not finite. */
+qcar_status road_metrics_from_variances(const qcar_vehicle *v, const double var[ROAD_NOUT],
+                                        double rms[QCAR_ROAD_METRIC_COUNT]);
+
+/* Exponents of the power laws of the response PSD of each signal on the
+ * road velocity, (PSD of q') x |H|^2: ~ f^beta as f -> 0 and ~ f^-gamma as
+ * f -> infinity, for C > 0 (doc/theory-road.md). */
+double road_psd_beta(int out, double waviness);
+double road_psd_gamma(int out, double waviness);
+
+#endif

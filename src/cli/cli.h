@@ -39,6 +39,13 @@ typedef struct cli_option {
 	int id;                 /* passed back to the command's handler */
 } cli_option;
 
+/* A study's failure (include/qcar/study.h) as the one error line: WHERE is
+ * the field the study names in err -- shown as --NAME when it is one of
+ * options (a table ending with a NULL name, or NULL) -- else stage; WHAT is
+ * err's message, else the status's text.  The code as cli_status_error. */
+int cli_study_error(qcar_status status, const qcar_error *err, const char *stage,
+                    const cli_option *options);
+
 /* What every command accepts: --vehicle FILE, one option per row of the
  * parameter table (include/qcar/model.h: --m1 ... --kt, checked by
  * qcar_param_check), --format, -o/--output, --plot, --help.  A command
@@ -119,20 +126,6 @@ int cli_plot(const char *script, const char *out_path,
              int (*write_csv)(FILE *f, const void *data), const void *data,
              const char *const *extra);
 
-/* The figures of `qcar fft` with its defaults (the paper's pulse), for
- * `qcar paper`: index 0 the road q, 1 the body, 2 the wheel. */
-typedef struct cli_fft_figures {
-	double band_hz;
-	double max_rel[3];       /* largest |dt DFT| vs |H Q| difference up to the band */
-	double f_at_max_hz[3];
-	const char *limit[3];    /* what limits it (static text) */
-	int truncated;
-	size_t n_found;
-	qcar_identified_mode found[QCAR_NSTATE / 2];
-} cli_fft_figures;
-
-int cli_fft_study(const qcar_vehicle *vehicle, cli_fft_figures *out);
-
 /* Formatters of each command's study result, shared with `qcar paper
  * --outdir` (one section per command). */
 /* ---- modes ---- */
@@ -147,11 +140,106 @@ void cli_modes_write_table(FILE *f, const qcar_vehicle *vehicle, const qcar_mode
 int cli_modes_plot(const char *path, const qcar_modes *modes);
 /* ---- end modes ---- */
 /* ---- bode ---- */
+/* fmt_bode.c (CSV, plot, the order of the outputs) on fmt_bode_table.c
+ * (unit, summary, data table): what `qcar bode` prints of a
+ * qcar_bode_result, also written by `qcar paper --outdir`. */
+/* The unit of |H| of signal s: "m/m", "1/s" or "1/s^2". */
+const char *cli_bode_unit(qcar_signal s);
+/* f_hz, then X_mag,X_db,X_phase_deg for each output X; rows in the order
+ * of r->f_hz (CONTRACT.md). */
+void cli_bode_write_csv(FILE *f, const qcar_bode_result *r);
+/* One row per peak of each output, with its half-power points and the
+ * nearest mode. */
+void cli_bode_write_peaks_csv(FILE *f, const qcar_bode_result *r);
+/* For people: vehicle, modes, peaks, the closed form against state space. */
+void cli_bode_write_summary(FILE *f, const qcar_bode_result *r);
+/* The data rows as an aligned table. */
+void cli_bode_write_table(FILE *f, const qcar_bode_result *r);
+/* plots/bode.gp into path, rows by ascending frequency: CLI_OK, or the
+ * code of cli_plot. */
+int cli_bode_plot(const qcar_bode_result *r, const char *path);
+/* Everything `qcar bode` writes, in its order: the data (or with
+ * peaks_only the peaks) in format to output (NULL: stdout), then the plot
+ * when plot is not NULL; in table format the summary goes to stdout, after
+ * the file and the plot are complete, so a failure leaves stdout empty.
+ * CLI_OK or the code of the first failure (after cli_error). */
+int cli_bode_write(const qcar_bode_result *r, int format, const char *output, const char *plot,
+                   int peaks_only);
 /* ---- end bode ---- */
 /* ---- pulse ---- */
+/* The road input's options, one table for qcar pulse and qcar fft: the
+ * five both take (CLI_PULSE_OPTIONS, spliced into a command's table), and
+ * --input and --frequency, which only pulse lists.  One handler fills a
+ * cli_pulse_args; one mapping turns the failure of either study into the
+ * message that names the option (pulse_options.c). */
+enum cli_pulse_option {
+	CLI_PULSE_AMPLITUDE, CLI_PULSE_WIDTH, CLI_PULSE_START, CLI_PULSE_DURATION, CLI_PULSE_DT,
+	CLI_PULSE_INPUT, CLI_PULSE_FREQUENCY, CLI_PULSE_N
+};
+/* Option ids of the table, apart from those of any command's own. */
+#define CLI_PULSE_ID(option) (500 + (option))
+#define CLI_PULSE_OPTIONS \
+	{ "amplitude", "M", "height of pulse or step, peak of bump or sine, default 0.8", \
+	  CLI_PULSE_ID(CLI_PULSE_AMPLITUDE) }, \
+	{ "width", "S", "pulse width or bump length, default 1", CLI_PULSE_ID(CLI_PULSE_WIDTH) }, \
+	{ "start", "S", "time the input begins, default 1", CLI_PULSE_ID(CLI_PULSE_START) }, \
+	{ "duration", "S", "simulated time, the record's length; default 5, a profile's span", \
+	  CLI_PULSE_ID(CLI_PULSE_DURATION) }, \
+	{ "dt", "S", "time step, the sampling interval, default 0.001", CLI_PULSE_ID(CLI_PULSE_DT) }
+
+typedef struct cli_pulse_args {
+	qcar_input input;                 /* the paper's pulse, then the options */
+	double duration_s, dt_s;
+	const char *text[CLI_PULSE_N];    /* as typed, else the command's default text */
+	int given[CLI_PULSE_N];
+} cli_pulse_args;
+
+/* The paper's pulse over QCAR_PULSE_DEFAULT_DURATION_S and _DT_S, with the
+ * texts each command quotes for a default in its messages. */
+void cli_pulse_args_init(cli_pulse_args *a, const char *const default_text[CLI_PULSE_N]);
+/* Whether opt is one of the table's. */
+int cli_pulse_is_option(const cli_option *opt);
+/* Parses the value of one of the table's options into a.  CLI_OK or
+ * CLI_USAGE after cli_error. */
+int cli_pulse_on_option(cli_pulse_args *a, const cli_option *opt, const char *value);
+
+/* The message for a failed qcar_pulse_study (st, err) on the options of a,
+ * with the run r as far as it was resolved; returns the exit code. */
+int cli_pulse_fail(const cli_pulse_args *a, const qcar_pulse_result *r, qcar_status st,
+                   const qcar_error *err);
+
+/* Formatters of a pulse result (fmt_pulse.c).  The CSV rows t, q, then
+ * r->column, streamed from r->plan: CLI_OK, or after cli_error CLI_RUNTIME
+ * naming where (the output) for a write error. */
+int cli_pulse_write_csv(FILE *f, const qcar_pulse_result *r, const char *where);
+/* The summary and the cross-checks; r must have them (has_summary). */
+void cli_pulse_write_table(FILE *f, const qcar_pulse_result *r);
+/* The response drawn into path (cli_plot, script pulse.gp). */
+int cli_pulse_plot(const char *path, const qcar_pulse_result *r);
 /* ---- end pulse ---- */
 /* ---- fft ---- */
+/* The message for a failed qcar_fft_study (st, err) on the pulse options of
+ * a and the study's options o; returns the exit code. */
+int cli_fft_fail(const cli_pulse_args *a, const qcar_fft_options *o, qcar_status st,
+                 const qcar_error *err);
+
+/* Formatters of a spectrum result (fmt_fft.c).  The CSV of the contract,
+ * one row per bin (a write error shows in ferror(f)); the table; the plot
+ * (script fft.gp). */
+void cli_fft_write_csv(FILE *f, const qcar_fft_result *r);
+void cli_fft_write_table(FILE *f, const qcar_fft_result *r);
+int cli_fft_plot(const char *path, const qcar_fft_result *r);
 /* ---- end fft ---- */
+/* ---- paper ---- */
+/* fmt_paper.c, fmt_paper_report.c: what `qcar paper` writes of its study. */
+/* id,claim,paper_value,measured,verdict,criterion, one row per claim. */
+void cli_paper_write_claims_csv(FILE *f, const qcar_paper_result *r);
+/* The full table: parameters, modes, peaks, pulse, spectrum, sensitivity,
+ * cross-checks, claims. */
+void cli_paper_write_table(FILE *f, const qcar_paper_result *r);
+/* report.md of --outdir, naming the files written beside it. */
+void cli_paper_write_report(FILE *f, const qcar_paper_result *r);
+/* ---- end paper ---- */
 
 /* Commands. */
 int cmd_modes(int argc, char **argv);

@@ -20,6 +20,7 @@
 #define QCAR_ROAD_H
 
 #include <complex.h>
+#include <stddef.h>
 
 #include "core.h"
 #include "model.h"
@@ -270,5 +271,102 @@ typedef struct qcar_road_quad {
  * Does not allocate (the intervals live on the stack, about 80 kB). */
 QCAR_API qcar_status qcar_road_quadrature(const qcar_model *model, const qcar_road *road,
                                           qcar_road_quad *out);
+
+/* ---- route 3: simulation ----
+ *
+ * A realisation of the road by random-phase synthesis: on the grid
+ * f_j = j / (N dt), j = 1 .. N/2 - 1 (N >= the samples, a product of
+ * small primes, for FFTW),
+ *
+ *     q(t) = sum_j A_j cos(2 pi f_j t + phi_j),   A_j = sqrt(2 G(f_j) / (N dt)),
+ *
+ * phi_j uniform on [0, 2 pi) from the seed (SplitMix64; the same seed gives
+ * the same road on every machine), summed by one inverse real FFT.  The
+ * factor 2 turns the one-sided G into the amplitude: A_j^2 / 2 = G df.
+ * The car runs from rest through the exact time-domain engine
+ * (qcar_sim_plan, samples linear in between), Wk through its exact
+ * first-order-hold discretisation on the sampled body acceleration; the
+ * first QCAR_ROAD_SIM_SETTLE_TAUS slowest time constants are discarded
+ * and the RMS taken over the rest, of length T.
+ *
+ * Expected statistical error of each RMS (a Gaussian road, T long against
+ * the correlation time): sd(rms) = sqrt(integral G_m^2 df / T) / (2 rms),
+ * G_m the metric's one-sided PSD (doc/theory-road.md).  Random phases
+ * with fixed amplitudes scatter less than that. */
+#define QCAR_ROAD_SIM_DEFAULT_DURATION_S 600.0
+#define QCAR_ROAD_SIM_DEFAULT_DT_S 0.001
+#define QCAR_ROAD_SIM_DEFAULT_SEED 1u
+/* The transient from rest discarded, in slowest time constants of the car
+ * and Wk: e^-30 of the initial error left. */
+#define QCAR_ROAD_SIM_SETTLE_TAUS 30.0
+/* The most samples a realisation may have (the road and its spectrum take
+ * 24 bytes a sample, the kept signals 8 more each). */
+#define QCAR_ROAD_SIM_MAX_SAMPLES ((size_t)1 << 25)
+/* Points of the log-spaced trapezoidal rule for integral G_m^2 df (two
+ * figures are all an error estimate needs). */
+#define QCAR_ROAD_SIM_ERR_POINTS 2048
+/* Welch: segments of the power of two samples nearest this length (at
+ * most a quarter of the record), Hann window, 50 % overlap. */
+#define QCAR_ROAD_WELCH_SEGMENT_S 20.0
+
+typedef struct qcar_road_sim_options {
+	double duration_s;        /* > 0: samples t = 0, dt, ... up to duration */
+	double dt_s;              /* > 0, < duration */
+	unsigned long long seed;
+	int welch;                /* nonzero: keep the signals, estimate PSDs */
+} qcar_road_sim_options;
+
+/* 600 s at 1 ms, seed 1, no Welch. */
+QCAR_API qcar_road_sim_options qcar_road_sim_options_default(void);
+
+typedef struct qcar_road_sim {
+	double rms[QCAR_ROAD_METRIC_COUNT];
+	double rms_sd[QCAR_ROAD_METRIC_COUNT];   /* expected statistical error */
+	/* The exact RMS (quadrature) of the response to the synthesised band
+	 * alone, f_lo_hz .. f_hi_hz with the road's band: what the realisation
+	 * estimates; the difference from the full road's is the truncation. */
+	double rms_band[QCAR_ROAD_METRIC_COUNT];
+	double f_lo_hz, f_hi_hz;  /* the synthesised band */
+	double settle_s;          /* transient discarded */
+	double record_s;          /* T, the stationary part averaged */
+	size_t samples;           /* simulated, t = 0 .. duration */
+	size_t n_fft;             /* N of the synthesis */
+	/* Welch (options.welch): n_psd bins f_hz[i] = (i + 1) / (L dt),
+	 * psd[m][i] the one-sided estimate of metric m, unit^2/Hz; owned. */
+	size_t n_psd, segment, segments;
+	double *f_hz;
+	double *psd[QCAR_ROAD_METRIC_COUNT];
+	/* The first QCAR_ROAD_SIM_STRETCH samples after the transient of the
+	 * road and the body displacement (for a plot), m; owned. */
+	size_t n_stretch;
+	double stretch_t0_s;
+	double *stretch_q, *stretch_body;
+} qcar_road_sim;
+
+#define QCAR_ROAD_SIM_STRETCH 10000
+
+/* Simulates into *out, which must be released with qcar_road_sim_free (on
+ * failure too).  err (may be NULL) names the fault: "duration", "dt"
+ * (QCAR_EINVAL: not finite and > 0, dt >= duration; QCAR_ERANGE: more than
+ * QCAR_ROAD_SIM_MAX_SAMPLES samples, or the transient longer than the
+ * record), a field of qcar_road_check (QCAR_ERANGE), "c" (QCAR_ENONFINITE,
+ * C = 0), or the stage that failed: "synthesis" (QCAR_ENOMEM,
+ * QCAR_EFFTW), "simulation", "Wk", "welch", "quadrature".  QCAR_EINVAL
+ * with field NULL for NULL arguments. */
+QCAR_API qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
+                                        const qcar_road_sim_options *options,
+                                        qcar_road_sim *out, qcar_error *err);
+/* Frees what sim owns and zeroes it; NULL is a no-op. */
+QCAR_API void qcar_road_sim_free(qcar_road_sim *sim);
+
+/* One-sided Welch PSD of x (n samples dt_s apart): segments of segment
+ * samples (>= 2, even), Hann window w_i = (1 - cos(2 pi i / segment)) / 2,
+ * 50 % overlap, each periodogram 2 |sum w_i x_i e^(-j 2 pi k i/L)|^2 dt /
+ * sum w_i^2 averaged; psd[k - 1] for bins k = 1 .. segment/2 (the Nyquist
+ * bin without the factor 2).  *segments (may be NULL) receives the count.
+ * QCAR_EINVAL for NULL arrays, an odd or too small segment, n < segment,
+ * dt not finite and > 0; QCAR_ENOMEM; QCAR_EFFTW. */
+QCAR_API qcar_status qcar_road_welch(const double *x, size_t n, double dt_s, size_t segment,
+                                     double *psd, size_t *segments);
 
 #endif

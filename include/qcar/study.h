@@ -546,4 +546,66 @@ QCAR_API qcar_status qcar_paper_judge(qcar_paper_result *result);
 QCAR_API void qcar_paper_result_free(qcar_paper_result *result);
 /* ---- end paper ---- */
 
+/* ---- road: the random-road study of `qcar road` ---- */
+
+#include "road.h"
+
+/* The six ride metrics of a vehicle on an ISO 8608 road by the three
+ * routes of include/qcar/road.h: Lyapunov (w = 2 and no band only),
+ * quadrature (always), simulation (when asked), with the ISO 2631-1
+ * comfort reading and the tire-contact probability.
+ *
+ *     qcar_road_options o = qcar_road_options_default();
+ *     qcar_road_result r;
+ *     qcar_error err;
+ *     if (qcar_road_study(&vehicle, &o, &r, &err) == QCAR_OK)
+ *         ... r.lyapunov[QCAR_ROAD_BODY_ACC_WK], r.comfort_first ...
+ *     qcar_road_result_free(&r);      // also after a failure
+ */
+
+typedef struct qcar_road_options {
+	qcar_road road;                /* class C at 20 m/s, w = 2, no band */
+	int simulate;                  /* nonzero: the simulation route too */
+	qcar_road_sim_options sim;     /* its record; sim.welch for the PSDs */
+} qcar_road_options;
+
+/* Class C at 20 m/s, w = 2, no band; simulation on with its defaults (600 s
+ * at 1 ms, seed 1), no Welch. */
+QCAR_API qcar_road_options qcar_road_options_default(void);
+
+typedef struct qcar_road_result {
+	qcar_road_options options;
+	qcar_vehicle vehicle;
+	qcar_road_class road_class;    /* the class whose span holds Gd(n0) */
+	/* The PSD of the road velocity at n0 (the constant of a white road). */
+	double velocity_psd;
+	int has_lyapunov;              /* the road is white in velocity */
+	double lyapunov[QCAR_ROAD_METRIC_COUNT];
+	double lyapunov_residual;
+	qcar_road_quad quadrature;
+	int has_simulation;
+	qcar_road_sim simulation;      /* owned */
+	/* The exact value the reading and the warning are taken from:
+	 * Lyapunov where there is one, else quadrature. */
+	double exact[QCAR_ROAD_METRIC_COUNT];
+	qcar_comfort comfort_first, comfort_last;   /* of exact body_acc_wk */
+	double contact_loss_probability;            /* of exact tire_load_ratio */
+	int contact_doubtful;          /* ratio > QCAR_ROAD_CONTACT_RATIO_MAX */
+} qcar_road_result;
+
+/* Computes every route into *result; release it with
+ * qcar_road_result_free, on failure too.  err (may be NULL) names the
+ * fault: "vehicle" (the status of qcar_vehicle_validate), "c"
+ * (QCAR_ENONFINITE: C = 0 has no finite random response), a field of
+ * qcar_road_check ("gd0", "speed", "waviness", "band"; QCAR_ERANGE), of
+ * qcar_road_simulate ("duration", "dt"), or the stage that failed
+ * ("lyapunov", "quadrature", "simulation", "synthesis", "Wk", "welch").
+ * Every input is judged before any route runs.  QCAR_EINVAL with field
+ * NULL for NULL arguments. */
+QCAR_API qcar_status qcar_road_study(const qcar_vehicle *vehicle, const qcar_road_options *options,
+                                     qcar_road_result *result, qcar_error *err);
+/* Releases what result owns and empties it; NULL is a no-op. */
+QCAR_API void qcar_road_result_free(qcar_road_result *result);
+/* ---- end road ---- */
+
 #endif

@@ -240,6 +240,21 @@ void cli_paper_write_table(FILE *f, const qcar_paper_result *r);
 /* report.md of --outdir, naming the files written beside it. */
 void cli_paper_write_report(FILE *f, const qcar_paper_result *r);
 /* ---- end paper ---- */
+/* ---- road ---- */
+/* fmt_road.c: what `qcar road` prints of a qcar_road_result. */
+/* The PSD columns when --outputs is not given. */
+extern const char *const cli_road_default_outputs;
+/* metric,unit,lyapunov,quadrature,simulation,quadrature_err,simulation_sd:
+ * one row per metric, empty cells for a route not run. */
+void cli_road_write_csv(FILE *f, const qcar_road_result *r);
+/* The road, the three routes and their differences, the comfort reading
+ * and the tire-contact probability (and warning). */
+void cli_road_write_table(FILE *f, const qcar_road_result *r);
+/* f_hz,q_psd, then X_psd,X_psd_sim for the n metrics out, one row per
+ * Welch bin; aligned columns when csv is 0. */
+void cli_road_write_psd(FILE *f, const qcar_road_result *r, const qcar_road_metric *out, int n,
+                        int csv);
+/* ---- end road ---- */
 
 /* Commands. */
 int cmd_modes(int argc, char **argv);
@@ -247,5 +262,6 @@ int cmd_bode(int argc, char **argv);
 int cmd_pulse(int argc, char **argv);
 int cmd_fft(int argc, char **argv);
 int cmd_paper(int argc, char **argv);
+int cmd_road(int argc, char **argv);
 
 #endif

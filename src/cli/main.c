@@ -13,6 +13,7 @@ static const struct {
 	{ "pulse", cmd_pulse, "time response to a road pulse, step, bump, sine or profile" },
 	{ "fft", cmd_fft, "spectra of the pulse response against H Q; modes from the FFT" },
 	{ "paper", cmd_paper, "the paper's study on one vehicle, with its claims checked" },
+	{ "road", cmd_road, "ride metrics on an ISO 8608 random road: comfort, tire load, travel" },
 };
 
 static void usage(FILE *f)

@@ -83,6 +83,13 @@ qcar_status core_fftw_r2c_plan(size_t n, double *in, double _Complex *out, int m
 /* Executes plan on in and out, which must have the alignment of the arrays
  * it was made with (core_fftw_same_alignment); in is preserved. */
 void core_fftw_r2c_execute(core_fftw_plan *plan, double *in, double _Complex *out);
+/* Plan of the length-n complex-to-real DFT from in (n/2+1 values, the
+ * half spectrum of a real sequence) to out, unnormalised:
+ * out[j] = sum_k in[k] exp(2 pi i j k / n) over the full Hermitian
+ * spectrum.  Executing overwrites in.  FFTW_ESTIMATE (deterministic).
+ * QCAR_EINVAL (n < 2), QCAR_EFFTW. */
+qcar_status core_fftw_c2r_plan(size_t n, double _Complex *in, double *out, core_fftw_plan **plan);
+void core_fftw_c2r_execute(core_fftw_plan *plan, double _Complex *in, double *out);
 /* Nonzero when a and b have the same SIMD alignment. */
 int core_fftw_same_alignment(const void *a, const void *b);
 /* NULL is a no-op. */

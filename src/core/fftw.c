@@ -54,3 +54,21 @@ void core_fftw_destroy(core_fftw_plan *plan)
 	if (plan)
 		fftw_destroy_plan((fftw_plan)plan);
 }
+
+qcar_status core_fftw_c2r_plan(size_t n, double _Complex *in, double *out, core_fftw_plan **plan)
+{
+	if (!plan || !in || !out || n < 2 || n > (size_t)INT_MAX)
+		return QCAR_EINVAL;
+	/* FFTW_ESTIMATE: deterministic (same input, same bits) and leaves in
+	 * and out alone while planning. */
+	fftw_plan p = fftw_plan_dft_c2r_1d((int)n, in, out, FFTW_ESTIMATE);
+	if (!p)
+		return QCAR_EFFTW;
+	*plan = (core_fftw_plan *)p;
+	return QCAR_OK;
+}
+
+void core_fftw_c2r_execute(core_fftw_plan *plan, double _Complex *in, double *out)
+{
+	fftw_execute_dft_c2r((fftw_plan)plan, in, out);
+}

@@ -1,0 +1,195 @@
+/* cmd_road.c - `qcar road`: the ride metrics of the vehicle on an ISO 8608
+ * random road by Lyapunov, quadrature and simulation, or their PSDs. */
+#include "cli.h"
+
+#include <limits.h>
+#include <math.h>
+#include <string.h>
+
+enum {
+	OPT_CLASS = 1, OPT_GD0, OPT_WAVINESS, OPT_BAND, OPT_SPEED, OPT_DURATION, OPT_DT, OPT_SEED,
+	OPT_PSD, OPT_OUTPUTS, OPT_NO_SIM
+};
+
+static const cli_option road_options[] = {
+	{ "class", "A..H", "ISO 8608 road class, Gd(n0) = 16e-6 * 4^i m^3; default C", OPT_CLASS },
+	{ "gd0", "M3", "Gd(n0) in m^3 directly (instead of --class)", OPT_GD0 },
+	{ "waviness", "W", "exponent w of Gd(n) = Gd(n0) (n/n0)^-w, 0 < w < 5; default 2",
+	  OPT_WAVINESS },
+	{ "band", "LO,HI", "spatial band in cycles/m outside which Gd = 0 (ISO: 0.011,2.83); "
+	  "default none", OPT_BAND },
+	{ "speed", "M/S", "forward speed; default 20", OPT_SPEED },
+	{ "duration", "S", "length of the simulated road; default 600", OPT_DURATION },
+	{ "dt", "S", "time step of the simulation; default 0.001", OPT_DT },
+	{ "seed", "N", "seed of the random phases; default 1", OPT_SEED },
+	{ "psd", NULL, "write the PSDs (analytic and Welch) instead of the metrics", OPT_PSD },
+	{ "outputs", "LIST", "PSD columns: metrics, comma-separated; default "
+	  "body_acc,travel,tire_load", OPT_OUTPUTS },
+	{ "no-simulation", NULL, "leave the simulation column empty (exact routes only)",
+	  OPT_NO_SIM },
+	{ NULL, NULL, NULL, 0 },
+};
+
+typedef struct road_args {
+	qcar_road_options study;
+	int has_class, has_gd0, psd, no_sim;
+	qcar_road_metric outputs[QCAR_ROAD_METRIC_COUNT];
+	int n_outputs;
+} road_args;
+
+static int parse_outputs(road_args *a, const char *value)
+{
+	char buf[256];
+	if (strlen(value) >= sizeof buf || !*value)
+		return cli_error(CLI_USAGE, "--outputs", "expected a list like body_acc,travel, got '%s'",
+		                 value);
+	strcpy(buf, value);
+	a->n_outputs = 0;
+	for (char *save = NULL, *tok = strtok_r(buf, ",", &save); tok;
+	     tok = strtok_r(NULL, ",", &save)) {
+		int found = -1;
+		for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
+			if (strcmp(tok, qcar_road_metric_name((qcar_road_metric)m)) == 0)
+				found = m;
+		if (found < 0)
+			return cli_error(CLI_USAGE, "--outputs", "unknown metric '%s' (body_acc, "
+			                 "body_acc_wk, travel, tire, tire_load, tire_load_ratio)", tok);
+		for (int i = 0; i < a->n_outputs; i++)
+			if ((int)a->outputs[i] == found)
+				return cli_error(CLI_USAGE, "--outputs", "metric '%s' listed twice", tok);
+		a->outputs[a->n_outputs++] = (qcar_road_metric)found;
+	}
+	return CLI_OK;
+}
+
+static int parse_band(road_args *a, const char *value)
+{
+	char buf[128];
+	const char *comma = strchr(value, ',');
+	double lo, hi;
+	if (!comma || strlen(value) >= sizeof buf)
+		return cli_error(CLI_USAGE, "--band", "expected LO,HI in cycles/m, got '%s'", value);
+	memcpy(buf, value, (size_t)(comma - value));
+	buf[comma - value] = '\0';
+	if (qcar_number_parse(buf, &lo) != QCAR_OK || qcar_number_parse(comma + 1, &hi) != QCAR_OK ||
+	    !isfinite(lo) || !isfinite(hi))
+		return cli_error(CLI_USAGE, "--band", "expected LO,HI in cycles/m, got '%s'", value);
+	if (!(lo > 0.0) || !(hi > lo))
+		return cli_error(CLI_USAGE, "--band", "need 0 < LO < HI, got '%s'", value);
+	a->study.road.band_lo_cyc_m = lo;
+	a->study.road.band_hi_cyc_m = hi;
+	return CLI_OK;
+}
+
+static int on_option(void *ctx, const cli_option *opt, const char *value)
+{
+	road_args *a = ctx;
+	qcar_road *road = &a->study.road;
+	long seed;
+	qcar_road_class cls;
+	switch (opt->id) {
+	case OPT_CLASS:
+		if (qcar_road_class_from_name(value, &cls) != QCAR_OK)
+			return cli_error(CLI_USAGE, "--class", "unknown class '%s' (A to H)", value);
+		road->gd0_m3 = qcar_road_class_gd0(cls);
+		a->has_class = 1;
+		return CLI_OK;
+	case OPT_GD0:
+		a->has_gd0 = 1;
+		return cli_positive("--gd0", value, &road->gd0_m3);
+	case OPT_WAVINESS:
+		return cli_number("--waviness", value, &road->waviness);
+	case OPT_BAND:
+		return parse_band(a, value);
+	case OPT_SPEED:
+		return cli_positive("--speed", value, &road->speed_m_s);
+	case OPT_DURATION:
+		return cli_positive("--duration", value, &a->study.sim.duration_s);
+	case OPT_DT:
+		return cli_positive("--dt", value, &a->study.sim.dt_s);
+	case OPT_SEED:
+		if (cli_count("--seed", value, 0, LONG_MAX, &seed) != CLI_OK)
+			return CLI_USAGE;
+		a->study.sim.seed = (unsigned long long)seed;
+		return CLI_OK;
+	case OPT_PSD:
+		a->psd = 1;
+		return CLI_OK;
+	case OPT_OUTPUTS:
+		return parse_outputs(a, value);
+	case OPT_NO_SIM:
+		a->no_sim = 1;
+		return CLI_OK;
+	}
+	return cli_unexpected_option(opt);
+}
+
+static const cli_command road_command = {
+	"road", "ride metrics on an ISO 8608 random road: comfort, tire load, travel",
+	"The vehicle on a stationary random road with the ISO 8608 displacement PSD\n"
+	"Gd(n) = Gd(n0) (n/n0)^-w (n0 = 0.1 cycles/m), driven at constant speed.  Six\n"
+	"RMS metrics (body_acc, body_acc_wk weighted by ISO 2631-1 Wk, travel, tire,\n"
+	"tire_load, tire_load_ratio) by three routes: the Lyapunov equation (w = 2 and\n"
+	"no band: the road velocity is white), quadrature of the response PSD with an\n"
+	"error bound (any w and band), and a simulated realisation (random phases,\n"
+	"exact time stepping) with its expected statistical error.  The table adds the\n"
+	"ISO 2631-1 comfort reading and the probability that the dynamic tire load\n"
+	"exceeds the static one.  CSV: metric,unit,lyapunov,quadrature,simulation,\n"
+	"quadrature_err,simulation_sd.  --psd: f_hz,q_psd, then X_psd,X_psd_sim per\n"
+	"output (one-sided, unit^2/Hz; Welch: Hann, 50 % overlap).",
+	road_options, on_option,
+};
+
+static int check_combination(const road_args *a, const cli_common *common)
+{
+	if (a->has_class && a->has_gd0)
+		return cli_error(CLI_USAGE, "--gd0", "not with --class (both set Gd(n0))");
+	if (a->psd && a->no_sim)
+		return cli_error(CLI_USAGE, "--psd", "needs the simulation (not with --no-simulation)");
+	if (a->n_outputs && !a->psd)
+		return cli_error(CLI_USAGE, "--outputs", "applies to --psd only");
+	if (common->plot)
+		return cli_error(CLI_USAGE, "--plot", "not available for qcar road");
+	if (common->vehicle.damping_ns_m == 0.0)
+		return cli_error(CLI_USAGE, "--c", "C = 0 has no finite random response (the "
+		                 "undamped car resonates without bound)");
+	return CLI_OK;
+}
+
+int cmd_road(int argc, char **argv)
+{
+	road_args a;
+	memset(&a, 0, sizeof a);
+	a.study = qcar_road_options_default();
+	cli_common common;
+	int rc = cli_parse(argc, argv, &road_command, &a, &common);
+	if (rc)
+		return rc;
+	if ((rc = check_combination(&a, &common)) != CLI_OK)
+		return rc;
+	if (!a.n_outputs && parse_outputs(&a, cli_road_default_outputs) != CLI_OK)
+		return CLI_RUNTIME;
+	a.study.simulate = !a.no_sim;
+	a.study.sim.welch = a.psd;
+	qcar_road_result r;
+	qcar_error err;
+	qcar_status st = qcar_road_study(&common.vehicle, &a.study, &r, &err);
+	if (st != QCAR_OK) {
+		rc = cli_study_error(st, &err, "road", road_options);
+		qcar_road_result_free(&r);
+		return rc;
+	}
+	cli_out out;
+	if ((rc = cli_out_open(&out, common.output)) == CLI_OK) {
+		const int csv = common.format == CLI_CSV;
+		if (a.psd)
+			cli_road_write_psd(out.stream, &r, a.outputs, a.n_outputs, csv);
+		else if (csv)
+			cli_road_write_csv(out.stream, &r);
+		else
+			cli_road_write_table(out.stream, &r);
+		rc = cli_out_close(&out);
+	}
+	qcar_road_result_free(&r);
+	return rc;
+}

@@ -1,0 +1,156 @@
+/* fmt_road.c - a road result as the CSV of the contract, as the table of
+ * qcar road, and its PSD rows. */
+#include "cli.h"
+
+#include <math.h>
+#include <string.h>
+
+const char *const cli_road_default_outputs = "body_acc,travel,tire_load";
+
+static void csv_cell(FILE *f, int has, double x)
+{
+	fputc(',', f);
+	if (has && isfinite(x))
+		cli_csv_number(f, x);
+}
+
+void cli_road_write_csv(FILE *f, const qcar_road_result *r)
+{
+	fputs("metric,unit,lyapunov,quadrature,simulation,quadrature_err,simulation_sd\n", f);
+	for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++) {
+		fprintf(f, "%s,%s", qcar_road_metric_name((qcar_road_metric)m),
+		        qcar_road_metric_unit((qcar_road_metric)m));
+		csv_cell(f, r->has_lyapunov, r->lyapunov[m]);
+		csv_cell(f, 1, r->quadrature.rms[m]);
+		csv_cell(f, r->has_simulation, r->simulation.rms[m]);
+		csv_cell(f, 1, r->quadrature.rms_err[m]);
+		csv_cell(f, r->has_simulation, r->simulation.rms_sd[m]);
+		fputc('\n', f);
+	}
+}
+
+/* The analytic PSD of the outputs and of the road at f (0 outside the band). */
+static void analytic(const qcar_road_result *r, double f, double *q, double p[])
+{
+	qcar_model model;
+	*q = qcar_road_psd_temporal(&r->options.road, f);
+	if (qcar_model_init(&model, &r->vehicle) != QCAR_OK ||
+	    qcar_road_psd_response(&model, &r->options.road, f, p) != QCAR_OK)
+		for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
+			p[m] = NAN;
+}
+
+void cli_road_write_psd(FILE *f, const qcar_road_result *r, const qcar_road_metric *out, int n,
+                        int csv)
+{
+	const qcar_road_sim *s = &r->simulation;
+	fputs(csv ? "f_hz,q_psd" : "f_hz         q_psd       ", f);
+	for (int i = 0; i < n; i++) {
+		const char *name = qcar_road_metric_name(out[i]);
+		if (csv)
+			fprintf(f, ",%s_psd,%s_psd_sim", name, name);
+		else
+			fprintf(f, " %-12.12s %-12.12s", name, "(welch)");
+	}
+	fputc('\n', f);
+	for (size_t k = 0; k < s->n_psd; k++) {
+		double q, p[QCAR_ROAD_METRIC_COUNT];
+		analytic(r, s->f_hz[k], &q, p);
+		if (csv) {
+			cli_csv_number(f, s->f_hz[k]);
+			csv_cell(f, 1, q);
+		} else {
+			fprintf(f, "%-12.6g %-12.5g", s->f_hz[k], q);
+		}
+		for (int i = 0; i < n; i++) {
+			if (csv) {
+				csv_cell(f, 1, p[out[i]]);
+				csv_cell(f, 1, s->psd[out[i]][k]);
+			} else {
+				fprintf(f, " %-12.5g %-12.5g", p[out[i]], s->psd[out[i]][k]);
+			}
+		}
+		fputc('\n', f);
+	}
+}
+
+static void rel_cell(FILE *f, int has, double x, double ref)
+{
+	if (has && ref != 0.0)
+		fprintf(f, "%-+10.2e  ", x / ref - 1.0);
+	else
+		fprintf(f, "%-10s  ", "");
+}
+
+static void comfort_line(FILE *f, const qcar_road_result *r)
+{
+	fprintf(f, "comfort (ISO 2631-1 Annex C): body_acc_wk %.4g m/s^2 is %s",
+	        r->exact[QCAR_ROAD_BODY_ACC_WK], qcar_comfort_name(r->comfort_first));
+	if (r->comfort_last != r->comfort_first)
+		fprintf(f, " or %s (the bands overlap)", qcar_comfort_name(r->comfort_last));
+	fputc('\n', f);
+}
+
+void cli_road_write_table(FILE *f, const qcar_road_result *r)
+{
+	const qcar_road *road = &r->options.road;
+	char vehicle[256];
+	cli_vehicle_text(&r->vehicle, vehicle, sizeof vehicle);
+	fprintf(f, "vehicle: %s\n", vehicle);
+	fprintf(f, "road: ISO 8608 class %s, Gd(n0) %g m^3 at n0 = 0.1 cycles/m, w %g, ",
+	        qcar_road_class_name(r->road_class), road->gd0_m3, road->waviness);
+	if (road->band_lo_cyc_m == 0.0 && isinf(road->band_hi_cyc_m))
+		fputs("no band", f);
+	else
+		fprintf(f, "band %g .. %g cycles/m", road->band_lo_cyc_m, road->band_hi_cyc_m);
+	fprintf(f, ", speed %g m/s\n", road->speed_m_s);
+	fprintf(f, "road velocity PSD: %.5g m^2/s%s\n", r->velocity_psd,
+	        r->has_lyapunov ? " (white)" : " at n0");
+	const qcar_road_sim *s = &r->simulation;
+	if (r->has_simulation)
+		fprintf(f, "simulation: %g s at %g s, seed %llu, %zu samples; the first %.3g s "
+		        "discarded (%g time constants), %.6g s averaged; road synthesised over "
+		        "%.4g .. %.4g Hz\n",
+		        r->options.sim.duration_s, r->options.sim.dt_s, r->options.sim.seed,
+		        s->samples, s->settle_s, QCAR_ROAD_SIM_SETTLE_TAUS, s->record_s, s->f_lo_hz,
+		        s->f_hi_hz);
+	fputs("\nmetric           unit    lyapunov      quadrature    quad-exact  "
+	      "simulation   sim-exact   expected sd  z\n", f);
+	for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++) {
+		fprintf(f, "%-16s %-7s", qcar_road_metric_name((qcar_road_metric)m),
+		        qcar_road_metric_unit((qcar_road_metric)m));
+		if (r->has_lyapunov)
+			fprintf(f, " %-13.6g", r->lyapunov[m]);
+		else
+			fprintf(f, " %-13s", "");
+		fprintf(f, " %-13.6g", r->quadrature.rms[m]);
+		rel_cell(f, r->has_lyapunov, r->quadrature.rms[m], r->exact[m]);
+		if (r->has_simulation) {
+			fprintf(f, "%-13.6g", s->rms[m]);
+			rel_cell(f, 1, s->rms[m], r->exact[m]);
+			fprintf(f, "%-11.2e", s->rms_sd[m] / r->exact[m]);
+			fprintf(f, "  %+.2f", s->rms_sd[m] > 0.0 ? (s->rms[m] - s->rms_band[m]) /
+			                                             s->rms_sd[m] : 0.0);
+		}
+		fputc('\n', f);
+	}
+	fputs("\nquad-exact, sim-exact: relative differences from ", f);
+	fputs(r->has_lyapunov ? "Lyapunov" : "quadrature (no Lyapunov: the road velocity is "
+	      "not white)", f);
+	double bound = 0.0;
+	for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
+		bound = fmax(bound, r->quadrature.rms_err[m] / r->quadrature.rms[m]);
+	fprintf(f, "; quadrature error bound at most %.1e relative\n", bound);
+	if (r->has_simulation)
+		fputs("expected sd: standard error of the simulated RMS for the record (Gaussian "
+		      "road), relative;\nz: simulated minus the exact RMS of the synthesised band, "
+		      "in expected sd\n", f);
+	fputc('\n', f);
+	comfort_line(f, r);
+	const double ratio = r->exact[QCAR_ROAD_TIRE_LOAD_RATIO];
+	fprintf(f, "tire load: RMS %.4g N, %.3g of the static load; P(|F| > static) = %.3g "
+	        "(Gaussian)\n", r->exact[QCAR_ROAD_TIRE_LOAD], ratio, r->contact_loss_probability);
+	if (r->contact_doubtful)
+		fprintf(f, "warning: permanent tire contact is doubtful: the dynamic tire load's RMS "
+		        "exceeds %.3g of the static load\n", QCAR_ROAD_CONTACT_RATIO_MAX);
+}

@@ -1,0 +1,387 @@
+/* simulate.c - route 3: a realisation of the road by random-phase
+ * synthesis, the car through the exact time-domain engine, Wk by its exact
+ * discretisation, the RMS of the stationary part with its expected
+ * statistical error, and Welch estimates of the PSDs. */
+#include "road/road_private.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+qcar_road_sim_options qcar_road_sim_options_default(void)
+{
+	qcar_road_sim_options o = { QCAR_ROAD_SIM_DEFAULT_DURATION_S, QCAR_ROAD_SIM_DEFAULT_DT_S,
+		                        QCAR_ROAD_SIM_DEFAULT_SEED, 0 };
+	return o;
+}
+
+void qcar_road_sim_free(qcar_road_sim *sim)
+{
+	if (!sim)
+		return;
+	free(sim->f_hz);
+	for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
+		free(sim->psd[m]);
+	free(sim->stretch_q);
+	free(sim->stretch_body);
+	memset(sim, 0, sizeof *sim);
+}
+
+static qcar_status fail(qcar_error *err, qcar_status st, const char *field, const char *fmt,
+                        double value)
+{
+	if (err) {
+		err->line = 0;
+		err->field = field;
+		snprintf(err->message, sizeof err->message, fmt, value);
+	}
+	return st;
+}
+
+/* SplitMix64 (Steele, Lea and Flood 2014): a fixed, portable sequence. */
+static uint64_t splitmix64(uint64_t *state)
+{
+	uint64_t z = (*state += 0x9E3779B97F4A7C15u);
+	z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
+	z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
+	return z ^ (z >> 31);
+}
+
+/* The smallest 2^a 3^b 5^c 7^d >= n that is even: sizes FFTW is fast at. */
+static size_t fft_size(size_t n)
+{
+	for (size_t m = n + (n & 1);; m += 2) {
+		size_t r = m;
+		static const size_t p[4] = { 2, 3, 5, 7 };
+		for (int i = 0; i < 4; i++)
+			while (r % p[i] == 0)
+				r /= p[i];
+		if (r == 1)
+			return m;
+	}
+}
+
+/* q[0 .. n_fft-1] = sum_j A_j cos(2 pi j k / n_fft + phi_j). */
+static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
+                              unsigned long long seed, double *q)
+{
+	const size_t half = n_fft / 2;
+	double complex *spec = core_fftw_alloc_complex(half + 1);
+	if (!spec)
+		return QCAR_ENOMEM;
+	core_fftw_plan *plan = NULL;
+	qcar_status st = core_fftw_c2r_plan(n_fft, spec, q, &plan);
+	if (st != QCAR_OK) {
+		core_fftw_free(spec);
+		return st;
+	}
+	const double df = 1.0 / ((double)n_fft * dt);
+	uint64_t state = seed;
+	spec[0] = spec[half] = 0.0;
+	for (size_t j = 1; j < half; j++) {
+		/* a phase for every bin, so that a band leaves the others' alone */
+		const double phi = CORE_TWO_PI * (double)(splitmix64(&state) >> 11) * 0x1p-53;
+		const double g = qcar_road_psd_temporal(road, (double)j * df);
+		/* A = sqrt(2 G df); c2r sums X_j e^(...) + conj: X_j = A/2 e^(j phi) */
+		const double a = sqrt(2.0 * g * df);
+		spec[j] = CMPLX(0.5 * a * cos(phi), 0.5 * a * sin(phi));
+	}
+	core_fftw_c2r_execute(plan, spec, q);
+	core_fftw_destroy(plan);
+	core_fftw_free(spec);
+	return QCAR_OK;
+}
+
+/* Wk stepped exactly for a body acceleration linear between samples. */
+typedef struct wk_foh {
+	double phi[QCAR_WK_NSTATE][QCAR_WK_NSTATE], g0[QCAR_WK_NSTATE], g1[QCAR_WK_NSTATE];
+	double c[QCAR_WK_NSTATE];
+} wk_foh;
+
+static qcar_status wk_discretise(double dt, wk_foh *f)
+{
+	enum { N = QCAR_WK_NSTATE + 2 };
+	qcar_wk wk;
+	qcar_wk_state_space(&wk);
+	/* expm([[A, B, 0], [0, 0, 1/dt], [0, 0, 0]] dt) = [[phi, G0, G1], ...] */
+	double m[N * N] = { 0 }, e[N * N];
+	for (int i = 0; i < QCAR_WK_NSTATE; i++) {
+		for (int j = 0; j < QCAR_WK_NSTATE; j++)
+			m[i * N + j] = wk.a[i][j] * dt;
+		m[i * N + QCAR_WK_NSTATE] = wk.b[i] * dt;
+	}
+	m[QCAR_WK_NSTATE * N + QCAR_WK_NSTATE + 1] = 1.0;
+	qcar_expm_workspace *ws = qcar_expm_workspace_alloc(N);
+	if (!ws)
+		return QCAR_ENOMEM;
+	qcar_status st = qcar_expm_compute(N, m, e, NULL, ws);
+	qcar_expm_workspace_free(ws);
+	if (st != QCAR_OK)
+		return st;
+	for (int i = 0; i < QCAR_WK_NSTATE; i++) {
+		for (int j = 0; j < QCAR_WK_NSTATE; j++)
+			f->phi[i][j] = e[i * N + j];
+		f->g1[i] = e[i * N + QCAR_WK_NSTATE + 1];
+		f->g0[i] = e[i * N + QCAR_WK_NSTATE] - f->g1[i];
+		f->c[i] = wk.c[i];
+	}
+	return QCAR_OK;
+}
+
+/* What the sink accumulates. */
+typedef struct run {
+	const wk_foh *wk;
+	size_t skip;                      /* first sample kept */
+	double x[QCAR_WK_NSTATE], u_prev;
+	double sum[ROAD_NOUT];
+	size_t kept;
+	double *keep[ROAD_NOUT];          /* the kept signals, or NULL */
+	double *stretch_q, *stretch_body;
+	size_t n_stretch;
+} run;
+
+static qcar_status sink(void *ctx, size_t k0, size_t count, const double *q, const double *y)
+{
+	run *r = ctx;
+	for (size_t i = 0; i < count; i++) {
+		const size_t k = k0 + i;
+		const double *row = y + i * QCAR_SIG_COUNT;
+		const double acc = row[QCAR_SIG_BODY_ACC];
+		if (k > 0) {
+			double nx[QCAR_WK_NSTATE];
+			for (int a = 0; a < QCAR_WK_NSTATE; a++) {
+				double s = r->wk->g0[a] * r->u_prev + r->wk->g1[a] * acc;
+				for (int b = 0; b < QCAR_WK_NSTATE; b++)
+					s += r->wk->phi[a][b] * r->x[b];
+				nx[a] = s;
+			}
+			memcpy(r->x, nx, sizeof nx);
+		}
+		r->u_prev = acc;
+		if (k < r->skip)
+			continue;
+		double wk = 0.0;
+		for (int a = 0; a < QCAR_WK_NSTATE; a++)
+			wk += r->wk->c[a] * r->x[a];
+		const double v[ROAD_NOUT] = { acc, wk, row[QCAR_SIG_TRAVEL], row[QCAR_SIG_TIRE] };
+		for (int m = 0; m < ROAD_NOUT; m++) {
+			r->sum[m] += v[m] * v[m];
+			if (r->keep[m])
+				r->keep[m][r->kept] = v[m];
+		}
+		if (r->kept < r->n_stretch) {
+			r->stretch_q[r->kept] = q[i];
+			r->stretch_body[r->kept] = row[QCAR_SIG_BODY];
+		}
+		r->kept++;
+	}
+	return QCAR_OK;
+}
+
+/* The slowest time constant of the car and of Wk, s. */
+static qcar_status slowest_tau(const road_car *car, double *tau)
+{
+	double a[ROAD_NX * ROAD_NX], vs[ROAD_NX * ROAD_NX], wr[ROAD_NX], wi[ROAD_NX];
+	memcpy(a, car->a, sizeof a);
+	qcar_status st = core_lapack_dgees(ROAD_NX, a, wr, wi, vs);
+	if (st != QCAR_OK)
+		return st;
+	qcar_wk wk;
+	qcar_wk_state_space(&wk);
+	double slow = INFINITY;
+	for (int i = 0; i < ROAD_NX; i++)
+		slow = fmin(slow, -wr[i]);
+	for (int i = 0; i < QCAR_WK_NSTATE; i++)
+		slow = fmin(slow, -wk.a[i][i]);
+	if (!(slow > 0.0))
+		return QCAR_ENONFINITE;
+	*tau = 1.0 / slow;
+	return QCAR_OK;
+}
+
+/* integral of the metrics' PSDs squared over [lo, hi], log trapezoid. */
+static qcar_status psd_squared(const qcar_model *model, const qcar_road *road, double lo,
+                               double hi, double out[QCAR_ROAD_METRIC_COUNT])
+{
+	const int n = QCAR_ROAD_SIM_ERR_POINTS;
+	const double step = log(hi / lo) / (n - 1);
+	for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
+		out[m] = 0.0;
+	for (int i = 0; i < n; i++) {
+		const double f = lo * exp(step * i);
+		double p[QCAR_ROAD_METRIC_COUNT];
+		qcar_status st = qcar_road_psd_response(model, road, f, p);
+		if (st != QCAR_OK)
+			return st;
+		const double w = (i == 0 || i == n - 1 ? 0.5 : 1.0) * step * f;
+		for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
+			out[m] += w * p[m] * p[m];
+	}
+	return QCAR_OK;
+}
+
+static size_t welch_segment(double dt, size_t record)
+{
+	size_t l = 2;
+	while (l * 2 <= record / 4 && (double)(l * 2) * dt <= QCAR_ROAD_WELCH_SEGMENT_S * 1.41421356)
+		l *= 2;
+	return l;
+}
+
+static qcar_status estimate_psds(const qcar_vehicle *v, run *r, double dt, qcar_road_sim *out,
+                                 qcar_error *err)
+{
+	const size_t l = welch_segment(dt, r->kept);
+	if (r->kept < l)
+		return fail(err, QCAR_ERANGE, "duration", "too short for a Welch estimate", 0.0);
+	out->segment = l;
+	out->n_psd = l / 2;
+	out->f_hz = malloc(out->n_psd * sizeof *out->f_hz);
+	for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
+		out->psd[m] = malloc(out->n_psd * sizeof *out->psd[m]);
+	for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
+		if (!out->psd[m] || !out->f_hz)
+			return fail(err, QCAR_ENOMEM, "welch", "out of memory", 0.0);
+	for (size_t i = 0; i < out->n_psd; i++)
+		out->f_hz[i] = (double)(i + 1) / ((double)l * dt);
+	static const int metric[ROAD_NOUT] = { QCAR_ROAD_BODY_ACC, QCAR_ROAD_BODY_ACC_WK,
+		                                   QCAR_ROAD_TRAVEL, QCAR_ROAD_TIRE };
+	for (int m = 0; m < ROAD_NOUT; m++) {
+		qcar_status st = qcar_road_welch(r->keep[m], r->kept, dt, l, out->psd[metric[m]],
+		                                 &out->segments);
+		if (st != QCAR_OK)
+			return fail(err, st, "welch", "the estimate failed", 0.0);
+	}
+	const double load = v->tire_n_m;
+	const double ratio = load / ((v->wheel_mass_kg + v->body_mass_kg) * QCAR_ROAD_G_M_S2);
+	for (size_t i = 0; i < out->n_psd; i++) {
+		out->psd[QCAR_ROAD_TIRE_LOAD][i] = load * load * out->psd[QCAR_ROAD_TIRE][i];
+		out->psd[QCAR_ROAD_TIRE_LOAD_RATIO][i] = ratio * ratio * out->psd[QCAR_ROAD_TIRE][i];
+	}
+	return QCAR_OK;
+}
+
+qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
+                               const qcar_road_sim_options *options, qcar_road_sim *out,
+                               qcar_error *err)
+{
+	if (err)
+		err->line = 0, err->field = NULL, err->message[0] = '\0';
+	if (!out)
+		return QCAR_EINVAL;
+	memset(out, 0, sizeof *out);
+	if (!model || !road || !options)
+		return QCAR_EINVAL;
+	const double duration = options->duration_s, dt = options->dt_s;
+	if (!isfinite(duration) || !(duration > 0.0))
+		return fail(err, QCAR_EINVAL, "duration", "must be finite and > 0", 0.0);
+	if (!isfinite(dt) || !(dt > 0.0) || !(dt < duration))
+		return fail(err, QCAR_EINVAL, "dt", "must be finite, > 0 and below the duration", 0.0);
+	const double steps = floor(duration / dt + 1e-9);
+	if (steps + 1.0 > (double)QCAR_ROAD_SIM_MAX_SAMPLES)
+		return fail(err, QCAR_ERANGE, "duration",
+		            "too many samples: duration / dt + 1 = %.17g exceeds 2^25", steps + 1.0);
+	qcar_status st = qcar_road_check(road, err);
+	if (st != QCAR_OK)
+		return st;
+	if (model->vehicle.damping_ns_m == 0.0)
+		return fail(err, QCAR_ENONFINITE, "c",
+		            "C = 0 has no finite random response (undamped resonances)", 0.0);
+	road_car car;
+	if ((st = road_car_build(model, &car)) != QCAR_OK)
+		return fail(err, st, "c", "no finite random response", 0.0);
+	const size_t samples = (size_t)steps + 1;
+	double tau;
+	if ((st = slowest_tau(&car, &tau)) != QCAR_OK)
+		return fail(err, st, "simulation", "no time constant", 0.0);
+	out->settle_s = QCAR_ROAD_SIM_SETTLE_TAUS * tau;
+	const size_t skip = (size_t)ceil(out->settle_s / dt);
+	if (skip + 2 > samples)
+		return fail(err, QCAR_ERANGE, "duration",
+		            "shorter than the transient discarded (%.3g s)", out->settle_s);
+
+	out->samples = samples;
+	out->n_fft = fft_size(samples);
+	out->f_lo_hz = 1.0 / ((double)out->n_fft * dt);
+	out->f_hi_hz = (double)(out->n_fft / 2 - 1) * out->f_lo_hz;
+	double *q = core_fftw_alloc_real(out->n_fft);
+	if (!q)
+		return fail(err, QCAR_ENOMEM, "synthesis", "out of memory", 0.0);
+	if ((st = synthesise(road, dt, out->n_fft, options->seed, q)) != QCAR_OK) {
+		core_fftw_free(q);
+		return fail(err, st, "synthesis", st == QCAR_ENOMEM ? "out of memory"
+		                                                    : "FFTW could not make a plan", 0.0);
+	}
+
+	wk_foh wk;
+	run r;
+	memset(&r, 0, sizeof r);
+	r.wk = &wk;
+	r.skip = skip;
+	const size_t kept = samples - skip;
+	r.n_stretch = kept < QCAR_ROAD_SIM_STRETCH ? kept : QCAR_ROAD_SIM_STRETCH;
+	r.stretch_q = out->stretch_q = malloc(r.n_stretch * sizeof *r.stretch_q);
+	r.stretch_body = out->stretch_body = malloc(r.n_stretch * sizeof *r.stretch_body);
+	out->n_stretch = r.n_stretch;
+	out->stretch_t0_s = (double)skip * dt;
+	st = r.stretch_q && r.stretch_body ? QCAR_OK : QCAR_ENOMEM;
+	for (int m = 0; st == QCAR_OK && options->welch && m < ROAD_NOUT; m++)
+		if (!(r.keep[m] = malloc(kept * sizeof *r.keep[m])))
+			st = QCAR_ENOMEM;
+	if (st != QCAR_OK) {
+		fail(err, st, "simulation", "out of memory", 0.0);
+		goto done;
+	}
+	if ((st = wk_discretise(dt, &wk)) != QCAR_OK) {
+		fail(err, st, "Wk", "the discretisation of Wk failed", 0.0);
+		goto done;
+	}
+	qcar_sim_plan plan;
+	qcar_input input = { QCAR_INPUT_SAMPLES, 0.0, 0.0, 0.0, 0.0, q, samples };
+	qcar_error e2;
+	if ((st = qcar_sim_plan_init(&plan, model, &input, dt, duration, &e2)) != QCAR_OK ||
+	    (st = qcar_sim_plan_stream(&plan, sink, &r)) != QCAR_OK) {
+		fail(err, st, "simulation", "the time-domain run failed", 0.0);
+		goto done;
+	}
+	out->record_s = (double)r.kept * dt;
+	double var[ROAD_NOUT];
+	for (int m = 0; m < ROAD_NOUT; m++)
+		var[m] = r.sum[m] / (double)r.kept;
+	if ((st = road_metrics_from_variances(&model->vehicle, var, out->rms)) != QCAR_OK) {
+		fail(err, st, "simulation", "the response is not finite", 0.0);
+		goto done;
+	}
+
+	/* What the realisation estimates: the response to the synthesised band. */
+	qcar_road band = *road;
+	band.band_lo_cyc_m = fmax(road->band_lo_cyc_m, out->f_lo_hz / road->speed_m_s);
+	band.band_hi_cyc_m = fmin(road->band_hi_cyc_m, out->f_hi_hz / road->speed_m_s);
+	if (band.band_hi_cyc_m > band.band_lo_cyc_m) {
+		qcar_road_quad quad;
+		if ((st = qcar_road_quadrature(model, &band, &quad)) != QCAR_OK) {
+			fail(err, st, "quadrature", "the band of the realisation", 0.0);
+			goto done;
+		}
+		memcpy(out->rms_band, quad.rms, sizeof out->rms_band);
+		double g2[QCAR_ROAD_METRIC_COUNT];
+		const double lo = band.band_lo_cyc_m * road->speed_m_s;
+		const double hi = band.band_hi_cyc_m * road->speed_m_s;
+		if ((st = psd_squared(model, &band, lo, hi, g2)) != QCAR_OK) {
+			fail(err, st, "simulation", "the expected error", 0.0);
+			goto done;
+		}
+		for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
+			out->rms_sd[m] = out->rms_band[m] > 0.0
+			                 ? sqrt(g2[m] / out->record_s) / (2.0 * out->rms_band[m]) : 0.0;
+	}
+	if (options->welch)
+		st = estimate_psds(&model->vehicle, &r, dt, out, err);
+done:
+	for (int m = 0; m < ROAD_NOUT; m++)
+		free(r.keep[m]);
+	core_fftw_free(q);
+	return st;
+}

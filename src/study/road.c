@@ -1,0 +1,105 @@
+/* road.c - the road study: the ride metrics of one vehicle on an ISO 8608
+ * road by Lyapunov, quadrature and simulation, with the comfort reading
+ * and the tire-contact probability. */
+#include "core/core_private.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+qcar_road_options qcar_road_options_default(void)
+{
+	qcar_road_options o;
+	memset(&o, 0, sizeof o);
+	o.road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	o.simulate = 1;
+	o.sim = qcar_road_sim_options_default();
+	return o;
+}
+
+void qcar_road_result_free(qcar_road_result *result)
+{
+	if (!result)
+		return;
+	qcar_road_sim_free(&result->simulation);
+	memset(result, 0, sizeof *result);
+}
+
+static qcar_status fail(qcar_error *err, qcar_status st, const char *field, const char *message)
+{
+	if (err) {
+		err->line = 0;
+		err->field = field;
+		snprintf(err->message, sizeof err->message, "%s", message);
+	}
+	return st;
+}
+
+/* The record's own checks, before anything is computed. */
+static qcar_status check_record(const qcar_road_sim_options *o, qcar_error *err)
+{
+	if (!isfinite(o->duration_s) || !(o->duration_s > 0.0))
+		return fail(err, QCAR_EINVAL, "duration", "must be finite and > 0");
+	if (!isfinite(o->dt_s) || !(o->dt_s > 0.0) || !(o->dt_s < o->duration_s))
+		return fail(err, QCAR_EINVAL, "dt", "must be finite, > 0 and below the duration");
+	if (floor(o->duration_s / o->dt_s + 1e-9) + 1.0 > (double)QCAR_ROAD_SIM_MAX_SAMPLES) {
+		char m[128];
+		snprintf(m, sizeof m, "too many samples: duration / dt + 1 = %.6g exceeds %zu",
+		         floor(o->duration_s / o->dt_s + 1e-9) + 1.0, QCAR_ROAD_SIM_MAX_SAMPLES);
+		return fail(err, QCAR_ERANGE, "duration", m);
+	}
+	return QCAR_OK;
+}
+
+qcar_status qcar_road_study(const qcar_vehicle *vehicle, const qcar_road_options *options,
+                            qcar_road_result *result, qcar_error *err)
+{
+	if (err)
+		err->line = 0, err->field = NULL, err->message[0] = '\0';
+	if (!result)
+		return QCAR_EINVAL;
+	memset(result, 0, sizeof *result);
+	if (!vehicle || !options)
+		return QCAR_EINVAL;
+	result->options = *options;
+	result->vehicle = *vehicle;
+	qcar_model model;
+	qcar_status st = qcar_model_init(&model, vehicle);
+	if (st != QCAR_OK)
+		return fail(err, st, "vehicle", qcar_strerror(st));
+	const qcar_road *road = &options->road;
+	if ((st = qcar_road_check(road, err)) != QCAR_OK)
+		return st;
+	if (vehicle->damping_ns_m == 0.0)
+		return fail(err, QCAR_ENONFINITE, "c",
+		            "C = 0 has no finite random response (the undamped car resonates "
+		            "without bound)");
+	if (options->simulate && (st = check_record(&options->sim, err)) != QCAR_OK)
+		return st;
+
+	qcar_road_class_of(road->gd0_m3, &result->road_class);
+	result->velocity_psd = 4.0 * CORE_PI * CORE_PI * QCAR_ROAD_N0_CYC_M * QCAR_ROAD_N0_CYC_M *
+	                       road->gd0_m3 * road->speed_m_s;
+	if (qcar_road_velocity_is_white(road)) {
+		st = qcar_road_lyapunov(&model, road, result->lyapunov, &result->lyapunov_residual);
+		if (st != QCAR_OK)
+			return fail(err, st, "lyapunov", qcar_strerror(st));
+		result->has_lyapunov = 1;
+	}
+	if ((st = qcar_road_quadrature(&model, road, &result->quadrature)) != QCAR_OK)
+		return fail(err, st, "quadrature", qcar_strerror(st));
+	if (options->simulate) {
+		if ((st = qcar_road_simulate(&model, road, &options->sim, &result->simulation, err)) !=
+		    QCAR_OK)
+			return st;
+		result->has_simulation = 1;
+	}
+	memcpy(result->exact, result->has_lyapunov ? result->lyapunov : result->quadrature.rms,
+	       sizeof result->exact);
+	qcar_comfort_of(result->exact[QCAR_ROAD_BODY_ACC_WK], &result->comfort_first,
+	                &result->comfort_last);
+	const double ratio = result->exact[QCAR_ROAD_TIRE_LOAD_RATIO];
+	result->contact_loss_probability = qcar_road_contact_loss_probability(ratio);
+	result->contact_doubtful = ratio > QCAR_ROAD_CONTACT_RATIO_MAX;
+	return QCAR_OK;
+}

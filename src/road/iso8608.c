@@ -53,12 +53,13 @@ qcar_road qcar_road_iso(qcar_road_class cls, double speed_m_s)
 	return r;
 }
 
-static qcar_status refuse(qcar_error *err, const char *field, const char *message)
+static qcar_status refuse(qcar_error *err, const char *field, const char *fmt, double a,
+                          double b)
 {
 	if (err) {
 		err->line = 0;
 		err->field = field;
-		snprintf(err->message, sizeof err->message, "%s", message);
+		snprintf(err->message, sizeof err->message, fmt, a, b);
 	}
 	return QCAR_ERANGE;
 }
@@ -68,20 +69,26 @@ qcar_status qcar_road_check(const qcar_road *road, qcar_error *err)
 	if (!road)
 		return QCAR_EINVAL;
 	if (!isfinite(road->gd0_m3) || !(road->gd0_m3 > 0.0))
-		return refuse(err, "gd0", "Gd(n0) must be finite and > 0");
+		return refuse(err, "gd0", "Gd(n0) must be finite and > 0, got %g m^3", road->gd0_m3,
+		              0.0);
 	if (!isfinite(road->speed_m_s) || !(road->speed_m_s > 0.0))
-		return refuse(err, "speed", "the speed must be finite and > 0");
+		return refuse(err, "speed", "must be finite and > 0, got %g m/s", road->speed_m_s, 0.0);
 	if (!(road->waviness > 0.0 && road->waviness < QCAR_ROAD_WAVINESS_MAX))
-		return refuse(err, "waviness", "the waviness must lie in (0, 5)");
+		return refuse(err, "waviness", "w must lie in (0, %g), got %g",
+		              QCAR_ROAD_WAVINESS_MAX, road->waviness);
 	const double lo = road->band_lo_cyc_m, hi = road->band_hi_cyc_m;
 	if (!isfinite(lo) || !(lo >= 0.0) || !(hi > lo))
-		return refuse(err, "band", "the band must have 0 <= LO < HI");
+		return refuse(err, "band", "needs 0 <= LO < HI, got %g .. %g cycles/m", lo, hi);
 	/* The tire deflection tends to -q at high frequency, so its PSD falls
 	 * like the road's, f^-w: integrable at infinity only for w > 1. */
-	if (isinf(hi) && road->waviness <= 1.0)
-		return refuse(err, lo == 0.0 && isinf(hi) ? "waviness" : "band",
-		              "the variance of the tire deflection diverges for w <= 1 "
-		              "unless the band is bounded above");
+	if (isinf(hi) && road->waviness <= 1.0) {
+		if (lo == 0.0)
+			return refuse(err, "waviness", "w = %g: the variance of the tire deflection "
+			              "diverges for w <= 1 without a band bounded above", road->waviness,
+			              0.0);
+		return refuse(err, "band", "open above (HI = inf) with w = %g <= 1: the variance of "
+		              "the tire deflection diverges", road->waviness, 0.0);
+	}
 	return QCAR_OK;
 }
 

@@ -300,7 +300,8 @@ qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
 	const size_t skip = (size_t)ceil(out->settle_s / dt);
 	if (skip + 2 > samples)
 		return fail(err, QCAR_ERANGE, "duration",
-		            "shorter than the transient discarded (%.3g s)", out->settle_s);
+		            "shorter than the transient discarded from the record (%.3g s)",
+		            out->settle_s);
 
 	out->samples = samples;
 	out->n_fft = fft_size(samples);

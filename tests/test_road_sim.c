@@ -1,0 +1,269 @@
+/* test_road_sim.c - the simulation route and the road study: Welch's
+ * estimate against white noise and a sinusoid of known power, the
+ * simulated RMS against the exact RMS of the synthesised band within its
+ * expected statistical error, determinism of the seed, and the faults the
+ * study names. */
+#include <criterion/criterion.h>
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+
+#include "testutil.h"
+#include "qcar.h"
+
+/* A fixed, portable normal sequence (xorshift64* and Box-Muller), owing
+ * nothing to the library's generator. */
+static double gauss(uint64_t *s)
+{
+	double u[2];
+	for (int i = 0; i < 2; i++) {
+		*s ^= *s >> 12, *s ^= *s << 25, *s ^= *s >> 27;
+		u[i] = ((double)((*s * 2685821657736338717u) >> 11) + 0.5) * 0x1p-53;
+	}
+	return sqrt(-2.0 * log(u[0])) * cos(2.0 * M_PI * u[1]);
+}
+
+Test(road_welch, white_noise_is_flat_at_2_sigma2_dt)
+{
+	const size_t n = 1 << 18, seg = 1024;
+	const double dt = 0.01, sigma = 0.7;
+	double *x = malloc(n * sizeof *x), *p = malloc(seg / 2 * sizeof *p);
+	cr_assert(x && p);
+	uint64_t s = 88172645463325252u;
+	for (size_t i = 0; i < n; i++)
+		x[i] = sigma * gauss(&s);
+	size_t count;
+	cr_assert_eq(qcar_road_welch(x, n, dt, seg, p, &count), QCAR_OK);
+	cr_assert_eq(count, 2 * n / seg - 1);
+	/* each bin is an average of ~511 periodograms of chi^2_2 / 2 scatter,
+	 * correlated by the overlap: sd about 5 %; the mean of 511 bins ~0.3 % */
+	double mean = 0.0;
+	for (size_t k = 0; k + 1 < seg / 2; k++) {
+		cr_assert(fabs(p[k] / (2.0 * sigma * sigma * dt) - 1.0) < 0.3, "bin %zu", k);
+		mean += p[k] / (double)(seg / 2 - 1);
+	}
+	cr_assert(fabs(mean / (2.0 * sigma * sigma * dt) - 1.0) < 0.02, "mean %g", mean);
+	free(x);
+	free(p);
+}
+
+Test(road_welch, a_sinusoid_keeps_its_power_in_its_bins)
+{
+	const size_t n = 1 << 16, seg = 4096;
+	const double dt = 0.001, a = 0.3;
+	const double f0 = 100.0 / ((double)seg * dt);   /* on bin 100 */
+	double *x = malloc(n * sizeof *x), *p = malloc(seg / 2 * sizeof *p);
+	cr_assert(x && p);
+	for (size_t i = 0; i < n; i++)
+		x[i] = a * sin(2.0 * M_PI * f0 * (double)i * dt + 0.4);
+	cr_assert_eq(qcar_road_welch(x, n, dt, seg, p, NULL), QCAR_OK);
+	/* Hann spreads a bin-centred line over bins 99 .. 101; the estimate is
+	 * normalised by the window's energy, so they hold a^2 / 2 */
+	const double df = 1.0 / ((double)seg * dt);
+	const double power = (p[98] + p[99] + p[100]) * df;
+	cr_assert(fabs(power / (0.5 * a * a) - 1.0) < 1e-10, "power %.12g", power);
+	cr_assert(p[99] > p[98] && p[99] > p[100]);
+	for (size_t k = 0; k < seg / 2; k++)
+		if (k < 97 || k > 101)
+			cr_assert(p[k] < 1e-20 * p[99], "bin %zu leaks", k + 1);
+	free(x);
+	free(p);
+}
+
+Test(road_welch, refusals)
+{
+	double x[64] = { 0 }, p[32];
+	cr_assert_eq(qcar_road_welch(NULL, 64, 0.1, 16, p, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_road_welch(x, 64, 0.1, 16, NULL, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_road_welch(x, 64, 0.1, 15, p, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_road_welch(x, 8, 0.1, 16, p, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_road_welch(x, 64, 0.0, 16, p, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_road_welch(x, 64, NAN, 16, p, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_road_welch(x, 64, 0.1, 16, p, NULL), QCAR_OK);
+}
+
+static qcar_model table1(void)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_model m;
+	cr_assert_eq(qcar_model_init(&m, &v), QCAR_OK);
+	return m;
+}
+
+static void simulate(const qcar_road *r, double duration, double dt, unsigned long long seed,
+                     int welch, qcar_road_sim *s)
+{
+	const qcar_model m = table1();
+	qcar_road_sim_options o = { duration, dt, seed, welch };
+	qcar_error e;
+	cr_assert_eq(qcar_road_simulate(&m, r, &o, s, &e), QCAR_OK, "%s: %s",
+	             e.field ? e.field : "-", e.message);
+}
+
+Test(road_simulate, rms_within_the_expected_error_of_the_band)
+{
+	const qcar_road roads[2] = { qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0),
+		                         { 256e-6, 2.5, 15.0, 0.011, 2.83 } };
+	for (int i = 0; i < 2; i++) {
+		qcar_road_sim s;
+		simulate(&roads[i], 150.0, 0.002, 7, 0, &s);
+		cr_assert(s.record_s > 100.0 && s.record_s < 150.0);
+		for (int k = 0; k < QCAR_ROAD_METRIC_COUNT; k++) {
+			cr_assert(s.rms_sd[k] > 0.0 && s.rms_sd[k] < 0.1 * s.rms_band[k]);
+			/* four standard errors: a Gaussian road would pass 99.99 % of
+			 * the time; random phases scatter less */
+			cr_assert(fabs(s.rms[k] - s.rms_band[k]) <= 4.0 * s.rms_sd[k],
+			          "road %d %s: %g vs %g (sd %g)", i,
+			          qcar_road_metric_name((qcar_road_metric)k), s.rms[k], s.rms_band[k],
+			          s.rms_sd[k]);
+		}
+		qcar_road_sim_free(&s);
+	}
+}
+
+Test(road_simulate, the_synthesised_band_misses_only_the_ends)
+{
+	const qcar_model m = table1();
+	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	double exact[QCAR_ROAD_METRIC_COUNT];
+	cr_assert_eq(qcar_road_lyapunov(&m, &r, exact, NULL), QCAR_OK);
+	qcar_road_sim s;
+	simulate(&r, 100.0, 0.001, 1, 0, &s);
+	cr_assert(tu_close_rel(s.f_lo_hz, 1.0 / ((double)s.n_fft * 0.001), 4 * DBL_EPSILON));
+	cr_assert(s.n_fft >= s.samples && s.n_fft % 2 == 0);
+	/* body and travel fall fast above the wheel hop; the tire deflection
+	 * follows the road up to 500 Hz, f^-2: it misses Gv / (4 pi^2 500) */
+	for (int k = 0; k < QCAR_ROAD_TIRE; k++)
+		cr_assert(tu_close_rel(s.rms_band[k], exact[k], 1e-4), "metric %d", k);
+	const double missing = qcar_road_psd_velocity(&r, 1.0) / (4.0 * M_PI * M_PI * s.f_hi_hz);
+	const double tire = exact[QCAR_ROAD_TIRE];
+	cr_assert(tu_close_rel(s.rms_band[QCAR_ROAD_TIRE], sqrt(tire * tire - missing), 2e-3));
+	qcar_road_sim_free(&s);
+}
+
+Test(road_simulate, same_seed_same_bits_other_seed_other_road)
+{
+	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_B, 25.0);
+	qcar_road_sim a, b, c;
+	simulate(&r, 60.0, 0.002, 42, 0, &a);
+	simulate(&r, 60.0, 0.002, 42, 0, &b);
+	simulate(&r, 60.0, 0.002, 43, 0, &c);
+	for (int k = 0; k < QCAR_ROAD_METRIC_COUNT; k++) {
+		cr_assert_eq(a.rms[k], b.rms[k]);
+		cr_assert_neq(a.rms[k], c.rms[k]);
+	}
+	cr_assert_eq(memcmp(a.stretch_q, b.stretch_q, a.n_stretch * sizeof *a.stretch_q), 0);
+	qcar_road_sim_free(&a);
+	qcar_road_sim_free(&b);
+	qcar_road_sim_free(&c);
+}
+
+Test(road_simulate, welch_estimates_follow_the_analytic_psd)
+{
+	const qcar_model m = table1();
+	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	qcar_road_sim s;
+	simulate(&r, 300.0, 0.002, 3, 1, &s);
+	cr_assert(s.n_psd == s.segment / 2 && s.segments >= 7);
+	/* between 0.5 and 20 Hz, averaged over each octave: within 15 % */
+	for (double lo = 0.5; lo < 20.0; lo *= 2.0) {
+		double est = 0.0, ana = 0.0;
+		for (size_t i = 0; i < s.n_psd; i++)
+			if (s.f_hz[i] >= lo && s.f_hz[i] < 2.0 * lo) {
+				double p[QCAR_ROAD_METRIC_COUNT];
+				cr_assert_eq(qcar_road_psd_response(&m, &r, s.f_hz[i], p), QCAR_OK);
+				est += s.psd[QCAR_ROAD_BODY_ACC][i];
+				ana += p[QCAR_ROAD_BODY_ACC];
+			}
+		cr_assert(fabs(est / ana - 1.0) < 0.15, "octave from %g Hz: %g", lo, est / ana);
+	}
+	const double kt = 192000.0;
+	for (size_t i = 0; i < s.n_psd; i += 97)
+		cr_assert(tu_close_rel(s.psd[QCAR_ROAD_TIRE_LOAD][i], kt * kt * s.psd[QCAR_ROAD_TIRE][i],
+		                       4 * DBL_EPSILON));
+	qcar_road_sim_free(&s);
+}
+
+static void sim_refused(qcar_road r, double duration, double dt, double c, qcar_status want,
+                        const char *field)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	v.damping_ns_m = c;
+	qcar_model m;
+	cr_assert_eq(qcar_model_init(&m, &v), QCAR_OK);
+	qcar_road_sim_options o = { duration, dt, 1, 0 };
+	qcar_road_sim s;
+	qcar_error e;
+	cr_assert_eq(qcar_road_simulate(&m, &r, &o, &s, &e), want, "%s", field);
+	cr_assert_str_eq(e.field, field);
+	cr_assert(e.message[0]);
+	qcar_road_sim_free(&s);
+	qcar_road_sim_free(NULL);
+}
+
+Test(road_simulate, refusals_name_the_field)
+{
+	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	sim_refused(r, 0.0, 0.001, 1520.0, QCAR_EINVAL, "duration");
+	sim_refused(r, 10.0, 10.0, 1520.0, QCAR_EINVAL, "dt");
+	sim_refused(r, 1e9, 0.001, 1520.0, QCAR_ERANGE, "duration");
+	sim_refused(r, 5.0, 0.001, 1520.0, QCAR_ERANGE, "duration");
+	sim_refused(r, 600.0, 0.001, 0.0, QCAR_ENONFINITE, "c");
+	qcar_road bad = r;
+	bad.waviness = 0.9;
+	sim_refused(bad, 600.0, 0.001, 1520.0, QCAR_ERANGE, "waviness");
+}
+
+Test(road_study, routes_reading_and_faults)
+{
+	const qcar_vehicle v = qcar_vehicle_table1();
+	qcar_road_options o = qcar_road_options_default();
+	o.simulate = 0;
+	qcar_road_result r;
+	qcar_error e;
+	cr_assert_eq(qcar_road_study(&v, &o, &r, &e), QCAR_OK);
+	cr_assert(r.has_lyapunov && !r.has_simulation);
+	cr_assert_eq(r.road_class, QCAR_ROAD_CLASS_C);
+	cr_assert(fabs(r.velocity_psd - 2.0213e-3) <= 0.5e-7);
+	cr_assert_eq(memcmp(r.exact, r.lyapunov, sizeof r.exact), 0);
+	cr_assert_eq(r.comfort_first, QCAR_COMFORT_UNCOMFORTABLE);
+	cr_assert_eq(r.comfort_last, QCAR_COMFORT_UNCOMFORTABLE);
+	cr_assert(!r.contact_doubtful);
+	cr_assert(tu_close_rel(r.contact_loss_probability,
+	                       erfc(1.0 / (r.exact[QCAR_ROAD_TIRE_LOAD_RATIO] * sqrt(2.0))), 1e-15));
+	qcar_road_result_free(&r);
+
+	/* class H at 30 m/s: the tire lifts off */
+	o.road = qcar_road_iso(QCAR_ROAD_CLASS_H, 30.0);
+	cr_assert_eq(qcar_road_study(&v, &o, &r, &e), QCAR_OK);
+	cr_assert(r.contact_doubtful);
+	cr_assert_eq(r.comfort_last, QCAR_COMFORT_EXTREMELY);
+	qcar_road_result_free(&r);
+
+	/* not white: quadrature is the exact value */
+	o.road.waviness = 2.5;
+	cr_assert_eq(qcar_road_study(&v, &o, &r, &e), QCAR_OK);
+	cr_assert(!r.has_lyapunov);
+	cr_assert_eq(memcmp(r.exact, r.quadrature.rms, sizeof r.exact), 0);
+	qcar_road_result_free(&r);
+
+	o = qcar_road_options_default();
+	qcar_vehicle bad = v;
+	bad.wheel_mass_kg = -1.0;
+	cr_assert_eq(qcar_road_study(&bad, &o, &r, &e), QCAR_EWHEEL_MASS);
+	cr_assert_str_eq(e.field, "vehicle");
+	bad = v, bad.damping_ns_m = 0.0;
+	cr_assert_eq(qcar_road_study(&bad, &o, &r, &e), QCAR_ENONFINITE);
+	cr_assert_str_eq(e.field, "c");
+	o.road.band_lo_cyc_m = 3.0, o.road.band_hi_cyc_m = 2.0;
+	cr_assert_eq(qcar_road_study(&v, &o, &r, &e), QCAR_ERANGE);
+	cr_assert_str_eq(e.field, "band");
+	o = qcar_road_options_default();
+	o.sim.dt_s = 1e-7;
+	cr_assert_eq(qcar_road_study(&v, &o, &r, &e), QCAR_ERANGE);
+	cr_assert_str_eq(e.field, "duration");
+	cr_assert_eq(qcar_road_study(NULL, &o, &r, &e), QCAR_EINVAL);
+	cr_assert_eq(qcar_road_study(&v, &o, NULL, &e), QCAR_EINVAL);
+	qcar_road_result_free(&r);
+	qcar_road_result_free(NULL);
+}

@@ -98,6 +98,7 @@ static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
 typedef struct wk_foh {
 	double phi[QCAR_WK_NSTATE][QCAR_WK_NSTATE], g0[QCAR_WK_NSTATE], g1[QCAR_WK_NSTATE];
 	double c[QCAR_WK_NSTATE];
+	int first[QCAR_WK_NSTATE];   /* first nonzero column of each row of phi */
 } wk_foh;
 
 static qcar_status wk_discretise(double dt, wk_foh *f)
@@ -125,6 +126,11 @@ static qcar_status wk_discretise(double dt, wk_foh *f)
 			f->phi[i][j] = e[i * N + j];
 		f->g1[i] = e[i * N + QCAR_WK_NSTATE + 1];
 		f->g0[i] = e[i * N + QCAR_WK_NSTATE] - f->g1[i];
+		/* e^(A dt) is upper block triangular as A is; skip the zeros
+		 * that are exactly zero */
+		f->first[i] = 0;
+		while (f->first[i] < i && f->phi[i][f->first[i]] == 0.0)
+			f->first[i]++;
 		f->c[i] = wk.c[i];
 	}
 	return QCAR_OK;
@@ -153,7 +159,7 @@ static qcar_status sink(void *ctx, size_t k0, size_t count, const double *q, con
 			double nx[QCAR_WK_NSTATE];
 			for (int a = 0; a < QCAR_WK_NSTATE; a++) {
 				double s = r->wk->g0[a] * r->u_prev + r->wk->g1[a] * acc;
-				for (int b = 0; b < QCAR_WK_NSTATE; b++)
+				for (int b = r->wk->first[a]; b < QCAR_WK_NSTATE; b++)
 					s += r->wk->phi[a][b] * r->x[b];
 				nx[a] = s;
 			}

@@ -123,7 +123,7 @@ void cli_road_write_table(FILE *f, const qcar_road_result *r)
 			fprintf(f, " %-13.6g", r->lyapunov[m]);
 		else
 			fprintf(f, " %-13s", "");
-		fprintf(f, " %-13.6g", r->quadrature.rms[m]);
+		fprintf(f, " %-13.6g ", r->quadrature.rms[m]);
 		rel_cell(f, r->has_lyapunov, r->quadrature.rms[m], r->exact[m]);
 		if (r->has_simulation) {
 			fprintf(f, "%-13.6g", s->rms[m]);

@@ -1,0 +1,87 @@
+/* bench_road.c - cost of the routes of qcar road on Table 1, class C at
+ * 20 m/s: the six Lyapunov metrics (Wk included), the quadrature, the
+ * default simulation (600 s at 1 ms) with and without its Welch estimates,
+ * and the whole study.  Figures only; medians of several runs. */
+#include "bench.h"
+#include <stdio.h>
+
+#include "qcar.h"
+
+enum { RUNS = 9 };
+
+static volatile double sink;
+static qcar_model model;
+static qcar_road road;
+
+static double time_lyapunov(void)
+{
+	const int n = 20000;
+	double rms[QCAR_ROAD_METRIC_COUNT];
+	const double t0 = bench_now_s();
+	for (int i = 0; i < n; i++) {
+		qcar_road_lyapunov(&model, &road, rms, NULL);
+		sink += rms[0];
+	}
+	return (bench_now_s() - t0) / n;
+}
+
+static double time_quadrature(void)
+{
+	const int n = 200;
+	qcar_road_quad q;
+	const double t0 = bench_now_s();
+	for (int i = 0; i < n; i++) {
+		qcar_road_quadrature(&model, &road, &q);
+		sink += q.rms[0];
+	}
+	return (bench_now_s() - t0) / n;
+}
+
+static double time_simulation(int welch)
+{
+	qcar_road_sim_options o = qcar_road_sim_options_default();
+	o.welch = welch;
+	qcar_road_sim s;
+	const double t0 = bench_now_s();
+	qcar_road_simulate(&model, &road, &o, &s, NULL);
+	const double t = bench_now_s() - t0;
+	sink += s.rms[0];
+	qcar_road_sim_free(&s);
+	return t;
+}
+
+static double time_study(void)
+{
+	const qcar_vehicle v = qcar_vehicle_table1();
+	qcar_road_options o = qcar_road_options_default();
+	qcar_road_result r;
+	const double t0 = bench_now_s();
+	qcar_road_study(&v, &o, &r, NULL);
+	const double t = bench_now_s() - t0;
+	sink += r.exact[0];
+	qcar_road_result_free(&r);
+	return t;
+}
+
+int main(void)
+{
+	const qcar_vehicle v = qcar_vehicle_table1();
+	if (qcar_model_init(&model, &v) != QCAR_OK)
+		return 1;
+	road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	double t[5][RUNS];
+	for (int r = 0; r < RUNS; r++) {
+		t[0][r] = time_lyapunov();
+		t[1][r] = time_quadrature();
+		t[2][r] = time_simulation(0);
+		t[3][r] = time_simulation(1);
+		t[4][r] = time_study();
+	}
+	printf("road, Table 1, class C, 20 m/s (median of %d runs)\n", RUNS);
+	printf("  lyapunov, six metrics with Wk   %8.2f us\n", 1e6 * bench_median(t[0], RUNS));
+	printf("  quadrature, six metrics         %8.1f us\n", 1e6 * bench_median(t[1], RUNS));
+	printf("  simulation 600 s at 1 ms        %8.1f ms\n", 1e3 * bench_median(t[2], RUNS));
+	printf("  simulation with Welch           %8.1f ms\n", 1e3 * bench_median(t[3], RUNS));
+	printf("  the study (three routes)        %8.1f ms\n", 1e3 * bench_median(t[4], RUNS));
+	return 0;
+}

@@ -9,16 +9,33 @@
 
 /* Reads an INI vehicle file: one section [vehicle] whose keys are the
  * ini_key of the parameter table (m1, m2, k, c, kt; include/qcar/model.h),
- * values in the table's units, each key at most once.  Keys present replace
- * the fields of *vehicle; absent keys leave them.  Blank lines and lines
- * starting with ';' or '#' are comments; a UTF-8 byte-order mark and CRLF
- * line ends are accepted.  Refused: unknown sections or keys, duplicate
- * keys, a key outside [vehicle], a line without '=', a value refused by
- * qcar_number_parse or by qcar_param_check, a NUL byte, a line
- * longer than QCAR_INI_MAX_LINE bytes, a file without [vehicle].
- * Returns QCAR_EFILE (cannot open or read, or not a regular file) or
- * QCAR_EPARSE, with err->line and err->message saying where and what;
- * *vehicle is untouched on failure.  err may be NULL. */
+ * values in the table's units, each key at most once (also across two
+ * [vehicle] sections).  Keys present replace the fields of *vehicle; absent
+ * keys leave them.  The format, line by line:
+ *   - blanks and tabs at the start and end of a line, and around names and
+ *     values, are ignored: an indented line is a line of its own (there
+ *     are no continuation lines); CRLF line ends and a UTF-8 byte-order
+ *     mark at the start are accepted;
+ *   - a blank line, or one whose first non-blank character is ';' or '#',
+ *     is a comment; on any other line a ';' that follows white space
+ *     starts a comment to the end of the line ('#' there does not);
+ *   - a section line is '[vehicle]', nothing but a comment after the ']';
+ *   - every other line is "key = value", split at the first '=' (':' is
+ *     no separator: "m1 : 50" is a line without '=').
+ * Refused: unknown sections or keys, duplicate keys, a key outside
+ * [vehicle], a line without '=', text after a section's ']', a value
+ * refused by qcar_number_parse or by qcar_param_check, a NUL byte, a line
+ * longer than QCAR_INI_MAX_LINE bytes, more than QCAR_INI_MAX_SIZE bytes,
+ * a file without [vehicle].  Errors of the lines and sections (NUL bytes,
+ * long lines, sections, lines without '=') are found first, then those of
+ * the keys and values, each kind in the order of the lines.
+ * path "-" reads standard input to its end, whatever it is; a named pipe
+ * (also /dev/stdin or /dev/fd/N when they are pipes) is read to its end
+ * too, a FIFO with no writer when it is opened reading as empty; a
+ * directory or a device is refused.
+ * Returns QCAR_EFILE (cannot open or read, or neither a regular file nor a
+ * pipe) or QCAR_EPARSE, with err->line and err->message saying where and
+ * what; *vehicle is untouched on failure.  err may be NULL. */
 #define QCAR_INI_MAX_LINE 190
 #define QCAR_INI_MAX_SIZE (1L << 20)
 QCAR_API qcar_status qcar_vehicle_load(const char *path, qcar_vehicle *vehicle,
@@ -42,16 +59,45 @@ QCAR_API qcar_status qcar_vehicle_load(const char *path, qcar_vehicle *vehicle,
  */
 typedef struct qcar_outfile qcar_outfile;
 
-/* QCAR_EIO if the temporary file cannot be created; QCAR_ENOMEM. */
+/* QCAR_EIO if the temporary file cannot be created, with errno saying why
+ * (ENOENT: no such directory, EACCES, EISDIR: path is a directory, EROFS,
+ * ...); QCAR_ENOMEM. */
 QCAR_API qcar_status qcar_outfile_open(const char *path, qcar_outfile **out);
 /* The stream to write to; owned by of. */
 QCAR_API FILE *qcar_outfile_stream(qcar_outfile *of);
 /* Path of the temporary file (for a program that writes it itself, such as
  * a plotter); owned by of.  Equals the target when written directly.  Data
  * written to the stream are flushed first, and an unnamed temporary (see
- * qcar_outfile_open) is given its name now.  NULL if that fails or of is
- * NULL. */
+ * qcar_outfile_open) is given its name now.  NULL if that fails (errno
+ * says why) or of is NULL. */
 QCAR_API const char *qcar_outfile_temp_path(qcar_outfile *of);
+/* Image formats qcar_outfile_check_image can judge. */
+typedef enum qcar_image_format {
+	QCAR_IMAGE_PNG = 0,
+	QCAR_IMAGE_SVG,
+	QCAR_IMAGE_PDF,
+	QCAR_IMAGE_FORMAT_COUNT
+} qcar_image_format;
+/* How far before the end of an SVG or PDF file its closing marks are
+ * looked for (PDF readers look for %%EOF within the last 1024 bytes). */
+#define QCAR_OUTFILE_TAIL 1024
+/* Whether the temporary file of of holds a complete image, as another
+ * program wrote it (a plotter can exit 0 after a write failed on a full
+ * disk): to be called before qcar_outfile_commit.  Data written to the
+ * stream are flushed first.  Complete means:
+ *   PNG: the signature, then chunks from IHDR to IEND whose lengths agree
+ *        with the file size and whose CRCs are right; IEND ends the file.
+ *   SVG: "<?xml" or "<svg" at the start (after a byte-order mark and
+ *        blanks), "</svg>" at the end (white space after it allowed).
+ *   PDF: "%PDF-" at the start, "%%EOF" at the end (an end of line after it
+ *        allowed) after "startxref" and an offset that points into the
+ *        file at a cross-reference table or stream.
+ * Returns QCAR_OK; QCAR_EPARSE if the image is not complete, *why (when
+ * why is not NULL) then a static one-line reason ("empty file", "not a PNG
+ * file", "cut off in a chunk", ...); QCAR_EIO if the file cannot be read
+ * (errno says why); QCAR_EINVAL for a NULL of or an unknown format. */
+QCAR_API qcar_status qcar_outfile_check_image(qcar_outfile *of, qcar_image_format format,
+                                              const char **why);
 /* Completes the file and frees of.  On any write, flush or close error the
  * temporary file is removed, the target left as it was, and QCAR_EIO
  * returned. */

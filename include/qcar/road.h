@@ -14,8 +14,10 @@
  *   z2'  and the road velocity q' as input: a road with w = 2 has
  *   unbounded displacement but white velocity, and these states stay
  *   stationary.
- * - Every function is reentrant (no static state); nothing allocates
- *   unless it says so. */
+ * - Every function is reentrant (no static state) and nothing allocates,
+ *   except qcar_road_simulate and qcar_road_welch: they allocate for the
+ *   call and plan FFTs, and FFTW's planner is global to the process, so
+ *   those two must not run in two threads at once. */
 #ifndef QCAR_ROAD_H
 #define QCAR_ROAD_H
 
@@ -365,7 +367,8 @@ QCAR_API void qcar_road_sim_free(qcar_road_sim *sim);
  * sum w_i^2 averaged; psd[k - 1] for bins k = 1 .. segment/2 (the Nyquist
  * bin without the factor 2).  *segments (may be NULL) receives the count.
  * QCAR_EINVAL for NULL arrays, an odd or too small segment, n < segment,
- * dt not finite and > 0; QCAR_ENOMEM; QCAR_EFFTW. */
+ * dt not finite and > 0; QCAR_ENOMEM; QCAR_EFFTW.  Allocates its work
+ * space (a segment and its transform) for the call. */
 QCAR_API qcar_status qcar_road_welch(const double *x, size_t n, double dt_s, size_t segment,
                                      double *psd, size_t *segments);
 

@@ -228,10 +228,14 @@ static qcar_status psd_squared(const qcar_model *model, const qcar_road *road, d
 	return QCAR_OK;
 }
 
+/* The power of two nearest QCAR_ROAD_WELCH_SEGMENT_S in samples (on a log
+ * scale: doubling while below sqrt 2 times it), at most a quarter of the
+ * record so that seven half-overlapping segments at least are averaged. */
 static size_t welch_segment(double dt, size_t record)
 {
+	const double sqrt2 = 1.41421356237309504880168872420969808;
 	size_t l = 2;
-	while (l * 2 <= record / 4 && (double)(l * 2) * dt <= QCAR_ROAD_WELCH_SEGMENT_S * 1.41421356)
+	while (l * 2 <= record / 4 && (double)(l * 2) * dt <= QCAR_ROAD_WELCH_SEGMENT_S * sqrt2)
 		l *= 2;
 	return l;
 }

@@ -254,6 +254,10 @@ void cli_road_write_table(FILE *f, const qcar_road_result *r);
  * Welch bin; aligned columns when csv is 0. */
 void cli_road_write_psd(FILE *f, const qcar_road_result *r, const qcar_road_metric *out, int n,
                         int csv);
+/* plots/road.gp into path (cli_plot): the PSDs of body_acc, body_acc_wk,
+ * travel and tire_load, analytic and Welch, and a stretch of the road and
+ * the body.  r must hold the simulation with Welch. */
+int cli_road_plot(const char *path, const qcar_road_result *r);
 /* ---- end road ---- */
 
 /* Commands. */

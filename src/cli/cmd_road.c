@@ -148,8 +148,8 @@ static int check_combination(const road_args *a, const cli_common *common)
 		return cli_error(CLI_USAGE, "--psd", "needs the simulation (not with --no-simulation)");
 	if (a->n_outputs && !a->psd)
 		return cli_error(CLI_USAGE, "--outputs", "applies to --psd only");
-	if (common->plot)
-		return cli_error(CLI_USAGE, "--plot", "not available for qcar road");
+	if (common->plot && a->no_sim)
+		return cli_error(CLI_USAGE, "--plot", "needs the simulation (not with --no-simulation)");
 	if (common->vehicle.damping_ns_m == 0.0)
 		return cli_error(CLI_USAGE, "--c", "C = 0 has no finite random response (the "
 		                 "undamped car resonates without bound)");
@@ -170,12 +170,17 @@ int cmd_road(int argc, char **argv)
 	if (!a.n_outputs && parse_outputs(&a, cli_road_default_outputs) != CLI_OK)
 		return CLI_RUNTIME;
 	a.study.simulate = !a.no_sim;
-	a.study.sim.welch = a.psd;
+	a.study.sim.welch = a.psd || common.plot;
 	qcar_road_result r;
 	qcar_error err;
 	qcar_status st = qcar_road_study(&common.vehicle, &a.study, &r, &err);
 	if (st != QCAR_OK) {
 		rc = cli_study_error(st, &err, "road", road_options);
+		qcar_road_result_free(&r);
+		return rc;
+	}
+	/* The plot first: when it fails, nothing is written at all. */
+	if (common.plot && (rc = cli_road_plot(common.plot, &r)) != CLI_OK) {
 		qcar_road_result_free(&r);
 		return rc;
 	}

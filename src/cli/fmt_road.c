@@ -1,5 +1,5 @@
 /* fmt_road.c - a road result as the CSV of the contract, as the table of
- * qcar road, and its PSD rows. */
+ * qcar road, its PSD rows, and its plot. */
 #include "cli.h"
 
 #include <math.h>
@@ -153,4 +153,76 @@ void cli_road_write_table(FILE *f, const qcar_road_result *r)
 	if (r->contact_doubtful)
 		fprintf(f, "warning: permanent tire contact is doubtful: the dynamic tire load's RMS "
 		        "exceeds %.3g of the static load\n", QCAR_ROAD_CONTACT_RATIO_MAX);
+}
+
+/* Points of the analytic curves, log-spaced over the Welch bins. */
+enum { PLOT_POINTS = 600 };
+
+static const qcar_road_metric plotted[] = {
+	QCAR_ROAD_BODY_ACC, QCAR_ROAD_BODY_ACC_WK, QCAR_ROAD_TRAVEL, QCAR_ROAD_TIRE_LOAD
+};
+enum { N_PLOTTED = sizeof plotted / sizeof plotted[0] };
+
+/* Empty for what a log axis cannot show (0 outside the band). */
+static void plot_cell(FILE *f, double x)
+{
+	fputc(',', f);
+	if (isfinite(x) && x > 0.0)
+		cli_csv_number(f, x);
+}
+
+/* Three blocks for plots/road.gp, two blank lines apart: the analytic
+ * PSDs, the Welch estimates, the stretch of road and body. */
+static int write_plot_csv(FILE *f, const void *data)
+{
+	const qcar_road_result *r = data;
+	const qcar_road_sim *s = &r->simulation;
+	const double lo = s->f_hz[0], hi = s->f_hz[s->n_psd - 1];
+	fputs("# f_hz,q_psd,body_acc,body_acc_wk,travel,tire_load: analytic, unit^2/Hz\n", f);
+	for (int i = 0; i < PLOT_POINTS; i++) {
+		double q, p[QCAR_ROAD_METRIC_COUNT];
+		const double fr = lo * pow(hi / lo, (double)i / (PLOT_POINTS - 1));
+		analytic(r, fr, &q, p);
+		cli_csv_number(f, fr);
+		plot_cell(f, q);
+		for (int m = 0; m < N_PLOTTED; m++)
+			plot_cell(f, p[plotted[m]]);
+		fputc('\n', f);
+	}
+	fputs("\n\n# f_hz,body_acc,body_acc_wk,travel,tire_load: Welch, unit^2/Hz\n", f);
+	for (size_t k = 0; k < s->n_psd; k++) {
+		cli_csv_number(f, s->f_hz[k]);
+		for (int m = 0; m < N_PLOTTED; m++)
+			plot_cell(f, s->psd[plotted[m]][k]);
+		fputc('\n', f);
+	}
+	fputs("\n\n# t_s,q_m,body_m: after the transient\n", f);
+	for (size_t i = 0; i < s->n_stretch; i++) {
+		cli_csv_number(f, s->stretch_t0_s + (double)i * r->options.sim.dt_s);
+		fputc(',', f);
+		cli_csv_number(f, s->stretch_q[i]);
+		fputc(',', f);
+		cli_csv_number(f, s->stretch_body[i]);
+		fputc('\n', f);
+	}
+	return ferror(f) ? cli_error(CLI_RUNTIME, "--plot", "cannot write the plot data") : CLI_OK;
+}
+
+int cli_road_plot(const char *path, const qcar_road_result *r)
+{
+	const qcar_road *road = &r->options.road;
+	char title[420], vehicle[200], rms[N_PLOTTED][64], speed[32];
+	cli_vehicle_text(&r->vehicle, vehicle, sizeof vehicle);
+	char band[96] = "";
+	if (road->band_lo_cyc_m > 0.0 || isfinite(road->band_hi_cyc_m))
+		snprintf(band, sizeof band, ", band %g .. %g cycles/m", road->band_lo_cyc_m,
+		         road->band_hi_cyc_m);
+	snprintf(title, sizeof title, "ISO 8608 class %s road (Gd(n_0) %g m^3, w %g%s), %g m/s\n%s",
+	         qcar_road_class_name(r->road_class), road->gd0_m3, road->waviness, band,
+	         road->speed_m_s, vehicle);
+	for (int m = 0; m < N_PLOTTED; m++)
+		snprintf(rms[m], sizeof rms[m], "%.4g", r->exact[plotted[m]]);
+	snprintf(speed, sizeof speed, "%.17g", road->speed_m_s);
+	const char *extra[] = { title, rms[0], rms[1], rms[2], rms[3], speed, NULL };
+	return cli_plot("road", path, write_plot_csv, r, extra);
 }

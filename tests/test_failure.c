@@ -139,6 +139,19 @@ static const struct {
 	{ "zgesv", { "paper", "-o", "{OUT}", NULL }, "pulse", "LAPACK routine failed" },
 	{ "fftw", { "paper", "-o", "{OUT}", NULL }, "fft", "FFTW could not plan the transform" },
 	{ "fftw_alloc", { "paper", "-o", "{OUT}", NULL }, "fft", "out of memory" },
+	/* road: the car's Schur form and the Sylvester solve of the Lyapunov
+	 * route, the synthesis (c2r) and Welch (r2c, the second plan). */
+	{ "dgees", { "road", "-o", "{OUT}", NULL }, "lyapunov", "LAPACK routine failed" },
+	{ "dgees", { "road", "--format", "csv", "--no-simulation", "-o", "{OUT}", NULL },
+	  "lyapunov", "LAPACK routine failed" },
+	{ "dtrsyl", { "road", "--format", "csv", "-o", "{OUT}", NULL }, "lyapunov",
+	  "LAPACK routine failed" },
+	{ "fftw_c2r", { "road", "--duration", "60", "-o", "{OUT}", NULL }, "synthesis",
+	  "FFTW could not make a plan" },
+	{ "fftw:2", { "road", "--duration", "60", "--psd", "-o", "{OUT}", NULL }, "welch",
+	  "FFTW could not plan the transform" },
+	{ "fftw_alloc", { "road", "--duration", "60", "-o", "{OUT}", NULL }, "synthesis",
+	  "out of memory" },
 };
 
 Test(failure, library_routines)
@@ -176,6 +189,8 @@ static const char *const alloc_rows[][16] = {
 	{ "fft", "--format", "csv", "--duration", "2", "--dt", "0.01", "--start", "0.5",
 	  "--width", "0.5", "-o", "{OUT}", NULL },
 	{ "paper", "--format", "csv", "-o", "{OUT}", NULL },
+	{ "road", "--duration", "60", "--dt", "0.01", "--psd", "--format", "csv", "-o", "{OUT}",
+	  NULL },
 };
 
 Test(failure, every_allocation_in_turn, .timeout = 60)
@@ -231,7 +246,7 @@ Test(failure, shim_is_transparent)
  * --plot; no image, no temporary.  The data output -- the -o target or
  * stdout -- is then complete (exactly what the command without --plot
  * gives: modes, bode and fft write the data before drawing, and their own
- * tests require that a missing gnuplot keeps them) or absent (pulse draws
+ * tests require that a missing gnuplot keeps them) or absent (pulse and road draw
  * first), never partial. */
 static const char *const plot_rows[][12] = {
 	{ "modes", "--plot", "{IMG}", "-o", "{OUT}", NULL },
@@ -242,6 +257,8 @@ static const char *const plot_rows[][12] = {
 	{ "pulse", "--duration", "2", "--plot", "{IMG}", NULL },
 	{ "fft", "--plot", "{IMG}", "-o", "{OUT}", NULL },
 	{ "fft", "--format", "csv", "--plot", "{IMG}", NULL },
+	{ "road", "--duration", "60", "--plot", "{IMG}", "-o", "{OUT}", NULL },
+	{ "road", "--duration", "60", "--format", "csv", "--plot", "{IMG}", NULL },
 	/* further commands with --plot: add their rows here. */
 };
 
@@ -251,8 +268,8 @@ Test(failure, plotter_failures, .timeout = 60)
 	snprintf(plots, sizeof plots, "/tmp/qcar-badplots-XXXXXX");
 	cr_assert_not_null(mkdtemp(plots));
 	/* Scripts gnuplot rejects, and scripts that exit 0 without an image. */
-	static const char *const scripts[] = { "poles", "bode", "pulse", "fft" };
-	for (int i = 0; i < 4; i++) {
+	static const char *const scripts[] = { "poles", "bode", "pulse", "fft", "road" };
+	for (int i = 0; i < 5; i++) {
 		char p[128];
 		snprintf(p, sizeof p, "%s/%s.gp", plots, scripts[i]);
 		const char *text = i % 2 ? "this is not gnuplot\n" : "print 'no image'\n";

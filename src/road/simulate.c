@@ -262,7 +262,7 @@ static qcar_status estimate_psds(const qcar_vehicle *v, run *r, double dt, qcar_
 		qcar_status st = qcar_road_welch(r->keep[m], r->kept, dt, l, out->psd[metric[m]],
 		                                 &out->segments);
 		if (st != QCAR_OK)
-			return fail(err, st, "welch", "the estimate failed", 0.0);
+			return fail(err, st, "welch", qcar_strerror(st), 0.0);
 	}
 	const double load = v->tire_n_m;
 	const double ratio = load / ((v->wheel_mass_kg + v->body_mass_kg) * QCAR_ROAD_G_M_S2);

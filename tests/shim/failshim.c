@@ -5,7 +5,8 @@
  *   QCAR_FAIL=NAME[:N][,NAME[:N]...]
  *       NAME is a LAPACKE routine without prefix and suffix (dgeev for
  *       LAPACKE_dgeev_work, dsygv, dgebal, dgehrd, dorghr, dgesv, zgesv,
- *       dgetrf, zgetrf), "fftw" for every FFTW planner or "fftw_alloc" for
+ *       dgetrf, zgetrf, dgees, dtrsyl), "fftw" for every FFTW planner,
+ *       "fftw_c2r" for the complex-to-real one alone, or "fftw_alloc" for
  *       fftw_malloc, fftw_alloc_real and fftw_alloc_complex.  Without :N every call fails; with :N only the
  *       N-th call (1-based) does.  A failing LAPACKE call returns info = 1
  *       (the algorithm failed) and leaves its outputs untouched; a failing
@@ -162,6 +163,19 @@ LAPACKE_SHIM(LAPACKE_zgetrf_work, "zgetrf",
               lapack_int *ipiv),
              (layout, m, n, a, lda, ipiv))
 
+LAPACKE_SHIM(LAPACKE_dgees_work, "dgees",
+             (int layout, char jobvs, char sort, void *select, lapack_int n, double *a,
+              lapack_int lda, lapack_int *sdim, double *wr, double *wi, double *vs,
+              lapack_int ldvs, double *work, lapack_int lwork, void *bwork),
+             (layout, jobvs, sort, select, n, a, lda, sdim, wr, wi, vs, ldvs, work, lwork,
+              bwork))
+
+LAPACKE_SHIM(LAPACKE_dtrsyl_work, "dtrsyl",
+             (int layout, char trana, char tranb, lapack_int isgn, lapack_int m, lapack_int n,
+              const double *a, lapack_int lda, const double *b, lapack_int ldb, double *c,
+              lapack_int ldc, double *scale),
+             (layout, trana, tranb, isgn, m, n, a, lda, b, ldb, c, ldc, scale))
+
 /* ---- FFTW planners: NULL is how FFTW says it cannot plan ---- */
 
 typedef void *fftw_plan;
@@ -182,8 +196,18 @@ typedef double fftw_r2r_kind_dummy;
 
 FFTW_SHIM(fftw_plan_dft_r2c_1d, (int n, double *in, void *out, unsigned flags),
           (n, in, out, flags))
-FFTW_SHIM(fftw_plan_dft_c2r_1d, (int n, void *in, double *out, unsigned flags),
-          (n, in, out, flags))
+/* Fails for "fftw" and for "fftw_c2r" (both counted). */
+fftw_plan fftw_plan_dft_c2r_1d(int n, void *in, double *out, unsigned flags);
+fftw_plan fftw_plan_dft_c2r_1d(int n, void *in, double *out, unsigned flags)
+{
+	static unsigned long calls, c2r_calls;
+	static fftw_plan (*real)(int, void *, double *, unsigned);
+	if (should_fail("fftw", &calls) | should_fail("fftw_c2r", &c2r_calls))
+		return NULL;
+	if (!real)
+		*(void **)&real = next("fftw_plan_dft_c2r_1d");
+	return real(n, in, out, flags);
+}
 FFTW_SHIM(fftw_plan_dft_1d, (int n, void *in, void *out, int sign, unsigned flags),
           (n, in, out, sign, flags))
 FFTW_SHIM(fftw_plan_r2r_1d, (int n, double *in, double *out, int kind, unsigned flags),

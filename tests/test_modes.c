@@ -301,3 +301,108 @@ Test(modes, nearest_oscillatory_mode)
 	else
 		cr_assert_gt(qcar_modes_nearest(&r, 1.0)->im, 0.0);
 }
+
+/* ---- damping of lightly damped modes, against a 60-digit reference ---- */
+#include "reference/modes_reference.h"
+
+static qcar_vehicle ref_vehicle(const struct modes_ref *r, double scale)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	v.wheel_mass_kg = r->m1 * scale;
+	v.body_mass_kg = r->m2 * scale;
+	v.spring_n_m = r->k * scale;
+	v.damping_ns_m = r->c * scale;
+	v.tire_n_m = r->kt * scale;
+	return v;
+}
+
+/* Bound on the relative error of zeta: rounding for every vehicle but one,
+ * whose light mode (zeta 5e-16, masses 1000:1) is conditioned through the
+ * polynomial's coefficients at about 1e-7 (a coefficient perturbed by eps
+ * moves that zeta by 1e-7 of itself). */
+static double zeta_bound(const char *name)
+{
+	return strcmp(name, "light_wheel_mode") == 0 ? 1e-6 : 64.0 * DBL_EPSILON;
+}
+
+Test(modes, damping_ratios_match_the_60_digit_reference)
+{
+	for (int i = 0; i < MODES_REF_COUNT; i++) {
+		const struct modes_ref *r = &modes_ref[i];
+		qcar_modes m = modes_of(ref_vehicle(r, 1.0));
+		for (int j = 0; j < r->n; j++) {
+			const qcar_pole *p = qcar_modes_nearest(&m, r->fn_hz[j]);
+			cr_assert_not_null(p);
+			double efn = fabs(p->fn_hz / r->fn_hz[j] - 1.0);
+			double ez = fabs(p->zeta / r->zeta[j] - 1.0);
+			cr_assert(efn <= 64.0 * DBL_EPSILON, "%s mode %d: fn off by %g", r->name, j, efn);
+			cr_assert(ez <= zeta_bound(r->name), "%s mode %d: zeta %.17g, reference %.17g",
+			          r->name, j, p->zeta, r->zeta[j]);
+		}
+	}
+}
+
+Test(modes, a_damped_vehicle_is_never_shown_unstable)
+{
+	/* C > 0: every pole strictly in the left half-plane, zeta > 0, tau > 0,
+	 * however light the damping and however unequal the masses. */
+	const double cs[] = { 1e-9, 1e-6, 1e-3, 1.0, 1e3 };
+	const double m1s[] = { 1e-2, 1.0, 45.4, 1e3, 1e5 };
+	for (size_t a = 0; a < sizeof cs / sizeof cs[0]; a++)
+		for (size_t b = 0; b < sizeof m1s / sizeof m1s[0]; b++)
+			for (int kt = 3; kt <= 9; kt += 3) {
+				qcar_vehicle v = qcar_vehicle_table1();
+				v.damping_ns_m = cs[a];
+				v.wheel_mass_kg = m1s[b];
+				v.tire_n_m = pow(10.0, kt);
+				qcar_modes m = modes_of(v);
+				for (int i = 0; i < QCAR_NSTATE; i++) {
+					const qcar_pole *p = &m.pole[i];
+					cr_assert(p->re < 0.0 && p->zeta > 0.0 && p->tau_s > 0.0,
+					          "C %g m1 %g Kt 1e%d: pole %g%+gj zeta %g tau %g", cs[a],
+					          m1s[b], kt, p->re, p->im, p->zeta, p->tau_s);
+				}
+				cr_assert(m.max_refine_shift <= QCAR_MODES_REFINE_MAX_SHIFT);
+			}
+	qcar_vehicle v = ref_vehicle(&modes_ref[1], 1.0);   /* the vehicle */
+	qcar_modes m = modes_of(v);
+	cr_assert(m.pole[0].re < 0.0 && m.pole[0].zeta > 0.0);
+}
+
+Test(modes, uniform_scaling_leaves_frequencies_and_damping_unchanged)
+{
+	/* Every mass, stiffness and damping times s: A, and so every pole, is
+	 * unchanged (the poles depend on K/m and C/m only). */
+	qcar_modes base = modes_of(qcar_vehicle_table1());
+	for (int e = -300; e <= 300; e += 20) {
+		qcar_modes m = modes_of(ref_vehicle(&modes_ref[0], pow(10.0, e)));
+		for (int i = 0; i < QCAR_NSTATE; i++) {
+			cr_assert(fabs(m.pole[i].fn_hz / base.pole[i].fn_hz - 1.0) <= 64 * DBL_EPSILON,
+			          "1e%d: fn %g", e, m.pole[i].fn_hz);
+			cr_assert(fabs(m.pole[i].zeta / base.pole[i].zeta - 1.0) <= 64 * DBL_EPSILON,
+			          "1e%d: zeta %g", e, m.pole[i].zeta);
+		}
+		cr_assert(m.max_poly_residual < 1e3 && m.det_rel_error < 1e-12);
+	}
+}
+
+Test(modes, shape_phase_is_in_the_half_open_interval)
+{
+	/* (-180, 180]: a body in antiphase with the wheel is +180 for both
+	 * poles of a pair, never -180 (carg of -x - 0j, and -(+180)). */
+	const double cs[] = { 0.0, 1.0, 1520.0 };
+	for (size_t a = 0; a < sizeof cs / sizeof cs[0]; a++) {
+		qcar_vehicle v = ref_vehicle(&modes_ref[1], 1.0);
+		v.damping_ns_m = cs[a];
+		qcar_modes m = modes_of(v);
+		for (int i = 0; i < QCAR_NSTATE; i++)
+			cr_assert(m.pole[i].shape_phase_deg > -180.0 && m.pole[i].shape_phase_deg <= 180.0,
+			          "C %g pole %d: phase %.17g", cs[a], i, m.pole[i].shape_phase_deg);
+	}
+	qcar_vehicle v = qcar_vehicle_table1();
+	v.damping_ns_m = 0.0;
+	qcar_modes m = modes_of(v);
+	for (int i = 0; i < QCAR_NSTATE; i++)
+		cr_assert(m.pole[i].shape_phase_deg > -180.0, "pole %d: %g", i,
+		          m.pole[i].shape_phase_deg);
+}

@@ -53,6 +53,12 @@ typedef struct qcar_modes {
 	/* Product of the poles against K Kt / (m1 m2) and their sum against
 	 * trace A, relative differences (identities of det and trace). */
 	double det_rel_error, trace_rel_error;
+	/* How far the refinement of the oscillatory pairs (see
+	 * qcar_modes_compute) moved dgeev's poles: largest |dlambda| /
+	 * (||A||_F eps); 0 when nothing was refined.  A backward-stable
+	 * eigensolver errs by a few units times the condition of the pole, so
+	 * a large figure would mean one of the two routes is wrong. */
+	double max_refine_shift;
 } qcar_modes;
 
 /* Undamped modes: K phi = w^2 M phi with M = diag(m1, m2) and
@@ -64,6 +70,16 @@ typedef struct qcar_undamped {
 	double body_estimate_hz;     /* sqrt(K Kt / (K + Kt) / m2) / (2 pi) */
 	double wheel_estimate_hz;    /* sqrt((K + Kt) / m1) / (2 pi) */
 } qcar_undamped;
+
+/* The refinement of lightly damped poles (qcar_modes_compute): Newton steps
+ * at most, the relative step (in eps) taken as converged, and the largest
+ * move of a pole, in units of ||A||_F eps, that is accepted as a correction
+ * of dgeev's rounding (a backward-stable solver errs by the condition
+ * number of the pole in these units, a few for the quarter-car's simple
+ * poles; a bigger move is not trusted and dgeev's poles are kept). */
+#define QCAR_MODES_REFINE_MAX_ITER 40
+#define QCAR_MODES_REFINE_STEP_TOL 8.0
+#define QCAR_MODES_REFINE_MAX_SHIFT 1e4
 
 /* Reusable scratch space for qcar_modes_compute; one per thread. */
 typedef struct qcar_modes_workspace qcar_modes_workspace;
@@ -80,7 +96,17 @@ QCAR_API void qcar_modes_workspace_free(qcar_modes_workspace *ws);
  * shape_mag, when the wheel does not move, may be +inf), QCAR_ELAPACK if
  * dgeev fails.  When C = 0 the poles of an oscillatory pair are set exactly
  * on the imaginary axis, where theory puts them: re = 0, zeta = 0,
- * tau_s = +inf (dgeev's real parts are then rounding noise of either sign). */
+ * tau_s = +inf (dgeev's real parts are then rounding noise of either sign).
+ * When C > 0 dgeev's real part of a lightly damped pair has an absolute
+ * error of about eps ||A||, which can exceed the pole's true real part (and
+ * flip its sign); the oscillatory pairs are therefore refined as the two
+ * quadratic factors s^2 + 2 zeta w s + w^2 of the characteristic polynomial
+ * (Newton on the factors' coefficients, which keeps the small linear
+ * coefficients to their relative accuracy), so that re < 0, zeta > 0 and
+ * tau_s > 0, each accurate to what the data allow.  The polynomial is used
+ * in dimensionless form (mass ratio, stiffness ratio, damping group), so
+ * the poles of a vehicle with every parameter scaled by one factor are
+ * those of the unscaled vehicle. */
 QCAR_API qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
                                         qcar_modes_workspace *ws);
 

@@ -106,6 +106,9 @@ void cli_modes_write_table(FILE *f, const qcar_vehicle *v, const qcar_modes *m,
 	           "  eigen residual ||Av - lv|| / (||A|| ||v|| eps), largest:       %.3g\n"
 	           "  characteristic polynomial |p(l)| / (scale eps), largest:     %.3g\n"
 	           "  sum of poles against trace A, relative difference:          %.3g\n"
-	           "  product of poles against K Kt/(m1 m2), relative difference: %.3g\n",
-	        m->max_eig_residual, m->max_poly_residual, m->trace_rel_error, m->det_rel_error);
+	           "  product of poles against K Kt/(m1 m2), relative difference: %.3g\n"
+	           "  damping from the quadratic factors against dgeev, largest\n"
+	           "    shift / (||A|| eps):                                      %.3g\n",
+	        m->max_eig_residual, m->max_poly_residual, m->trace_rel_error, m->det_rel_error,
+	        m->max_refine_shift);
 }

@@ -47,46 +47,95 @@ void qcar_modes_workspace_free(qcar_modes_workspace *ws)
 	free(ws);
 }
 
-/* Body share of the kinetic energy of a mode with displacements (wheel, body). */
+/* |z| without overflow or underflow of the squares. */
+static double modulus_of(double complex z)
+{
+	return hypot(creal(z), cimag(z));
+}
+
+/* Body share of the kinetic energy of a mode with displacements (wheel, body).
+ * The masses enter through their ratio to the larger one, so that no
+ * product overflows or underflows for any valid vehicle. */
 static double body_energy(const qcar_vehicle *v, double complex wheel, double complex body)
 {
-	double ew = v->wheel_mass_kg * creal(wheel * conj(wheel));
-	double eb = v->body_mass_kg * creal(body * conj(body));
+	double mmax = fmax(v->wheel_mass_kg, v->body_mass_kg);
+	double aw = modulus_of(wheel), ab = modulus_of(body), amax = fmax(aw, ab);
+	if (!(amax > 0.0) || !(mmax > 0.0))
+		return 0.0;
+	aw /= amax;
+	ab /= amax;
+	double ew = v->wheel_mass_kg / mmax * aw * aw;
+	double eb = v->body_mass_kg / mmax * ab * ab;
 	return eb + ew > 0.0 ? eb / (eb + ew) : 0.0;
 }
 
-static double modulus(double complex z)
+/* An angle in degrees mapped into (-180, 180], the header's promise:
+ * carg gives -180 for a negative real with a -0 imaginary part, and the
+ * conjugate of +180 is -180. */
+static double half_open_deg(double deg)
 {
-	/* Poles and vector entries are far from overflow; hypot's care is not
-	 * needed here and costs more than the rest of the bookkeeping. */
-	return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
+	return deg <= -180.0 ? deg + 360.0 : deg;
 }
 
-static void fill_pole(const qcar_model *model, double anorm, const double coef[5], double re,
-                      double im, const double complex vec[QCAR_NSTATE], qcar_pole *p)
+/* The characteristic polynomial of qcar_model_charpoly divided by m1 m2 and
+ * written in sigma = lambda / w0, w0 = sqrt(K / m2): its coefficients are
+ * the dimensionless groups mu = m2/m1, kappa = Kt/K, gamma = C/sqrt(K m2),
+ *   sigma^4 + gamma (1 + mu) sigma^3 + (mu (1 + kappa) + 1) sigma^2
+ *           + gamma mu kappa sigma + mu kappa,
+ * so that nothing overflows or underflows when every parameter is scaled by
+ * the same factor (the poles depend on ratios only). */
+static void scaled_charpoly(const qcar_vehicle *v, double *w0, double a[5])
+{
+	const double mu = v->body_mass_kg / v->wheel_mass_kg;
+	const double kappa = v->tire_n_m / v->spring_n_m;
+	const double gamma = v->damping_ns_m / (sqrt(v->spring_n_m) * sqrt(v->body_mass_kg));
+	*w0 = sqrt(v->spring_n_m) / sqrt(v->body_mass_kg);
+	a[0] = 1.0;
+	a[1] = gamma * (1.0 + mu);
+	a[2] = mu * (1.0 + kappa) + 1.0;
+	a[3] = gamma * mu * kappa;
+	a[4] = mu * kappa;
+}
+
+/* ||x||_2 of n numbers without overflow or underflow of the squares. */
+static double norm2_scaled(const double *x, int n)
+{
+	double big = 0.0, sum = 0.0;
+	for (int i = 0; i < n; i++)
+		big = fmax(big, fabs(x[i]));
+	if (!(big > 0.0) || !isfinite(big))
+		return big;
+	for (int i = 0; i < n; i++)
+		sum += (x[i] / big) * (x[i] / big);
+	return big * sqrt(sum);
+}
+
+static void fill_pole(const qcar_model *model, double anorm, double w0, const double a[5],
+                      double re, double im, const double complex vec[QCAR_NSTATE],
+                      qcar_pole *p)
 {
 	double complex lambda = CMPLX(re, im);
 	memset(p, 0, sizeof *p);
 	p->re = re;
 	p->im = im;
-	p->wn_rad_s = modulus(lambda);
+	p->wn_rad_s = modulus_of(lambda);
 	p->fn_hz = p->wn_rad_s / CORE_TWO_PI;
 	p->zeta = p->wn_rad_s > 0.0 && re != 0.0 ? -re / p->wn_rad_s : 0.0;   /* never -0 */
 	p->fd_hz = fabs(im) / CORE_TWO_PI;
 	p->tau_s = re != 0.0 ? -1.0 / re : INFINITY;
 
 	/* Unit 2-norm, phase fixed so the largest component is real positive. */
-	double norm2 = 0.0, big = -1.0;
+	double mags[QCAR_NSTATE], big = -1.0;
 	int ibig = 0;
 	for (int i = 0; i < QCAR_NSTATE; i++) {
-		double m = modulus(vec[i]);
-		norm2 += m * m;
-		if (m > big) {
-			big = m;
+		mags[i] = modulus_of(vec[i]);
+		if (mags[i] > big) {
+			big = mags[i];
 			ibig = i;
 		}
 	}
-	double complex scale = big > 0.0 ? conj(vec[ibig]) / (big * sqrt(norm2)) : 1.0;
+	double norm = norm2_scaled(mags, QCAR_NSTATE);
+	double complex scale = big > 0.0 ? (conj(vec[ibig]) / big) / norm : 1.0;
 	double complex v[QCAR_NSTATE];
 	for (int i = 0; i < QCAR_NSTATE; i++) {
 		v[i] = vec[i] * scale;
@@ -95,10 +144,10 @@ static void fill_pole(const qcar_model *model, double anorm, const double coef[5
 	}
 
 	double complex wheel = v[QCAR_X_WHEEL], body = v[QCAR_X_BODY];
-	if (modulus(wheel) > 0.0) {
+	if (modulus_of(wheel) > 0.0) {
 		double complex ratio = body / wheel;
-		p->shape_mag = modulus(ratio);
-		p->shape_phase_deg = carg(ratio) * (180.0 / CORE_PI);
+		p->shape_mag = modulus_of(ratio);
+		p->shape_phase_deg = half_open_deg(carg(ratio) * (180.0 / CORE_PI));
 	} else {
 		p->shape_mag = INFINITY;
 	}
@@ -109,24 +158,148 @@ static void fill_pole(const qcar_model *model, double anorm, const double coef[5
 		p->label = p->body_energy >= 0.5 ? QCAR_MODE_BODY : QCAR_MODE_WHEEL_HOP;
 
 	/* ||A v - lambda v|| / (||A||_F ||v|| eps), ||v|| = 1 */
-	double r2 = 0.0;
+	double r[2 * QCAR_NSTATE];
 	for (int i = 0; i < QCAR_NSTATE; i++) {
 		double complex av = 0.0;
 		for (int j = 0; j < QCAR_NSTATE; j++)
 			av += model->a[i][j] * v[j];
-		double complex r = av - lambda * v[i];
-		r2 += creal(r) * creal(r) + cimag(r) * cimag(r);
+		double complex ri = av - lambda * v[i];
+		r[2 * i] = creal(ri);
+		r[2 * i + 1] = cimag(ri);
 	}
-	p->eig_residual = sqrt(r2) / (anorm * DBL_EPSILON);
+	p->eig_residual = norm2_scaled(r, 2 * QCAR_NSTATE) / (anorm * DBL_EPSILON);
 
-	/* Horner for p(lambda) and the same sum on magnitudes for the scale. */
-	double complex pv = 0.0;
-	double ps = 0.0, mag = p->wn_rad_s;
+	/* Horner for p(sigma) and the same sum on magnitudes for the scale:
+	 * the ratio is that of the polynomial in lambda, free of m1 m2 w0^4. */
+	double complex sigma = lambda / w0, pv = 0.0;
+	double ps = 0.0, mag = p->wn_rad_s / w0;
 	for (int i = 0; i < 5; i++) {
-		pv = pv * lambda + coef[i];
-		ps = ps * mag + fabs(coef[i]);
+		pv = pv * sigma + a[i];
+		ps = ps * mag + fabs(a[i]);
 	}
-	p->poly_residual = modulus(pv) / (ps * DBL_EPSILON);
+	p->poly_residual = modulus_of(pv) / (ps * DBL_EPSILON);
+}
+
+/* Solves the 4 x 4 system j d = f by Gaussian elimination with partial
+ * pivoting; 0 when j is singular. */
+static int solve4(double j[4][4], double f[4], double d[4])
+{
+	for (int k = 0; k < 4; k++) {
+		int piv = k;
+		for (int i = k + 1; i < 4; i++)
+			if (fabs(j[i][k]) > fabs(j[piv][k]))
+				piv = i;
+		if (!(fabs(j[piv][k]) > 0.0))
+			return 0;
+		if (piv != k) {
+			for (int c = 0; c < 4; c++) {
+				double t = j[k][c];
+				j[k][c] = j[piv][c];
+				j[piv][c] = t;
+			}
+			double t = f[k];
+			f[k] = f[piv];
+			f[piv] = t;
+		}
+		for (int i = k + 1; i < 4; i++) {
+			double l = j[i][k] / j[k][k];
+			for (int c = k; c < 4; c++)
+				j[i][c] -= l * j[k][c];
+			f[i] -= l * f[k];
+		}
+	}
+	for (int k = 3; k >= 0; k--) {
+		double s = f[k];
+		for (int c = k + 1; c < 4; c++)
+			s -= j[k][c] * d[c];
+		d[k] = s / j[k][k];
+	}
+	return 1;
+}
+
+/* Newton on the factorisation of the monic quartic a into
+ * (s^2 + b1 s + c1)(s^2 + b2 s + c2), q = (b1, c1, b2, c2):
+ *   b1 + b2 = a1, c1 + c2 + b1 b2 = a2, b1 c2 + b2 c1 = a3, c1 c2 = a4.
+ * The equations that fix the b's are linear in them with no term of the
+ * c's size, so a tiny b (a lightly damped pair, b = 2 zeta w) comes out
+ * with its own relative accuracy, where an eigensolver leaves it an
+ * absolute error of eps ||A||.  1 when the steps shrank to rounding. */
+static int refine_factors(const double a[5], double q[4])
+{
+	for (int it = 0; it < QCAR_MODES_REFINE_MAX_ITER; it++) {
+		const double b1 = q[0], c1 = q[1], b2 = q[2], c2 = q[3];
+		double f[4] = { b1 + b2 - a[1], c1 + c2 + b1 * b2 - a[2], b1 * c2 + b2 * c1 - a[3],
+		                c1 * c2 - a[4] };
+		double j[4][4] = { { 1.0, 0.0, 1.0, 0.0 },
+		                   { b2, 1.0, b1, 1.0 },
+		                   { c2, b2, c1, b1 },
+		                   { 0.0, c2, 0.0, c1 } };
+		double d[4];
+		if (!solve4(j, f, d))
+			return 0;
+		int small = 1;
+		for (int i = 0; i < 4; i++) {
+			q[i] -= d[i];
+			if (!isfinite(q[i]))
+				return 0;
+			if (fabs(d[i]) > QCAR_MODES_REFINE_STEP_TOL * DBL_EPSILON * fabs(q[i]))
+				small = 0;
+		}
+		if (small)
+			return 1;
+	}
+	return 0;
+}
+
+/* Replaces dgeev's oscillatory pairs by the roots of the refined quadratic
+ * factors (see refine_factors) when the refinement converges, keeps every
+ * pole where theory puts it for C > 0 (re < 0) and moves none by more than
+ * QCAR_MODES_REFINE_MAX_SHIFT eps ||A||_F.  Returns the largest shift in
+ * those units, 0 when nothing was refined. */
+static double refine_pairs(double wr[QCAR_NSTATE], double wi[QCAR_NSTATE], double w0,
+                           const double a[5], double anorm)
+{
+	int first[2], nreal = 0, npair = 0, reals[QCAR_NSTATE];
+	for (int j = 0; j < QCAR_NSTATE; j++) {
+		if (wi[j] > 0.0 && j + 1 < QCAR_NSTATE && npair < 2) {
+			first[npair++] = j++;
+		} else if (wi[j] == 0.0) {
+			reals[nreal++] = j;
+		}
+	}
+	double q[4];
+	if (npair == 0 || (npair == 1 && nreal != 2))
+		return 0.0;
+	for (int i = 0; i < npair; i++) {
+		double sr = wr[first[i]] / w0, si = wi[first[i]] / w0;
+		q[2 * i] = -2.0 * sr;
+		q[2 * i + 1] = sr * sr + si * si;
+	}
+	if (npair == 1) {
+		double r1 = wr[reals[0]] / w0, r2 = wr[reals[1]] / w0;
+		q[2] = -(r1 + r2);
+		q[3] = r1 * r2;
+	}
+	if (!refine_factors(a, q))
+		return 0.0;
+	double re[2], im[2], shift = 0.0;
+	for (int i = 0; i < npair; i++) {
+		double b = q[2 * i], disc = q[2 * i + 1] - 0.25 * b * b;
+		if (!(b > 0.0) || !(disc > 0.0))
+			return 0.0;   /* not a damped oscillatory pair: keep dgeev's */
+		re[i] = -0.5 * b * w0;
+		im[i] = sqrt(disc) * w0;
+		double d = hypot(re[i] - wr[first[i]], im[i] - wi[first[i]]) / (anorm * DBL_EPSILON);
+		if (!(d <= QCAR_MODES_REFINE_MAX_SHIFT))
+			return 0.0;
+		shift = fmax(shift, d);
+	}
+	for (int i = 0; i < npair; i++) {
+		wr[first[i]] = wr[first[i] + 1] = re[i];
+		wi[first[i]] = im[i];
+		wi[first[i] + 1] = -im[i];
+	}
+	return shift;
 }
 
 /* Everything a caller may print is finite, except what the header allows
@@ -167,11 +340,11 @@ qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
 	if (!model || !modes || !ws)
 		return QCAR_EINVAL;
 	enum { N = QCAR_NSTATE };
-	double a[N * N], wr[N], wi[N], vr[N * N], coef[5];
+	double at[N * N], wr[N], wi[N], vr[N * N];
 	for (int i = 0; i < N; i++)
 		for (int j = 0; j < N; j++)
-			a[i + j * N] = model->a[i][j];   /* column-major */
-	qcar_status st = core_lapack_dgeev(N, a, wr, wi, vr, ws->work, ws->lwork);
+			at[i + j * N] = model->a[i][j];   /* column-major */
+	qcar_status st = core_lapack_dgeev(N, at, wr, wi, vr, ws->work, ws->lwork);
 	if (st != QCAR_OK)
 		return st;
 	/* C = 0: the system is conservative and its poles are exactly +-j w
@@ -182,16 +355,16 @@ qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
 		for (int j = 0; j < N; j++)
 			if (wi[j] != 0.0)
 				wr[j] = 0.0;
-	qcar_model_charpoly(model, coef);
-
-	double anorm = 0.0;
-	for (int i = 0; i < N; i++)
-		for (int j = 0; j < N; j++)
-			anorm += model->a[i][j] * model->a[i][j];
-	anorm = sqrt(anorm);
+	double w0, a[5];
+	scaled_charpoly(&model->vehicle, &w0, a);
+	const double anorm = norm2_scaled(&model->a[0][0], N * N);
+	double refine_shift = 0.0;
+	if (model->vehicle.damping_ns_m > 0.0)
+		refine_shift = refine_pairs(wr, wi, w0, a, anorm);
 
 	qcar_modes out;
 	memset(&out, 0, sizeof out);
+	out.max_refine_shift = refine_shift;
 	for (int j = 0; j < N; j++) {
 		double complex v[N];
 		if (wi[j] == 0.0) {
@@ -206,12 +379,12 @@ qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
 			qcar_pole *p = &out.pole[j];
 			*p = out.pole[j - 1];
 			p->im = -p->im;
-			p->shape_phase_deg = -p->shape_phase_deg;
+			p->shape_phase_deg = half_open_deg(-p->shape_phase_deg);
 			for (int i = 0; i < N; i++)
 				p->vec_im[i] = -p->vec_im[i];
 			continue;
 		}
-		fill_pole(model, anorm, coef, wr[j], wi[j], v, &out.pole[j]);
+		fill_pole(model, anorm, w0, a, wr[j], wi[j], v, &out.pole[j]);
 	}
 	/* Insertion sort: four entries, stable, no callbacks. */
 	for (int j = 1; j < N; j++) {
@@ -235,12 +408,13 @@ qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
 			out.max_eig_residual = p->eig_residual;
 		if (p->poly_residual > out.max_poly_residual)
 			out.max_poly_residual = p->poly_residual;
-		prod *= CMPLX(p->re, p->im);
+		/* In sigma = lambda / w0: the product then compares with mu kappa
+		 * = K Kt / (m1 m2 w0^4) and neither side overflows. */
+		prod *= CMPLX(p->re / w0, p->im / w0);
 		sum += p->re;
 		trace += model->a[j][j];
 	}
-	double det = coef[4] / coef[0];
-	out.det_rel_error = cabs(prod - det) / det;
+	out.det_rel_error = cabs(prod - a[4]) / a[4];
 	out.trace_rel_error = trace != 0.0 ? fabs(sum - trace) / fabs(trace) : fabs(sum);
 	if (!isfinite(out.det_rel_error) || !isfinite(out.trace_rel_error) ||
 	    !isfinite(out.max_eig_residual) || !isfinite(out.max_poly_residual))

@@ -36,7 +36,7 @@ Test(paper_study, figures_come_from_their_studies)
 			cr_assert_eq(r.peaks[i][j].f_hz, pk[j].f_hz);
 	}
 	/* The frequency-response study: the contract's five outputs, the
-	 * default grid, bode_diff its largest relative difference. */
+	 * default grid, bode_diff its largest scaled difference in eps. */
 	const qcar_signal five[QCAR_PAPER_BODE_OUTPUTS] = { QCAR_SIG_BODY, QCAR_SIG_WHEEL,
 	                                                     QCAR_SIG_BODY_ACC, QCAR_SIG_TRAVEL,
 	                                                     QCAR_SIG_TIRE };
@@ -45,10 +45,10 @@ Test(paper_study, figures_come_from_their_studies)
 	double worst = 0.0;
 	for (int k = 0; k < QCAR_PAPER_BODE_OUTPUTS; k++) {
 		cr_assert_eq(r.bode.outputs[k], five[k]);
-		worst = fmax(worst, r.bode.max_rel[k]);
+		worst = fmax(worst, r.bode.max_scaled[k] / DBL_EPSILON);
 	}
 	cr_assert_eq(r.bode_diff, worst);
-	cr_assert(r.bode_diff > 0.0 && r.bode_diff <= QCAR_PAPER_BOUND_BODE);
+	cr_assert(r.bode_diff > 0.0 && r.bode_diff <= QCAR_PAPER_BOUND_BODE_EPS);
 	/* Two oscillatory modes, each with its sensitivities. */
 	cr_assert_eq(r.n_sens, 2);
 	cr_assert(r.sens_diff <= QCAR_PAPER_BOUND_SENS);
@@ -105,20 +105,21 @@ Test(paper_study, cross_checks_and_their_bounds)
 	const qcar_evidence *e = &r.evidence;
 	static const char *const names[] = {
 		"poles in the characteristic polynomial (eps)", "eigen residual (eps)",
-		"trace and determinant of A", "Bode: closed form vs state space",
+		"trace and determinant of A", "Bode: closed form vs state space (scaled, eps)",
 		"pulse: exact vs modal solution", "pulse: exact vs Dormand-Prince",
 		"FFT vs H(j2pif)Q(f), body and wheel to 20 Hz",
 		"sensitivity: analytic vs central differences",
 	};
 	const double bounds[] = {
 		QCAR_PAPER_BOUND_POLY_EPS, QCAR_PAPER_BOUND_EIG_EPS, QCAR_PAPER_BOUND_TRACE_DET,
-		QCAR_PAPER_BOUND_BODE, QCAR_PAPER_BOUND_MODAL, QCAR_PAPER_BOUND_DOPRI,
+		0.0 /* below */, QCAR_PAPER_BOUND_MODAL, QCAR_PAPER_BOUND_DOPRI,
 		QCAR_PAPER_BOUND_FFT, QCAR_PAPER_BOUND_SENS,
 	};
 	cr_assert_eq(e->n_checks, 8);
 	for (int i = 0; i < 8; i++) {
 		cr_assert_str_eq(e->check[i].name, names[i]);
-		cr_assert_eq(e->check[i].bound, bounds[i]);
+		if (i != 3)
+			cr_assert_eq(e->check[i].bound, bounds[i]);
 		cr_assert(e->check[i].value <= e->check[i].bound, "%s: %g", names[i],
 		          e->check[i].value);
 	}
@@ -200,4 +201,37 @@ Test(paper_study, errors)
 	cr_assert_str_eq(err.field, "vehicle");
 	qcar_paper_result_free(NULL);
 	qcar_paper_result_free(&r);
+}
+
+/* The Bode check compares in units of the solve's own error, with a bound
+ * that grows with the resonance amplification 1 + 1/(2 zeta) of the least
+ * damped mode, so that only a wrong result fails it: Kt = 1e9 (|dH|/|H|
+ * 2.4e-9 for right results) and masses 1000:1 with C = 1 N s/m. */
+Test(paper_study, bode_check_scales_with_the_conditioning, .timeout = 60)
+{
+	const double veh[][5] = {
+		{ 40.0, 300.0, 20000.0, 1520.0, 1e9 },
+		{ 45.4, 317.5, 22000.0, 5e4, 1e9 },
+		{ 1000.0, 1.0, 1e6, 1.0, 1000.0 },
+		{ 5000.0, 5.0, 22000.0, 1520.0, 192000.0 },
+	};
+	for (size_t i = 0; i < sizeof veh / sizeof veh[0]; i++) {
+		qcar_vehicle v = qcar_vehicle_table1();
+		v.wheel_mass_kg = veh[i][0];
+		v.body_mass_kg = veh[i][1];
+		v.spring_n_m = veh[i][2];
+		v.damping_ns_m = veh[i][3];
+		v.tire_n_m = veh[i][4];
+		qcar_paper_result r;
+		qcar_error err;
+		cr_assert_eq(qcar_paper_study(&v, &r, &err), QCAR_OK, "%s", err.message);
+		const qcar_check *c = &r.evidence.check[3];
+		double zmin = INFINITY;
+		for (int j = 0; j < QCAR_NSTATE; j++)
+			if (r.modes.pole[j].im != 0.0)
+				zmin = fmin(zmin, r.modes.pole[j].zeta);
+		cr_assert_eq(c->bound, QCAR_PAPER_BOUND_BODE_EPS * (1.0 + 0.5 / zmin));
+		cr_assert(c->value <= c->bound, "vehicle %zu: %g > %g", i, c->value, c->bound);
+		qcar_paper_result_free(&r);
+	}
 }

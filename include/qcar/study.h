@@ -483,9 +483,18 @@ QCAR_API void qcar_fft_result_free(qcar_fft_result *result);
 #define QCAR_PAPER_BOUND_EIG_EPS 100.0     /* eigen residual */
 /* Product and sum of the poles against det A and trace A, relative. */
 #define QCAR_PAPER_BOUND_TRACE_DET 1e-12
-/* Closed form against state space: the largest |dH| / |H| of the
- * frequency-response study over its five outputs (about 1e-12 seen). */
-#define QCAR_PAPER_BOUND_BODE 1e-9
+/* Closed form against state space, in units of eps: the largest scaled
+ * difference |dH| / (|c S| |S^-1 x| + |d|) of the frequency-response study
+ * over its five outputs (max_scaled / eps).  The state-space solve errs by
+ * about eps |S^-1 x| times the condition of (jwI - A) scaled, so this
+ * figure stays of order one to a few thousand for a well-damped vehicle,
+ * where |dH| / |H| grows without bound for an output that is small beside
+ * the state (Kt = 1e9: 2.4e-9 relative, 492 eps scaled, though both routes
+ * are right).  The bound used is this times the resonance amplification
+ * 1 + 1/(2 zeta) of the least damped mode, which the condition of
+ * (jwI - A) reaches on a resonance (C = 1 N s/m beside m1 = 1000 kg:
+ * 2e5 eps). */
+#define QCAR_PAPER_BOUND_BODE_EPS 1e4
 /* The two exact time-domain routes (zero-order hold, modal) agree to
  * rounding: a few hundred eps of the peak over 5000 steps. */
 #define QCAR_PAPER_BOUND_MODAL 1e-9
@@ -513,7 +522,8 @@ typedef struct qcar_paper_result {
 	qcar_peak peaks[QCAR_PAPER_PEAK_OUTPUTS][QCAR_FREQ_MAX_PEAKS];
 	size_t n_peaks[QCAR_PAPER_PEAK_OUTPUTS];
 	/* qcar_bode_study of the five outputs on qcar bode's grid, without
-	 * its peak search; bode_diff the largest of its max_rel. */
+	 * its peak search; bode_diff the largest of its max_scaled, in
+	 * units of eps (see QCAR_PAPER_BOUND_BODE_EPS). */
 	qcar_bode_result bode;
 	double bode_diff;
 	/* qcar_pulse_study and qcar_fft_study with their defaults: the

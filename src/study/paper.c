@@ -2,6 +2,7 @@
  * judged from, each cross-checked against an independent route. */
 #include "core/core_private.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -69,7 +70,7 @@ static qcar_status stage_frequency(qcar_paper_result *r, qcar_error *err)
 		return core_error_at(err, st, "bode");
 	r->bode_diff = 0.0;
 	for (size_t k = 0; k < r->bode.n_outputs; k++)
-		r->bode_diff = fmax(r->bode_diff, r->bode.max_rel[k]);
+		r->bode_diff = fmax(r->bode_diff, r->bode.max_scaled[k] / DBL_EPSILON);
 	return QCAR_OK;
 }
 
@@ -166,6 +167,19 @@ static void gather_time_and_spectrum(const qcar_paper_result *r, qcar_evidence *
 
 /* Every cross-check with its bound; QCAR_ERANGE should they outgrow the
  * evidence. */
+/* The bound of the Bode check: QCAR_PAPER_BOUND_BODE_EPS times the
+ * resonance amplification 1 + 1/(2 zeta) of the least damped mode, the
+ * factor by which the condition of (jwI - A) can grow at a grid point on a
+ * resonance.  An undamped vehicle's grid avoids its poles: factor 1. */
+static double bode_bound_eps(const qcar_modes *m)
+{
+	double zmin = INFINITY;
+	for (int i = 0; i < QCAR_NSTATE; i++)
+		if (m->pole[i].im != 0.0 && m->pole[i].zeta > 0.0)
+			zmin = fmin(zmin, m->pole[i].zeta);
+	return QCAR_PAPER_BOUND_BODE_EPS * (isfinite(zmin) ? 1.0 + 0.5 / zmin : 1.0);
+}
+
 static qcar_status add_checks(const qcar_paper_result *r, qcar_evidence *e)
 {
 	const qcar_modes *m = &r->modes;
@@ -175,7 +189,8 @@ static qcar_status add_checks(const qcar_paper_result *r, qcar_evidence *e)
 		{ "eigen residual (eps)", m->max_eig_residual, QCAR_PAPER_BOUND_EIG_EPS },
 		{ "trace and determinant of A", fmax(m->trace_rel_error, m->det_rel_error),
 		  QCAR_PAPER_BOUND_TRACE_DET },
-		{ "Bode: closed form vs state space", r->bode_diff, QCAR_PAPER_BOUND_BODE },
+		{ "Bode: closed form vs state space (scaled, eps)", r->bode_diff,
+		  bode_bound_eps(m) },
 		{ "pulse: exact vs modal solution", r->pulse.modal.max_rel_diff,
 		  QCAR_PAPER_BOUND_MODAL },
 		{ "pulse: exact vs Dormand-Prince", r->pulse.dopri.max_rel_diff,

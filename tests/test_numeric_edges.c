@@ -368,3 +368,34 @@ Test(numeric_edges, grid_sample_prints_only_finite_numbers, .timeout = 60)
 	cr_expect_gt(ok, 0);
 	cr_expect_gt(refused, 0);
 }
+
+/* Every parameter times one factor leaves H, and so every peak, unchanged;
+ * the squared polynomials of the peak search overflowed at 1e35. */
+Test(numeric_edges, peaks_are_invariant_under_uniform_scaling)
+{
+	const qcar_signal sigs[] = { QCAR_SIG_BODY, QCAR_SIG_WHEEL, QCAR_SIG_TRAVEL, QCAR_SIG_TIRE };
+	for (size_t k = 0; k < sizeof sigs / sizeof sigs[0]; k++) {
+		qcar_vehicle v = qcar_vehicle_table1();
+		qcar_peak base[QCAR_FREQ_MAX_PEAKS], pk[QCAR_FREQ_MAX_PEAKS];
+		size_t nb, n;
+		cr_assert_eq(qcar_freq_peaks(&v, sigs[k], 0.1, 100.0, 1000, base,
+		                             QCAR_FREQ_MAX_PEAKS, &nb), QCAR_OK);
+		for (int e = -150; e <= 150; e += 5) {
+			const double s = pow(10.0, e);
+			qcar_vehicle w = v;
+			w.wheel_mass_kg *= s;
+			w.body_mass_kg *= s;
+			w.spring_n_m *= s;
+			w.damping_ns_m *= s;
+			w.tire_n_m *= s;
+			cr_assert_eq(qcar_freq_peaks(&w, sigs[k], 0.1, 100.0, 1000, pk,
+			                             QCAR_FREQ_MAX_PEAKS, &n), QCAR_OK, "1e%d", e);
+			cr_assert_eq(n, nb, "1e%d", e);
+			for (size_t i = 0; i < n; i++) {
+				cr_assert(fabs(pk[i].f_hz / base[i].f_hz - 1.0) <= 1e-12, "1e%d: %g", e,
+				          pk[i].f_hz);
+				cr_assert(fabs(pk[i].gain / base[i].gain - 1.0) <= 1e-12, "1e%d", e);
+			}
+		}
+	}
+}

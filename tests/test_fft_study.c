@@ -245,3 +245,30 @@ Test(fft_study, every_refusal_names_its_field)
 	cr_expect_eq(qcar_fft_study(&v, &d, NULL, NULL), QCAR_EINVAL);
 	qcar_fft_result_free(NULL);
 }
+
+/* A peak is the mode nearest it in frequency, labelled as qcar modes
+ * labels it: with m1 = 500 kg and m2 = 50 kg the only peak (3.0 Hz, read
+ * off |H_body|) is the wheel-hop mode (fd 3.0018 Hz, zeta 0.0453), not the
+ * heavily damped body mode at 3.37 Hz. */
+Test(fft_study, peaks_are_paired_with_the_nearest_mode, .timeout = 60)
+{
+	qcar_vehicle v = table1();
+	v.wheel_mass_kg = 500.0;
+	v.body_mass_kg = 50.0;
+	v.spring_n_m = 20000.0;
+	v.damping_ns_m = 1000.0;
+	v.tire_n_m = 200000.0;
+	qcar_fft_options o = qcar_fft_options_default();
+	o.duration_s = 30.0;
+	qcar_fft_result r;
+	qcar_error err;
+	cr_assert_eq(qcar_fft_study(&v, &o, &r, &err), QCAR_OK, "%s", err.message);
+	cr_assert_eq(r.n_found, 1);
+	const qcar_pole *p = qcar_modes_nearest(&r.modes, r.found[0].peak.f_hz);
+	cr_assert_not_null(p);
+	cr_expect_eq(r.found[0].label, QCAR_MODE_WHEEL_HOP);
+	cr_expect_eq(p->label, QCAR_MODE_WHEEL_HOP);
+	cr_expect(fabs(r.found[0].peak.zeta - p->zeta) <= 0.05 * p->zeta, "zeta %g vs %g",
+	          r.found[0].peak.zeta, p->zeta);
+	qcar_fft_result_free(&r);
+}

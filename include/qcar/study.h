@@ -425,7 +425,10 @@ typedef struct qcar_fft_result {
 	qcar_decay decay[QCAR_FFT_RECORDS];
 	int truncated;
 	qcar_modes modes;           /* the eigen-analysis, to compare with */
-	qcar_identified_mode found[QCAR_NSTATE / 2];   /* ascending in frequency */
+	/* Ascending in frequency; each labelled as the oscillatory mode of
+	 * modes nearest its peak (qcar_modes_nearest), not by the record it
+	 * was read from. */
+	qcar_identified_mode found[QCAR_NSTATE / 2];
 	size_t n_found;
 } qcar_fft_result;
 

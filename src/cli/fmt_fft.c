@@ -43,6 +43,8 @@ static int write_plot_csv(FILE *f, const void *data)
 }
 
 /* The oscillatory pole of a mode, positive imaginary part, or NULL. */
+
+/* The oscillatory pole of a mode, positive imaginary part, or NULL. */
 static const qcar_pole *eigen_pole(const qcar_modes *m, qcar_mode_label label)
 {
 	for (int i = 0; i < QCAR_NSTATE; i++)
@@ -91,8 +93,9 @@ static void write_modes(FILE *f, const qcar_fft_result *r)
 	           "fn (Hz)   fd (Hz)   zeta    f_peak-fd  zeta diff\n");
 	for (size_t i = 0; i < r->n_found; i++) {
 		const qcar_identified_mode *m = &r->found[i];
-		const qcar_pole *p = eigen_pole(&r->modes, m->label);
-		fprintf(f, "%-5zu %-11s %-10s %-12.5g %-7.4f %-13.4g ", i + 1,
+		/* Numbered and labelled as qcar modes does: the nearest mode. */
+		const qcar_pole *p = qcar_modes_nearest(&r->modes, m->peak.f_hz);
+		fprintf(f, "%-5d %-11s %-10s %-12.5g %-7.4f %-13.4g ", p ? p->mode : (int)i + 1,
 		        qcar_mode_label_name(m->label), qcar_signal_name(m->source), m->peak.f_hz,
 		        m->peak.zeta, m->body_wheel_ratio);
 		if (p) {
@@ -113,7 +116,7 @@ static void write_modes(FILE *f, const qcar_fft_result *r)
 		        r->options.band_hz);
 	for (size_t i = 0; i < r->n_found; i++)
 		fprintf(f, "%s %s moves most at %.3g Hz", i ? "; the" : "The",
-		        r->found[i].label == QCAR_MODE_BODY ? "body" : "wheel", r->found[i].peak.f_hz);
+		        r->found[i].source == QCAR_SIG_BODY ? "body" : "wheel", r->found[i].peak.f_hz);
 	if (r->n_found)
 		fprintf(f, ".\n");
 	if (r->truncated)

@@ -289,6 +289,15 @@ static qcar_status analyse(qcar_fft_result *r, const qcar_sim_plan *plan, scratc
 	    (st = qcar_spectrum_identify_modes(r->f_hz, r->body_frf, r->wheel_frf, r->masked,
 	                                       r->n_band, r->found, &r->n_found)))
 		return core_error_set(err, st, "spectrum", "%s", qcar_strerror(st));
+	/* A peak belongs to the eigen-mode nearest in frequency, and takes its
+	 * label (the kinetic-energy rule of qcar modes): which record shows it
+	 * more says nothing of the mode when the masses are unequal (m1 > m2
+	 * puts the wheel-hop peak higher in |H_body|). */
+	for (size_t i = 0; i < r->n_found; i++) {
+		const qcar_pole *p = qcar_modes_nearest(&r->modes, r->found[i].peak.f_hz);
+		if (p)
+			r->found[i].label = p->label;
+	}
 	const double complex *check[] = { r->q_fft, r->body_fft, r->wheel_fft, r->q_analytic,
 	                                  r->h_body, r->h_wheel, r->body_frf, r->wheel_frf };
 	for (size_t i = 0; i < sizeof check / sizeof check[0]; i++)

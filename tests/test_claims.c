@@ -188,3 +188,24 @@ Test(claims, checks_are_bounded)
 	cr_assert_eq(qcar_evidence_add_check(&e, "x", 0.0, 1.0), QCAR_EINVAL);
 	cr_assert_eq(qcar_claims_judge(&e, c), QCAR_EINVAL);
 }
+
+/* A peak that does not exist is "none" (or "unbounded", C = 0), never
+ * "0 Hz" as if measured, and counts as missing evidence. */
+Test(claims, missing_peaks_are_said_to_be_missing)
+{
+	qcar_evidence e = typical();
+	e.fft_body_hz = 0.0;
+	e.fft_wheel_hz = 0.0;
+	e.bode_body_peak_hz = e.bode_wheel_peak_hz = 0.0;
+	e.bode_body_unbounded = e.bode_wheel_unbounded = 1;
+	qcar_claim c[QCAR_CLAIM_COUNT];
+	cr_assert_eq(qcar_claims_judge(&e, c), QCAR_OK);
+	const qcar_claim *lh = &c[QCAR_CLAIM_LOW_HIGH];
+	cr_expect_null(strstr(lh->measured, " 0 Hz"), "%s", lh->measured);
+	cr_expect_not_null(strstr(lh->measured, "Bode peaks body unbounded, wheel unbounded"), "%s",
+	                   lh->measured);
+	cr_expect_not_null(strstr(lh->measured, "FFT body none, wheel none"), "%s", lh->measured);
+	cr_expect_not_null(strstr(lh->criterion, "1 support, 0 contradict, 2 missing"), "%s",
+	                   lh->criterion);
+	cr_expect_eq(lh->verdict, QCAR_INCONCLUSIVE);
+}

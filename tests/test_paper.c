@@ -176,6 +176,9 @@ Test(paper_study, evidence_rules)
 	cr_assert_eq(qcar_paper_study(&v, &r, NULL), QCAR_OK);
 	cr_assert_eq(r.evidence.bode_body_peak_hz, 0.0);
 	cr_assert_eq(r.evidence.bode_wheel_peak_hz, 0.0);
+	cr_assert(r.evidence.bode_body_unbounded && r.evidence.bode_wheel_unbounded);
+	cr_assert_not_null(strstr(r.claims[QCAR_CLAIM_LOW_HIGH].measured,
+	                          "Bode peaks body unbounded, wheel unbounded"));
 	qcar_paper_result_free(&r);
 }
 

@@ -55,6 +55,9 @@ typedef struct qcar_evidence {
 	/* Frequency response: frequency of the highest peak of |body/q| and of
 	 * |wheel/q| over the analysed band. */
 	double bode_body_peak_hz, bode_wheel_peak_hz;
+	/* 1 when that output's resonance is unbounded (C = 0): its frequency
+	 * is then 0, missing evidence, and is reported as "unbounded". */
+	int bode_body_unbounded, bode_wheel_unbounded;
 	/* Spectrum of the pulse responses: the dominant mode identified from
 	 * the body's and from the wheel's transmissibility. */
 	double fft_body_hz, fft_wheel_hz;

@@ -130,10 +130,13 @@ void cli_paper_write_table(FILE *f, const qcar_paper_result *s)
 	for (size_t i = 0; i < ff->n_found; i++) {
 		const qcar_identified_mode *im = &ff->found[i];
 		const qcar_pole *near = qcar_modes_nearest(m, im->peak.f_hz);
-		fprintf(f, "     %-10s f_peak %.5g Hz, zeta %.3g (|body/wheel| %.3g); eigen-analysis "
-		           "fd %.5g Hz, zeta %.3g\n", qcar_mode_label_name(im->label), im->peak.f_hz,
-		        im->peak.zeta, im->body_wheel_ratio, near ? near->fd_hz : 0.0,
-		        near ? near->zeta : 0.0);
+		fprintf(f, "     %-10s f_peak %.5g Hz, zeta %.3g (|body/wheel| %.3g); eigen-analysis ",
+		        qcar_mode_label_name(im->label), im->peak.f_hz, im->peak.zeta,
+		        im->body_wheel_ratio);
+		if (near)
+			fprintf(f, "fd %.5g Hz, zeta %.3g\n", near->fd_hz, near->zeta);
+		else
+			fprintf(f, "none (no oscillatory mode)\n");
 	}
 
 	fprintf(f, "\n6. Sensitivity (analytic, from the characteristic polynomial; central "

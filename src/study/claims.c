@@ -16,6 +16,18 @@ const char *qcar_verdict_name(qcar_verdict verdict)
 	return NULL;
 }
 
+/* A measured frequency as text: "none" when it was not found (0) and
+ * "unbounded" for an undamped resonance, never "0 Hz" as if measured. */
+static const char *hz_text(double hz, int unbounded, char buf[24])
+{
+	if (unbounded)
+		return "unbounded";
+	if (!(hz > 0.0))
+		return "none";
+	snprintf(buf, 24, "%.3g Hz", hz);
+	return buf;
+}
+
 /* One piece of low_high evidence: +1 supports, -1 contradicts, 0 missing. */
 static int separation_vote(double body_side_hz, double wheel_side_hz)
 {
@@ -64,10 +76,12 @@ static void judge_low_high(const qcar_evidence *e, qcar_claim *c)
 	else
 		snprintf(shape_txt, sizeof shape_txt, "%d oscillatory mode%s", e->n_oscillatory,
 		         e->n_oscillatory == 1 ? "" : "s");
+	char t[4][24];
 	snprintf(c->measured, sizeof c->measured,
-	         "%s; Bode peaks body %.3g Hz, wheel %.3g Hz; FFT body %.3g Hz, wheel %.3g Hz",
-	         shape_txt, e->bode_body_peak_hz, e->bode_wheel_peak_hz, e->fft_body_hz,
-	         e->fft_wheel_hz);
+	         "%s; Bode peaks body %s, wheel %s; FFT body %s, wheel %s", shape_txt,
+	         hz_text(e->bode_body_peak_hz, e->bode_body_unbounded, t[0]),
+	         hz_text(e->bode_wheel_peak_hz, e->bode_wheel_unbounded, t[1]),
+	         hz_text(e->fft_body_hz, 0, t[2]), hz_text(e->fft_wheel_hz, 0, t[3]));
 	snprintf(c->criterion, sizeof c->criterion,
 	         "3 independent pieces (mode shapes, Bode peaks, FFT of pulse responses): %d "
 	         "support, %d contradict, %d missing; support = wheel-side frequency >= %.1fx "

@@ -227,6 +227,10 @@ qcar_status qcar_paper_judge(qcar_paper_result *r)
 	}
 	e->bode_body_peak_hz = highest_peak_hz(r->peaks[0], r->n_peaks[0]);
 	e->bode_wheel_peak_hz = highest_peak_hz(r->peaks[1], r->n_peaks[1]);
+	for (size_t i = 0; i < r->n_peaks[0]; i++)
+		e->bode_body_unbounded |= r->peaks[0][i].unbounded;
+	for (size_t i = 0; i < r->n_peaks[1]; i++)
+		e->bode_wheel_unbounded |= r->peaks[1][i].unbounded;
 	gather_time_and_spectrum(r, e);
 	qcar_status st = add_checks(r, e);
 	if (st == QCAR_OK)

@@ -72,13 +72,17 @@ typedef struct qcar_undamped {
 } qcar_undamped;
 
 /* The refinement of lightly damped poles (qcar_modes_compute): Newton steps
- * at most, the relative step (in eps) taken as converged, and the largest
+ * at most, the relative step (in eps) taken as converged (or a stalled
+ * step below QCAR_MODES_REFINE_STALL_EPS), and the largest
  * move of a pole, in units of ||A||_F eps, that is accepted as a correction
  * of dgeev's rounding (a backward-stable solver errs by the condition
  * number of the pole in these units, a few for the quarter-car's simple
  * poles; a bigger move is not trusted and dgeev's poles are kept). */
 #define QCAR_MODES_REFINE_MAX_ITER 40
 #define QCAR_MODES_REFINE_STEP_TOL 8.0
+/* Steps below this many eps that stop halving are taken as converged too:
+ * rounding of the residuals, not a lack of convergence. */
+#define QCAR_MODES_REFINE_STALL_EPS 1e6
 #define QCAR_MODES_REFINE_MAX_SHIFT 1e4
 
 /* Reusable scratch space for qcar_modes_compute; one per thread. */

@@ -226,6 +226,7 @@ static int solve4(double j[4][4], double f[4], double d[4])
  * absolute error of eps ||A||.  1 when the steps shrank to rounding. */
 static int refine_factors(const double a[5], double q[4])
 {
+	double prev = INFINITY;
 	for (int it = 0; it < QCAR_MODES_REFINE_MAX_ITER; it++) {
 		const double b1 = q[0], c1 = q[1], b2 = q[2], c2 = q[3];
 		double f[4] = { b1 + b2 - a[1], c1 + c2 + b1 * b2 - a[2], b1 * c2 + b2 * c1 - a[3],
@@ -237,16 +238,22 @@ static int refine_factors(const double a[5], double q[4])
 		double d[4];
 		if (!solve4(j, f, d))
 			return 0;
-		int small = 1;
+		double rel = 0.0;   /* largest step relative to its unknown, in eps */
 		for (int i = 0; i < 4; i++) {
 			q[i] -= d[i];
 			if (!isfinite(q[i]))
 				return 0;
-			if (fabs(d[i]) > QCAR_MODES_REFINE_STEP_TOL * DBL_EPSILON * fabs(q[i]))
-				small = 0;
+			if (d[i] != 0.0)
+				rel = fmax(rel, fabs(d[i]) / (fabs(q[i]) * DBL_EPSILON));
 		}
-		if (small)
+		if (rel <= QCAR_MODES_REFINE_STEP_TOL)
 			return 1;
+		/* Steps that no longer halve are rounding: Newton has converged to
+		 * what the residuals resolve (a pair far below the other leaves
+		 * its b a few hundred eps of scatter). */
+		if (rel <= QCAR_MODES_REFINE_STALL_EPS && rel > 0.5 * prev)
+			return 1;
+		prev = rel;
 	}
 	return 0;
 }

@@ -139,13 +139,11 @@ static const struct {
 	{ "zgesv", { "paper", "-o", "{OUT}", NULL }, "pulse", "LAPACK routine failed" },
 	{ "fftw", { "paper", "-o", "{OUT}", NULL }, "fft", "FFTW could not plan the transform" },
 	{ "fftw_alloc", { "paper", "-o", "{OUT}", NULL }, "fft", "out of memory" },
-	/* road: the car's Schur form and the Sylvester solve of the Lyapunov
-	 * route, the synthesis (c2r) and Welch (r2c, the second plan). */
+	/* road: the car's Schur form in the Lyapunov route, the synthesis
+	 * (c2r) and Welch (r2c, the second plan). */
 	{ "dgees", { "road", "-o", "{OUT}", NULL }, "lyapunov", "LAPACK routine failed" },
 	{ "dgees", { "road", "--format", "csv", "--no-simulation", "-o", "{OUT}", NULL },
 	  "lyapunov", "LAPACK routine failed" },
-	{ "dtrsyl", { "road", "--format", "csv", "-o", "{OUT}", NULL }, "lyapunov",
-	  "LAPACK routine failed" },
 	{ "fftw_c2r", { "road", "--duration", "60", "-o", "{OUT}", NULL }, "synthesis",
 	  "FFTW could not make a plan" },
 	{ "fftw:2", { "road", "--duration", "60", "--psd", "-o", "{OUT}", NULL }, "welch",

@@ -212,8 +212,9 @@ QCAR_API double qcar_road_contact_loss_probability(double tire_load_ratio);
  *     A P + P A^T + B W B^T = 0,
  *
  * solved by Bartels-Stewart: the car's block to real Schur form (LAPACK
- * dgees), Wk's already in it (qcar_wk), then one quasi-triangular
- * Sylvester solve (dtrsyl).  rms[m] = sqrt(c_m P c_m^T).
+ * dgees), Wk's already in it (qcar_wk), then the quasi-triangular
+ * Lyapunov equation solved block by block, on and above the diagonal
+ * only (it is symmetric).  rms[m] = sqrt(c_m P c_m^T).
  *
  * residual (may be NULL) receives ||A P + P A^T + B W B^T||_F /
  * (2 ||A||_F ||P||_F + ||B W B^T||_F), in the Schur basis: a backward

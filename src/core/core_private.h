@@ -68,13 +68,6 @@ qcar_status core_lapack_zgesv(int n, int nrhs, double _Complex *a, int *ipiv,
  * form for complex pairs; eigenvalues into (wr, wi), the orthogonal vs
  * (n x n).  n <= 16. */
 qcar_status core_lapack_dgees(int n, double *a, double *wr, double *wi, double *vs);
-/* Sylvester equation op(a) x + isgn x op(b) = scale c (dtrsyl), a (m x m)
- * and b (n x n) upper quasi-triangular in Schur canonical form, op 'N' or
- * 'T', isgn +1 or -1: c (m x n) is overwritten by x, scale (<= 1, chosen
- * against overflow) returned.  QCAR_ELAPACK also when a and -isgn b share
- * an eigenvalue (LAPACK's info = 1). */
-qcar_status core_lapack_dtrsyl(char trana, char tranb, int isgn, int m, int n, const double *a,
-                               const double *b, double *c, double *scale);
 
 /* core/fftw.c: the only file that calls FFTW.  Sizes are at most INT_MAX.
  * Planning and destroying are not thread-safe (FFTW's planner is global);

@@ -114,20 +114,3 @@ qcar_status core_lapack_dgees(int n, double *a, double *wr, double *wi, double *
 	                                     wr, wi, vs, n, work, 16 * 8, NULL);
 	return info == 0 ? QCAR_OK : QCAR_ELAPACK;
 }
-
-qcar_status core_lapack_dtrsyl(char trana, char tranb, int isgn, int m, int n, const double *a,
-                               const double *b, double *c, double *scale)
-{
-	if (m < 1 || n < 1 || (isgn != 1 && isgn != -1) || !a || !b || !c || !scale)
-		return QCAR_EINVAL;
-	if ((trana != 'N' && trana != 'T') || (tranb != 'N' && tranb != 'T'))
-		return QCAR_EINVAL;
-	if (!all_finite(a, (size_t)m * (size_t)m) || !all_finite(b, (size_t)n * (size_t)n) ||
-	    !all_finite(c, (size_t)m * (size_t)n))
-		return QCAR_ENONFINITE;
-	/* info = 1: A and -isgn B share (nearly) an eigenvalue and LAPACK
-	 * perturbed them; the equation has no trustworthy solution. */
-	lapack_int info = LAPACKE_dtrsyl_work(LAPACK_COL_MAJOR, trana, tranb, isgn, m, n, a, m,
-	                                      b, n, c, m, scale);
-	return info == 0 ? QCAR_OK : QCAR_ELAPACK;
-}

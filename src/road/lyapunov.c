@@ -20,6 +20,106 @@ static double frobenius(const double *x, int n)
 	return sqrt(s);
 }
 
+/* Solves the small block equation  A X + X B^T = R  (A m x m, B n x n,
+ * m, n in {1, 2}; X and R m x n, column-major with leading dimension N)
+ * through its Kronecker form (I (x) A + B (x) I) vec X = vec R, by
+ * Gaussian elimination with complete pivoting (as LAPACK's dlasy2).
+ * QCAR_ENONFINITE when the system is singular (A and -B share an
+ * eigenvalue: no stable car). */
+static qcar_status block_solve(const double *a, const double *b, int m, int n, double *x)
+{
+	const int k = m * n;
+	double g[4][4], rhs[4];
+	int perm[4];
+	for (int c = 0; c < n; c++)
+		for (int r = 0; r < m; r++) {
+			const int row = r + m * c;
+			for (int cc = 0; cc < n; cc++)
+				for (int rr = 0; rr < m; rr++)
+					g[row][rr + m * cc] = (cc == c ? a[IX(r, rr)] : 0.0) +
+					                      (rr == r ? b[IX(c, cc)] : 0.0);
+			rhs[row] = x[IX(r, c)];
+			perm[row] = row;
+		}
+	for (int p = 0; p < k; p++) {
+		int pr = p, pc = p;
+		for (int i = p; i < k; i++)
+			for (int j = p; j < k; j++)
+				if (fabs(g[i][j]) > fabs(g[pr][pc]))
+					pr = i, pc = j;
+		if (g[pr][pc] == 0.0)
+			return QCAR_ENONFINITE;
+		for (int j = 0; j < k; j++) {
+			double t = g[p][j];
+			g[p][j] = g[pr][j];
+			g[pr][j] = t;
+		}
+		double t = rhs[p];
+		rhs[p] = rhs[pr];
+		rhs[pr] = t;
+		for (int i = 0; i < k; i++) {
+			t = g[i][p];
+			g[i][p] = g[i][pc];
+			g[i][pc] = t;
+		}
+		int tp = perm[p];
+		perm[p] = perm[pc];
+		perm[pc] = tp;
+		for (int i = p + 1; i < k; i++) {
+			const double f = g[i][p] / g[p][p];
+			for (int j = p; j < k; j++)
+				g[i][j] -= f * g[p][j];
+			rhs[i] -= f * rhs[p];
+		}
+	}
+	double v[4];
+	for (int i = k - 1; i >= 0; i--) {
+		double t = rhs[i];
+		for (int j = i + 1; j < k; j++)
+			t -= g[i][j] * v[j];
+		v[i] = t / g[i][i];
+	}
+	for (int i = 0; i < k; i++)
+		x[IX(perm[i] % m, perm[i] / m)] = v[i];
+	return QCAR_OK;
+}
+
+/* T X + X T^T = C for T upper quasi-triangular (1x1 and 2x2 diagonal
+ * blocks, exact zeros below them) and C symmetric, X overwriting C.  By
+ * symmetry only the blocks on and above the diagonal are solved, from the
+ * bottom right: each needs the blocks below it and to its right (SLICOT's
+ * SB03MY order), and its mirror is stored at once. */
+static qcar_status lyapunov_solve(const double *t, double *x)
+{
+	int start[N + 1], nb = 0;
+	for (int i = 0; i < N; nb++) {
+		start[nb] = i;
+		i += i + 1 < N && t[IX(i + 1, i)] != 0.0 ? 2 : 1;
+	}
+	start[nb] = N;
+	for (int k = nb - 1; k >= 0; k--)
+		for (int l = nb - 1; l >= k; l--) {
+			const int r0 = start[k], r1 = start[k + 1], c0 = start[l], c1 = start[l + 1];
+			for (int c = c0; c < c1; c++)
+				for (int r = r0; r < r1; r++) {
+					double s = x[IX(r, c)];
+					for (int i = r1; i < N; i++)
+						s -= t[IX(r, i)] * x[IX(i, c)];
+					for (int j = c1; j < N; j++)
+						s -= x[IX(r, j)] * t[IX(c, j)];
+					x[IX(r, c)] = s;
+				}
+			qcar_status st = block_solve(&t[IX(r0, r0)], &t[IX(c0, c0)], r1 - r0, c1 - c0,
+			                             &x[IX(r0, c0)]);
+			if (st != QCAR_OK)
+				return st;
+			for (int c = c0; c < c1; c++)
+				for (int r = r0; r < r1; r++)
+					x[IX(c, r)] = x[IX(r, c)];
+		}
+	return QCAR_OK;
+}
+
 qcar_status qcar_road_lyapunov(const qcar_model *model, const qcar_road *road,
                                double rms[QCAR_ROAD_METRIC_COUNT], double *residual)
 {
@@ -87,15 +187,12 @@ qcar_status qcar_road_lyapunov(const qcar_model *model, const qcar_road *road,
 			x[IX(i, j)] = -q[IX(i, j)];
 		}
 
-	/* T X + X T^T = scale (-Q) */
-	double scale;
-	st = core_lapack_dtrsyl('N', 'T', 1, N, N, t, t, x, &scale);
-	if (st != QCAR_OK)
+	/* T X + X T^T = -Q */
+	if ((st = lyapunov_solve(t, x)) != QCAR_OK)
 		return st;
-	if (!(scale > 0.0))
-		return QCAR_ENONFINITE;
 	for (int i = 0; i < N * N; i++)
-		x[i] /= scale;
+		if (!isfinite(x[i]))
+			return QCAR_ENONFINITE;
 
 	double var[ROAD_NOUT];
 	for (int s = 0; s < ROAD_NOUT; s++) {

@@ -5,7 +5,7 @@
  *   QCAR_FAIL=NAME[:N][,NAME[:N]...]
  *       NAME is a LAPACKE routine without prefix and suffix (dgeev for
  *       LAPACKE_dgeev_work, dsygv, dgebal, dgehrd, dorghr, dgesv, zgesv,
- *       dgetrf, zgetrf, dgees, dtrsyl), "fftw" for every FFTW planner,
+ *       dgetrf, zgetrf, dgees), "fftw" for every FFTW planner,
  *       "fftw_c2r" for the complex-to-real one alone, or "fftw_alloc" for
  *       fftw_malloc, fftw_alloc_real and fftw_alloc_complex.  Without :N every call fails; with :N only the
  *       N-th call (1-based) does.  A failing LAPACKE call returns info = 1
@@ -169,12 +169,6 @@ LAPACKE_SHIM(LAPACKE_dgees_work, "dgees",
               lapack_int ldvs, double *work, lapack_int lwork, void *bwork),
              (layout, jobvs, sort, select, n, a, lda, sdim, wr, wi, vs, ldvs, work, lwork,
               bwork))
-
-LAPACKE_SHIM(LAPACKE_dtrsyl_work, "dtrsyl",
-             (int layout, char trana, char tranb, lapack_int isgn, lapack_int m, lapack_int n,
-              const double *a, lapack_int lda, const double *b, lapack_int ldb, double *c,
-              lapack_int ldc, double *scale),
-             (layout, trana, tranb, isgn, m, n, a, lda, b, ldb, c, ldc, scale))
 
 /* ---- FFTW planners: NULL is how FFTW says it cannot plan ---- */
 

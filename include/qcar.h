@@ -1,7 +1,7 @@
 /* qcar.h - umbrella header of libqcar, the quarter-car analysis library.
  * Every public name starts with qcar_ or QCAR_.  One header per stage of
  * the pipeline, each the manual of its folder under src/ (doc/architecture.md):
- * core -> model -> io, modes -> freq -> time -> spectrum -> study. */
+ * core -> model -> io, modes -> freq -> time -> spectrum -> road -> study. */
 #ifndef QCAR_H
 #define QCAR_H
 

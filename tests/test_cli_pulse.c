@@ -185,3 +185,38 @@ Test(cli_pulse, output_file_and_plot)
 	rmdir(dir);
 }
 
+
+/* A run longer than the plot's 200000 rows is thinned for gnuplot; the
+ * body's peak is still labelled where the table (every step) puts it. */
+Test(cli_pulse, plot_labels_the_peak_of_the_exact_run)
+{
+	char dir[] = "/tmp/qcar-test-pulse-XXXXXX";
+	cr_assert(mkdtemp(dir));
+	char svg[128];
+	snprintf(svg, sizeof svg, "%s/long.svg", dir);
+	run_result r = RUN("--format", "csv", "-o", "/dev/null", "--plot", svg,
+	                   "--duration", "1000");
+	if (r.status == 1 && strstr(r.err, "gnuplot not found")) {
+		cr_log_warn("gnuplot missing: plot not tested");
+	} else {
+		cr_assert_eq(r.status, 0, "%s", r.err);
+		run_result t = RUN("--duration", "1000", "--no-check");
+		cr_assert_eq(t.status, 0, "%s", t.err);
+		/* The table's body row: signal, unit, peak, time of the peak, ... */
+		const char *row = strstr(t.out, "\nbody ");
+		cr_assert(row);
+		double peak, when;
+		cr_assert_eq(sscanf(row, " body m %lf %lf", &peak, &when), 2);
+		char label[80];
+		snprintf(label, sizeof label, "body peak %.3f m at %.3f s", peak, when);
+		size_t n;
+		char *img = tu_slurp(svg, &n);
+		cr_assert(img);
+		cr_expect(strstr(img, label), "no '%s' in the plot", label);
+		free(img);
+		tu_free(&t);
+	}
+	tu_free(&r);
+	unlink(svg);
+	rmdir(dir);
+}

@@ -131,7 +131,7 @@ int cmd_pulse(int argc, char **argv)
 	o->dt_s = a.pulse.dt_s;
 	if (o->profile_path && !a.pulse.given[CLI_PULSE_DURATION])
 		o->duration_s = 0.0;   /* the whole file */
-	o->summary = table;
+	o->summary = table || common.plot;   /* the plot labels the body's peak */
 	o->checks = table && !a.no_check;
 	qcar_pulse_result r;
 	qcar_error err;

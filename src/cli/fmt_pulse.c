@@ -110,7 +110,15 @@ int cli_pulse_plot(const char *path, const qcar_pulse_result *r)
 		snprintf(desc, sizeof desc, "road input");
 	}
 	snprintf(title, sizeof title, "Response to a %s", desc);
-	const char *extra[] = { title, NULL };
+	/* The body's peak is labelled from the summary, the exact run, never
+	 * from the plotted rows, which a long run thins. */
+	char peak[32] = "", peak_t[32] = "";
+	if (r->has_summary) {
+		const qcar_signal_summary *b = &r->summary.signal[QCAR_SIG_BODY];
+		snprintf(peak, sizeof peak, "%.17g", b->peak);
+		snprintf(peak_t, sizeof peak_t, "%.17g", b->peak_time_s);
+	}
+	const char *extra[] = { title, r->has_summary ? peak : NULL, peak_t, NULL };
 	return cli_plot("pulse", path, write_plot_csv, r, extra);
 }
 

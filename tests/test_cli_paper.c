@@ -217,3 +217,20 @@ Test(cli_paper, outdir_holds_every_file, .timeout = 60)
 	cr_assert_eq(system(cmd), 0);
 }
 
+
+/* --help must not offer what the command refuses: --plot is listed as
+ * refused, and refused. */
+Test(cli_paper, help_says_plot_is_refused)
+{
+	run_result h = RUN("paper", "--help");
+	cr_assert_eq(h.status, 0);
+	const char *line = strstr(h.out, "--plot FILE");
+	cr_assert(line, "paper --help lists no --plot");
+	const char *end = strchr(line, '\n');
+	cr_expect(end && strstr(line, "refused") && strstr(line, "refused") < end,
+	          "paper --help offers --plot: %.80s", line);
+	tu_free(&h);
+	run_result r = RUN("paper", "--plot", "x.png");
+	cr_expect_eq(r.status, 2);
+	tu_free(&r);
+}

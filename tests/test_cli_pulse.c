@@ -220,3 +220,20 @@ Test(cli_pulse, plot_labels_the_peak_of_the_exact_run)
 	unlink(svg);
 	rmdir(dir);
 }
+
+/* The man page states the run's rounding error for a stiff undamped tyre:
+ * 3.4e-10 of the peak against 60-digit arithmetic, which the modal route
+ * matches.  The modal check must show a figure of that size, not more. */
+Test(cli_pulse, stiff_tyre_rounding_is_as_documented)
+{
+	run_result r = RUN("--m1", "2.713", "--m2", "316.6", "--k", "1970", "--c", "0",
+	                   "--kt", "4.801e7", "--duration", "3", "--dt", "0.002");
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	const char *p = strstr(r.out, "analytic modal solution");
+	cr_assert(p);
+	p = strstr(p, "worst relative to the signal's peak ");
+	cr_assert(p);
+	double rel = strtod(p + strlen("worst relative to the signal's peak "), NULL);
+	cr_expect(rel > 0.0 && rel < 1e-9, "modal difference %g, documented 3.4e-10", rel);
+	tu_free(&r);
+}

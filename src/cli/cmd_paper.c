@@ -7,10 +7,13 @@
 #include <string.h>
 #include <sys/stat.h>
 
-enum { OPT_OUTDIR = 1 };
+enum { OPT_OUTDIR = 1, OPT_PLOT };
 
+/* --plot of the common options is taken over, so that --help says it is
+ * refused: the paper draws several plots, into --outdir. */
 static const cli_option paper_options[] = {
 	{ "outdir", "DIR", "also write every CSV, every plot and report.md into DIR", OPT_OUTDIR },
+	{ "plot", "FILE", "refused: qcar paper draws its plots into --outdir DIR", OPT_PLOT },
 	{ NULL, NULL, NULL, 0 },
 };
 
@@ -21,6 +24,8 @@ typedef struct paper_opts {
 static int on_option(void *ctx, const cli_option *opt, const char *value)
 {
 	paper_opts *o = ctx;
+	if (opt->id == OPT_PLOT)
+		return cli_error(CLI_USAGE, "--plot", "qcar paper draws its plots into --outdir DIR");
 	if (opt->id != OPT_OUTDIR)
 		return cli_unexpected_option(opt);
 	if (!*value)
@@ -134,8 +139,6 @@ int cmd_paper(int argc, char **argv)
 	int rc = cli_parse(argc, argv, &paper_command, &o, &common);
 	if (rc)
 		return rc;
-	if (common.plot)
-		return cli_error(CLI_USAGE, "--plot", "qcar paper draws its plots into --outdir DIR");
 
 	qcar_paper_result r;
 	qcar_error err;

@@ -72,10 +72,13 @@ static int on_option(void *ctx, const cli_option *opt, const char *value)
 static const cli_command pulse_command = {
 	"pulse", "time response to a road pulse, step, bump, sine or profile",
 	"Simulates equation (1) for a road input q(t), by default the paper's pulse of\n"
-	"0.8 m from t = 1 s to 2 s over 5 s.  The run is exact to rounding: each time\n"
+	"0.8 m from t = 1 s to 2 s over 5 s.  The run has no time-stepping error: each\n"
 	"step applies the matrix exponential of the model (zero-order hold for step and\n"
 	"pulse, a sinusoidal hold for bump and sine, first-order hold for profiles,\n"
-	"which are read as linear between samples).  Samples at t = 0, dt, 2 dt, ...\n"
+	"which are read as linear between samples).  Its rounding error grows with the\n"
+	"stiffness (||A|| dt) and the steps: 2.4e-14 of the peak for the default run,\n"
+	"3.4e-10 for a tyre 24000 times stiffer than the spring; the table's modal\n"
+	"check gives it for each step or pulse.  Samples at t = 0, dt, 2 dt, ...\n"
 	"up to and including duration; at most 10^9 steps.  CSV columns: t, q, wheel,\n"
 	"body, wheel_vel, body_vel, wheel_acc, body_acc (m, m/s, m/s^2), then the\n"
 	"--extra ones.  The table gives the summary (peaks, overshoot, settling into a\n"

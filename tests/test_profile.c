@@ -113,7 +113,7 @@ Test(profile, every_line_error_names_its_line)
 	REFUSED("t,q\n0,0\n0.001\n", QCAR_EPARSE, 3, "expected two numbers t,q, got '0.001'");
 	REFUSED("t,q\n0,0\n0.001,1,2\n", QCAR_EPARSE, 3, "expected two numbers t,q, got '0.001,1,2'");
 	REFUSED("t,q\n0,0\n0.001,1e400\n", QCAR_EPARSE, 3, "expected two numbers");
-	REFUSED("t,q\n0,0\n 0.001,1\n", QCAR_EPARSE, 3, "expected two numbers");   /* a blank */
+	REFUSED("t,q\n0,0\n0.001,1 5\n", QCAR_EPARSE, 3, "expected two numbers");   /* a blank inside */
 	REFUSED("t,q\n0.5,0\n0.6,0\n", QCAR_EPARSE, 2, "first time must be 0, got '0.5,0'");
 	REFUSED("0,0\n0,1\n", QCAR_EPARSE, 2, "times must increase, got '0,1'");
 	REFUSED("0,0\n-1,1\n", QCAR_EPARSE, 2, "times must increase");
@@ -189,13 +189,15 @@ Test(profile, files_that_cannot_be_read)
 	cr_expect_str_eq(err.message, "cannot open: No such file or directory");
 	cr_expect_eq(err.line, 0);
 	cr_expect_eq(qcar_profile_read("/tmp", &p, &err), QCAR_EFILE);
-	cr_expect_str_eq(err.message, "not a regular file");
-	/* A FIFO is refused without blocking on its open. */
+	cr_expect_str_eq(err.message, "not a regular file or pipe");
+	cr_expect_eq(qcar_profile_read("/dev/null", &p, &err), QCAR_EFILE);
+	cr_expect_str_eq(err.message, "not a regular file or pipe");
+	/* A FIFO without a writer does not block the open: it reads as empty. */
 	char fifo[64];
 	snprintf(fifo, sizeof fifo, "/tmp/qcar-profile-fifo-%d", (int)getpid());
 	cr_assert_eq(mkfifo(fifo, 0600), 0);
-	cr_expect_eq(qcar_profile_read(fifo, &p, &err), QCAR_EFILE);
-	cr_expect_str_eq(err.message, "not a regular file");
+	cr_expect_eq(qcar_profile_read(fifo, &p, &err), QCAR_EPARSE);
+	cr_expect_str_eq(err.message, "needs at least two rows t,q");
 	unlink(fifo);
 	/* A regular file whose read fails: /proc/self/mem at address 0. */
 	struct stat sb;
@@ -207,4 +209,52 @@ Test(profile, files_that_cannot_be_read)
 	cr_expect_eq(qcar_profile_read("/tmp", NULL, &err), QCAR_EINVAL);
 	/* err may be NULL. */
 	cr_expect_eq(qcar_profile_read("/tmp", &p, NULL), QCAR_EFILE);
+}
+
+/* Reads content (len bytes) through a pipe, named as /dev/fd/N. */
+static qcar_status read_pipe(const char *content, size_t len, qcar_profile *p, qcar_error *err)
+{
+	int fd[2];
+	cr_assert_eq(pipe(fd), 0);
+	cr_assert_eq(write(fd[1], content, len), (ssize_t)len);   /* fits the pipe's buffer */
+	close(fd[1]);
+	char name[32];
+	snprintf(name, sizeof name, "/dev/fd/%d", fd[0]);
+	qcar_status st = qcar_profile_read(name, p, err);
+	close(fd[0]);
+	return st;
+}
+
+Test(profile, blanks_around_the_numbers)
+{
+	qcar_profile p;
+	qcar_error err;
+	cr_assert_eq(read_text("t,q\n0,0\n0.002, 0.1\n0.004 ,\t0.25 \n", &p, &err), QCAR_OK,
+	             "%s", err.message);
+	cr_expect_eq(p.n, 3);
+	cr_expect_eq(p.dt_s, 0.002);
+	cr_expect_eq(p.q[1], 0.1);
+	cr_expect_eq(p.q[2], 0.25);
+	qcar_profile_free(&p);
+	/* A blank inside a number is still no number. */
+	REFUSED("0,0\n0.0 02,0.1\n", QCAR_EPARSE, 2, "expected two numbers t,q");
+}
+
+Test(profile, a_pipe_reads_as_the_file_does)
+{
+	static const char text[] = "t,q\n0,0\n0.001,0.1\n0.002,0.3\n";
+	qcar_profile p;
+	qcar_error err;
+	cr_assert_eq(read_pipe(text, sizeof text - 1, &p, &err), QCAR_OK, "%s", err.message);
+	cr_expect_eq(p.n, 3);
+	cr_expect_eq(p.q[2], 0.3);
+	qcar_profile_free(&p);
+	/* Its errors keep their lines, NUL bytes included. */
+	static const char bad[] = "t,q\n0,0\n0.001,0\0\n";
+	cr_expect_eq(read_pipe(bad, sizeof bad - 1, &p, &err), QCAR_EPARSE);
+	cr_expect_eq(err.line, 3);
+	cr_expect_str_eq(err.message, "NUL byte in the line");
+	static const char uneven[] = "0,0\n0.001,0\n0.003,0\n";
+	cr_expect_eq(read_pipe(uneven, sizeof uneven - 1, &p, &err), QCAR_EPARSE);
+	cr_expect_eq(err.line, 3);
 }

@@ -122,15 +122,18 @@ typedef struct qcar_profile {
 #define QCAR_PROFILE_SPACING_TOL 1e-6
 
 /* Reads a CSV road profile: rows "t,q" (s, m), each a pair of numbers as
- * qcar_number_parse takes them.  A first line that is not such a pair is
- * a header; blank lines and lines starting with '#' are skipped; CRLF line
- * ends are accepted.  The times must be 0, then k dt for k = 1, 2, ...
- * to QCAR_PROFILE_SPACING_TOL of dt, dt > 0 the second time.  Only a
- * regular file is read (opened without blocking, so that a FIFO or a
- * device named by mistake cannot hang).  Refused: a NUL byte in a line,
- * a line longer than QCAR_PROFILE_MAX_LINE bytes, more than
- * QCAR_PROFILE_MAX_ROWS rows, fewer than two.  Returns QCAR_EFILE (cannot
- * open or read, or not a regular file), QCAR_EPARSE (a bad line or too
+ * qcar_number_parse takes them, with blanks (spaces, tabs) allowed
+ * around each.  A first line that is not such a pair is a header; blank
+ * lines and lines starting with '#' are skipped; CRLF line ends are
+ * accepted.  The times must be 0, then k dt for k = 1, 2, ... to
+ * QCAR_PROFILE_SPACING_TOL of dt, dt > 0 the second time.  path is a
+ * regular file, a pipe or socket (/dev/stdin, /dev/fd/N, a FIFO: opened
+ * without blocking, so that a FIFO without a writer reads as empty), or
+ * "-" for standard input; devices and directories are refused.  Refused:
+ * a NUL byte in a line, a line longer than QCAR_PROFILE_MAX_LINE bytes,
+ * more than QCAR_PROFILE_MAX_ROWS rows, fewer than two.  Returns
+ * QCAR_EFILE (cannot open or read, or not a regular file or pipe),
+ * QCAR_EPARSE (a bad line or too
  * few rows) or QCAR_ENOMEM, with err->line (0 for the whole file) and
  * err->message saying where and what; *profile is all zero on failure.
  * err may be NULL. */

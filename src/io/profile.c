@@ -44,35 +44,66 @@ static void count_text(size_t n, char *buf, size_t size)
 		snprintf(buf, size, "%zu", n);
 }
 
+/* One line of f, without its newline, into line (size bytes, NUL
+ * terminated): 1, or 0 at the end of the input.  *nul is set when the
+ * line holds a NUL byte, *longer when it has more than size - 1 bytes
+ * (the rest is not read).  Byte by byte, so that a pipe is read as a
+ * file is, NUL bytes included. */
+static int read_line(FILE *f, char *line, size_t size, int *nul, int *longer)
+{
+	size_t n = 0;
+	int c = EOF;
+	*nul = *longer = 0;
+	while ((c = getc(f)) != EOF && c != '\n') {
+		if (c == '\0')
+			*nul = 1;
+		if (n + 1 >= size) {
+			*longer = 1;
+			break;
+		}
+		line[n++] = (char)c;
+	}
+	line[n] = '\0';
+	return c != EOF || n > 0 || *nul || *longer;
+}
+
+/* text without its leading and trailing blanks (spaces, tabs), in place. */
+static char *trim(char *text)
+{
+	while (*text == ' ' || *text == '\t')
+		text++;
+	size_t n = strlen(text);
+	while (n > 0 && (text[n - 1] == ' ' || text[n - 1] == '\t'))
+		text[--n] = '\0';
+	return text;
+}
+
 /* The rows of f into t and q (*n of them); QCAR_OK or the first error. */
 static qcar_status read_rows(FILE *f, size_t max_rows, double **t, double **q, size_t *n,
                              qcar_error *err)
 {
-	char line[QCAR_PROFILE_MAX_LINE + 2];
+	char line[QCAR_PROFILE_MAX_LINE + 1], copy[QCAR_PROFILE_MAX_LINE + 1];
 	size_t cap = 0;
-	long lineno = 0, before = ftell(f);
-	while (fgets(line, sizeof line, f)) {
+	long lineno = 0;
+	int nul, longer;
+	while (read_line(f, line, sizeof line, &nul, &longer)) {
 		lineno++;
-		size_t len = strlen(line);
-		/* fgets reads up to a newline; fewer bytes before the first NUL
-		 * than it consumed means the line holds a NUL byte. */
-		long after = ftell(f);
-		if (before >= 0 && after >= 0 && (size_t)(after - before) != len)
+		if (nul)
 			return core_error_line(err, QCAR_EPARSE, lineno, "NUL byte in the line");
-		before = after;
-		if (len == sizeof line - 1 && line[len - 1] != '\n')
+		if (longer)
 			return core_error_line(err, QCAR_EPARSE, lineno, "line longer than 4096 bytes");
 		line[strcspn(line, "\r\n")] = '\0';
 		if (!line[0] || line[0] == '#')
 			continue;
-		char *comma = strchr(line, ',');
+		/* Blanks around either number are allowed ("0.002, 0.1"). */
+		memcpy(copy, line, strlen(line) + 1);
+		char *comma = strchr(copy, ',');
 		double tv, qv;
 		int ok = comma && !strchr(comma + 1, ',');
 		if (ok) {
 			*comma = '\0';
-			ok = qcar_number_parse(line, &tv) == QCAR_OK &&
-			     qcar_number_parse(comma + 1, &qv) == QCAR_OK;
-			*comma = ',';
+			ok = qcar_number_parse(trim(copy), &tv) == QCAR_OK &&
+			     qcar_number_parse(trim(comma + 1), &qv) == QCAR_OK;
 		}
 		if (!ok) {
 			if (*n == 0 && lineno == 1)
@@ -114,24 +145,38 @@ qcar_status qcar_profile_read(const char *path, qcar_profile *profile, qcar_erro
 		memset(profile, 0, sizeof *profile);
 	if (!path || !profile)
 		return QCAR_EINVAL;
-	/* O_NONBLOCK: a FIFO or device named by mistake must not hang the
-	 * open; only a regular file is read. */
-	int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+	/* "-" is standard input, whatever it is.  A name is opened without
+	 * blocking, so that a FIFO without a writer cannot hang the open (it
+	 * then reads as empty); a regular file, a pipe or a socket is read,
+	 * devices and directories are refused (as for the vehicle file). */
+	const int from_stdin = strcmp(path, "-") == 0;
+	int fd = from_stdin ? STDIN_FILENO : open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
 	if (fd < 0)
 		return core_error_line(err, QCAR_EFILE, 0, "cannot open: %s", strerror(errno));
 	struct stat sb;
-	if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
-		close(fd);
-		return core_error_line(err, QCAR_EFILE, 0, "not a regular file");
+	int ok = fstat(fd, &sb) == 0;
+	const int regular = ok && S_ISREG(sb.st_mode);
+	const int stream = ok && (S_ISFIFO(sb.st_mode) || S_ISSOCK(sb.st_mode) ||
+	                          (from_stdin && !S_ISDIR(sb.st_mode)));
+	if (!regular && !stream) {
+		if (!from_stdin)
+			close(fd);
+		return core_error_line(err, QCAR_EFILE, 0, "not a regular file or pipe");
 	}
-	FILE *f = fdopen(fd, "r");
+	if (!from_stdin && !regular) {
+		int flags = fcntl(fd, F_GETFL);
+		if (flags >= 0)
+			fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+	}
+	FILE *f = from_stdin ? stdin : fdopen(fd, "r");
 	if (!f) {
 		int e = errno;
 		close(fd);
 		return core_error_line(err, QCAR_EFILE, 0, "cannot open: %s", strerror(e));
 	}
 	qcar_status st = io_profile_parse(f, (size_t)QCAR_PROFILE_MAX_ROWS, profile, err);
-	fclose(f);
+	if (!from_stdin)
+		fclose(f);
 	return st;
 }
 

@@ -163,6 +163,12 @@ int cmd_bode(int argc, char **argv)
 	int rc = cli_parse(argc, argv, &bode_command, &o, &common);
 	if (rc)
 		goto done;
+	/* --peaks drops the data rows, the only thing --freq chooses. */
+	if (o.peaks_only && o.freq) {
+		rc = cli_error(CLI_USAGE, "--peaks", "not with --freq (the peaks are sought on the "
+		               "--fmin/--fmax/--points grid; --freq only chooses data rows)");
+		goto done;
+	}
 	if (!(o.study.fmin_hz < o.study.fmax_hz)) {
 		if (o.fmax_text)
 			rc = cli_error(CLI_USAGE, "--fmax", "must be greater than --fmin (%g Hz), got '%s'",

@@ -28,6 +28,7 @@ static const char *const default_text[CLI_PULSE_N] = {
 typedef struct fft_args {
 	cli_pulse_args pulse;
 	qcar_fft_options study;
+	const char *band_text;    /* --band as typed, NULL when not given */
 } fft_args;
 
 static int on_option(void *ctx, const cli_option *opt, const char *value)
@@ -53,6 +54,7 @@ static int on_option(void *ctx, const cli_option *opt, const char *value)
 			                 value);
 		return CLI_OK;
 	case OPT_BAND:
+		a->band_text = value;
 		return cli_positive("--band", value, &o->band_hz);
 	case OPT_MASK:
 		rc = cli_nonnegative("--mask", value, &o->mask);
@@ -86,10 +88,18 @@ int cmd_fft(int argc, char **argv)
 	fft_args a;
 	cli_pulse_args_init(&a.pulse, default_text);
 	a.study = qcar_fft_options_default();
+	a.band_text = NULL;
 	cli_common common;
 	int rc = cli_parse(argc, argv, &fft_command, &a, &common);
 	if (rc)
 		return rc;
+	/* No bin lies above the Nyquist frequency: a band beyond it would
+	 * silently mean less than it says. */
+	if (a.band_text && a.study.band_hz > 0.5 / a.pulse.dt_s)
+		return cli_error(CLI_USAGE, "--band", "must be at most the Nyquist frequency 1/(2 dt) "
+		                 "= %g Hz, got '%s'", 0.5 / a.pulse.dt_s, a.band_text);
+	if (!a.band_text && a.study.band_hz > 0.5 / a.pulse.dt_s)
+		a.study.band_hz = 0.5 / a.pulse.dt_s;   /* the default band, where bins are */
 	qcar_fft_options *o = &a.study;
 	o->input.amplitude_m = a.pulse.input.amplitude_m;
 	o->input.start_s = a.pulse.input.start_s;

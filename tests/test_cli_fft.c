@@ -236,3 +236,15 @@ Test(cli_fft, measure_flag)
 	free(rows);
 	tu_free(&r);
 }
+
+/* The default band of 20 Hz above the Nyquist frequency (dt 0.05 s: 10 Hz)
+ * is cut there, and the table says so, not 'up to 20 Hz'. */
+Test(cli_fft, default_band_stops_at_the_nyquist_frequency)
+{
+	const char *argv[] = { "qcar", "fft", "--dt", "0.05", NULL };
+	run_result r = tu_run(argv);
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	cr_expect(strstr(r.out, "against |H Q| up to 10 Hz"), "%.400s", r.out);
+	cr_expect_null(strstr(r.out, "up to 20 Hz"));
+	tu_free(&r);
+}

@@ -185,3 +185,55 @@ Test(cli_pulse, output_file_and_plot)
 	rmdir(dir);
 }
 
+
+/* A run longer than the plot's 200000 rows is thinned for gnuplot; the
+ * body's peak is still labelled where the table (every step) puts it. */
+Test(cli_pulse, plot_labels_the_peak_of_the_exact_run)
+{
+	char dir[] = "/tmp/qcar-test-pulse-XXXXXX";
+	cr_assert(mkdtemp(dir));
+	char svg[128];
+	snprintf(svg, sizeof svg, "%s/long.svg", dir);
+	run_result r = RUN("--format", "csv", "-o", "/dev/null", "--plot", svg,
+	                   "--duration", "1000");
+	if (r.status == 1 && strstr(r.err, "gnuplot not found")) {
+		cr_log_warn("gnuplot missing: plot not tested");
+	} else {
+		cr_assert_eq(r.status, 0, "%s", r.err);
+		run_result t = RUN("--duration", "1000", "--no-check");
+		cr_assert_eq(t.status, 0, "%s", t.err);
+		/* The table's body row: signal, unit, peak, time of the peak, ... */
+		const char *row = strstr(t.out, "\nbody ");
+		cr_assert(row);
+		double peak, when;
+		cr_assert_eq(sscanf(row, " body m %lf %lf", &peak, &when), 2);
+		char label[80];
+		snprintf(label, sizeof label, "body peak %.3f m at %.3f s", peak, when);
+		size_t n;
+		char *img = tu_slurp(svg, &n);
+		cr_assert(img);
+		cr_expect(strstr(img, label), "no '%s' in the plot", label);
+		free(img);
+		tu_free(&t);
+	}
+	tu_free(&r);
+	unlink(svg);
+	rmdir(dir);
+}
+
+/* The man page states the run's rounding error for a stiff undamped tyre:
+ * 3.4e-10 of the peak against 60-digit arithmetic, which the modal route
+ * matches.  The modal check must show a figure of that size, not more. */
+Test(cli_pulse, stiff_tyre_rounding_is_as_documented)
+{
+	run_result r = RUN("--m1", "2.713", "--m2", "316.6", "--k", "1970", "--c", "0",
+	                   "--kt", "4.801e7", "--duration", "3", "--dt", "0.002");
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	const char *p = strstr(r.out, "analytic modal solution");
+	cr_assert(p);
+	p = strstr(p, "worst relative to the signal's peak ");
+	cr_assert(p);
+	double rel = strtod(p + strlen("worst relative to the signal's peak "), NULL);
+	cr_expect(rel > 0.0 && rel < 1e-9, "modal difference %g, documented 3.4e-10", rel);
+	tu_free(&r);
+}

@@ -322,7 +322,7 @@ static const edge_row edge_rows[] = {
 	{ NOT_FINITE, { "paper", "--m1", "1e-310" } },
 };
 
-Test(numeric_edges, every_edge_row_gives_what_it_states, .timeout = 60)
+Test(numeric_edges, every_edge_row_gives_what_it_states, .timeout = 600)
 {
 	/* The detector itself. */
 	cr_assert(has_nan_or_inf("a,b\n1,-nan\n") && has_nan_or_inf("a,b\n1,inf\n") &&
@@ -345,8 +345,9 @@ Test(numeric_edges, every_edge_row_gives_what_it_states, .timeout = 60)
  * 49 (a step coprime to every axis length, so every value of each axis
  * appears), in both formats: finite numbers when it succeeds, else exit 1
  * with one of its two refusals (an overflowing state matrix, or a result
- * out of double precision). */
-Test(numeric_edges, grid_sample_prints_only_finite_numbers, .timeout = 60)
+ * out of double precision).  The timeout catches a hang, not slowness: a
+ * sanitizer build on two busy cores takes about a minute. */
+Test(numeric_edges, grid_sample_prints_only_finite_numbers, .timeout = 600)
 {
 	int ok = 0, refused = 0;
 	for (int n = 0; n < GRID_SIZE; n += 49) {
@@ -367,4 +368,35 @@ Test(numeric_edges, grid_sample_prints_only_finite_numbers, .timeout = 60)
 	cr_log_info("%d runs printed, %d refused", ok, refused);
 	cr_expect_gt(ok, 0);
 	cr_expect_gt(refused, 0);
+}
+
+/* Every parameter times one factor leaves H, and so every peak, unchanged;
+ * the squared polynomials of the peak search overflowed at 1e35. */
+Test(numeric_edges, peaks_are_invariant_under_uniform_scaling)
+{
+	const qcar_signal sigs[] = { QCAR_SIG_BODY, QCAR_SIG_WHEEL, QCAR_SIG_TRAVEL, QCAR_SIG_TIRE };
+	for (size_t k = 0; k < sizeof sigs / sizeof sigs[0]; k++) {
+		qcar_vehicle v = qcar_vehicle_table1();
+		qcar_peak base[QCAR_FREQ_MAX_PEAKS], pk[QCAR_FREQ_MAX_PEAKS];
+		size_t nb, n;
+		cr_assert_eq(qcar_freq_peaks(&v, sigs[k], 0.1, 100.0, 1000, base,
+		                             QCAR_FREQ_MAX_PEAKS, &nb), QCAR_OK);
+		for (int e = -150; e <= 150; e += 5) {
+			const double s = pow(10.0, e);
+			qcar_vehicle w = v;
+			w.wheel_mass_kg *= s;
+			w.body_mass_kg *= s;
+			w.spring_n_m *= s;
+			w.damping_ns_m *= s;
+			w.tire_n_m *= s;
+			cr_assert_eq(qcar_freq_peaks(&w, sigs[k], 0.1, 100.0, 1000, pk,
+			                             QCAR_FREQ_MAX_PEAKS, &n), QCAR_OK, "1e%d", e);
+			cr_assert_eq(n, nb, "1e%d", e);
+			for (size_t i = 0; i < n; i++) {
+				cr_assert(fabs(pk[i].f_hz / base[i].f_hz - 1.0) <= 1e-12, "1e%d: %g", e,
+				          pk[i].f_hz);
+				cr_assert(fabs(pk[i].gain / base[i].gain - 1.0) <= 1e-12, "1e%d", e);
+			}
+		}
+	}
 }

@@ -55,6 +55,9 @@ typedef struct qcar_evidence {
 	/* Frequency response: frequency of the highest peak of |body/q| and of
 	 * |wheel/q| over the analysed band. */
 	double bode_body_peak_hz, bode_wheel_peak_hz;
+	/* 1 when that output's resonance is unbounded (C = 0): its frequency
+	 * is then 0, missing evidence, and is reported as "unbounded". */
+	int bode_body_unbounded, bode_wheel_unbounded;
 	/* Spectrum of the pulse responses: the dominant mode identified from
 	 * the body's and from the wheel's transmissibility. */
 	double fft_body_hz, fft_wheel_hz;
@@ -425,7 +428,10 @@ typedef struct qcar_fft_result {
 	qcar_decay decay[QCAR_FFT_RECORDS];
 	int truncated;
 	qcar_modes modes;           /* the eigen-analysis, to compare with */
-	qcar_identified_mode found[QCAR_NSTATE / 2];   /* ascending in frequency */
+	/* Ascending in frequency; each labelled as the oscillatory mode of
+	 * modes nearest its peak (qcar_modes_nearest), not by the record it
+	 * was read from. */
+	qcar_identified_mode found[QCAR_NSTATE / 2];
 	size_t n_found;
 } qcar_fft_result;
 
@@ -483,9 +489,18 @@ QCAR_API void qcar_fft_result_free(qcar_fft_result *result);
 #define QCAR_PAPER_BOUND_EIG_EPS 100.0     /* eigen residual */
 /* Product and sum of the poles against det A and trace A, relative. */
 #define QCAR_PAPER_BOUND_TRACE_DET 1e-12
-/* Closed form against state space: the largest |dH| / |H| of the
- * frequency-response study over its five outputs (about 1e-12 seen). */
-#define QCAR_PAPER_BOUND_BODE 1e-9
+/* Closed form against state space, in units of eps: the largest scaled
+ * difference |dH| / (|c S| |S^-1 x| + |d|) of the frequency-response study
+ * over its five outputs (max_scaled / eps).  The state-space solve errs by
+ * about eps |S^-1 x| times the condition of (jwI - A) scaled, so this
+ * figure stays of order one to a few thousand for a well-damped vehicle,
+ * where |dH| / |H| grows without bound for an output that is small beside
+ * the state (Kt = 1e9: 2.4e-9 relative, 492 eps scaled, though both routes
+ * are right).  The bound used is this times the resonance amplification
+ * 1 + 1/(2 zeta) of the least damped mode, which the condition of
+ * (jwI - A) reaches on a resonance (C = 1 N s/m beside m1 = 1000 kg:
+ * 2e5 eps). */
+#define QCAR_PAPER_BOUND_BODE_EPS 1e4
 /* The two exact time-domain routes (zero-order hold, modal) agree to
  * rounding: a few hundred eps of the peak over 5000 steps. */
 #define QCAR_PAPER_BOUND_MODAL 1e-9
@@ -513,7 +528,8 @@ typedef struct qcar_paper_result {
 	qcar_peak peaks[QCAR_PAPER_PEAK_OUTPUTS][QCAR_FREQ_MAX_PEAKS];
 	size_t n_peaks[QCAR_PAPER_PEAK_OUTPUTS];
 	/* qcar_bode_study of the five outputs on qcar bode's grid, without
-	 * its peak search; bode_diff the largest of its max_rel. */
+	 * its peak search; bode_diff the largest of its max_scaled, in
+	 * units of eps (see QCAR_PAPER_BOUND_BODE_EPS). */
 	qcar_bode_result bode;
 	double bode_diff;
 	/* qcar_pulse_study and qcar_fft_study with their defaults: the
@@ -545,5 +561,67 @@ QCAR_API qcar_status qcar_paper_judge(qcar_paper_result *result);
 /* Frees what result holds and empties it; NULL is a no-op. */
 QCAR_API void qcar_paper_result_free(qcar_paper_result *result);
 /* ---- end paper ---- */
+
+/* ---- road: the random-road study of `qcar road` ---- */
+
+#include "road.h"
+
+/* The six ride metrics of a vehicle on an ISO 8608 road by the three
+ * routes of include/qcar/road.h: Lyapunov (w = 2 and no band only),
+ * quadrature (always), simulation (when asked), with the ISO 2631-1
+ * comfort reading and the tire-contact probability.
+ *
+ *     qcar_road_options o = qcar_road_options_default();
+ *     qcar_road_result r;
+ *     qcar_error err;
+ *     if (qcar_road_study(&vehicle, &o, &r, &err) == QCAR_OK)
+ *         ... r.lyapunov[QCAR_ROAD_BODY_ACC_WK], r.comfort_first ...
+ *     qcar_road_result_free(&r);      // also after a failure
+ */
+
+typedef struct qcar_road_options {
+	qcar_road road;                /* class C at 20 m/s, w = 2, no band */
+	int simulate;                  /* nonzero: the simulation route too */
+	qcar_road_sim_options sim;     /* its record; sim.welch for the PSDs */
+} qcar_road_options;
+
+/* Class C at 20 m/s, w = 2, no band; simulation on with its defaults (600 s
+ * at 1 ms, seed 1), no Welch. */
+QCAR_API qcar_road_options qcar_road_options_default(void);
+
+typedef struct qcar_road_result {
+	qcar_road_options options;
+	qcar_vehicle vehicle;
+	qcar_road_class road_class;    /* the class whose span holds Gd(n0) */
+	/* The PSD of the road velocity at n0 (the constant of a white road). */
+	double velocity_psd;
+	int has_lyapunov;              /* the road is white in velocity */
+	double lyapunov[QCAR_ROAD_METRIC_COUNT];
+	double lyapunov_residual;
+	qcar_road_quad quadrature;
+	int has_simulation;
+	qcar_road_sim simulation;      /* owned */
+	/* The exact value the reading and the warning are taken from:
+	 * Lyapunov where there is one, else quadrature. */
+	double exact[QCAR_ROAD_METRIC_COUNT];
+	qcar_comfort comfort_first, comfort_last;   /* of exact body_acc_wk */
+	double contact_loss_probability;            /* of exact tire_load_ratio */
+	int contact_doubtful;          /* ratio > QCAR_ROAD_CONTACT_RATIO_MAX */
+} qcar_road_result;
+
+/* Computes every route into *result; release it with
+ * qcar_road_result_free, on failure too.  err (may be NULL) names the
+ * fault: "vehicle" (the status of qcar_vehicle_validate), "c"
+ * (QCAR_ENONFINITE: C = 0 has no finite random response), a field of
+ * qcar_road_check ("gd0", "speed", "waviness", "band"; QCAR_ERANGE), of
+ * qcar_road_simulate ("duration", "dt"), or the stage that failed
+ * ("lyapunov", "quadrature", "simulation", "synthesis", "Wk", "welch").
+ * Every input is judged before any route runs.  QCAR_EINVAL with field
+ * NULL for NULL arguments. */
+QCAR_API qcar_status qcar_road_study(const qcar_vehicle *vehicle, const qcar_road_options *options,
+                                     qcar_road_result *result, qcar_error *err);
+/* Releases what result owns and empties it; NULL is a no-op. */
+QCAR_API void qcar_road_result_free(qcar_road_result *result);
+/* ---- end road ---- */
 
 #endif

@@ -99,3 +99,18 @@ qcar_status core_lapack_zgesv(int n, int nrhs, double _Complex *a, int *ipiv,
 	                                     (lapack_complex_double *)b, n);
 	return info == 0 ? QCAR_OK : QCAR_ELAPACK;
 }
+
+qcar_status core_lapack_dgees(int n, double *a, double *wr, double *wi, double *vs)
+{
+	if (n < 1 || n > 16 || !a || !wr || !wi || !vs)
+		return QCAR_EINVAL;
+	if (!all_finite(a, (size_t)n * (size_t)n))
+		return QCAR_ENONFINITE;
+	/* 3n is dgees's minimum; more lets dhseqr block.  No sorting, so
+	 * neither select nor bwork is referenced. */
+	double work[16 * 8];
+	lapack_int sdim;
+	lapack_int info = LAPACKE_dgees_work(LAPACK_COL_MAJOR, 'V', 'N', NULL, n, a, n, &sdim,
+	                                     wr, wi, vs, n, work, 16 * 8, NULL);
+	return info == 0 ? QCAR_OK : QCAR_ELAPACK;
+}

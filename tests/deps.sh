@@ -9,11 +9,16 @@ need() { # need PACKAGE TEST...
 	if ! "$@" >/dev/null 2>&1; then missing="$missing $pkg"; fi
 }
 have_header() { printf '#include <%s>\n' "$1" | ${CC:-cc} -E -x c - >/dev/null 2>&1; }
+# The program links its numerical libraries statically (Makefile, PROGLIBS).
+have_static() { f=$(${CC:-cc} -print-file-name="$1"); [ "$f" != "$1" ] && [ -e "$f" ]; }
 
 need pkg-config        command -v pkg-config
 need liblapacke-dev    have_header lapacke.h
 need libfftw3-dev      have_header fftw3.h
 need libinih-dev       have_header ini.h
+need liblapack-dev     have_static liblapack.a
+need libblas-dev       have_static libblas.a
+need gfortran          have_static libgfortran.a
 need libcriterion-dev  have_header criterion/criterion.h
 need gnuplot-nox       command -v gnuplot
 

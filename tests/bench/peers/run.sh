@@ -5,6 +5,7 @@
 # paper, paired medians (bench_startup --rounds), then each script's own
 # split between start-up (interpreter, imports, package) and compute.  A
 # peer that is not installed is reported "not measured", never estimated.
+# Then the road study against SciPy (road.py).
 #   run.sh BENCH_STARTUP QCAR [ROUNDS]
 set -u
 bench=$1 qcar=$2 rounds=${3:-11}
@@ -37,4 +38,16 @@ if [ -n "$octave" ]; then
 	for i in 1 2 3 4 5; do "$octave" --norc --quiet "$here/paper.m" 2>/dev/null; done
 else
 	echo "Octave: not measured (no octave with the control package; Debian: apt-get install octave octave-control)"
+fi
+
+# The road study (qcar road: Lyapunov, quadrature, a 600 s simulation with
+# Welch) against SciPy's Lyapunov solver, lsim and welch (road.py); a few
+# rounds, as SciPy's simulation alone takes seconds.
+echo
+if [ -n "$python" ]; then
+	echo "the road study, whole processes (x 2nd: against qcar road):"
+	"$bench" --rounds 3 -- /bin/true -- "$qcar" road -- "$python" "$here/road.py" || exit 1
+	"$python" "$here/road.py"
+else
+	echo "road study in SciPy: not measured (no python3 with numpy and scipy)"
 fi

@@ -122,7 +122,7 @@ Test(outfile, open_failures_set_errno)
 		if (getuid() == 0 && (setgid(65534) != 0 || setuid(65534) != 0))
 			_exit(2);
 		errno = 0;
-		int st = qcar_outfile_open(path, &of);
+		qcar_status st = qcar_outfile_open(path, &of);
 		_exit(st == QCAR_EIO && errno == EACCES ? 0 : 1);
 	}
 	int ws;

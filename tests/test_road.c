@@ -54,7 +54,7 @@ Test(road_iso8608, classes_are_16e_6_times_powers_of_4)
 		char name[2] = { names[i], '\0' };
 		qcar_road_class c;
 		cr_assert_eq(qcar_road_class_from_name(name, &c), QCAR_OK);
-		cr_assert_eq(c, i);
+		cr_assert_eq((int)c, i);
 		cr_assert_str_eq(qcar_road_class_name(c), name);
 	}
 	cr_assert(tu_close_rel(qcar_road_class_gd0(QCAR_ROAD_CLASS_H), 262144e-6, 2 * EPS));
@@ -72,12 +72,12 @@ Test(road_iso8608, class_spans_run_from_half_to_twice_the_mean)
 		const double g = qcar_road_class_gd0((qcar_road_class)i);
 		qcar_road_class c;
 		cr_assert_eq(qcar_road_class_of(g, &c), QCAR_OK);
-		cr_assert_eq(c, i);
+		cr_assert_eq((int)c, i);
 		if (i > 0) {
 			cr_assert_eq(qcar_road_class_of(0.5 * g, &c), QCAR_OK);
-			cr_assert_eq(c, i, "lower limit of class %d", i);
+			cr_assert_eq((int)c, i, "lower limit of class %d", i);
 			cr_assert_eq(qcar_road_class_of(nextafter(0.5 * g, 0.0), &c), QCAR_OK);
-			cr_assert_eq(c, i - 1, "just below class %d", i);
+			cr_assert_eq((int)c, i - 1, "just below class %d", i);
 		}
 	}
 	qcar_road_class c;

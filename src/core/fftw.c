@@ -120,16 +120,26 @@ qcar_status core_fftw_c2r_plan(size_t n, double _Complex *in, double *out, core_
 {
 	if (!plan || !in || !out || n < 2 || n > (size_t)INT_MAX)
 		return QCAR_EINVAL;
-	/* FFTW_ESTIMATE: deterministic (same input, same bits) and leaves in
-	 * and out alone while planning. */
-	fftw_plan p = fftw_plan_dft_c2r_1d((int)n, in, out, FFTW_ESTIMATE);
+	/* A plan of its own, not shared: core_fftw_destroy frees it with its
+	 * one user.  FFTW_ESTIMATE: deterministic (same input, same bits) and
+	 * leaves in and out alone while planning. */
+	core_fftw_plan *p = malloc(sizeof *p);
 	if (!p)
+		return QCAR_ENOMEM;
+	p->plan = fftw_plan_dft_c2r_1d((int)n, in, out, FFTW_ESTIMATE);
+	if (!p->plan) {
+		free(p);
 		return QCAR_EFFTW;
-	*plan = (core_fftw_plan *)p;
+	}
+	p->n = n;
+	p->measure = -1;   /* never matched by core_fftw_r2c_plan */
+	p->users = 1;
+	p->next = NULL;
+	*plan = p;
 	return QCAR_OK;
 }
 
 void core_fftw_c2r_execute(core_fftw_plan *plan, double _Complex *in, double *out)
 {
-	fftw_execute_dft_c2r((fftw_plan)plan, in, out);
+	fftw_execute_dft_c2r(plan->plan, in, out);
 }

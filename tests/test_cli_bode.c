@@ -263,3 +263,34 @@ Test(cli_bode, plot_without_gnuplot_still_writes_the_data)
 	tu_free(&r);
 }
 
+
+Test(cli_bode, messages_echo_the_number_as_typed)
+{
+	const char *a[] = { "qcar", "bode", "--c", "0", "--freq", "1.25392354", NULL };
+	run_result r = tu_run(a);
+	cr_assert_eq(r.status, 1);
+	cr_assert(strstr(r.err, " 1.25392354 Hz"), "%s", r.err);
+	tu_free(&r);
+	const char *b[] = { "qcar", "bode", "--fmin", "0.1234567891", "--fmax", "0.1", NULL };
+	r = tu_run(b);
+	cr_assert_eq(r.status, 2);
+	cr_assert(strstr(r.err, "(0.1234567891 Hz)"), "%s", r.err);
+	tu_free(&r);
+}
+
+Test(cli_bode, tiny_frequencies_keep_the_columns)
+{
+	const char *a[] = { "qcar", "bode", "--fmin", "1e-6", "--fmax", "1e-3", "--m1", "1e3", "--m2",
+	                    "1e3", "--k", "1e-3", "--c", "1e-3", "--kt", "1e-3", "--peaks", NULL };
+	run_result r = tu_run(a);
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	const char *h = strstr(r.out, "  output     f_peak (Hz)");
+	cr_assert_not_null(h);
+	size_t col = (size_t)(strstr(h, "|H| peak") - h);
+	const char *row = strchr(h, '\n') + 1;
+	for (int i = 0; i < 2; i++) {
+		cr_assert(row[col - 1] == ' ' && row[col] != ' ', "%.100s", row);
+		row = strchr(row, '\n') + 1;
+	}
+	tu_free(&r);
+}

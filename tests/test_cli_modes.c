@@ -194,3 +194,64 @@ Test(cli_modes, missing_gnuplot_keeps_the_data_and_says_how_to_install)
 	unlink(data);
 	tu_free(&r);
 }
+
+/* Every row under the header line that starts with head has a field
+ * starting exactly where each of the header's fields starts. */
+static void assert_columns(const char *out, const char *head, int rows)
+{
+	const char *h = strstr(out, head);
+	cr_assert_not_null(h, "no header '%s' in:\n%s", head, out);
+	const char *hend = strchr(h, '\n');
+	const char *row = hend + 1;
+	for (int i = 0; i < rows; i++) {
+		const char *rend = strchr(row, '\n');
+		cr_assert_not_null(rend);
+		for (const char *c = h + 1; c < hend; c++) {
+			if (!(c[-1] == ' ' && c[-2] == ' ' && *c != ' ') || c - h >= rend - row)
+				continue;   /* a field of the header starts after 2+ blanks */
+			size_t at = (size_t)(c - h);
+			cr_assert(row[at - 1] == ' ' && row[at] != ' ', "column %zu moved in row %d:\n%.*s\n%.*s",
+			          at, i, (int)(hend - h), h, (int)(rend - row), row);
+		}
+		row = rend + 1;
+	}
+}
+
+Test(cli_modes, a_tiny_zeta_keeps_the_columns)
+{
+	const char *head = "mode  label       pole (1/s)";
+	run_result a = RUN("modes", "--c", "1e-100");
+	cr_assert_eq(a.status, 0, "%s", a.err);
+	assert_columns(a.out, head, 4);
+	tu_free(&a);
+	run_result b = RUN("modes", "--m1", "1000", "--m2", "1", "--k", "1e6", "--c", "1", "--kt", "1000");
+	cr_assert_eq(b.status, 0, "%s", b.err);
+	assert_columns(b.out, head, 4);
+	tu_free(&b);
+	run_result c = RUN("paper", "--m1", "1000", "--m2", "1", "--k", "1e6", "--c", "1", "--kt", "1000");
+	cr_assert_not_null(strstr(c.out, "2. Modes"), "%s", c.err);   /* a check may FAIL: exit 1 */
+	assert_columns(c.out, "   mode  label       fn (Hz)", 2);
+	tu_free(&c);
+}
+
+Test(cli_modes, minus_zero_prints_zero)
+{
+	run_result a = RUN("modes", "--c", "-0");
+	cr_assert_not_null(strstr(a.out, ", C 0 N s/m,"), "%.200s", a.out);
+	tu_free(&a);
+	char path[] = "/tmp/qcar-c0-XXXXXX";
+	int fd = mkstemp(path);
+	cr_assert_eq(write(fd, "[vehicle]\nc = -0\n", 17), 17);
+	close(fd);
+	run_result b = RUN("modes", "--vehicle", path);
+	cr_assert_not_null(strstr(b.out, ", C 0 N s/m,"), "%.200s", b.out);
+	tu_free(&b);
+	run_result c = RUN("paper", "--vehicle", path);
+	cr_assert_not_null(strstr(c.out, ", C 0 N s/m,"), "%.300s", c.out);
+	cr_assert_null(strstr(c.out, "-0 N s/m"));
+	tu_free(&c);
+	run_result d = RUN("bode", "--vehicle", path, "--fmin", "2", "--fmax", "5");
+	cr_assert_not_null(strstr(d.out, ", C 0 N s/m,"), "%.200s", d.out);
+	tu_free(&d);
+	unlink(path);
+}

@@ -107,6 +107,11 @@ void cli_out_abort(cli_out *out);
 /* CSV number: %.17g, and "nan"/"inf" never (callers check finiteness). */
 void cli_csv_number(FILE *f, double x);
 
+/* x as %.DIGITSg in buf, with fewer digits where that is wider than width
+ * characters, so that a table column keeps its width (a tiny zeta prints
+ * 1.6e-102, not 1.602e-102); a zero prints "0", never "-0".  Returns buf. */
+const char *cli_fit_number(char *buf, size_t cap, double x, int digits, int width);
+
 /* The vehicle as text, every parameter of the table as "SYMBOL VALUE UNIT"
  * (%g) joined by ", ": "m1 45.4 kg, m2 317.5 kg, K 22000 N/m, C 1520 N s/m,
  * Kt 192000 N/m" for Table 1.  Truncated to cap - 1 bytes. */

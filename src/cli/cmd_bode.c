@@ -170,12 +170,17 @@ int cmd_bode(int argc, char **argv)
 		goto done;
 	}
 	if (!(o.study.fmin_hz < o.study.fmax_hz)) {
-		if (o.fmax_text)
-			rc = cli_error(CLI_USAGE, "--fmax", "must be greater than --fmin (%g Hz), got '%s'",
-			               o.study.fmin_hz, o.fmax_text);
-		else
-			rc = cli_error(CLI_USAGE, "--fmin", "must be less than --fmax (%g Hz), got '%s'",
-			               o.study.fmax_hz, o.fmin_text);
+		/* The other bound as typed, or its default. */
+		char other[32];
+		if (o.fmax_text) {
+			snprintf(other, sizeof other, "%g", o.study.fmin_hz);
+			rc = cli_error(CLI_USAGE, "--fmax", "must be greater than --fmin (%s Hz), got '%s'",
+			               o.fmin_text ? o.fmin_text : other, o.fmax_text);
+		} else {
+			snprintf(other, sizeof other, "%g", o.study.fmax_hz);
+			rc = cli_error(CLI_USAGE, "--fmin", "must be less than --fmax (%s Hz), got '%s'",
+			               o.fmax_text ? o.fmax_text : other, o.fmin_text);
+		}
 		goto done;
 	}
 	o.study.points = (size_t)o.points;

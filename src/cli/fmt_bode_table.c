@@ -30,8 +30,10 @@ static void write_modes(FILE *f, const qcar_bode_result *r)
 		const qcar_pole *p = &r->modes.pole[i];
 		if (p->im < 0.0)
 			continue;
-		fprintf(f, "  %-5d %-11s %-11.6g %-11.6g %.4g\n", p->mode,
-		        qcar_mode_label_name(p->label), p->fn_hz, p->fd_hz, tidy(100.0 * p->zeta, 1e4));
+		char fn[24], fd[24];
+		fprintf(f, "  %-5d %-11s %-11s %-11s %.4g\n", p->mode, qcar_mode_label_name(p->label),
+		        cli_fit_number(fn, sizeof fn, p->fn_hz, 6, 11),
+		        cli_fit_number(fd, sizeof fd, p->fd_hz, 6, 11), tidy(100.0 * p->zeta, 1e4));
 	}
 }
 
@@ -47,8 +49,15 @@ static int write_peak(FILE *f, const qcar_bode_result *r, qcar_signal s, const c
 		snprintf(gain, sizeof gain, "%.6g %s", p->gain, cli_bode_unit(s));
 		snprintf(db, sizeof db, "%.2f", 20.0 * log10(p->gain));
 	}
-	snprintf(lo, sizeof lo, p->has_lo ? "%.6g" : "-", p->f_lo_hz);
-	snprintf(hi, sizeof hi, p->has_hi ? "%.6g" : "-", p->f_hi_hz);
+	char fpeak[24];
+	if (p->has_lo)
+		cli_fit_number(lo, sizeof lo, p->f_lo_hz, 6, 10);
+	else
+		snprintf(lo, sizeof lo, "-");
+	if (p->has_hi)
+		cli_fit_number(hi, sizeof hi, p->f_hi_hz, 6, 10);
+	else
+		snprintf(hi, sizeof hi, "-");
 	if (p->has_lo && p->has_hi)
 		snprintf(zeta, sizeof zeta, "%.2f %%", 100.0 * p->zeta_hp);
 	else
@@ -59,8 +68,8 @@ static int write_peak(FILE *f, const qcar_bode_result *r, qcar_signal s, const c
 		         m->fn_hz, tidy(100.0 * m->zeta, 100.0));
 	else
 		snprintf(mode, sizeof mode, "-");
-	fprintf(f, "  %-10s %-12.9g %-18s %-8s %-10s %-10s %-9s %s\n", name, p->f_hz, gain, db, lo,
-	        hi, zeta, mode);
+	fprintf(f, "  %-10s %-12s %-18s %-8s %-10s %-10s %-9s %s\n", name,
+	        cli_fit_number(fpeak, sizeof fpeak, p->f_hz, 9, 12), gain, db, lo, hi, zeta, mode);
 	return p->unbounded;
 }
 

@@ -45,16 +45,18 @@ static void write_poles(FILE *f, const qcar_modes *m)
 	           "  fd (Hz)   tau (s)\n");
 	for (int i = 0; i < QCAR_NSTATE; i++) {
 		const qcar_pole *p = &m->pole[i];
-		char pole[40], tau[16];
-		snprintf(pole, sizeof pole, "%.5g %c %.5gj", p->re, p->im < 0 ? '-' : '+',
-		         fabs(p->im));
+		char re[24], im[24], pole[64], tau[16], fn[24], wn[24], zeta[24], fd[24];
+		snprintf(pole, sizeof pole, "%s %c %sj", cli_fit_number(re, sizeof re, p->re, 5, 9),
+		         p->im < 0 ? '-' : '+', cli_fit_number(im, sizeof im, fabs(p->im), 5, 9));
 		if (isfinite(p->tau_s))
 			snprintf(tau, sizeof tau, "%.4g", p->tau_s);
 		else
 			snprintf(tau, sizeof tau, "inf");
-		fprintf(f, "%-5d %-11s %-23s %-9.5g %-11.5g %-9.4g %-9.5g %s\n", p->mode,
-		        qcar_mode_label_name(p->label), pole, p->fn_hz, p->wn_rad_s,
-		        100.0 * p->zeta, p->fd_hz, tau);
+		fprintf(f, "%-5d %-11s %-23s %-9s %-11s %-9s %-9s %s\n", p->mode,
+		        qcar_mode_label_name(p->label), pole, cli_fit_number(fn, sizeof fn, p->fn_hz, 5, 9),
+		        cli_fit_number(wn, sizeof wn, p->wn_rad_s, 5, 11),
+		        cli_fit_number(zeta, sizeof zeta, 100.0 * p->zeta, 4, 9),
+		        cli_fit_number(fd, sizeof fd, p->fd_hz, 5, 9), tau);
 	}
 }
 

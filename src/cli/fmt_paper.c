@@ -54,7 +54,8 @@ void cli_paper_write_table(FILE *f, const qcar_paper_result *s)
 	fprintf(f, "qcar paper: the quarter-car study of the paper, re-done and cross-checked\n\n");
 	fprintf(f, "1. Parameters\n"
 	           "   m1 %g kg (wheel), m2 %g kg (body), K %g N/m, C %g N s/m, Kt %g N/m\n\n",
-	        v->wheel_mass_kg, v->body_mass_kg, v->spring_n_m, v->damping_ns_m, v->tire_n_m);
+	        v->wheel_mass_kg, v->body_mass_kg, v->spring_n_m,
+	        v->damping_ns_m == 0.0 ? 0.0 : v->damping_ns_m, v->tire_n_m);   /* no "C -0" */
 
 	fprintf(f, "2. Modes (eigenvalues of A)\n"
 	           "   mode  label       fn (Hz)   zeta (%%)  fd (Hz)   |body/wheel|  phase (deg)  body energy (%%)\n");
@@ -62,9 +63,14 @@ void cli_paper_write_table(FILE *f, const qcar_paper_result *s)
 		const qcar_pole *p = &m->pole[i];
 		if (p->im < 0.0)
 			continue;
-		fprintf(f, "   %-5d %-11s %-9.5g %-9.4g %-9.5g %-13.4g %-12.4g %.2f\n", p->mode,
-		        qcar_mode_label_name(p->label), p->fn_hz, 100 * p->zeta, p->fd_hz,
-		        p->shape_mag, p->shape_phase_deg, 100 * p->body_energy);
+		char fn[24], zeta[24], fd[24], mag[24], phase[24];
+		fprintf(f, "   %-5d %-11s %-9s %-9s %-9s %-13s %-12s %.2f\n", p->mode,
+		        qcar_mode_label_name(p->label), cli_fit_number(fn, sizeof fn, p->fn_hz, 5, 9),
+		        cli_fit_number(zeta, sizeof zeta, 100 * p->zeta, 4, 9),
+		        cli_fit_number(fd, sizeof fd, p->fd_hz, 5, 9),
+		        cli_fit_number(mag, sizeof mag, p->shape_mag, 4, 13),
+		        cli_fit_number(phase, sizeof phase, p->shape_phase_deg, 4, 12),
+		        100 * p->body_energy);
 	}
 	const qcar_undamped *u = &s->undamped;
 	fprintf(f, "   undamped (C = 0): %s %.5g Hz, %s %.5g Hz; classical estimates: body "

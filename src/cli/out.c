@@ -53,6 +53,20 @@ void cli_csv_number(FILE *f, double x)
 	fprintf(f, "%.17g", x);
 }
 
+const char *cli_fit_number(char *buf, size_t cap, double x, int digits, int width)
+{
+	if (x == 0.0)
+		x = 0.0;
+	for (; digits >= 1; digits--) {
+		int w = snprintf(buf, cap, "%.*g", digits, x);
+		if (w >= 0 && w <= width)
+			break;
+	}
+	if (digits < 1)
+		snprintf(buf, cap, "%.1g", x);
+	return buf;
+}
+
 void cli_vehicle_text(const qcar_vehicle *vehicle, char *buf, size_t cap)
 {
 	size_t n = 0;
@@ -60,8 +74,11 @@ void cli_vehicle_text(const qcar_vehicle *vehicle, char *buf, size_t cap)
 		buf[0] = '\0';
 	for (int p = 0; p < QCAR_PARAM_COUNT && n < cap; p++) {
 		const qcar_param_info *info = qcar_param_describe((qcar_param)p);
-		int w = snprintf(buf + n, cap - n, "%s%s %g %s", p ? ", " : "", info->symbol,
-		                 qcar_vehicle_get(vehicle, (qcar_param)p), info->unit);
+		double x = qcar_vehicle_get(vehicle, (qcar_param)p);
+		if (x == 0.0)
+			x = 0.0;   /* "c = -0" in a file means zero */
+		int w = snprintf(buf + n, cap - n, "%s%s %g %s", p ? ", " : "", info->symbol, x,
+		                 info->unit);
 		if (w < 0)
 			break;
 		n += (size_t)w;

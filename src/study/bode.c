@@ -22,6 +22,19 @@ qcar_bode_options qcar_bode_defaults(void)
 	return o;
 }
 
+/* x in the fewest digits that read back as x: the number as the user typed
+ * it (1.25392354, not 1.2539235399999999), still exact. */
+static const char *shortest(char buf[32], double x)
+{
+	for (int digits = 1; digits < 17; digits++) {
+		snprintf(buf, 32, "%.*g", digits, x);
+		if (strtod(buf, NULL) == x)
+			return buf;
+	}
+	snprintf(buf, 32, "%.17g", x);
+	return buf;
+}
+
 static int in_band(double f_hz)
 {
 	return f_hz >= QCAR_BODE_FREQ_MIN_HZ && f_hz <= QCAR_BODE_FREQ_MAX_HZ;
@@ -29,16 +42,17 @@ static int in_band(double f_hz)
 
 static qcar_status check_options(const qcar_bode_options *o, qcar_error *err)
 {
-	static const char band[] = "must be between %g and %g Hz, got %.17g";
+	static const char band[] = "must be between %g and %g Hz, got %s";
+	char got[32];
 	if (!in_band(o->fmin_hz))
 		return core_error_set(err, QCAR_ERANGE, "fmin", band, QCAR_BODE_FREQ_MIN_HZ,
-				      QCAR_BODE_FREQ_MAX_HZ, o->fmin_hz);
+				      QCAR_BODE_FREQ_MAX_HZ, shortest(got, o->fmin_hz));
 	if (!in_band(o->fmax_hz))
 		return core_error_set(err, QCAR_ERANGE, "fmax", band, QCAR_BODE_FREQ_MIN_HZ,
-				      QCAR_BODE_FREQ_MAX_HZ, o->fmax_hz);
+				      QCAR_BODE_FREQ_MAX_HZ, shortest(got, o->fmax_hz));
 	if (!(o->fmin_hz < o->fmax_hz))
-		return core_error_set(err, QCAR_ERANGE, "fmax", "must be greater than fmin (%g Hz), got %.17g",
-				      o->fmin_hz, o->fmax_hz);
+		return core_error_set(err, QCAR_ERANGE, "fmax", "must be greater than fmin (%s Hz), got %s",
+				      shortest(got, o->fmin_hz), shortest((char[32]){ 0 }, o->fmax_hz));
 	if (o->points < 2 || o->points > QCAR_BODE_MAX_POINTS)
 		return core_error_set(err, QCAR_ERANGE, "points", "must be between 2 and %d, got %zu",
 				      QCAR_BODE_MAX_POINTS, o->points);
@@ -61,8 +75,8 @@ static qcar_status check_options(const qcar_bode_options *o, qcar_error *err)
 	for (size_t i = 0; i < o->n_freq; i++)
 		if (!in_band(o->freq_hz[i]))
 			return core_error_set(err, QCAR_ERANGE, "freq", "frequencies must be between %g and %g Hz, "
-					      "got %.17g", QCAR_BODE_FREQ_MIN_HZ, QCAR_BODE_FREQ_MAX_HZ,
-					      o->freq_hz[i]);
+					      "got %s", QCAR_BODE_FREQ_MIN_HZ, QCAR_BODE_FREQ_MAX_HZ,
+					      shortest(got, o->freq_hz[i]));
 	return QCAR_OK;
 }
 
@@ -81,9 +95,10 @@ static qcar_status undamped_guard(const qcar_bode_result *r, const qcar_model *m
 		for (int j = 0; j < 2; j++)
 			if (fabs(r->f_hz[i] - u.fn_hz[j]) <= QCAR_BODE_UNDAMPED_RTOL * u.fn_hz[j])
 				return core_error_set(err, QCAR_ENONFINITE, "bode",
-						      "|H| is unbounded at %.17g Hz, the undamped %s "
+						      "|H| is unbounded at %s Hz, the undamped %s "
 						      "natural frequency (C = 0)",
-						      r->f_hz[i], qcar_mode_label_name(u.label[j]));
+						      shortest((char[32]){ 0 }, r->f_hz[i]),
+						      qcar_mode_label_name(u.label[j]));
 	return QCAR_OK;
 }
 
@@ -125,8 +140,8 @@ static qcar_status one_output(qcar_bode_result *r, size_t k, const qcar_model *m
 		return core_error_set(err, st, name, "%s (a frequency at an undamped pole?)", qcar_strerror(st));
 	for (size_t i = 0; i < n; i++)
 		if (!(cabs(hc[i]) > 0.0))
-			return core_error_set(err, QCAR_ENONFINITE, name, "|H| is zero or not finite at %.17g Hz",
-					      r->f_hz[i]);
+			return core_error_set(err, QCAR_ENONFINITE, name, "|H| is zero or not finite at %s Hz",
+					      shortest((char[32]){ 0 }, r->f_hz[i]));
 	st = qcar_freq_bode(model, &r->modes, s, r->f_hz, n, r->mag + k * n, r->db + k * n,
 	                    r->phase_deg + k * n);
 	if (st != QCAR_OK)

@@ -25,8 +25,9 @@ name(k) = (words(titles) >= k) ? word(titles, k) : sprintf("output %d", k)
 stats ARG1 using 1 nooutput
 fmin = STATS_min
 fmax = STATS_max
-# A short list of frequencies (qcar bode --freq) shows its points.
-sty = STATS_records < 50 ? "linespoints" : "lines"
+# A short list of frequencies (qcar bode --freq) shows its points alone:
+# a straight line between them would cut across a resonance.
+sty = STATS_records < 50 ? "points" : "lines"
 # Where a frequency sits across the axis, 0 to 1, to keep labels inside.
 xpos(f) = log(f / fmin) / log(fmax / fmin)
 inrange(f) = f >= fmin && f <= fmax
@@ -76,15 +77,22 @@ if (strlen(tics_blank)) { eval("set xtics (".tics_blank.")") }
 set xlabel ""
 set ylabel "magnitude |H| (dB)"
 unset key
+# The mode labels sit in the strip above the frame, where no curve runs;
+# a label closer than a quarter of the width to the previous one goes one
+# row higher, so that they never overlap.
+row = 0
+xprev = -1
 do for [i = 1:words(modes_hz)] {
 	f = real(word(modes_hz, i))
 	if (inrange(f)) {
 		set arrow i from first f, graph 0 to first f, graph 1 nohead dt 2 lw 1.5 lc rgb "#606060" front
 		txt = sprintf("%s mode %.3g Hz", word(modes_label, i), f)
+		row = (xprev >= 0 && abs(xpos(f) - xprev) < 0.25) ? row + 1 : 0
+		xprev = xpos(f)
 		if (xpos(f) < 0.75) {
-			set label i txt at first f, graph 1 offset 0.5, -1 left front noenhanced textcolor rgb "#404040"
+			set label i txt at first f, graph 1 offset -0.3, 0.7 + 1.2 * row left front noenhanced textcolor rgb "#404040"
 		} else {
-			set label i txt at first f, graph 1 offset -0.5, -1 right front noenhanced textcolor rgb "#404040"
+			set label i txt at first f, graph 1 offset 0.3, 0.7 + 1.2 * row right front noenhanced textcolor rgb "#404040"
 		}
 	}
 }

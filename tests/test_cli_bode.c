@@ -294,3 +294,83 @@ Test(cli_bode, tiny_frequencies_keep_the_columns)
 	}
 	tu_free(&r);
 }
+
+/* The Bode plot as SVG text (NULL without gnuplot). */
+static char *bode_svg(const char *const *args, const char *svg)
+{
+	if (system("command -v gnuplot >/dev/null 2>&1") != 0)
+		return NULL;
+	const char *argv[24] = { "qcar", "bode", "--format", "csv", "-o", "/dev/null", "--plot", svg };
+	size_t n = 8;
+	for (; *args && n < 23; args++)
+		argv[n++] = *args;
+	argv[n] = NULL;
+	run_result r = tu_run(argv);
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	tu_free(&r);
+	size_t len;
+	char *text = tu_slurp(svg, &len);
+	cr_assert_not_null(text);
+	unlink(svg);
+	return text;
+}
+
+Test(cli_bode, plot_of_a_frequency_list_draws_markers_alone, .timeout = 30)
+{
+	char svg[64];
+	snprintf(svg, sizeof svg, "/tmp/qcar-bode-freq-%d.svg", (int)getpid());
+	char *text = bode_svg((const char *[]){ "--freq", "1,2,5", NULL }, svg);
+	if (!text)
+		cr_skip_test("gnuplot not installed");
+	cr_assert_not_null(strstr(text, "gpPt"), "no markers");
+	/* A line through the body curve's points would cut across the resonance. */
+	cr_assert_null(strstr(text, "<path stroke='rgb(  0,  96, 173)'  d='M"), "a line joins the points");
+	free(text);
+}
+
+/* The mode labels sit above the upper frame (where no curve is drawn) and
+ * do not overlap one another. */
+static void labels_clear(const char *const *args)
+{
+	char svg[64];
+	snprintf(svg, sizeof svg, "/tmp/qcar-bode-labels-%d.svg", (int)getpid());
+	char *text = bode_svg(args, svg);
+	if (!text)
+		cr_skip_test("gnuplot not installed");
+	double x0, top;
+	/* The first closed path is the upper panel's frame. */
+	const char *frame = strstr(text, " Z  '");
+	cr_assert_not_null(frame);
+	while (frame > text && strncmp(frame, "d='M", 4))
+		frame--;
+	cr_assert(sscanf(frame, "d='M%lf,%lf", &x0, &top) == 2);
+	double lx[8], ly[8];
+	size_t len[8], n = 0;
+	for (const char *p = text; (p = strstr(p, " mode ")) && n < 8; p++) {
+		const char *open = p;
+		while (open > text && strncmp(open, "<text>", 6))
+			open--;
+		const char *g = open;
+		while (g > text && strncmp(g, "translate(", 10))
+			g--;
+		cr_assert_eq(sscanf(g, "translate(%lf,%lf)", &lx[n], &ly[n]), 2);
+		len[n] = (size_t)(strstr(p, "</text>") - open - 6);
+		cr_assert_lt(ly[n], top, "label %zu at y %g inside the frame (top %g)", n, ly[n], top);
+		for (size_t j = 0; j < n; j++) {
+			const int apart_y = fabs(ly[j] - ly[n]) >= 12.0;
+			const int apart_x = lx[n] > lx[j] + 7.5 * (double)len[j] ||
+			                    lx[j] > lx[n] + 7.5 * (double)len[n];
+			cr_assert(apart_y || apart_x, "labels %zu and %zu overlap", j, n);
+		}
+		n++;
+	}
+	cr_assert_eq(n, 2, "two mode labels");
+	free(text);
+}
+
+Test(cli_bode, plot_labels_stay_clear, .timeout = 60)
+{
+	labels_clear((const char *[]){ NULL });
+	labels_clear((const char *[]){ "--fmin", "1e-6", "--fmax", "1e9", NULL });
+	labels_clear((const char *[]){ "--outputs", "body,wheel,body_acc,travel,tire", NULL });
+}

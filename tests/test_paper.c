@@ -238,3 +238,47 @@ Test(paper_study, bode_check_scales_with_the_conditioning, .timeout = 60)
 		qcar_paper_result_free(&r);
 	}
 }
+
+/* A truncated record cannot match H Q however right both are: the FFT
+ * check is missing evidence, not FAILED, and model_valid stays
+ * inconclusive; the truncation is the fft study's own verdict. */
+Test(paper_study, truncated_record_is_missing_evidence, .timeout = 60)
+{
+	static const double c[] = { 5e4, 1e-9 };
+	for (size_t k = 0; k < 3; k++) {
+		qcar_vehicle v = qcar_vehicle_table1();
+		if (k < 2) {
+			v.damping_ns_m = c[k];
+		} else {   /* m1 >> m2 */
+			v.wheel_mass_kg = 500;
+			v.body_mass_kg = 50;
+			v.spring_n_m = 20000;
+			v.damping_ns_m = 1000;
+			v.tire_n_m = 200000;
+		}
+		qcar_paper_result r;
+		cr_assert_eq(qcar_paper_study(&v, &r, NULL), QCAR_OK);
+		cr_assert(r.fft.truncated, "vehicle %zu: record expected truncated", k);
+		const qcar_evidence *e = &r.evidence;
+		int found = 0;
+		for (int i = 0; i < e->n_checks; i++)
+			if (strstr(e->check[i].name, "FFT vs")) {
+				found = 1;
+				cr_assert(isnan(e->check[i].value), "vehicle %zu: FFT check %g, not missing", k,
+				          e->check[i].value);
+			}
+		cr_assert(found);
+		const qcar_claim *mv = &r.claims[QCAR_CLAIM_COUNT - 1];
+		cr_assert_str_eq(mv->name, "model_valid");
+		cr_assert_eq(mv->verdict, QCAR_INCONCLUSIVE);
+		cr_assert_not_null(strstr(mv->measured, "missing"), "%s", mv->measured);
+		qcar_paper_result_free(&r);
+	}
+	/* Table 1 decays within its record: every check is a comparison. */
+	qcar_paper_result t;
+	table1(&t);
+	cr_assert(!t.fft.truncated);
+	for (int i = 0; i < t.evidence.n_checks; i++)
+		cr_assert(!isnan(t.evidence.check[i].value));
+	qcar_paper_result_free(&t);
+}

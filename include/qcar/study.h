@@ -37,7 +37,10 @@ QCAR_API const char *qcar_verdict_name(qcar_verdict verdict);
 #define QCAR_EVIDENCE_MAX_CHECKS 16
 
 /* One cross-check: the largest disagreement value of a result with its
- * independent route, and the bound it must meet (value <= bound). */
+ * independent route, and the bound it must meet (value <= bound).  A value
+ * of NaN is missing evidence (the comparison could not be made fairly, e.g.
+ * a truncated record): neither passed nor failed, it leaves model_valid
+ * inconclusive. */
 typedef struct qcar_check {
 	const char *name;    /* static string, e.g. "eigen residual (eps)" */
 	double value, bound;
@@ -507,7 +510,11 @@ QCAR_API void qcar_fft_result_free(qcar_fft_result *result);
 /* Dormand-Prince: 1000 times its relative tolerance. */
 #define QCAR_PAPER_BOUND_DOPRI (1000 * QCAR_SIM_DOPRI_RTOL)
 /* The FFT of the 5 s record against H(j2pif) Q(f), body and wheel up to
- * the band: the truncation of the body's tail (about 2 %) within 5 %. */
+ * the band: the truncation of the body's tail (about 2 %) within 5 %.
+ * When the record is truncated (qcar_fft_result.truncated: a response has
+ * not decayed, C 5e4, a tiny C, m1 >> m2) the two cannot agree however
+ * right both are: the check is then missing evidence (value NaN), which
+ * leaves model_valid inconclusive without a FAILED. */
 #define QCAR_PAPER_BOUND_FFT 0.05
 /* Sensitivities, analytic against central differences. */
 #define QCAR_PAPER_BOUND_SENS 1e-6

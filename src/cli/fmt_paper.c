@@ -167,8 +167,13 @@ void cli_paper_write_table(FILE *f, const qcar_paper_result *s)
 	const qcar_evidence *e = &s->evidence;
 	fprintf(f, "\n7. Cross-checks (each result against an independent route)\n");
 	for (int i = 0; i < e->n_checks; i++)
-		fprintf(f, "   %-50s %-10.3g bound %-8.3g %s\n", e->check[i].name, e->check[i].value,
-		        e->check[i].bound, e->check[i].value <= e->check[i].bound ? "ok" : "FAILED");
+		if (isnan(e->check[i].value))
+			fprintf(f, "   %-50s %-10s bound %-8.3g missing evidence\n", e->check[i].name, "-",
+			        e->check[i].bound);
+		else
+			fprintf(f, "   %-50s %-10.3g bound %-8.3g %s\n", e->check[i].name,
+			        e->check[i].value, e->check[i].bound,
+			        e->check[i].value <= e->check[i].bound ? "ok" : "FAILED");
 
 	fprintf(f, "\n8. Claims of the paper\n");
 	for (int i = 0; i < QCAR_CLAIM_COUNT; i++) {

@@ -2,6 +2,8 @@
  * the modes, the figures and the cross-checks, in Markdown. */
 #include "cli.h"
 
+#include <math.h>
+
 static void md_row(FILE *f, const char *const *cells, int n)
 {
 	fputc('|', f);
@@ -49,8 +51,11 @@ void cli_paper_write_report(FILE *f, const qcar_paper_result *s)
 	fprintf(f, "## Cross-checks\n\n| check | value | bound |\n|---|---|---|\n");
 	const qcar_evidence *e = &s->evidence;
 	for (int i = 0; i < e->n_checks; i++)
-		fprintf(f, "| %s | %.3g | %.3g |\n", e->check[i].name, e->check[i].value,
-		        e->check[i].bound);
+		if (isnan(e->check[i].value))
+			fprintf(f, "| %s | missing | %.3g |\n", e->check[i].name, e->check[i].bound);
+		else
+			fprintf(f, "| %s | %.3g | %.3g |\n", e->check[i].name, e->check[i].value,
+			        e->check[i].bound);
 	fprintf(f, "\nData: modes.csv, bode.csv, pulse.csv, fft.csv, claims.csv; the full table: "
 	           "paper.txt.\n");
 }

@@ -174,9 +174,13 @@ static void judge_wheel_faster(const qcar_evidence *e, qcar_claim *c)
 
 static void judge_model_valid(const qcar_evidence *e, qcar_claim *c)
 {
-	int failed = 0, worst = -1;
+	int failed = 0, missing = 0, worst = -1;
 	double worst_ratio = 0.0;
 	for (int i = 0; i < e->n_checks; i++) {
+		if (isnan(e->check[i].value)) {
+			missing++;   /* no comparison: neither within nor beyond */
+			continue;
+		}
 		double ratio = e->check[i].value / e->check[i].bound;
 		failed += !(e->check[i].value <= e->check[i].bound);
 		if (worst < 0 || !(ratio <= worst_ratio)) {
@@ -188,12 +192,13 @@ static void judge_model_valid(const qcar_evidence *e, qcar_claim *c)
 		snprintf(c->measured, sizeof c->measured, "no cross-check was run");
 	else
 		snprintf(c->measured, sizeof c->measured,
-		         "%d of %d cross-checks within bounds; closest to its bound: %s, %.3g (bound %.3g)",
-		         e->n_checks - failed, e->n_checks, e->check[worst].name, e->check[worst].value,
-		         e->check[worst].bound);
+		         "%d of %d cross-checks within bounds%s; closest to its bound: %s, %.3g (bound %.3g)",
+		         e->n_checks - failed - missing, e->n_checks, missing ? ", the others missing" : "",
+		         e->check[worst].name, e->check[worst].value, e->check[worst].bound);
 	/* A failed check says our numbers disagree, not that the model is
 	 * wrong: it leaves the claim open rather than refuting it. */
-	c->verdict = e->n_checks > 0 && failed == 0 ? QCAR_CONFIRMED : QCAR_INCONCLUSIVE;
+	c->verdict = e->n_checks > 0 && failed == 0 && missing == 0 ? QCAR_CONFIRMED
+	                                                             : QCAR_INCONCLUSIVE;
 	snprintf(c->paper_value, sizeof c->paper_value, "feasible, effective, reliable");
 	snprintf(c->criterion, sizeof c->criterion,
 	         "confirmed only if every result agrees with its independent route within the "

@@ -195,9 +195,12 @@ static qcar_status add_checks(const qcar_paper_result *r, qcar_evidence *e)
 		  QCAR_PAPER_BOUND_MODAL },
 		{ "pulse: exact vs Dormand-Prince", r->pulse.dopri.max_rel_diff,
 		  QCAR_PAPER_BOUND_DOPRI },
+		/* A truncated record cannot match H Q: that is missing evidence
+		 * (NaN), not a wrong result. */
 		{ "FFT vs H(j2pif)Q(f), body and wheel to 20 Hz",
-		  fmax(r->fft.agreement[QCAR_FFT_BODY].max_rel,
-		       r->fft.agreement[QCAR_FFT_WHEEL].max_rel), QCAR_PAPER_BOUND_FFT },
+		  r->fft.truncated ? NAN : fmax(r->fft.agreement[QCAR_FFT_BODY].max_rel,
+		                                r->fft.agreement[QCAR_FFT_WHEEL].max_rel),
+		  QCAR_PAPER_BOUND_FFT },
 		{ "sensitivity: analytic vs central differences", r->sens_diff,
 		  QCAR_PAPER_BOUND_SENS },
 	};

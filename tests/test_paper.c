@@ -282,3 +282,31 @@ Test(paper_study, truncated_record_is_missing_evidence, .timeout = 60)
 		cr_assert(!isnan(t.evidence.check[i].value));
 	qcar_paper_result_free(&t);
 }
+
+/* The modal check's bound grows with eps ||A|| T: stiff vehicles whose two
+ * exact routes agree to rounding pass it; Table 1 keeps the fixed bound. */
+Test(paper_study, modal_bound_scales_with_the_norm_of_a, .timeout = 60)
+{
+	qcar_vehicle vs[2] = { qcar_vehicle_table1(), qcar_vehicle_table1() };
+	vs[0].wheel_mass_kg = 1000;
+	vs[0].body_mass_kg = 1;
+	vs[0].spring_n_m = 1e6;
+	vs[0].damping_ns_m = 1;
+	vs[0].tire_n_m = 1000;
+	vs[1].damping_ns_m = 1e-9;
+	vs[1].tire_n_m = 1e9;
+	for (int k = 0; k < 2; k++) {
+		qcar_paper_result r;
+		cr_assert_eq(qcar_paper_study(&vs[k], &r, NULL), QCAR_OK);
+		const qcar_check *c = &r.evidence.check[4];
+		cr_assert_str_eq(c->name, "pulse: exact vs modal solution");
+		cr_assert_gt(c->value, QCAR_PAPER_BOUND_MODAL, "vehicle %d: the fixed bound would fail", k);
+		cr_assert_leq(c->value, c->bound, "vehicle %d: %g > %g", k, c->value, c->bound);
+		cr_assert_lt(c->bound, 1e-5, "still a rounding-sized bound");
+		qcar_paper_result_free(&r);
+	}
+	qcar_paper_result t;
+	table1(&t);
+	cr_assert_eq(t.evidence.check[4].bound, QCAR_PAPER_BOUND_MODAL);
+	qcar_paper_result_free(&t);
+}

@@ -505,8 +505,17 @@ QCAR_API void qcar_fft_result_free(qcar_fft_result *result);
  * 2e5 eps). */
 #define QCAR_PAPER_BOUND_BODE_EPS 1e4
 /* The two exact time-domain routes (zero-order hold, modal) agree to
- * rounding: a few hundred eps of the peak over 5000 steps. */
+ * rounding: a few hundred eps of the peak over 5000 steps.  The modal
+ * route's poles err by about eps ||A|| (dgeev is backward stable), and
+ * exp(l t) turns that into a phase error of eps ||A|| t, which grows over
+ * the record: the bound used is the larger of QCAR_PAPER_BOUND_MODAL and
+ * QCAR_PAPER_BOUND_MODAL_EPS eps ||A||_1 T (T the duration; the factor
+ * covers the condition of the eigenvector matrix of a well-posed vehicle).
+ * Table 1: 5e-10, so 1e-9 holds; m1 1000, m2 1, K 1e6 (||A|| ~ 1e6):
+ * 1.1e-7 against a measured 2.1e-9; Kt 1e9 beside C 1e-9: 2.4e-6 against
+ * 1.5e-9. */
 #define QCAR_PAPER_BOUND_MODAL 1e-9
+#define QCAR_PAPER_BOUND_MODAL_EPS 100.0
 /* Dormand-Prince: 1000 times its relative tolerance. */
 #define QCAR_PAPER_BOUND_DOPRI (1000 * QCAR_SIM_DOPRI_RTOL)
 /* The FFT of the 5 s record against H(j2pif) Q(f), body and wheel up to

@@ -192,9 +192,10 @@ static void judge_model_valid(const qcar_evidence *e, qcar_claim *c)
 		snprintf(c->measured, sizeof c->measured, "no cross-check was run");
 	else
 		snprintf(c->measured, sizeof c->measured,
-		         "%d of %d cross-checks within bounds%s; closest to its bound: %s, %.3g (bound %.3g)",
-		         e->n_checks - failed - missing, e->n_checks, missing ? ", the others missing" : "",
-		         e->check[worst].name, e->check[worst].value, e->check[worst].bound);
+		         "%d of %d cross-checks within bounds%s%.0d%s; closest to its bound: %s, %.3g "
+		         "(bound %.3g)", e->n_checks - failed - missing, e->n_checks, missing ? ", " : "",
+		         missing, missing ? " missing" : "", e->check[worst].name, e->check[worst].value,
+		         e->check[worst].bound);
 	/* A failed check says our numbers disagree, not that the model is
 	 * wrong: it leaves the claim open rather than refuting it. */
 	c->verdict = e->n_checks > 0 && failed == 0 && missing == 0 ? QCAR_CONFIRMED

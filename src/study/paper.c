@@ -180,6 +180,23 @@ static double bode_bound_eps(const qcar_modes *m)
 	return QCAR_PAPER_BOUND_BODE_EPS * (isfinite(zmin) ? 1.0 + 0.5 / zmin : 1.0);
 }
 
+/* The bound of the modal check (see QCAR_PAPER_BOUND_MODAL_EPS). */
+static double modal_bound(const qcar_paper_result *r)
+{
+	qcar_model model;
+	if (qcar_model_init(&model, &r->vehicle) != QCAR_OK)
+		return QCAR_PAPER_BOUND_MODAL;
+	double norm = 0.0;
+	for (int j = 0; j < QCAR_NSTATE; j++) {
+		double col = 0.0;
+		for (int i = 0; i < QCAR_NSTATE; i++)
+			col += fabs(model.a[i][j]);
+		norm = fmax(norm, col);
+	}
+	return fmax(QCAR_PAPER_BOUND_MODAL,
+	            QCAR_PAPER_BOUND_MODAL_EPS * DBL_EPSILON * norm * r->pulse.duration_s);
+}
+
 static qcar_status add_checks(const qcar_paper_result *r, qcar_evidence *e)
 {
 	const qcar_modes *m = &r->modes;
@@ -191,8 +208,7 @@ static qcar_status add_checks(const qcar_paper_result *r, qcar_evidence *e)
 		  QCAR_PAPER_BOUND_TRACE_DET },
 		{ "Bode: closed form vs state space (scaled, eps)", r->bode_diff,
 		  bode_bound_eps(m) },
-		{ "pulse: exact vs modal solution", r->pulse.modal.max_rel_diff,
-		  QCAR_PAPER_BOUND_MODAL },
+		{ "pulse: exact vs modal solution", r->pulse.modal.max_rel_diff, modal_bound(r) },
 		{ "pulse: exact vs Dormand-Prince", r->pulse.dopri.max_rel_diff,
 		  QCAR_PAPER_BOUND_DOPRI },
 		/* A truncated record cannot match H Q: that is missing evidence

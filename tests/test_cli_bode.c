@@ -263,3 +263,114 @@ Test(cli_bode, plot_without_gnuplot_still_writes_the_data)
 	tu_free(&r);
 }
 
+
+Test(cli_bode, messages_echo_the_number_as_typed)
+{
+	const char *a[] = { "qcar", "bode", "--c", "0", "--freq", "1.25392354", NULL };
+	run_result r = tu_run(a);
+	cr_assert_eq(r.status, 1);
+	cr_assert(strstr(r.err, " 1.25392354 Hz"), "%s", r.err);
+	tu_free(&r);
+	const char *b[] = { "qcar", "bode", "--fmin", "0.1234567891", "--fmax", "0.1", NULL };
+	r = tu_run(b);
+	cr_assert_eq(r.status, 2);
+	cr_assert(strstr(r.err, "(0.1234567891 Hz)"), "%s", r.err);
+	tu_free(&r);
+}
+
+Test(cli_bode, tiny_frequencies_keep_the_columns)
+{
+	const char *a[] = { "qcar", "bode", "--fmin", "1e-6", "--fmax", "1e-3", "--m1", "1e3", "--m2",
+	                    "1e3", "--k", "1e-3", "--c", "1e-3", "--kt", "1e-3", "--peaks", NULL };
+	run_result r = tu_run(a);
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	const char *h = strstr(r.out, "  output     f_peak (Hz)");
+	cr_assert_not_null(h);
+	size_t col = (size_t)(strstr(h, "|H| peak") - h);
+	const char *row = strchr(h, '\n') + 1;
+	for (int i = 0; i < 2; i++) {
+		cr_assert(row[col - 1] == ' ' && row[col] != ' ', "%.100s", row);
+		row = strchr(row, '\n') + 1;
+	}
+	tu_free(&r);
+}
+
+/* The Bode plot as SVG text (NULL without gnuplot). */
+static char *bode_svg(const char *const *args, const char *svg)
+{
+	if (system("command -v gnuplot >/dev/null 2>&1") != 0)
+		return NULL;
+	const char *argv[24] = { "qcar", "bode", "--format", "csv", "-o", "/dev/null", "--plot", svg };
+	size_t n = 8;
+	for (; *args && n < 23; args++)
+		argv[n++] = *args;
+	argv[n] = NULL;
+	run_result r = tu_run(argv);
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	tu_free(&r);
+	size_t len;
+	char *text = tu_slurp(svg, &len);
+	cr_assert_not_null(text);
+	unlink(svg);
+	return text;
+}
+
+Test(cli_bode, plot_of_a_frequency_list_draws_markers_alone, .timeout = 30)
+{
+	char svg[64];
+	snprintf(svg, sizeof svg, "/tmp/qcar-bode-freq-%d.svg", (int)getpid());
+	char *text = bode_svg((const char *[]){ "--freq", "1,2,5", NULL }, svg);
+	if (!text)
+		cr_skip_test("gnuplot not installed");
+	cr_assert_not_null(strstr(text, "gpPt"), "no markers");
+	/* A line through the body curve's points would cut across the resonance. */
+	cr_assert_null(strstr(text, "<path stroke='rgb(  0,  96, 173)'  d='M"), "a line joins the points");
+	free(text);
+}
+
+/* The mode labels sit above the upper frame (where no curve is drawn) and
+ * do not overlap one another. */
+static void labels_clear(const char *const *args)
+{
+	char svg[64];
+	snprintf(svg, sizeof svg, "/tmp/qcar-bode-labels-%d.svg", (int)getpid());
+	char *text = bode_svg(args, svg);
+	if (!text)
+		cr_skip_test("gnuplot not installed");
+	double x0, top;
+	/* The first closed path is the upper panel's frame. */
+	const char *frame = strstr(text, " Z  '");
+	cr_assert_not_null(frame);
+	while (frame > text && strncmp(frame, "d='M", 4))
+		frame--;
+	cr_assert(sscanf(frame, "d='M%lf,%lf", &x0, &top) == 2);
+	double lx[8], ly[8];
+	size_t len[8], n = 0;
+	for (const char *p = text; (p = strstr(p, " mode ")) && n < 8; p++) {
+		const char *open = p;
+		while (open > text && strncmp(open, "<text>", 6))
+			open--;
+		const char *g = open;
+		while (g > text && strncmp(g, "translate(", 10))
+			g--;
+		cr_assert_eq(sscanf(g, "translate(%lf,%lf)", &lx[n], &ly[n]), 2);
+		len[n] = (size_t)(strstr(p, "</text>") - open - 6);
+		cr_assert_lt(ly[n], top, "label %zu at y %g inside the frame (top %g)", n, ly[n], top);
+		for (size_t j = 0; j < n; j++) {
+			const int apart_y = fabs(ly[j] - ly[n]) >= 12.0;
+			const int apart_x = lx[n] > lx[j] + 7.5 * (double)len[j] ||
+			                    lx[j] > lx[n] + 7.5 * (double)len[n];
+			cr_assert(apart_y || apart_x, "labels %zu and %zu overlap", j, n);
+		}
+		n++;
+	}
+	cr_assert_eq(n, 2, "two mode labels");
+	free(text);
+}
+
+Test(cli_bode, plot_labels_stay_clear, .timeout = 60)
+{
+	labels_clear((const char *[]){ NULL });
+	labels_clear((const char *[]){ "--fmin", "1e-6", "--fmax", "1e9", NULL });
+	labels_clear((const char *[]){ "--outputs", "body,wheel,body_acc,travel,tire", NULL });
+}

@@ -238,3 +238,75 @@ Test(paper_study, bode_check_scales_with_the_conditioning, .timeout = 60)
 		qcar_paper_result_free(&r);
 	}
 }
+
+/* A truncated record cannot match H Q however right both are: the FFT
+ * check is missing evidence, not FAILED, and model_valid stays
+ * inconclusive; the truncation is the fft study's own verdict. */
+Test(paper_study, truncated_record_is_missing_evidence, .timeout = 60)
+{
+	static const double c[] = { 5e4, 1e-9 };
+	for (size_t k = 0; k < 3; k++) {
+		qcar_vehicle v = qcar_vehicle_table1();
+		if (k < 2) {
+			v.damping_ns_m = c[k];
+		} else {   /* m1 >> m2 */
+			v.wheel_mass_kg = 500;
+			v.body_mass_kg = 50;
+			v.spring_n_m = 20000;
+			v.damping_ns_m = 1000;
+			v.tire_n_m = 200000;
+		}
+		qcar_paper_result r;
+		cr_assert_eq(qcar_paper_study(&v, &r, NULL), QCAR_OK);
+		cr_assert(r.fft.truncated, "vehicle %zu: record expected truncated", k);
+		const qcar_evidence *e = &r.evidence;
+		int found = 0;
+		for (int i = 0; i < e->n_checks; i++)
+			if (strstr(e->check[i].name, "FFT vs")) {
+				found = 1;
+				cr_assert(isnan(e->check[i].value), "vehicle %zu: FFT check %g, not missing", k,
+				          e->check[i].value);
+			}
+		cr_assert(found);
+		const qcar_claim *mv = &r.claims[QCAR_CLAIM_COUNT - 1];
+		cr_assert_str_eq(mv->name, "model_valid");
+		cr_assert_eq(mv->verdict, QCAR_INCONCLUSIVE);
+		cr_assert_not_null(strstr(mv->measured, "missing"), "%s", mv->measured);
+		qcar_paper_result_free(&r);
+	}
+	/* Table 1 decays within its record: every check is a comparison. */
+	qcar_paper_result t;
+	table1(&t);
+	cr_assert(!t.fft.truncated);
+	for (int i = 0; i < t.evidence.n_checks; i++)
+		cr_assert(!isnan(t.evidence.check[i].value));
+	qcar_paper_result_free(&t);
+}
+
+/* The modal check's bound grows with eps ||A|| T: stiff vehicles whose two
+ * exact routes agree to rounding pass it; Table 1 keeps the fixed bound. */
+Test(paper_study, modal_bound_scales_with_the_norm_of_a, .timeout = 60)
+{
+	qcar_vehicle vs[2] = { qcar_vehicle_table1(), qcar_vehicle_table1() };
+	vs[0].wheel_mass_kg = 1000;
+	vs[0].body_mass_kg = 1;
+	vs[0].spring_n_m = 1e6;
+	vs[0].damping_ns_m = 1;
+	vs[0].tire_n_m = 1000;
+	vs[1].damping_ns_m = 1e-9;
+	vs[1].tire_n_m = 1e9;
+	for (int k = 0; k < 2; k++) {
+		qcar_paper_result r;
+		cr_assert_eq(qcar_paper_study(&vs[k], &r, NULL), QCAR_OK);
+		const qcar_check *c = &r.evidence.check[4];
+		cr_assert_str_eq(c->name, "pulse: exact vs modal solution");
+		cr_assert_gt(c->value, QCAR_PAPER_BOUND_MODAL, "vehicle %d: the fixed bound would fail", k);
+		cr_assert_leq(c->value, c->bound, "vehicle %d: %g > %g", k, c->value, c->bound);
+		cr_assert_lt(c->bound, 1e-5, "still a rounding-sized bound");
+		qcar_paper_result_free(&r);
+	}
+	qcar_paper_result t;
+	table1(&t);
+	cr_assert_eq(t.evidence.check[4].bound, QCAR_PAPER_BOUND_MODAL);
+	qcar_paper_result_free(&t);
+}

@@ -166,6 +166,7 @@ test: deps
 check-tests: all examples $(TEST_BIN) $(BUILD)/tests/libfailshim.so $(BUILD)/tests/qcar-dynamic
 	@sh tests/run.sh $(BUILD) $(TEST_BIN)
 	@sh tests/golden/run.sh $(QCAR)
+	@sh tests/test_install.sh '$(MAKE)' $(BUILD) '$(CC) $(SAN)'
 	@CC='$(CC)' sh tests/test_layers.sh
 	@NM='$(NM)' sh tests/check_layers.sh '$(LAYERS)' $(LIB_OBJ) $(CLI_OBJ)
 
@@ -246,14 +247,18 @@ bench: all $(BENCH_BIN)
 bench-peers: all $(BUILD)/bench/bench_startup
 	@sh tests/bench/peers/run.sh $(BUILD)/bench/bench_startup $(QCAR)
 
-$(BUILD)/qcar.pc: Makefile | $(BUILD)/obj/cli
-	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include' '' \
-	  'Name: qcar' 'Description: modal and frequency-domain analysis of the quarter-car suspension' \
-	  'Version: $(VERSION)' 'Requires.private: lapacke fftw3 inih' \
-	  'Libs: -L$${libdir} -lqcar' 'Libs.private: -llapacke -llapack -lblas -lgfortran -lquadmath -lfftw3 -linih -lm' \
-	  'Cflags: -I$${includedir}' > $@
+# qcar.pc is written by install itself, for the PREFIX of that install (a
+# file made once would keep the first PREFIX).  Libs carries an rpath to
+# libdir, so that a program linked as the README says finds libqcar.so
+# wherever it was installed.
+PC_LINES = 'prefix=$(PREFIX)' 'libdir=$${prefix}/lib' 'includedir=$${prefix}/include' '' \
+  'Name: qcar' 'Description: modal and frequency-domain analysis of the quarter-car suspension' \
+  'Version: $(VERSION)' 'Requires.private: lapacke fftw3 inih' \
+  'Libs: -L$${libdir} -Wl,-rpath,$${libdir} -lqcar' \
+  'Libs.private: -llapacke -llapack -lblas -lgfortran -lquadmath -lfftw3 -linih -lm' \
+  'Cflags: -I$${includedir}'
 
-install: all $(BUILD)/qcar.pc
+install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \
 	  $(DESTDIR)$(PREFIX)/include/qcar $(DESTDIR)$(PREFIX)/share/man/man1 \
 	  $(DESTDIR)$(PREFIX)/share/qcar/plots
@@ -264,7 +269,8 @@ install: all $(BUILD)/qcar.pc
 	ln -sf libqcar.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libqcar.so
 	install -m 644 include/qcar.h $(DESTDIR)$(PREFIX)/include/qcar.h
 	install -m 644 include/qcar/*.h $(DESTDIR)$(PREFIX)/include/qcar/
-	install -m 644 $(BUILD)/qcar.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/qcar.pc
+	printf '%s\n' $(PC_LINES) > $(DESTDIR)$(PREFIX)/lib/pkgconfig/qcar.pc
+	chmod 644 $(DESTDIR)$(PREFIX)/lib/pkgconfig/qcar.pc
 	install -m 644 doc/qcar.1 $(DESTDIR)$(PREFIX)/share/man/man1/qcar.1
 	install -m 644 plots/*.gp $(DESTDIR)$(PREFIX)/share/qcar/plots/
 

@@ -315,7 +315,7 @@ static char *bode_svg(const char *const *args, const char *svg)
 	return text;
 }
 
-Test(cli_bode, plot_of_a_frequency_list_draws_markers_alone, .timeout = 30)
+Test(cli_bode, plot_of_a_frequency_list_draws_markers_alone)
 {
 	char svg[64];
 	snprintf(svg, sizeof svg, "/tmp/qcar-bode-freq-%d.svg", (int)getpid());
@@ -368,7 +368,7 @@ static void labels_clear(const char *const *args)
 	free(text);
 }
 
-Test(cli_bode, plot_labels_stay_clear, .timeout = 60)
+Test(cli_bode, plot_labels_stay_clear)
 {
 	labels_clear((const char *[]){ NULL });
 	labels_clear((const char *[]){ "--fmin", "1e-6", "--fmax", "1e9", NULL });

@@ -21,6 +21,16 @@ static inline double complex core_cmplx_(double re, double im)
 }
 #define CMPLX(re, im) core_cmplx_((re), (im))
 #endif
+#ifndef CMPLXL
+static inline long double complex core_cmplxl_(long double re, long double im)
+{
+	long double complex z;
+	((long double *)&z)[0] = re;
+	((long double *)&z)[1] = im;
+	return z;
+}
+#define CMPLXL(re, im) core_cmplxl_((re), (im))
+#endif
 
 #define CORE_PI 3.14159265358979323846264338327950288
 #define CORE_TWO_PI (2.0 * CORE_PI)

@@ -65,7 +65,7 @@ static int on_option(void *ctx, const cli_option *opt, const char *value)
 		o->measure = 1;
 		return CLI_OK;
 	}
-	return cli_error(CLI_USAGE, opt->name, "unexpected option");
+	return cli_unexpected_option(opt);
 }
 
 static const cli_command fft_command = {

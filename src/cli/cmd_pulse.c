@@ -66,7 +66,7 @@ static int on_option(void *ctx, const cli_option *opt, const char *value)
 		a->no_check = 1;
 		return CLI_OK;
 	}
-	return cli_error(CLI_USAGE, opt->name, "unexpected option");
+	return cli_unexpected_option(opt);
 }
 
 static const cli_command pulse_command = {

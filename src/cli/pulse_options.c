@@ -48,7 +48,7 @@ int cli_pulse_on_option(cli_pulse_args *a, const cli_option *opt, const char *va
 		return CLI_OK;
 	}
 	}
-	return cli_error(CLI_USAGE, where, "unexpected option");
+	return cli_unexpected_option(opt);
 }
 
 /* The option of the table a study's field names, or -1. */

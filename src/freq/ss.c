@@ -210,11 +210,7 @@ qcar_status qcar_freq_ss_eval(const qcar_freq_ss_plan *plan, const qcar_signal *
 qcar_status qcar_freq_ss(const qcar_model *model, qcar_signal sig, const double *f_hz,
                          size_t n, double complex *h)
 {
-	if (!model || (n > 0 && (!f_hz || !h)))
-		return QCAR_EINVAL;
-	if ((int)sig < 0 || sig >= QCAR_SIG_COUNT)
-		return QCAR_EINVAL;
-	qcar_status st = qcar_vehicle_validate(&model->vehicle);
+	qcar_status st = freq_check_args(model, sig, f_hz, n, h);
 	if (st != QCAR_OK)
 		return st;
 	/* The plan on the stack: this path allocates nothing. */

@@ -241,9 +241,7 @@ qcar_status io_vehicle_parse(const char *buf, size_t size, qcar_vehicle *vehicle
 	qcar_error scratch;
 	if (!err)
 		err = &scratch;
-	err->line = 0;
-	err->field = NULL;
-	err->message[0] = '\0';
+	core_error_clear(err);
 	if (!buf || !vehicle || buf[size] != '\0')
 		return QCAR_EINVAL;
 
@@ -339,9 +337,7 @@ qcar_status qcar_vehicle_load(const char *path, qcar_vehicle *vehicle, qcar_erro
 	qcar_error scratch;
 	if (!err)
 		err = &scratch;
-	err->line = 0;
-	err->field = NULL;
-	err->message[0] = '\0';
+	core_error_clear(err);
 	if (!path || !vehicle)
 		return QCAR_EINVAL;
 

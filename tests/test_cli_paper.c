@@ -84,21 +84,9 @@ Test(cli_paper, body_peak_verdict_follows_an_independent_peak)
 {
 	/* The body's peak from the modal solution (eigen-decomposition, not
 	 * the discretisation qcar paper uses), judged by the stated rule. */
-	qcar_vehicle v = qcar_vehicle_table1();
-	qcar_model model;
-	qcar_model_init(&model, &v);
-	qcar_input in = qcar_input_paper();
-	qcar_sim_plan plan;
-	cr_assert_eq(qcar_sim_plan_init(&plan, &model, &in, 0.001, 5.0, NULL), QCAR_OK);
-	size_t n = qcar_sim_plan_samples(&plan);
-	double *y = malloc(n * QCAR_SIG_COUNT * sizeof *y);
-	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
-	cr_assert_eq(qcar_sim_modal_run(&plan, y, NULL, ws), QCAR_OK);
-	qcar_modes_workspace_free(ws);
-	double peak = 0.0;
-	for (size_t k = 0; k < n; k++)
-		peak = fmax(peak, y[k * QCAR_SIG_COUNT + QCAR_SIG_BODY]);
-	free(y);
+	const qcar_vehicle v = qcar_vehicle_table1();
+	const double peak = tu_modal_body_peak(&v);
+	cr_assert(isfinite(peak), "the modal solution failed");
 	const char *expect = peak > 0.8 && fabs(peak - 1.25) <= 0.1 * 1.25 ? "confirmed"
 	                     : peak <= 0.8 || fabs(peak - 1.25) > 0.25 * 1.25 ? "refuted"
 	                                                                       : "inconclusive";

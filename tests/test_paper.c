@@ -75,21 +75,8 @@ Test(paper_study, body_peak_by_the_modal_solution)
 {
 	qcar_paper_result r;
 	table1(&r);
-	qcar_model model;
-	qcar_model_init(&model, &r.vehicle);
-	qcar_input in = qcar_input_paper();
-	qcar_sim_plan plan;
-	cr_assert_eq(qcar_sim_plan_init(&plan, &model, &in, QCAR_PULSE_DEFAULT_DT_S,
-	                                QCAR_PULSE_DEFAULT_DURATION_S, NULL), QCAR_OK);
-	size_t n = qcar_sim_plan_samples(&plan);
-	double *y = malloc(n * QCAR_SIG_COUNT * sizeof *y);
-	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
-	cr_assert_eq(qcar_sim_modal_run(&plan, y, NULL, ws), QCAR_OK);
-	qcar_modes_workspace_free(ws);
-	double peak = 0.0;
-	for (size_t k = 0; k < n; k++)
-		peak = fmax(peak, y[k * QCAR_SIG_COUNT + QCAR_SIG_BODY]);
-	free(y);
+	const double peak = tu_modal_body_peak(&r.vehicle);
+	cr_assert(isfinite(peak), "the modal solution failed");
 	const double got = r.pulse.summary.signal[QCAR_SIG_BODY].max;
 	cr_assert(fabs(got - peak) <= QCAR_PAPER_BOUND_MODAL * peak, "%.17g vs %.17g", got, peak);
 	cr_assert_eq(r.evidence.body_peak_m, got);

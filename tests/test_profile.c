@@ -13,10 +13,7 @@ static char path[64];
 static const char *write_file(const char *content, size_t len)
 {
 	snprintf(path, sizeof path, "/tmp/qcar-profile-XXXXXX");
-	int fd = mkstemp(path);
-	cr_assert_geq(fd, 0);
-	cr_assert_eq(write(fd, content, len), (ssize_t)len);
-	close(fd);
+	cr_assert_eq(tu_write_temp(path, content, len), 0);
 	return path;
 }
 

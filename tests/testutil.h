@@ -328,4 +328,42 @@ static inline double complex tu_freq_direct(const qcar_vehicle *v, qcar_signal s
 	return h;
 }
 
+
+/* The body's largest displacement under the paper's pulse (qcar_input_paper,
+ * 5 s at 1 ms) by the modal solution -- the eigen-decomposition, not the
+ * discretisation the studies use.  NaN when a step fails. */
+static inline double tu_modal_body_peak(const qcar_vehicle *v)
+{
+	qcar_model model;
+	qcar_input in = qcar_input_paper();
+	qcar_sim_plan plan;
+	if (qcar_model_init(&model, v) != QCAR_OK ||
+	    qcar_sim_plan_init(&plan, &model, &in, QCAR_PULSE_DEFAULT_DT_S,
+	                       QCAR_PULSE_DEFAULT_DURATION_S, NULL) != QCAR_OK)
+		return NAN;
+	const size_t n = qcar_sim_plan_samples(&plan);
+	double *y = malloc(n * QCAR_SIG_COUNT * sizeof *y);
+	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
+	double peak = NAN;
+	if (y && ws && qcar_sim_modal_run(&plan, y, NULL, ws) == QCAR_OK) {
+		peak = 0.0;
+		for (size_t k = 0; k < n; k++)
+			peak = fmax(peak, y[k * QCAR_SIG_COUNT + QCAR_SIG_BODY]);
+	}
+	qcar_modes_workspace_free(ws);
+	free(y);
+	return peak;
+}
+
+/* Writes len bytes of content into a new file made from template (mkstemp:
+ * it ends in XXXXXX and receives the name); 0, or -1 on failure. */
+static inline int tu_write_temp(char *template, const char *content, size_t len)
+{
+	int fd = mkstemp(template);
+	if (fd < 0)
+		return -1;
+	int ok = write(fd, content, len) == (ssize_t)len;
+	return close(fd) == 0 && ok ? 0 : -1;
+}
+
 #endif

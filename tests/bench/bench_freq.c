@@ -57,20 +57,27 @@ static void ss_unplanned(int rep)
 	sink += creal(h[NF / 2]);
 }
 
+/* x = (j w I - A)^-1 B at f_hz, by one LAPACK zgesv: the baseline. */
+static void resolvent_solve(double f_hz, double complex x[4])
+{
+	double complex m[16];
+	int ipiv[4];
+	const double w = 2.0 * CORE_PI * f_hz;
+	for (int r = 0; r < 4; r++) {
+		for (int c = 0; c < 4; c++)
+			m[r + 4 * c] = (r == c ? CMPLX(0.0, w) : 0.0) - model.a[r][c];
+		x[r] = model.b[r];
+	}
+	LAPACKE_zgesv_work(LAPACK_COL_MAJOR, 4, 1, (lapack_complex_double *)m, 4, ipiv,
+	                   (lapack_complex_double *)x, 4);
+}
+
 static void zgesv_one(int rep)
 {
 	const qcar_signal s = contract[rep % 5];
 	for (int i = 0; i < NF; i++) {
-		double complex m[16], x[4];
-		int ipiv[4];
-		const double w = 2.0 * CORE_PI * f[i];
-		for (int r = 0; r < 4; r++) {
-			for (int c = 0; c < 4; c++)
-				m[r + 4 * c] = (r == c ? CMPLX(0.0, w) : 0.0) - model.a[r][c];
-			x[r] = model.b[r];
-		}
-		LAPACKE_zgesv_work(LAPACK_COL_MAJOR, 4, 1, (lapack_complex_double *)m, 4, ipiv,
-		                   (lapack_complex_double *)x, 4);
+		double complex x[4];
+		resolvent_solve(f[i], x);
 		double complex y = model.d[s];
 		for (int j = 0; j < 4; j++)
 			y += model.c[s][j] * x[j];
@@ -84,16 +91,8 @@ static void zgesv_all(int rep)
 {
 	(void)rep;
 	for (int i = 0; i < NF; i++) {
-		double complex m[16], x[4];
-		int ipiv[4];
-		const double w = 2.0 * CORE_PI * f[i];
-		for (int r = 0; r < 4; r++) {
-			for (int c = 0; c < 4; c++)
-				m[r + 4 * c] = (r == c ? CMPLX(0.0, w) : 0.0) - model.a[r][c];
-			x[r] = model.b[r];
-		}
-		LAPACKE_zgesv_work(LAPACK_COL_MAJOR, 4, 1, (lapack_complex_double *)m, 4, ipiv,
-		                   (lapack_complex_double *)x, 4);
+		double complex x[4];
+		resolvent_solve(f[i], x);
 		for (int o = 0; o < 5; o++) {
 			const qcar_signal s = contract[o];
 			double complex y = model.d[s];

@@ -92,8 +92,8 @@ int cli_count(const char *opt, const char *value, long min, long max, long *out)
  * ("must be > 0, got 'VALUE'" otherwise). */
 int cli_param_value(const char *opt, qcar_param param, const char *value, double *out);
 
-/* csv.c: numbers as the CSV files write them, the bytes of
- * cli_csv_number at a fraction of the cost (doc/performance.md). */
+/* csv.c: numbers as the CSV files write them, the bytes of %.17g without
+ * printf's multiple-precision path (doc/performance.md). */
 
 /* Bytes a CSV number may take, with its terminating NUL. */
 #define CLI_CSV_NUMBER_MAX 32
@@ -127,7 +127,8 @@ int cli_out_open(cli_out *out, const char *path);  /* path NULL: stdout */
 int cli_out_close(cli_out *out);                   /* CLI_OK or CLI_RUNTIME */
 void cli_out_abort(cli_out *out);
 
-/* CSV number: %.17g, and "nan"/"inf" never (callers check finiteness). */
+/* CSV number: cli_csv_format of x onto f; "nan"/"inf" never (callers
+ * check finiteness). */
 void cli_csv_number(FILE *f, double x);
 
 /* x as %.DIGITSg in buf, with fewer digits where that is wider than width

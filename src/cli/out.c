@@ -48,9 +48,9 @@ void cli_out_abort(cli_out *out)
 
 void cli_csv_number(FILE *f, double x)
 {
-	if (x == 0.0)
-		x = 0.0;   /* no "-0": the sign of a zero is rounding history */
-	fprintf(f, "%.17g", x);
+	char buf[CLI_CSV_NUMBER_MAX];
+	cli_csv_format(buf, x);   /* the bytes of %.17g, "0" for -0 */
+	fputs(buf, f);
 }
 
 const char *cli_fit_number(char *buf, size_t cap, double x, int digits, int width)

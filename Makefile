@@ -46,7 +46,7 @@ TESTLIBS    := -lcriterion
 
 # One folder per stage of the pipeline under src/ (doc/architecture.md);
 # src/cli/ is the program, everything else the library.
-MODULES     := core model io modes freq time spectrum road study
+MODULES     := core model io modes freq time spectrum road sweep study
 # The pipeline the layer check enforces: the modules in order, then the program.
 LAYERS      := $(MODULES) cli
 LIB_SRC     := $(foreach m,$(MODULES),$(wildcard src/$(m)/*.c))

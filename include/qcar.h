@@ -13,6 +13,7 @@
 #include "qcar/time.h"
 #include "qcar/spectrum.h"
 #include "qcar/road.h"
+#include "qcar/sweep.h"
 #include "qcar/study.h"
 
 #endif

@@ -153,4 +153,39 @@ QCAR_API qcar_status qcar_sensitivity_numeric(const qcar_vehicle *vehicle, int m
                                               double rel_step, qcar_modes_workspace *ws,
                                               qcar_sensitivity *out);
 
+/* ---- the quartic path: the modes of many designs, fast ----
+ *
+ * The poles as the roots of the characteristic polynomial of
+ * qcar_model_charpoly (dimensionless form), by a specialised quartic
+ * solver with Newton polishing on its two quadratic factors, so that small
+ * damping ratios keep their relative accuracy; the mode shapes from the
+ * null vector of M s^2 + C s + K at each pole, and the labels by the
+ * energy rule of qcar_pole.  Where roots nearly coincide (the test is
+ * documented in doc/theory.md) the poles come from qcar_modes_compute
+ * instead, and fallback says so. */
+typedef struct qcar_mode_brief {
+	qcar_mode_label label;   /* QCAR_MODE_BODY or QCAR_MODE_WHEEL_HOP */
+	double re, im;           /* the pole with im > 0, 1/s */
+	double fn_hz;            /* |lambda| / (2 pi) */
+	double zeta;             /* -re / |lambda| */
+	double body_energy;      /* as in qcar_pole */
+} qcar_mode_brief;
+
+typedef struct qcar_modes_brief {
+	int n_osc;                   /* oscillatory pairs, 0 to 2 */
+	qcar_mode_brief osc[2];      /* by fn ascending */
+	int n_real;                  /* real poles, 0, 2 or 4 */
+	double real[QCAR_NSTATE];    /* ascending |lambda| */
+	int fallback;                /* nonzero: the poles came from qcar_modes_compute */
+} qcar_modes_brief;
+
+/* The modes of vehicle into *out, as qcar_modes_compute would give them
+ * (same labels, same mode order), at a fraction of its cost.  ws serves
+ * the fallback and must not be NULL.  Reentrant; does not allocate.
+ * QCAR_EINVAL on NULL arguments, the status of qcar_vehicle_validate for
+ * an invalid vehicle, QCAR_ENONFINITE when a result is not finite, and
+ * those of qcar_modes_compute from the fallback. */
+QCAR_API qcar_status qcar_modes_quartic(const qcar_vehicle *vehicle, qcar_modes_brief *out,
+                                        qcar_modes_workspace *ws);
+
 #endif

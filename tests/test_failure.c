@@ -139,11 +139,10 @@ static const struct {
 	{ "zgesv", { "paper", "-o", "{OUT}", NULL }, "pulse", "LAPACK routine failed" },
 	{ "fftw", { "paper", "-o", "{OUT}", NULL }, "fft", "FFTW could not plan the transform" },
 	{ "fftw_alloc", { "paper", "-o", "{OUT}", NULL }, "fft", "out of memory" },
-	/* road: the car's Schur form in the Lyapunov route, the synthesis
+	/* road: the car's Schur form for the simulation's time constants
+	 * (the Lyapunov route the study takes needs no LAPACK), the synthesis
 	 * (c2r) and Welch (r2c, the second plan). */
-	{ "dgees", { "road", "-o", "{OUT}", NULL }, "lyapunov", "LAPACK routine failed" },
-	{ "dgees", { "road", "--format", "csv", "--no-simulation", "-o", "{OUT}", NULL },
-	  "lyapunov", "LAPACK routine failed" },
+	{ "dgees", { "road", "-o", "{OUT}", NULL }, "simulation", "LAPACK routine failed" },
 	{ "fftw_c2r", { "road", "--duration", "60", "-o", "{OUT}", NULL }, "synthesis",
 	  "FFTW could not make a plan" },
 	{ "fftw:2", { "road", "--duration", "60", "--psd", "-o", "{OUT}", NULL }, "welch",

@@ -463,6 +463,91 @@ Test(road_lyapunov, weighted_acceleration_equals_a_kronecker_solve)
 	}
 }
 
+/* Designs uniform over the ranges of bench_modes (m1 20-200 kg, m2
+ * 100-2000 kg, K 5e3-2e5 N/m, C 50-2e4 N s/m, Kt 5e4-1e6 N/m) from a
+ * fixed 64-bit LCG, and the smaller damping ratio of the two modes'
+ * uncoupled estimates. */
+static qcar_vehicle random_design(unsigned long long *state, double *zeta)
+{
+	double u[5];
+	for (int i = 0; i < 5; i++) {
+		*state = *state * 6364136223846793005ull + 1442695040888963407ull;
+		u[i] = (double)(*state >> 11) * 0x1p-53;
+	}
+	const qcar_vehicle v = vehicle(20.0 + 180.0 * u[0], 100.0 + 1900.0 * u[1],
+	                               5e3 + 1.95e5 * u[2], 50.0 + 19950.0 * u[3],
+	                               5e4 + 9.5e5 * u[4]);
+	const double zb = v.damping_ns_m / (2.0 * sqrt(v.spring_n_m * v.body_mass_kg));
+	const double zw = v.damping_ns_m /
+	                  (2.0 * sqrt((v.spring_n_m + v.tire_n_m) * v.wheel_mass_kg));
+	*zeta = fmin(zb, zw);
+	return v;
+}
+
+/* The direct route (no LAPACK) against the closed forms over many
+ * designs: the variances of body_acc and travel are sums of positive
+ * terms, exact to a few ulps, so the bound is the solver's own. */
+Test(road_lyapunov, direct_route_equals_the_closed_forms_over_random_designs)
+{
+	unsigned long long state = 12345;
+	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	for (int i = 0; i < 2000; i++) {
+		double zeta;
+		const qcar_vehicle v = random_design(&state, &zeta);
+		const qcar_model m = model_of(v);
+		double rms[QCAR_ROAD_METRIC_COUNT], res, acc, travel, tire;
+		cr_assert_eq(qcar_road_lyapunov(&m, &r, rms, &res), QCAR_OK);
+		cr_assert(res <= QCAR_ROAD_LYAPUNOV_RESIDUAL_MAX, "design %d residual %g", i, res);
+		closed_form(&v, qcar_road_psd_velocity(&r, 1.0), &acc, &travel, &tire);
+		cr_assert(tu_close_rel(rms[QCAR_ROAD_BODY_ACC], acc, 256 * EPS), "design %d: %.3g", i,
+		          rms[QCAR_ROAD_BODY_ACC] / acc - 1.0);
+		cr_assert(tu_close_rel(rms[QCAR_ROAD_TRAVEL], travel, 256 * EPS), "design %d: %.3g",
+		          i, rms[QCAR_ROAD_TRAVEL] / travel - 1.0);
+	}
+}
+
+/* The two routes, the direct one and Bartels-Stewart on LAPACK's Schur
+ * form, on every metric.  Both are backward stable; their forward errors
+ * grow as the damping ratio falls, the Schur route's faster (against the
+ * closed forms it is the one that differs), so the bound is 1e-12 for
+ * zeta >= 0.1 and 1e-13 / zeta below. */
+Test(road_lyapunov, direct_and_schur_routes_agree)
+{
+	unsigned long long state = 777;
+	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_E, 33.0);
+	for (int i = 0; i < 2000; i++) {
+		double zeta;
+		const qcar_vehicle v = i ? random_design(&state, &zeta) : qcar_vehicle_table1();
+		const qcar_model m = model_of(v);
+		double a[QCAR_ROAD_METRIC_COUNT], b[QCAR_ROAD_METRIC_COUNT], ra, rb;
+		cr_assert_eq(qcar_road_lyapunov(&m, &r, a, &ra), QCAR_OK);
+		cr_assert_eq(qcar_road_lyapunov_schur(&m, &r, b, &rb), QCAR_OK);
+		cr_assert(ra <= QCAR_ROAD_LYAPUNOV_RESIDUAL_MAX, "design %d residual %g", i, ra);
+		cr_assert(rb <= QCAR_ROAD_LYAPUNOV_RESIDUAL_MAX, "design %d residual %g", i, rb);
+		const double tol = i ? fmax(1e-12, 1e-13 / zeta) : 1e-12;
+		for (int k = 0; k < QCAR_ROAD_METRIC_COUNT; k++)
+			cr_assert(tu_close_rel(a[k], b[k], tol), "design %d metric %d: %.3g", i, k,
+			          a[k] / b[k] - 1.0);
+	}
+}
+
+Test(road_lyapunov, schur_route_refusals)
+{
+	const qcar_model m = model_of(qcar_vehicle_table1());
+	qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	double rms[QCAR_ROAD_METRIC_COUNT] = { 7.0 };
+	cr_assert_eq(qcar_road_lyapunov_schur(NULL, &r, rms, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_road_lyapunov_schur(&m, &r, NULL, NULL), QCAR_EINVAL);
+	r.waviness = 2.5;
+	cr_assert_eq(qcar_road_lyapunov_schur(&m, &r, rms, NULL), QCAR_EINVAL);
+	r = qcar_road_iso(QCAR_ROAD_CLASS_C, -1.0);
+	cr_assert_eq(qcar_road_lyapunov_schur(&m, &r, rms, NULL), QCAR_ERANGE);
+	const qcar_model undamped = model_of(vehicle(45.4, 317.5, 22000.0, 0.0, 192000.0));
+	r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	cr_assert_eq(qcar_road_lyapunov_schur(&undamped, &r, rms, NULL), QCAR_ENONFINITE);
+	cr_assert_eq(rms[0], 7.0, "rms untouched on failure");
+}
+
 Test(road_lyapunov, refusals)
 {
 	const qcar_model m = model_of(qcar_vehicle_table1());

@@ -211,24 +211,40 @@ QCAR_API double qcar_road_contact_loss_probability(double tire_load_ratio);
  *
  *     A P + P A^T + B W B^T = 0,
  *
- * solved by Bartels-Stewart: the car's block to real Schur form (LAPACK
- * dgees), Wk's already in it (qcar_wk), then the quasi-triangular
- * Lyapunov equation solved block by block, on and above the diagonal
- * only (it is symmetric).  rms[m] = sqrt(c_m P c_m^T).
+ * and rms[m] = sqrt(c_m P c_m^T).  Two solvers, which agree to about
+ * 1e-13 relative (test_road checks 1e-12 over random designs):
  *
- * residual (may be NULL) receives ||A P + P A^T + B W B^T||_F /
- * (2 ||A||_F ||P||_F + ||B W B^T||_F), in the Schur basis: a backward
- * error, about DBL_EPSILON for a solve that went well (compare with
- * QCAR_ROAD_LYAPUNOV_RESIDUAL_MAX).
+ * qcar_road_lyapunov, the direct route, no LAPACK (what the study and the
+ * sweep call): A is [[A_f, b_f c], [0, A_c]], so P follows in the car's
+ * own coordinates block by block: the car's 4 x 4 block from its 10
+ * equations (one Gaussian elimination), the 8 x 4 coupling by one complex
+ * 4 x 4 solve per section of Wk, and the 8 x 8 filter block, 2 x 2 by
+ * 2 x 2 in closed form (Wk's sections are already in real Schur form).
+ * residual: ||A P + P A^T + B W B^T||_F / (2 ||A||_F ||P||_F +
+ * ||B W B^T||_F) in those coordinates.
+ *
+ * qcar_road_lyapunov_schur, through LAPACK: Bartels-Stewart, the car's
+ * block to real Schur form (dgees), Wk's already in it (qcar_wk), then
+ * the quasi-triangular Lyapunov equation solved block by block, on and
+ * above the diagonal only (it is symmetric); residual as above, in the
+ * Schur basis.
+ *
+ * For both, the residual (may be NULL; only computed when asked for) is a
+ * backward error, about DBL_EPSILON for a solve that went well (compare
+ * with QCAR_ROAD_LYAPUNOV_RESIDUAL_MAX).
  *
  * QCAR_EINVAL for NULL model, road or rms, or a road that is not
  * qcar_road_velocity_is_white; QCAR_ERANGE for a road refused by
  * qcar_road_check; QCAR_ENONFINITE for C = 0 (the undamped car has poles
  * on the imaginary axis: its stationary variance is infinite; callers that
  * name the damping test C = 0 first) and for a solution not finite;
- * QCAR_ELAPACK.  rms untouched on failure.  Does not allocate. */
+ * QCAR_ELAPACK (the Schur route only).  rms untouched on failure.
+ * Reentrant; neither allocates. */
 QCAR_API qcar_status qcar_road_lyapunov(const qcar_model *model, const qcar_road *road,
                                         double rms[QCAR_ROAD_METRIC_COUNT], double *residual);
+QCAR_API qcar_status qcar_road_lyapunov_schur(const qcar_model *model, const qcar_road *road,
+                                              double rms[QCAR_ROAD_METRIC_COUNT],
+                                              double *residual);
 
 /* A backward error of the Lyapunov solve beyond which it is not to be
  * trusted (a few hundred ulps; Bartels-Stewart is backward stable). */

@@ -1,5 +1,6 @@
-/* lyapunov.c - route 1: the stationary covariance of the car with Wk
- * appended, on a road of white velocity, by Bartels-Stewart. */
+/* lyapunov.c - route 1 through LAPACK: the stationary covariance of the
+ * car with Wk appended, on a road of white velocity, by Bartels-Stewart
+ * on the real Schur form (the cross-check of lyapunov_direct.c). */
 #include "road/road_private.h"
 
 #include <math.h>
@@ -120,8 +121,8 @@ static qcar_status lyapunov_solve(const double *t, double *x)
 	return QCAR_OK;
 }
 
-qcar_status qcar_road_lyapunov(const qcar_model *model, const qcar_road *road,
-                               double rms[QCAR_ROAD_METRIC_COUNT], double *residual)
+qcar_status road_lyapunov_setup(const qcar_model *model, const qcar_road *road,
+                                const double *rms, road_car *car, double *w)
 {
 	if (!model || !road || !rms)
 		return QCAR_EINVAL;
@@ -129,8 +130,21 @@ qcar_status qcar_road_lyapunov(const qcar_model *model, const qcar_road *road,
 		return QCAR_ERANGE;
 	if (!qcar_road_velocity_is_white(road))
 		return QCAR_EINVAL;
+	qcar_status st = road_car_build(model, car);
+	if (st != QCAR_OK)
+		return st;
+	/* Two-sided intensity of the white road velocity: half its one-sided
+	 * PSD (its value at any frequency). */
+	*w = 0.5 * qcar_road_psd_velocity(road, QCAR_ROAD_N0_CYC_M * road->speed_m_s);
+	return QCAR_OK;
+}
+
+qcar_status qcar_road_lyapunov_schur(const qcar_model *model, const qcar_road *road,
+                                     double rms[QCAR_ROAD_METRIC_COUNT], double *residual)
+{
 	road_car car;
-	qcar_status st = road_car_build(model, &car);
+	double w;
+	qcar_status st = road_lyapunov_setup(model, road, rms, &car, &w);
 	if (st != QCAR_OK)
 		return st;
 
@@ -177,9 +191,6 @@ qcar_status qcar_road_lyapunov(const qcar_model *model, const qcar_road *road,
 			s += u[k + ROAD_NX * i] * car.b[k];
 		g[NF + i] = s;
 	}
-	/* Two-sided intensity of the white road velocity: half its one-sided
-	 * PSD (its value at any frequency). */
-	const double w = 0.5 * qcar_road_psd_velocity(road, QCAR_ROAD_N0_CYC_M * road->speed_m_s);
 	double x[N * N];
 	for (int j = 0; j < N; j++)
 		for (int i = 0; i < N; i++) {

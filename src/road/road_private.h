@@ -56,6 +56,13 @@ double road_wk_gain2(double omega_rad_s);
 qcar_status road_metrics_from_variances(const qcar_vehicle *v, const double var[ROAD_NOUT],
                                         double rms[QCAR_ROAD_METRIC_COUNT]);
 
+/* What both Lyapunov routes check and build first: QCAR_EINVAL for NULL
+ * model, road or rms or a road whose velocity is not white, QCAR_ERANGE
+ * for a road qcar_road_check refuses, road_car_build's status; *w the
+ * two-sided intensity of the white road velocity, m^2/s. */
+qcar_status road_lyapunov_setup(const qcar_model *model, const qcar_road *road,
+                                const double *rms, road_car *car, double *w);
+
 /* Exponents of the power laws of the response PSD of each signal on the
  * road velocity, (PSD of q') x |H|^2: ~ f^beta as f -> 0 and ~ f^-gamma as
  * f -> infinity, for C > 0 (doc/theory-road.md). */

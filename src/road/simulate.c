@@ -305,7 +305,8 @@ qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
 	const size_t samples = (size_t)steps + 1;
 	double tau;
 	if ((st = slowest_tau(&car, &tau)) != QCAR_OK)
-		return fail(err, st, "simulation", "no time constant", 0.0);
+		return fail(err, st, "simulation", st == QCAR_ELAPACK ? "LAPACK routine failed"
+		                                                      : "no time constant", 0.0);
 	out->settle_s = QCAR_ROAD_SIM_SETTLE_TAUS * tau;
 	const size_t skip = (size_t)ceil(out->settle_s / dt);
 	if (skip + 2 > samples)

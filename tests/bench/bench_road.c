@@ -13,14 +13,17 @@ static volatile double sink;
 static qcar_model model;
 static qcar_road road;
 
-static double time_lyapunov(void)
+typedef qcar_status (*lyapunov_fn)(const qcar_model *, const qcar_road *, double *, double *);
+
+/* Per call, the residual asked for or not. */
+static double time_lyapunov(lyapunov_fn f, int residual)
 {
 	const int n = 20000;
-	double rms[QCAR_ROAD_METRIC_COUNT];
+	double rms[QCAR_ROAD_METRIC_COUNT], res = 0.0;
 	const double t0 = bench_now_s();
 	for (int i = 0; i < n; i++) {
-		qcar_road_lyapunov(&model, &road, rms, NULL);
-		sink += rms[0];
+		f(&model, &road, rms, residual ? &res : NULL);
+		sink += rms[0] + res;
 	}
 	return (bench_now_s() - t0) / n;
 }
@@ -69,16 +72,22 @@ int main(void)
 	if (qcar_model_init(&model, &v) != QCAR_OK)
 		return 1;
 	road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
-	double t[5][RUNS];
+	double t[5][RUNS], ly[3][RUNS], ratio[RUNS];
 	for (int r = 0; r < RUNS; r++) {
-		t[0][r] = time_lyapunov();
+		ly[0][r] = time_lyapunov(qcar_road_lyapunov_schur, 0);
+		ly[1][r] = time_lyapunov(qcar_road_lyapunov, 1);
+		t[0][r] = time_lyapunov(qcar_road_lyapunov, 0);
+		ratio[r] = ly[0][r] / t[0][r];
 		t[1][r] = time_quadrature();
 		t[2][r] = time_simulation(0);
 		t[3][r] = time_simulation(1);
 		t[4][r] = time_study();
 	}
 	printf("road, Table 1, class C, 20 m/s (median of %d runs)\n", RUNS);
-	printf("  lyapunov, six metrics with Wk   %8.2f us\n", 1e6 * bench_median(t[0], RUNS));
+	printf("  lyapunov, six metrics with Wk   %8.2f us (direct route; with its residual %.2f us)\n",
+	       1e6 * bench_median(t[0], RUNS), 1e6 * bench_median(ly[1], RUNS));
+	printf("  lyapunov by LAPACK's Schur form %8.2f us (%.2fx the direct route, paired median)\n",
+	       1e6 * bench_median(ly[0], RUNS), bench_median(ratio, RUNS));
 	printf("  quadrature, six metrics         %8.1f us\n", 1e6 * bench_median(t[1], RUNS));
 	printf("  simulation 600 s at 1 ms        %8.1f ms\n", 1e3 * bench_median(t[2], RUNS));
 	printf("  simulation with Welch           %8.1f ms\n", 1e3 * bench_median(t[3], RUNS));

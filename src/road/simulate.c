@@ -136,46 +136,84 @@ static qcar_status wk_discretise(double dt, wk_foh *f)
 	return QCAR_OK;
 }
 
-/* What the sink accumulates. */
+/* What the sink accumulates.  With Welch, the signals pass through a
+ * buffer of one segment per signal: when it is full its periodogram is
+ * added and its second half becomes the next segment's first (50 %
+ * overlap), so memory stays at a segment whatever the record. */
 typedef struct run {
 	const wk_foh *wk;
+	int wk_blocks;                    /* phi is zero below its 2 x 2 diagonal blocks */
 	size_t skip;                      /* first sample kept */
 	double x[QCAR_WK_NSTATE], u_prev;
 	double sum[ROAD_NOUT];
 	size_t kept;
-	double *keep[ROAD_NOUT];          /* the kept signals, or NULL */
+	road_welch *welch;                /* NULL: no Welch */
+	double *buf[ROAD_NOUT];           /* a segment of each signal */
+	double *psd[ROAD_NOUT];           /* the periodograms' sums */
+	size_t fill, segments;
 	double *stretch_q, *stretch_body;
 	size_t n_stretch;
 } run;
 
+/* x <- phi x + g0 u_prev + g1 u, summed in the order of the general loop
+ * (g0 u_prev + g1 u, then columns from the first nonzero one up): the
+ * block form only adds the terms 0 x[b] in front, which change nothing. */
+static void wk_step(const wk_foh *restrict f, int blocks, double x[QCAR_WK_NSTATE],
+                    double u_prev, double u)
+{
+	double nx[QCAR_WK_NSTATE];
+	if (blocks)
+		for (int a = 0; a < QCAR_WK_NSTATE; a++) {
+			double s = f->g0[a] * u_prev + f->g1[a] * u;
+			for (int b = a & ~1; b < QCAR_WK_NSTATE; b++)
+				s += f->phi[a][b] * x[b];
+			nx[a] = s;
+		}
+	else
+		for (int a = 0; a < QCAR_WK_NSTATE; a++) {
+			double s = f->g0[a] * u_prev + f->g1[a] * u;
+			for (int b = f->first[a]; b < QCAR_WK_NSTATE; b++)
+				s += f->phi[a][b] * x[b];
+			nx[a] = s;
+		}
+	memcpy(x, nx, sizeof nx);
+}
+
 static qcar_status sink(void *ctx, size_t k0, size_t count, const double *q, const double *y)
 {
 	run *r = ctx;
+	/* locals, so that the stores below cannot alias the filter's state */
+	const wk_foh f = *r->wk;
+	double x[QCAR_WK_NSTATE], sum[ROAD_NOUT], u_prev = r->u_prev;
+	memcpy(x, r->x, sizeof x);
+	memcpy(sum, r->sum, sizeof sum);
 	for (size_t i = 0; i < count; i++) {
 		const size_t k = k0 + i;
 		const double *row = y + i * QCAR_SIG_COUNT;
 		const double acc = row[QCAR_SIG_BODY_ACC];
-		if (k > 0) {
-			double nx[QCAR_WK_NSTATE];
-			for (int a = 0; a < QCAR_WK_NSTATE; a++) {
-				double s = r->wk->g0[a] * r->u_prev + r->wk->g1[a] * acc;
-				for (int b = r->wk->first[a]; b < QCAR_WK_NSTATE; b++)
-					s += r->wk->phi[a][b] * r->x[b];
-				nx[a] = s;
-			}
-			memcpy(r->x, nx, sizeof nx);
-		}
-		r->u_prev = acc;
+		if (k > 0)
+			wk_step(&f, r->wk_blocks, x, u_prev, acc);
+		u_prev = acc;
 		if (k < r->skip)
 			continue;
 		double wk = 0.0;
 		for (int a = 0; a < QCAR_WK_NSTATE; a++)
-			wk += r->wk->c[a] * r->x[a];
+			wk += f.c[a] * x[a];
 		const double v[ROAD_NOUT] = { acc, wk, row[QCAR_SIG_TRAVEL], row[QCAR_SIG_TIRE] };
-		for (int m = 0; m < ROAD_NOUT; m++) {
-			r->sum[m] += v[m] * v[m];
-			if (r->keep[m])
-				r->keep[m][r->kept] = v[m];
+		for (int m = 0; m < ROAD_NOUT; m++)
+			sum[m] += v[m] * v[m];
+		if (r->welch) {
+			for (int m = 0; m < ROAD_NOUT; m++)
+				r->buf[m][r->fill] = v[m];
+			if (++r->fill == r->welch->segment) {
+				const size_t half = r->welch->segment / 2;
+				for (int m = 0; m < ROAD_NOUT; m++) {
+					road_welch_add(r->welch, r->buf[m], r->psd[m]);
+					memmove(r->buf[m], r->buf[m] + half, half * sizeof *r->buf[m]);
+				}
+				r->fill = half;
+				r->segments++;
+			}
 		}
 		if (r->kept < r->n_stretch) {
 			r->stretch_q[r->kept] = q[i];
@@ -183,6 +221,9 @@ static qcar_status sink(void *ctx, size_t k0, size_t count, const double *q, con
 		}
 		r->kept++;
 	}
+	memcpy(r->x, x, sizeof x);
+	memcpy(r->sum, sum, sizeof sum);
+	r->u_prev = u_prev;
 	return QCAR_OK;
 }
 
@@ -240,37 +281,50 @@ static size_t welch_segment(double dt, size_t record)
 	return l;
 }
 
-static qcar_status estimate_psds(const qcar_vehicle *v, run *r, double dt, qcar_road_sim *out,
-                                 qcar_error *err)
+static const int welch_metric[ROAD_NOUT] = { QCAR_ROAD_BODY_ACC, QCAR_ROAD_BODY_ACC_WK,
+	                                           QCAR_ROAD_TRAVEL, QCAR_ROAD_TIRE };
+
+/* The PSD arrays of *out, the segment buffers and the plan, before the
+ * run. */
+static qcar_status welch_prepare(run *r, size_t kept, double dt, road_welch *w,
+                                 qcar_road_sim *out, qcar_error *err)
 {
-	const size_t l = welch_segment(dt, r->kept);
-	if (r->kept < l)
+	const size_t l = welch_segment(dt, kept);
+	if (kept < l)
 		return fail(err, QCAR_ERANGE, "duration", "too short for a Welch estimate", 0.0);
 	out->segment = l;
 	out->n_psd = l / 2;
 	out->f_hz = malloc(out->n_psd * sizeof *out->f_hz);
 	for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
-		out->psd[m] = malloc(out->n_psd * sizeof *out->psd[m]);
+		out->psd[m] = calloc(out->n_psd, sizeof *out->psd[m]);
+	for (int m = 0; m < ROAD_NOUT; m++)
+		r->buf[m] = malloc(l * sizeof *r->buf[m]);
 	for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
-		if (!out->psd[m] || !out->f_hz)
+		if (!out->psd[m] || !out->f_hz || (m < ROAD_NOUT && !r->buf[m]))
 			return fail(err, QCAR_ENOMEM, "welch", "out of memory", 0.0);
 	for (size_t i = 0; i < out->n_psd; i++)
 		out->f_hz[i] = (double)(i + 1) / ((double)l * dt);
-	static const int metric[ROAD_NOUT] = { QCAR_ROAD_BODY_ACC, QCAR_ROAD_BODY_ACC_WK,
-		                                   QCAR_ROAD_TRAVEL, QCAR_ROAD_TIRE };
-	for (int m = 0; m < ROAD_NOUT; m++) {
-		qcar_status st = qcar_road_welch(r->keep[m], r->kept, dt, l, out->psd[metric[m]],
-		                                 &out->segments);
-		if (st != QCAR_OK)
-			return fail(err, st, "welch", qcar_strerror(st), 0.0);
-	}
+	for (int m = 0; m < ROAD_NOUT; m++)
+		r->psd[m] = out->psd[welch_metric[m]];
+	qcar_status st = road_welch_init(w, l);
+	if (st != QCAR_OK)
+		return fail(err, st, "welch", qcar_strerror(st), 0.0);
+	r->welch = w;
+	return QCAR_OK;
+}
+
+/* The segments' sums to PSDs, and the tire load's from the tire's. */
+static void welch_finish(const qcar_vehicle *v, const run *r, double dt, qcar_road_sim *out)
+{
+	out->segments = r->segments;
+	for (int m = 0; m < ROAD_NOUT; m++)
+		road_welch_finish(r->welch, dt, r->segments, r->psd[m]);
 	const double load = v->tire_n_m;
 	const double ratio = load / ((v->wheel_mass_kg + v->body_mass_kg) * QCAR_ROAD_G_M_S2);
 	for (size_t i = 0; i < out->n_psd; i++) {
 		out->psd[QCAR_ROAD_TIRE_LOAD][i] = load * load * out->psd[QCAR_ROAD_TIRE][i];
 		out->psd[QCAR_ROAD_TIRE_LOAD_RATIO][i] = ratio * ratio * out->psd[QCAR_ROAD_TIRE][i];
 	}
-	return QCAR_OK;
 }
 
 qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
@@ -338,10 +392,9 @@ qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
 	r.stretch_body = out->stretch_body = malloc(r.n_stretch * sizeof *r.stretch_body);
 	out->n_stretch = r.n_stretch;
 	out->stretch_t0_s = (double)skip * dt;
+	road_welch welch;
+	memset(&welch, 0, sizeof welch);
 	st = r.stretch_q && r.stretch_body ? QCAR_OK : QCAR_ENOMEM;
-	for (int m = 0; st == QCAR_OK && options->welch && m < ROAD_NOUT; m++)
-		if (!(r.keep[m] = malloc(kept * sizeof *r.keep[m])))
-			st = QCAR_ENOMEM;
 	if (st != QCAR_OK) {
 		fail(err, st, "simulation", "out of memory", 0.0);
 		goto done;
@@ -350,6 +403,11 @@ qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
 		fail(err, st, "Wk", "the discretisation of Wk failed", 0.0);
 		goto done;
 	}
+	r.wk_blocks = 1;
+	for (int a = 0; a < QCAR_WK_NSTATE; a++)
+		r.wk_blocks &= wk.first[a] >= (a & ~1);
+	if (options->welch && (st = welch_prepare(&r, kept, dt, &welch, out, err)) != QCAR_OK)
+		goto done;
 	qcar_sim_plan plan;
 	qcar_input input = { QCAR_INPUT_SAMPLES, 0.0, 0.0, 0.0, 0.0, q, samples };
 	qcar_error e2;
@@ -390,10 +448,12 @@ qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
 			                 ? sqrt(g2[m] / out->record_s) / (2.0 * out->rms_band[m]) : 0.0;
 	}
 	if (options->welch)
-		st = estimate_psds(&model->vehicle, &r, dt, out, err);
+		welch_finish(&model->vehicle, &r, dt, out);
 done:
 	for (int m = 0; m < ROAD_NOUT; m++)
-		free(r.keep[m]);
+		free(r.buf[m]);
+	if (r.welch)
+		road_welch_free(&welch);
 	core_fftw_free(q);
 	return st;
 }

@@ -89,6 +89,17 @@ typedef struct core_fftw_plan core_fftw_plan;
 double *core_fftw_alloc_real(size_t n);
 double _Complex *core_fftw_alloc_complex(size_t n);
 void core_fftw_free(void *p);
+/* An array of a long record (bytes of it): from bytes >=
+ * CORE_FFTW_HUGE_MIN_BYTES on, aligned to 2 MB and advised for
+ * transparent huge pages where the system has them, so that first
+ * touching it costs a page fault per 2 MB instead of one per 4 kB
+ * (doc/performance.md); smaller, as core_fftw_alloc_real.  SIMD-aligned
+ * either way.  NULL when out of memory or bytes is 0 or above what a
+ * transform takes.  Freed with core_fftw_free_huge and the same bytes
+ * (NULL: no-op). */
+#define CORE_FFTW_HUGE_MIN_BYTES ((size_t)4 << 20)
+void *core_fftw_alloc_huge(size_t bytes);
+void core_fftw_free_huge(void *p, size_t bytes);
 /* Plan of the length-n real-to-complex DFT from in to out (n/2+1 values),
  * unnormalised: out[k] = sum_j in[j] exp(-2 pi i j k / n).  measure selects
  * FFTW_MEASURE (which overwrites in and out) over FFTW_ESTIMATE.  Planned

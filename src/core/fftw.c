@@ -1,9 +1,11 @@
 /* fftw.c - every call into FFTW goes through this file. */
+#define _DEFAULT_SOURCE   /* madvise's MADV_HUGEPAGE, beside POSIX */
 #include "core/core_private.h"
 
 #include <complex.h>
 #include <limits.h>
 #include <stdlib.h>
+#include <sys/mman.h>
 #include <fftw3.h>
 
 /* The wisdom of the default record's plan, made at build time by
@@ -30,6 +32,36 @@ void core_fftw_free(void *p)
 {
 	if (p)
 		fftw_free(p);
+}
+
+/* The size of a transparent huge page on x86-64 and most others; where it
+ * is larger, the advice covers fewer pages, nothing worse. */
+#define HUGE_PAGE ((size_t)2 << 20)
+
+void *core_fftw_alloc_huge(size_t bytes)
+{
+	if (bytes == 0 || bytes / sizeof(double complex) > (size_t)INT_MAX)
+		return NULL;
+	if (bytes < CORE_FFTW_HUGE_MIN_BYTES)
+		return fftw_malloc(bytes);
+	void *p;
+	if (posix_memalign(&p, HUGE_PAGE, bytes) != 0)
+		return NULL;
+#ifdef MADV_HUGEPAGE
+	/* advice only: where the kernel refuses it the pages stay small */
+	(void)madvise(p, bytes & ~(HUGE_PAGE - 1), MADV_HUGEPAGE);
+#endif
+	return p;
+}
+
+void core_fftw_free_huge(void *p, size_t bytes)
+{
+	if (!p)
+		return;
+	if (bytes < CORE_FFTW_HUGE_MIN_BYTES)
+		fftw_free(p);
+	else
+		free(p);
 }
 
 /* One FFTW plan per length and planner, shared by every spectrum of that

@@ -67,14 +67,14 @@ static size_t fft_size(size_t n)
 static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
                               unsigned long long seed, double *q)
 {
-	const size_t half = n_fft / 2;
-	double complex *spec = core_fftw_alloc_complex(half + 1);
+	const size_t half = n_fft / 2, bytes = (half + 1) * sizeof(double complex);
+	double complex *spec = core_fftw_alloc_huge(bytes);
 	if (!spec)
 		return QCAR_ENOMEM;
 	core_fftw_plan *plan = NULL;
 	qcar_status st = core_fftw_c2r_plan(n_fft, spec, q, &plan);
 	if (st != QCAR_OK) {
-		core_fftw_free(spec);
+		core_fftw_free_huge(spec, bytes);
 		return st;
 	}
 	const double df = 1.0 / ((double)n_fft * dt);
@@ -90,15 +90,16 @@ static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
 	}
 	core_fftw_c2r_execute(plan, spec, q);
 	core_fftw_destroy(plan);
-	core_fftw_free(spec);
+	core_fftw_free_huge(spec, bytes);
 	return QCAR_OK;
 }
 
-/* Wk stepped exactly for a body acceleration linear between samples. */
+/* Wk stepped exactly for a body acceleration linear between samples:
+ * x <- phi x + g0 u_prev + g1 u, phi stored by columns (pt[b][a] =
+ * phi[a][b]) for the loop below. */
 typedef struct wk_foh {
-	double phi[QCAR_WK_NSTATE][QCAR_WK_NSTATE], g0[QCAR_WK_NSTATE], g1[QCAR_WK_NSTATE];
+	double pt[QCAR_WK_NSTATE][QCAR_WK_NSTATE], g0[QCAR_WK_NSTATE], g1[QCAR_WK_NSTATE];
 	double c[QCAR_WK_NSTATE];
-	int first[QCAR_WK_NSTATE];   /* first nonzero column of each row of phi */
 } wk_foh;
 
 static qcar_status wk_discretise(double dt, wk_foh *f)
@@ -123,14 +124,9 @@ static qcar_status wk_discretise(double dt, wk_foh *f)
 		return st;
 	for (int i = 0; i < QCAR_WK_NSTATE; i++) {
 		for (int j = 0; j < QCAR_WK_NSTATE; j++)
-			f->phi[i][j] = e[i * N + j];
+			f->pt[j][i] = e[i * N + j];
 		f->g1[i] = e[i * N + QCAR_WK_NSTATE + 1];
 		f->g0[i] = e[i * N + QCAR_WK_NSTATE] - f->g1[i];
-		/* e^(A dt) is upper block triangular as A is; skip the zeros
-		 * that are exactly zero */
-		f->first[i] = 0;
-		while (f->first[i] < i && f->phi[i][f->first[i]] == 0.0)
-			f->first[i]++;
 		f->c[i] = wk.c[i];
 	}
 	return QCAR_OK;
@@ -142,7 +138,6 @@ static qcar_status wk_discretise(double dt, wk_foh *f)
  * overlap), so memory stays at a segment whatever the record. */
 typedef struct run {
 	const wk_foh *wk;
-	int wk_blocks;                    /* phi is zero below its 2 x 2 diagonal blocks */
 	size_t skip;                      /* first sample kept */
 	double x[QCAR_WK_NSTATE], u_prev;
 	double sum[ROAD_NOUT];
@@ -155,51 +150,56 @@ typedef struct run {
 	size_t n_stretch;
 } run;
 
-/* x <- phi x + g0 u_prev + g1 u, summed in the order of the general loop
- * (g0 u_prev + g1 u, then columns from the first nonzero one up): the
- * block form only adds the terms 0 x[b] in front, which change nothing. */
-static void wk_step(const wk_foh *restrict f, int blocks, double x[QCAR_WK_NSTATE],
-                    double u_prev, double u)
+/* Wk over the rows of a block: out[i] = c x at row i, x advanced from the
+ * row before (none before row 0 of the run).  The sums are pairwise, as
+ * in the car's step (src/time/sim.c): the chain of dependent operations
+ * from one sample to the next, which bounds the speed, is 4 additions
+ * long instead of 10; e^(A dt) is upper block triangular as A is, and its
+ * exact zeros add nothing.  Coefficients in locals: the stores to out
+ * cannot alias them. */
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+static void wk_block(const wk_foh *f, double x[QCAR_WK_NSTATE], double *u_prev, size_t k0,
+                     size_t count, const double *y, double *restrict out)
 {
-	double nx[QCAR_WK_NSTATE];
-	if (blocks)
-		for (int a = 0; a < QCAR_WK_NSTATE; a++) {
-			double s = f->g0[a] * u_prev + f->g1[a] * u;
-			for (int b = a & ~1; b < QCAR_WK_NSTATE; b++)
-				s += f->phi[a][b] * x[b];
-			nx[a] = s;
+	enum { N = QCAR_WK_NSTATE };
+	double pt[N][N], g0[N], g1[N], c[N], s[N], u0 = *u_prev;
+	memcpy(pt, f->pt, sizeof pt);
+	memcpy(g0, f->g0, sizeof g0);
+	memcpy(g1, f->g1, sizeof g1);
+	memcpy(c, f->c, sizeof c);
+	memcpy(s, x, sizeof s);
+	for (size_t i = 0; i < count; i++) {
+		const double u1 = y[i * QCAR_SIG_COUNT + QCAR_SIG_BODY_ACC];
+		if (k0 + i > 0) {
+			double n[N];
+			for (int a = 0; a < N; a++)
+				n[a] = (((pt[0][a] * s[0] + pt[1][a] * s[1]) + (pt[2][a] * s[2] + pt[3][a] * s[3])) +
+				        ((pt[4][a] * s[4] + pt[5][a] * s[5]) + (pt[6][a] * s[6] + pt[7][a] * s[7]))) +
+				       (g0[a] * u0 + g1[a] * u1);
+			memcpy(s, n, sizeof s);
 		}
-	else
-		for (int a = 0; a < QCAR_WK_NSTATE; a++) {
-			double s = f->g0[a] * u_prev + f->g1[a] * u;
-			for (int b = f->first[a]; b < QCAR_WK_NSTATE; b++)
-				s += f->phi[a][b] * x[b];
-			nx[a] = s;
-		}
-	memcpy(x, nx, sizeof nx);
+		u0 = u1;
+		out[i] = ((c[0] * s[0] + c[1] * s[1]) + (c[2] * s[2] + c[3] * s[3])) +
+		         ((c[4] * s[4] + c[5] * s[5]) + (c[6] * s[6] + c[7] * s[7]));
+	}
+	memcpy(x, s, sizeof s);
+	*u_prev = u0;
 }
 
 static qcar_status sink(void *ctx, size_t k0, size_t count, const double *q, const double *y)
 {
 	run *r = ctx;
-	/* locals, so that the stores below cannot alias the filter's state */
-	const wk_foh f = *r->wk;
-	double x[QCAR_WK_NSTATE], sum[ROAD_NOUT], u_prev = r->u_prev;
-	memcpy(x, r->x, sizeof x);
+	double wk[QCAR_SIM_BLOCK], sum[ROAD_NOUT];
+	wk_block(r->wk, r->x, &r->u_prev, k0, count, y, wk);
 	memcpy(sum, r->sum, sizeof sum);
 	for (size_t i = 0; i < count; i++) {
-		const size_t k = k0 + i;
-		const double *row = y + i * QCAR_SIG_COUNT;
-		const double acc = row[QCAR_SIG_BODY_ACC];
-		if (k > 0)
-			wk_step(&f, r->wk_blocks, x, u_prev, acc);
-		u_prev = acc;
-		if (k < r->skip)
+		if (k0 + i < r->skip)
 			continue;
-		double wk = 0.0;
-		for (int a = 0; a < QCAR_WK_NSTATE; a++)
-			wk += f.c[a] * x[a];
-		const double v[ROAD_NOUT] = { acc, wk, row[QCAR_SIG_TRAVEL], row[QCAR_SIG_TIRE] };
+		const double *row = y + i * QCAR_SIG_COUNT;
+		const double v[ROAD_NOUT] = { row[QCAR_SIG_BODY_ACC], wk[i], row[QCAR_SIG_TRAVEL],
+			                          row[QCAR_SIG_TIRE] };
 		for (int m = 0; m < ROAD_NOUT; m++)
 			sum[m] += v[m] * v[m];
 		if (r->welch) {
@@ -221,9 +221,7 @@ static qcar_status sink(void *ctx, size_t k0, size_t count, const double *q, con
 		}
 		r->kept++;
 	}
-	memcpy(r->x, x, sizeof x);
 	memcpy(r->sum, sum, sizeof sum);
-	r->u_prev = u_prev;
 	return QCAR_OK;
 }
 
@@ -372,11 +370,12 @@ qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
 	out->n_fft = fft_size(samples);
 	out->f_lo_hz = 1.0 / ((double)out->n_fft * dt);
 	out->f_hi_hz = (double)(out->n_fft / 2 - 1) * out->f_lo_hz;
-	double *q = core_fftw_alloc_real(out->n_fft);
+	const size_t q_bytes = out->n_fft * sizeof(double);
+	double *q = core_fftw_alloc_huge(q_bytes);
 	if (!q)
 		return fail(err, QCAR_ENOMEM, "synthesis", "out of memory", 0.0);
 	if ((st = synthesise(road, dt, out->n_fft, options->seed, q)) != QCAR_OK) {
-		core_fftw_free(q);
+		core_fftw_free_huge(q, q_bytes);
 		return fail(err, st, "synthesis", st == QCAR_ENOMEM ? "out of memory"
 		                                                    : "FFTW could not make a plan", 0.0);
 	}
@@ -403,9 +402,6 @@ qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
 		fail(err, st, "Wk", "the discretisation of Wk failed", 0.0);
 		goto done;
 	}
-	r.wk_blocks = 1;
-	for (int a = 0; a < QCAR_WK_NSTATE; a++)
-		r.wk_blocks &= wk.first[a] >= (a & ~1);
 	if (options->welch && (st = welch_prepare(&r, kept, dt, &welch, out, err)) != QCAR_OK)
 		goto done;
 	qcar_sim_plan plan;
@@ -454,6 +450,6 @@ done:
 		free(r.buf[m]);
 	if (r.welch)
 		road_welch_free(&welch);
-	core_fftw_free(q);
+	core_fftw_free_huge(q, q_bytes);
 	return st;
 }

@@ -33,8 +33,30 @@ typedef struct span {
 	double k[ROAD_NOUT], e[ROAD_NOUT];
 } span;
 
+/* The car's transfer functions from the road velocity u, in closed form
+ * (doc/theory-road.md, section 2): with D(s) = a4 s^4 + a3 s^3 + a2 s^2 +
+ * a1 s + a0, at s = j w
+ *     |body_acc / u|^2 = w^2 Kt^2 (C^2 w^2 + K^2) / |D|^2
+ *     |travel / u|^2   = w^2 Kt^2 m2^2 / |D|^2
+ *     |tire / u|^2     = w^2 ((K M - m1 m2 w^2)^2 + (C M w)^2) / |D|^2,
+ * M = m1 + m2: a few dozen operations where the 4 x 4 complex elimination
+ * of road_car_tf takes some hundreds (this is the inner loop). */
+typedef struct car_gains {
+	double a0, a1, a2, a3, a4;
+	double kt2, c2, k2, m2sq, km, m12, cm;
+} car_gains;
+
+static car_gains car_gains_of(const qcar_vehicle *v)
+{
+	const double m1 = v->wheel_mass_kg, m2 = v->body_mass_kg, k = v->spring_n_m;
+	const double c = v->damping_ns_m, kt = v->tire_n_m, m = m1 + m2;
+	return (car_gains){ .a0 = k * kt, .a1 = c * kt, .a2 = k * m + m2 * kt, .a3 = c * m,
+		                .a4 = m1 * m2, .kt2 = kt * kt, .c2 = c * c, .k2 = k * k,
+		                .m2sq = m2 * m2, .km = k * m, .m12 = m1 * m2, .cm = c * m };
+}
+
 typedef struct integrand {
-	road_car car;
+	car_gains car;
 	double white;     /* PSD of q' at n0, (m/s)^2/Hz */
 	double ln_fref;   /* ln(v n0) */
 	double slope;     /* 2 - w: the PSD of q' is white (f / (v n0))^slope */
@@ -43,21 +65,19 @@ typedef struct integrand {
 /* The four response PSDs at f (per Hz). */
 static qcar_status psd_at(const integrand *g, double f, double y[ROAD_NOUT])
 {
-	double complex h[ROAD_NROW];
-	qcar_status st = road_car_tf(&g->car, CORE_TWO_PI * f, h);
-	if (st != QCAR_OK)
-		return st;
+	const car_gains *c = &g->car;
+	const double w = CORE_TWO_PI * f, w2 = w * w;
+	const double dre = (c->a4 * w2 - c->a2) * w2 + c->a0, dim = (c->a1 - c->a3 * w2) * w;
+	const double z = c->km - c->m12 * w2, cmw = c->cm * w;
 	const double gv = g->slope == 0.0 ? g->white
 	                                  : g->white * exp(g->slope * (log(f) - g->ln_fref));
-	const double wk2 = road_wk_gain2(CORE_TWO_PI * f);
-	const double acc = creal(h[ROAD_ROW_BODY_ACC]) * creal(h[ROAD_ROW_BODY_ACC]) +
-	                   cimag(h[ROAD_ROW_BODY_ACC]) * cimag(h[ROAD_ROW_BODY_ACC]);
-	y[ROAD_OUT_BODY_ACC] = acc * gv;
-	y[ROAD_OUT_BODY_ACC_WK] = acc * wk2 * gv;
-	for (int r = ROAD_ROW_TRAVEL; r <= ROAD_ROW_TIRE; r++) {
-		const int out = r == ROAD_ROW_TRAVEL ? ROAD_OUT_TRAVEL : ROAD_OUT_TIRE;
-		y[out] = (creal(h[r]) * creal(h[r]) + cimag(h[r]) * cimag(h[r])) * gv;
-	}
+	const double scale = w2 * gv / (dre * dre + dim * dim);
+	const double wk2 = road_wk_gain2(w);
+	const double acc = c->kt2 * (c->c2 * w2 + c->k2) * scale;
+	y[ROAD_OUT_BODY_ACC] = acc;
+	y[ROAD_OUT_BODY_ACC_WK] = acc * wk2;
+	y[ROAD_OUT_TRAVEL] = c->kt2 * c->m2sq * scale;
+	y[ROAD_OUT_TIRE] = (z * z + cmw * cmw) * scale;
 	for (int m = 0; m < ROAD_NOUT; m++)
 		if (!isfinite(y[m]))
 			return QCAR_ENONFINITE;
@@ -173,7 +193,9 @@ qcar_status qcar_road_quadrature(const qcar_model *model, const qcar_road *road,
 	if (qcar_road_check(road, NULL) != QCAR_OK)
 		return QCAR_ERANGE;
 	integrand g;
-	qcar_status st = road_car_build(model, &g.car);
+	road_car car;   /* built for its checks: C = 0, entries not finite */
+	qcar_status st = road_car_build(model, &car);
+	g.car = car_gains_of(&model->vehicle);
 	if (st != QCAR_OK)
 		return st;
 	const qcar_vehicle *v = &model->vehicle;

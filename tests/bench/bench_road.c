@@ -28,39 +28,43 @@ static double time_lyapunov(lyapunov_fn f, int residual)
 	return (bench_now_s() - t0) / n;
 }
 
-static double time_quadrature(void)
+static double time_quadrature(double *cpu)
 {
 	const int n = 200;
 	qcar_road_quad q;
-	const double t0 = bench_now_s();
+	const double c0 = bench_cpu_s(), t0 = bench_now_s();
 	for (int i = 0; i < n; i++) {
 		qcar_road_quadrature(&model, &road, &q);
 		sink += q.rms[0];
 	}
+	*cpu = (bench_cpu_s() - c0) / n;
 	return (bench_now_s() - t0) / n;
 }
 
-static double time_simulation(int welch)
+/* Wall time; *cpu the CPU time of the same call. */
+static double time_simulation(int welch, double *cpu)
 {
 	qcar_road_sim_options o = qcar_road_sim_options_default();
 	o.welch = welch;
 	qcar_road_sim s;
-	const double t0 = bench_now_s();
+	const double c0 = bench_cpu_s(), t0 = bench_now_s();
 	qcar_road_simulate(&model, &road, &o, &s, NULL);
 	const double t = bench_now_s() - t0;
+	*cpu = bench_cpu_s() - c0;
 	sink += s.rms[0];
 	qcar_road_sim_free(&s);
 	return t;
 }
 
-static double time_study(void)
+static double time_study(double *cpu)
 {
 	const qcar_vehicle v = qcar_vehicle_table1();
 	qcar_road_options o = qcar_road_options_default();
 	qcar_road_result r;
-	const double t0 = bench_now_s();
+	const double c0 = bench_cpu_s(), t0 = bench_now_s();
 	qcar_road_study(&v, &o, &r, NULL);
 	const double t = bench_now_s() - t0;
+	*cpu = bench_cpu_s() - c0;
 	sink += r.exact[0];
 	qcar_road_result_free(&r);
 	return t;
@@ -72,25 +76,29 @@ int main(void)
 	if (qcar_model_init(&model, &v) != QCAR_OK)
 		return 1;
 	road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
-	double t[5][RUNS], ly[3][RUNS], ratio[RUNS];
+	double t[5][RUNS], ly[3][RUNS], ratio[RUNS], cpu[4][RUNS];
 	for (int r = 0; r < RUNS; r++) {
 		ly[0][r] = time_lyapunov(qcar_road_lyapunov_schur, 0);
 		ly[1][r] = time_lyapunov(qcar_road_lyapunov, 1);
 		t[0][r] = time_lyapunov(qcar_road_lyapunov, 0);
 		ratio[r] = ly[0][r] / t[0][r];
-		t[1][r] = time_quadrature();
-		t[2][r] = time_simulation(0);
-		t[3][r] = time_simulation(1);
-		t[4][r] = time_study();
+		t[1][r] = time_quadrature(&cpu[3][r]);
+		t[2][r] = time_simulation(0, &cpu[0][r]);
+		t[3][r] = time_simulation(1, &cpu[1][r]);
+		t[4][r] = time_study(&cpu[2][r]);
 	}
 	printf("road, Table 1, class C, 20 m/s (median of %d runs)\n", RUNS);
 	printf("  lyapunov, six metrics with Wk   %8.2f us (direct route; with its residual %.2f us)\n",
 	       1e6 * bench_median(t[0], RUNS), 1e6 * bench_median(ly[1], RUNS));
 	printf("  lyapunov by LAPACK's Schur form %8.2f us (%.2fx the direct route, paired median)\n",
 	       1e6 * bench_median(ly[0], RUNS), bench_median(ratio, RUNS));
-	printf("  quadrature, six metrics         %8.1f us\n", 1e6 * bench_median(t[1], RUNS));
-	printf("  simulation 600 s at 1 ms        %8.1f ms\n", 1e3 * bench_median(t[2], RUNS));
-	printf("  simulation with Welch           %8.1f ms\n", 1e3 * bench_median(t[3], RUNS));
-	printf("  the study (three routes)        %8.1f ms\n", 1e3 * bench_median(t[4], RUNS));
+	printf("  quadrature, six metrics         %8.1f us (CPU %.1f us)\n", 1e6 * bench_median(t[1], RUNS),
+	       1e6 * bench_median(cpu[3], RUNS));
+	printf("  simulation 600 s at 1 ms        %8.1f ms (CPU %.1f ms)\n", 1e3 * bench_median(t[2], RUNS),
+	       1e3 * bench_median(cpu[0], RUNS));
+	printf("  simulation with Welch           %8.1f ms (CPU %.1f ms)\n", 1e3 * bench_median(t[3], RUNS),
+	       1e3 * bench_median(cpu[1], RUNS));
+	printf("  the study (three routes)        %8.1f ms (CPU %.1f ms)\n", 1e3 * bench_median(t[4], RUNS),
+	       1e3 * bench_median(cpu[2], RUNS));
 	return 0;
 }

@@ -141,11 +141,11 @@ static const struct {
 	{ "fftw_alloc", { "paper", "-o", "{OUT}", NULL }, "fft", "out of memory" },
 	/* road: the car's Schur form for the simulation's time constants
 	 * (the Lyapunov route the study takes needs no LAPACK), the synthesis
-	 * (c2r) and Welch (r2c, the second plan). */
+	 * (c2r) and Welch (r2c, one plan for the four signals). */
 	{ "dgees", { "road", "-o", "{OUT}", NULL }, "simulation", "LAPACK routine failed" },
 	{ "fftw_c2r", { "road", "--duration", "60", "-o", "{OUT}", NULL }, "synthesis",
 	  "FFTW could not make a plan" },
-	{ "fftw:2", { "road", "--duration", "60", "--psd", "-o", "{OUT}", NULL }, "welch",
+	{ "fftw_r2c", { "road", "--duration", "60", "--psd", "-o", "{OUT}", NULL }, "welch",
 	  "FFTW could not plan the transform" },
 	{ "fftw_alloc", { "road", "--duration", "60", "-o", "{OUT}", NULL }, "synthesis",
 	  "out of memory" },

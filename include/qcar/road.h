@@ -319,7 +319,8 @@ QCAR_API qcar_status qcar_road_quadrature(const qcar_model *model, const qcar_ro
  * and Wk: e^-30 of the initial error left. */
 #define QCAR_ROAD_SIM_SETTLE_TAUS 30.0
 /* The most samples a realisation may have (the road and its spectrum take
- * 24 bytes a sample, the kept signals 8 more each). */
+ * 24 bytes a sample; Welch keeps one segment of each signal, not the
+ * record). */
 #define QCAR_ROAD_SIM_MAX_SAMPLES ((size_t)1 << 25)
 /* Points of the log-spaced trapezoidal rule for integral G_m^2 df (two
  * figures are all an error estimate needs). */

@@ -6,7 +6,8 @@
  *       NAME is a LAPACKE routine without prefix and suffix (dgeev for
  *       LAPACKE_dgeev_work, dsygv, dgebal, dgehrd, dorghr, dgesv, zgesv,
  *       dgetrf, zgetrf, dgees), "fftw" for every FFTW planner,
- *       "fftw_c2r" for the complex-to-real one alone, or "fftw_alloc" for
+ *       "fftw_c2r" for the complex-to-real one alone, "fftw_r2c" for the
+ *       one-dimensional real-to-complex one alone, or "fftw_alloc" for
  *       fftw_malloc, fftw_alloc_real and fftw_alloc_complex.  Without :N every call fails; with :N only the
  *       N-th call (1-based) does.  A failing LAPACKE call returns info = 1
  *       (the algorithm failed) and leaves its outputs untouched; a failing
@@ -188,8 +189,18 @@ typedef double fftw_r2r_kind_dummy;
 		return real args;                                             \
 	}
 
-FFTW_SHIM(fftw_plan_dft_r2c_1d, (int n, double *in, void *out, unsigned flags),
-          (n, in, out, flags))
+/* Fails for "fftw" and for "fftw_r2c" (both counted). */
+fftw_plan fftw_plan_dft_r2c_1d(int n, double *in, void *out, unsigned flags);
+fftw_plan fftw_plan_dft_r2c_1d(int n, double *in, void *out, unsigned flags)
+{
+	static unsigned long calls, r2c_calls;
+	static fftw_plan (*real)(int, double *, void *, unsigned);
+	if (should_fail("fftw", &calls) | should_fail("fftw_r2c", &r2c_calls))
+		return NULL;
+	if (!real)
+		*(void **)&real = next("fftw_plan_dft_r2c_1d");
+	return real(n, in, out, flags);
+}
 /* Fails for "fftw" and for "fftw_c2r" (both counted). */
 fftw_plan fftw_plan_dft_c2r_1d(int n, void *in, double *out, unsigned flags);
 fftw_plan fftw_plan_dft_c2r_1d(int n, void *in, double *out, unsigned flags)

@@ -65,8 +65,8 @@ qcar_status road_lyapunov_setup(const qcar_model *model, const qcar_road *road,
 
 /* Welch's estimate a segment at a time (qcar_road_welch's arithmetic, for
  * the simulation, which streams its signals): road_welch_add adds the
- * periodogram |X_k|^2 of the segment x[0 .. segment-1], Hann-windowed, to
- * sum[k - 1], k = 1 .. segment/2; road_welch_finish scales the sums of
+ * periodogram |X_k|^2 of the segment whose halves are first[0 .. L/2-1]
+ * and second[0 .. L/2-1], Hann-windowed, to sum[k - 1], k = 1 .. L/2; road_welch_finish scales the sums of
  * count segments to the one-sided PSD.  road_welch_init: QCAR_EINVAL for
  * an odd or too small segment, QCAR_ENOMEM, QCAR_EFFTW (*w then needs no
  * freeing); road_welch_free releases what init took. */
@@ -78,7 +78,7 @@ typedef struct road_welch {
 } road_welch;
 
 qcar_status road_welch_init(road_welch *w, size_t segment);
-void road_welch_add(road_welch *w, const double *x, double *sum);
+void road_welch_add(road_welch *w, const double *first, const double *second, double *sum);
 void road_welch_finish(const road_welch *w, double dt_s, size_t count, double *sum);
 void road_welch_free(road_welch *w);
 

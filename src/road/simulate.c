@@ -133,9 +133,10 @@ static qcar_status wk_discretise(double dt, wk_foh *f)
 }
 
 /* What the sink accumulates.  With Welch, the signals pass through a
- * buffer of one segment per signal: when it is full its periodogram is
- * added and its second half becomes the next segment's first (50 %
- * overlap), so memory stays at a segment whatever the record. */
+ * buffer of one segment per signal, two halves: when both are full the
+ * segment's periodogram is added, and the newer half becomes the first of
+ * the next segment while the older one is refilled (50 % overlap), so
+ * memory stays at a segment whatever the record. */
 typedef struct run {
 	const wk_foh *wk;
 	size_t skip;                      /* first sample kept */
@@ -145,7 +146,8 @@ typedef struct run {
 	road_welch *welch;                /* NULL: no Welch */
 	double *buf[ROAD_NOUT];           /* a segment of each signal */
 	double *psd[ROAD_NOUT];           /* the periodograms' sums */
-	size_t fill, segments;
+	size_t fill, segments;            /* samples of the segment so far */
+	size_t older;                     /* 0 or 1: the half holding the segment's start */
 	double *stretch_q, *stretch_body;
 	size_t n_stretch;
 } run;
@@ -203,14 +205,15 @@ static qcar_status sink(void *ctx, size_t k0, size_t count, const double *q, con
 		for (int m = 0; m < ROAD_NOUT; m++)
 			sum[m] += v[m] * v[m];
 		if (r->welch) {
+			const size_t half = r->welch->segment / 2;
+			const size_t at = (r->fill < half ? r->older : 1 - r->older) * half + r->fill % half;
 			for (int m = 0; m < ROAD_NOUT; m++)
-				r->buf[m][r->fill] = v[m];
+				r->buf[m][at] = v[m];
 			if (++r->fill == r->welch->segment) {
-				const size_t half = r->welch->segment / 2;
-				for (int m = 0; m < ROAD_NOUT; m++) {
-					road_welch_add(r->welch, r->buf[m], r->psd[m]);
-					memmove(r->buf[m], r->buf[m] + half, half * sizeof *r->buf[m]);
-				}
+				for (int m = 0; m < ROAD_NOUT; m++)
+					road_welch_add(r->welch, r->buf[m] + r->older * half,
+					               r->buf[m] + (1 - r->older) * half, r->psd[m]);
+				r->older = 1 - r->older;
 				r->fill = half;
 				r->segments++;
 			}

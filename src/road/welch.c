@@ -34,11 +34,13 @@ qcar_status road_welch_init(road_welch *w, size_t segment)
 	return QCAR_OK;
 }
 
-void road_welch_add(road_welch *w, const double *x, double *sum)
+void road_welch_add(road_welch *w, const double *first, const double *second, double *sum)
 {
 	const size_t half = w->segment / 2;
-	for (size_t i = 0; i < w->segment; i++)
-		w->in[i] = w->window[i] * x[i];
+	for (size_t i = 0; i < half; i++) {
+		w->in[i] = w->window[i] * first[i];
+		w->in[half + i] = w->window[half + i] * second[i];
+	}
 	core_fftw_r2c_execute(w->plan, w->in, w->out);
 	for (size_t k = 1; k <= half; k++)
 		sum[k - 1] += creal(w->out[k]) * creal(w->out[k]) + cimag(w->out[k]) * cimag(w->out[k]);
@@ -78,7 +80,7 @@ qcar_status qcar_road_welch(const double *x, size_t n, double dt_s, size_t segme
 		psd[k] = 0.0;
 	size_t count = 0;
 	for (size_t start = 0; start + segment <= n; start += half, count++)
-		road_welch_add(&w, x + start, psd);
+		road_welch_add(&w, x + start, x + start + half, psd);
 	road_welch_finish(&w, dt_s, count, psd);
 	if (segments)
 		*segments = count;

@@ -211,15 +211,18 @@ QCAR_API double qcar_road_contact_loss_probability(double tire_load_ratio);
  *
  *     A P + P A^T + B W B^T = 0,
  *
- * and rms[m] = sqrt(c_m P c_m^T).  Two solvers, which agree to about
- * 1e-13 relative (test_road checks 1e-12 over random designs):
+ * and rms[m] = sqrt(c_m P c_m^T).  Two solvers, which agree to 1e-12
+ * relative for damping ratios of 0.1 and more (test_road, over random
+ * designs); the direct one is the more accurate of the two (within 7e-15
+ * of the closed forms over 20,000 designs, doc/theory-road.md):
  *
  * qcar_road_lyapunov, the direct route, no LAPACK (what the study and the
  * sweep call): A is [[A_f, b_f c], [0, A_c]], so P follows in the car's
  * own coordinates block by block: the car's 4 x 4 block from its 10
- * equations (one Gaussian elimination), the 8 x 4 coupling by one complex
- * 4 x 4 solve per section of Wk, and the 8 x 8 filter block, 2 x 2 by
- * 2 x 2 in closed form (Wk's sections are already in real Schur form).
+ * equations (one Gaussian elimination, refined once with the residual in
+ * long double), the 8 x 4 coupling by one complex 4 x 4 solve per section
+ * of Wk, and the 8 x 8 filter block, 2 x 2 by 2 x 2 in closed form (Wk's
+ * sections are already in real Schur form).
  * residual: ||A P + P A^T + B W B^T||_F / (2 ||A||_F ||P||_F +
  * ||B W B^T||_F) in those coordinates.
  *

@@ -179,6 +179,19 @@ typedef struct qcar_modes_brief {
 	int fallback;                /* nonzero: the poles came from qcar_modes_compute */
 } qcar_modes_brief;
 
+/* The quartic path's bounds (doc/theory.md, "The quartic path"):
+ * Newton steps on the factors before giving up (the fallback answers);
+ * the largest step, relative to each factor coefficient, after which the
+ * iterate is taken as converged (Newton converges quadratically, so the
+ * step just taken left an error of about its square); the smallest
+ * distance between two poles, relative to the larger modulus, below which
+ * they count as nearly coincident; and how far from 1/2 body_energy must
+ * be for the quartic path's label to stand. */
+#define QCAR_MODES_QUARTIC_MAX_ITER 24
+#define QCAR_MODES_QUARTIC_STEP_TOL 1e-9
+#define QCAR_MODES_QUARTIC_MIN_SEPARATION 1e-3
+#define QCAR_MODES_QUARTIC_LABEL_MARGIN 1e-6
+
 /* The modes of vehicle into *out, as qcar_modes_compute would give them
  * (same labels, same mode order), at a fraction of its cost.  ws serves
  * the fallback and must not be NULL.  Reentrant; does not allocate.

@@ -56,14 +56,12 @@ static int quartic_of(const qcar_vehicle *v, quartic *q)
  * and dc2 leaves a 2 x 2 system whose determinant is their resultant,
  * D^2 + b1 e D + c1 e^2 with D = c2 - c1, e = b1 - b2.  The equations
  * for the b's carry no term of the c's size, so a tiny b (2 zeta w of a
- * lightly damped pair) keeps its relative accuracy.  1 when a step below
- * QCAR_MODES_QUARTIC_STEP_TOL was taken. */
+ * lightly damped pair) keeps its relative accuracy.  f holds the start
+ * (b1, c1, b2, c2) and receives the factors; the number of steps when one
+ * below QCAR_MODES_QUARTIC_STEP_TOL was taken, 0 when none was. */
 static int factor(const quartic *q, double f[4])
 {
-	/* Undamped start: c the roots of c^2 - a2 c + a4, the b's from the two
-	 * equations linear in them (first-order modal damping). */
-	double c2 = 0.5 * (q->a2 + sqrt(q->disc)), c1 = q->a4 / c2;
-	double b1 = (q->a3 - q->a1 * c1) / (c2 - c1), b2 = q->a1 - b1;
+	double b1 = f[0], c1 = f[1], b2 = f[2], c2 = f[3];
 	for (int it = 0; it < QCAR_MODES_QUARTIC_MAX_ITER; it++) {
 		const double r1 = b1 + b2 - q->a1, r2 = c1 + c2 + b1 * b2 - q->a2;
 		const double r3 = b1 * c2 + b2 * c1 - q->a3, r4 = c1 * c2 - q->a4;
@@ -80,19 +78,30 @@ static int factor(const quartic *q, double f[4])
 		c1 -= dc1;
 		b2 -= db2;
 		c2 -= dc2;
-		const double rel = fmax(fmax(fabs(db1) / fabs(b1), fabs(db2) / fabs(b2)),
-		                        fmax(fabs(dc1) / fabs(c1), fabs(dc2) / fabs(c2)));
-		/* rel is NaN for b1 = db1 = 0 (C = 0 is solved without Newton);
-		 * a NaN anywhere fails every comparison and ends in the fallback. */
-		if (rel <= QCAR_MODES_QUARTIC_STEP_TOL) {
+		/* Each step at most the tolerance relative to its coefficient,
+		 * written without division (and false for NaN: the fallback). */
+		const double tol = QCAR_MODES_QUARTIC_STEP_TOL;
+		if (fabs(db1) <= tol * fabs(b1) && fabs(db2) <= tol * fabs(b2) &&
+		    fabs(dc1) <= tol * fabs(c1) && fabs(dc2) <= tol * fabs(c2)) {
 			f[0] = b1;
 			f[1] = c1;
 			f[2] = b2;
 			f[3] = c2;
-			return isfinite(b1 + b2 + c1 + c2);
+			return isfinite(b1 + b2 + c1 + c2) ? it + 1 : 0;
 		}
 	}
 	return 0;
+}
+
+/* A start for factor from the constant coefficients c1 and c2 = a4 / c1 of
+ * the factors: the b's from the two equations linear in them. */
+static void start_from(const quartic *q, double c1, double f[4])
+{
+	const double c2 = q->a4 / c1;
+	f[0] = (q->a3 - q->a1 * c1) / (c2 - c1);
+	f[1] = c1;
+	f[2] = q->a1 - f[0];
+	f[3] = c2;
 }
 
 /* Body share of the kinetic energy at the pole sigma = (x, y) of the
@@ -108,24 +117,21 @@ static double body_energy_at(const quartic *q, double x, double y)
 	const double offr = q->gamma * x + q->kappa, offi = q->gamma * y;
 	const double bodyr = s2r + offr, bodyi = s2i + offi;
 	const double wheelr = s2r / q->mu + offr + q->tau, wheeli = s2i / q->mu + offi;
-	double vw, vb;   /* squared magnitudes of the null vector (wheel, body) */
-	const double nb = hypot(bodyr, bodyi), nw = hypot(wheelr, wheeli);
-	const double no = hypot(offr, offi);
+	/* Squared moduli: the quantities are dimensionless and moderate; an
+	 * overflow or underflow gives a NaN share and the fallback. */
+	const double nb = bodyr * bodyr + bodyi * bodyi, nw = wheelr * wheelr + wheeli * wheeli;
+	const double no = offr * offr + offi * offi;
+	double vw2, vb2;   /* squared moduli of the null vector (wheel, body) */
 	if (nb >= nw) {
-		vw = nb;     /* (body diagonal, off-diagonal) */
-		vb = no;
+		vw2 = nb;     /* (body diagonal, off-diagonal) */
+		vb2 = no;
 	} else {
-		vw = no;     /* (off-diagonal, wheel diagonal) */
-		vb = nw;
+		vw2 = no;     /* (off-diagonal, wheel diagonal) */
+		vb2 = nw;
 	}
-	const double big = fmax(vw, vb);
-	if (!(big > 0.0))
-		return NAN;
-	vw /= big;
-	vb /= big;
 	/* m2 |v_body|^2 / (m1 |v_wheel|^2 + m2 |v_body|^2), divided by m1 */
-	const double eb = q->mu * vb * vb, ew = vw * vw;
-	return eb / (eb + ew);
+	const double eb = q->mu * vb2;
+	return isfinite(eb + vw2) ? eb / (eb + vw2) : NAN;
 }
 
 typedef struct root {
@@ -157,10 +163,13 @@ static int quadratic_roots(double b, double c, root r[2])
 	return 1;
 }
 
-/* Distance of two roots relative to the larger modulus. */
-static double separation(const root *x, const root *y)
+/* Whether two roots are apart by at least QCAR_MODES_QUARTIC_MIN_SEPARATION
+ * times the larger modulus (squares: no hypot, no division). */
+static int apart(const root *x, const root *y)
 {
-	return hypot(x->re - y->re, x->im - y->im) / fmax(x->mag, y->mag);
+	const double dr = x->re - y->re, di = x->im - y->im, m = fmax(x->mag, y->mag);
+	const double sep = QCAR_MODES_QUARTIC_MIN_SEPARATION;
+	return dr * dr + di * di >= sep * sep * (m * m);
 }
 
 static void fill_brief(const quartic *q, const root r[4], int nosc, qcar_modes_brief *out)
@@ -207,9 +216,15 @@ static int modes_by_quartic(const qcar_vehicle *v, qcar_modes_brief *out)
 		f[0] = f[2] = 0.0;
 		f[3] = 0.5 * (q.a2 + sqrt(q.disc));
 		f[1] = q.a4 / f[3];
-	} else if (!factor(&q, f) || !(f[0] > 0.0) || !(f[2] > 0.0) || !(f[1] > 0.0) ||
-	           !(f[3] > 0.0)) {
-		return 0;   /* not converged, or a factor outside the left half-plane */
+	} else {
+		start_from(&q, q.a4 / (0.5 * (q.a2 + sqrt(q.disc))), f);
+		if (!factor(&q, f)) {
+			start_from(&q, q.tau * q.mu / (1.0 + q.mu), f);
+			if (!factor(&q, f))
+				return 0;
+		}
+		if (!(f[0] > 0.0) || !(f[2] > 0.0) || !(f[1] > 0.0) || !(f[3] > 0.0))
+			return 0;   /* a factor outside the left half-plane */
 	}
 	root r[4];
 	int nosc = 2 - quadratic_roots(f[0], f[1], r) - quadratic_roots(f[2], f[3], r + 2);
@@ -221,7 +236,7 @@ static int modes_by_quartic(const qcar_vehicle *v, qcar_modes_brief *out)
 			if ((i == 0 && j == 1) || (i == 2 && j == 3))
 				if (r[i].im != 0.0)
 					continue;   /* a pair: separated by 2 im, tested below */
-			if (!(separation(&r[i], &r[j]) >= QCAR_MODES_QUARTIC_MIN_SEPARATION))
+			if (!apart(&r[i], &r[j]))
 				return 0;
 		}
 	for (int i = 0; i < 4; i += 2)

@@ -38,20 +38,31 @@ typedef struct qcar_range {
 	double list[QCAR_RANGE_LIST_MAX];   /* QCAR_RANGE_LIST: the n values */
 } qcar_range;
 
-/* Parses text as the range of param.  With random nonzero the forms of
- * --random are read: "LO:HI" and "LO:HI:log" as well (N, if given, is
- * ignored).  Every value and both ends must pass qcar_param_check; LO <=
- * HI; N >= 1; log bounds > 0.  On failure returns QCAR_ESYNTAX (not a
- * range), QCAR_ERANGE (LO > HI, N < 1, N too large, log bound <= 0, a list
- * too long) or param's invalid status, with err->message one line naming
- * the offending value (the caller names the option); *out is then
- * untouched.  err may be NULL. */
+/* Parses text as the range of param.  Numbers as qcar_number_parse reads
+ * them ("-0" is 0); N a whole number (digits, optional sign: "1e3" is
+ * not one), 1 <= N <= QCAR_SPACE_MAX_DESIGNS.  N = 1 gives LO alone (as
+ * linspace does), LO = HI gives N equal values; a list keeps its values
+ * as written, duplicates and order included.  With random nonzero the
+ * forms of --random are read: "LO:HI" and "LO:HI:log" as well, with n = 2
+ * (the ends); an N given is checked and kept but the draw ignores it.
+ * Every value and both ends must pass qcar_param_check; LO <= HI; log
+ * bounds > 0.  On failure returns QCAR_ESYNTAX (not a range),
+ * QCAR_ERANGE (LO > HI, N < 1, N too large, log bound <= 0, a list too
+ * long, a number overflowing a double), param's invalid status
+ * (qcar_param_info.invalid) or QCAR_ENOMEM, with err->message one line
+ * naming the offending value ("must be > 0, got '0' in '0:10:3'"; the
+ * caller names the option) and err->field the parameter's name; *out is
+ * then untouched.  QCAR_EINVAL for NULL text or out, or param out of
+ * range.  err may be NULL. */
 QCAR_API qcar_status qcar_range_parse(const char *text, qcar_param param, int random,
                                       qcar_range *out, qcar_error *err);
 
 /* Value j (0 <= j < r->n) of the Cartesian form: FIXED lo; LINEAR
- * lo + (hi - lo) j / (n - 1); LOG lo (hi / lo)^(j / (n - 1)); both ends
- * exact (n = 1 gives lo); LIST list[j].  NaN for NULL r or j out of range. */
+ * lo + (hi - lo) j / (n - 1); LOG lo (hi / lo)^(j / (n - 1)) (by exp and
+ * log where hi / lo overflows); both ends exact (n = 1 gives lo), every
+ * value within [lo, hi] and non-decreasing in j; LIST list[j].  NaN for
+ * NULL r, an invalid range (a kind out of range, n = 0, lo > hi, a list
+ * beyond QCAR_RANGE_LIST_MAX, a log range with lo <= 0) or j out of range. */
 QCAR_API double qcar_range_value(const qcar_range *r, uint64_t j);
 
 /* ---- the design space ---- */
@@ -66,24 +77,30 @@ typedef struct qcar_space {
 } qcar_space;
 
 /* The number of designs: the product of the ranges' n (Cartesian) or
- * random_n.  QCAR_ERANGE when it exceeds QCAR_SPACE_MAX_DESIGNS,
- * QCAR_EINVAL on NULL arguments. */
+ * random_n.  QCAR_ERANGE when it exceeds QCAR_SPACE_MAX_DESIGNS (products
+ * that wrap round 2^64 included), QCAR_EINVAL on NULL arguments or an
+ * invalid range (as qcar_range_value). */
 QCAR_API qcar_status qcar_space_count(const qcar_space *space, uint64_t *count);
 
 /* The vehicle of design index (index < count) into *out.  Cartesian: the
  * index read as a mixed-radix number, kt varying fastest, then c, k, m2,
  * m1.  Random: parameter p of design i is a function of (seed, i, p) alone
- * (a counter-based generator, doc/theory-sweep.md), uniform in [lo, hi],
- * log-uniform for a LOG range, uniform over the values of a LIST, the
- * value itself for FIXED.  QCAR_EINVAL on NULL arguments or index out of
- * range. */
+ * (a counter-based generator, doc/theory-sweep.md): with h the (i + 1)-th
+ * output of SplitMix64 seeded with the (p + 1)-th output of SplitMix64
+ * seeded with seed, and u = (h >> 11) 2^-53 in [0, 1): LINEAR
+ * lo + (hi - lo) u, LOG lo (hi / lo)^u (both kept <= hi), LIST
+ * list[floor(h n / 2^64)], FIXED its value; the range's n plays no part
+ * otherwise.  QCAR_EINVAL on NULL arguments, an invalid range or index out
+ * of range.  The vehicle is not validated (qcar_range_parse checked the
+ * values). */
 QCAR_API qcar_status qcar_space_design(const qcar_space *space, uint64_t index,
                                        qcar_vehicle *out);
 
 /* Shard i of n (0 <= i < n) of total designs: the indices
- * floor(i total / n) <= index < floor((i + 1) total / n), exact for every
- * total <= QCAR_SPACE_MAX_DESIGNS.  QCAR_EINVAL for NULL outputs, n = 0 or
- * i >= n. */
+ * floor(i total / n) <= index < floor((i + 1) total / n), exact (128-bit
+ * products) for every total and n; the shards tile [0, total) in order,
+ * each floor(total / n) or one more long.  QCAR_EINVAL for NULL outputs,
+ * n = 0 or i >= n. */
 QCAR_API qcar_status qcar_shard_bounds(uint64_t total, uint64_t i, uint64_t n, uint64_t *i0,
                                        uint64_t *i1);
 
@@ -112,9 +129,15 @@ QCAR_API qcar_status qcar_sweep_value_from_name(const char *name, qcar_sweep_val
 typedef struct qcar_design {
 	uint64_t index;
 	qcar_vehicle vehicle;
-	/* NaN where a mode column has no oscillatory mode of that label (the
-	 * CSV's empty field); the RMS values are those of qcar_road_lyapunov,
-	 * +INFINITY when C = 0 (no finite stationary response). */
+	/* The body columns are those of the oscillatory mode labelled body,
+	 * the wheel columns of the one labelled wheel-hop (the labels of
+	 * qcar_modes_compute).  Where both oscillatory modes carry one label,
+	 * its columns take the mode with the greater share of that member's
+	 * kinetic energy (body_energy greatest for body, least for wheel-hop),
+	 * and the other label's columns are NaN.  NaN where no oscillatory
+	 * mode has the label (the CSV's empty field).  The RMS values are
+	 * those of qcar_road_lyapunov, +INFINITY when C = 0 (no finite
+	 * stationary response: not an error). */
 	double value[QCAR_SWEEP_VALUE_COUNT];
 	int feasible;           /* every constraint met */
 } qcar_design;
@@ -124,8 +147,9 @@ typedef struct qcar_design {
 typedef struct qcar_sweep {
 	qcar_space space;
 	qcar_road road;         /* qcar_road_velocity_is_white */
-	/* Constraint value <= max[v]; +INFINITY where there is none.  A NaN
-	 * value (no such mode) fails a constraint on it. */
+	/* Constraint value <= max[v]; +INFINITY where there is none (NaN is
+	 * refused).  A NaN value (no such mode) fails a constraint on it, an
+	 * infinite one (C = 0) every finite constraint on it. */
 	double max[QCAR_SWEEP_VALUE_COUNT];
 	int check_all;          /* nonzero: compare every design with qcar_modes_compute */
 } qcar_sweep;
@@ -137,18 +161,35 @@ QCAR_API qcar_sweep qcar_sweep_default(const qcar_space *space);
 /* What the comparison of the quartic path with qcar_modes_compute found.
  * Without check_all, the designs whose index is a multiple of
  * QCAR_SWEEP_CHECK_STRIDE are compared (the same ones whatever the
- * partition into blocks). */
+ * partition into blocks).  Compared: the oscillatory pairs in order of
+ * frequency (fn, zeta, label), the real poles in order of modulus (fn =
+ * |lambda| / 2 pi, into max_fn_rel); a different number of oscillatory
+ * pairs or real poles counts as a label mismatch and nothing else of that
+ * design is compared. */
 #define QCAR_SWEEP_CHECK_STRIDE 1024
+/* The differences beyond which the check has failed: a label mismatch, or
+ * max_fn_rel > QCAR_SWEEP_CHECK_FN_RTOL, or max_zeta_rel >
+ * QCAR_SWEEP_CHECK_ZETA_RTOL.  Over 10^6 random designs in the ranges of
+ * issue 14 the two routes agree to 7e-13 (fn) and 2e-14 (zeta); over
+ * ranges ten times wider each way to 2e-10 and 1e-9, where dgeev's own
+ * error, about eps ||A|| / |lambda| for a pole far smaller than the
+ * largest, sets the figure (doc/theory-sweep.md).  A wrong root, pairing
+ * or factor differs by far more. */
+#define QCAR_SWEEP_CHECK_FN_RTOL 1e-8
+#define QCAR_SWEEP_CHECK_ZETA_RTOL 1e-6
 typedef struct qcar_sweep_check {
 	uint64_t checked;           /* designs compared */
-	uint64_t fallbacks;         /* designs whose poles came from the fallback */
+	uint64_t fallbacks;         /* designs evaluated (compared or not) whose poles
+	                             * came from the fallback */
 	uint64_t label_mismatches;  /* designs whose mode labels differ */
 	double max_fn_rel;          /* largest |dfn| / fn over compared modes */
 	double max_zeta_rel;        /* largest |dzeta| / zeta (|dzeta| where zeta = 0) */
-	uint64_t worst_fn_index, worst_zeta_index;   /* the designs of those */
+	/* The designs of those (the lowest index of a tie); UINT64_MAX while
+	 * nothing was compared.  A comparison giving NaN counts as +INFINITY. */
+	uint64_t worst_fn_index, worst_zeta_index;
 } qcar_sweep_check;
 
-/* An empty record (zero counts, maxima 0). */
+/* An empty record (zero counts, maxima 0, worst indices UINT64_MAX). */
 QCAR_API qcar_sweep_check qcar_sweep_check_init(void);
 /* Folds from into into: sums and maxima, a tie going to the lower index,
  * so that the result does not depend on how blocks were merged. */
@@ -156,7 +197,7 @@ QCAR_API void qcar_sweep_check_merge(qcar_sweep_check *into, const qcar_sweep_ch
 
 /* Per-thread scratch space of qcar_sweep_eval. */
 typedef struct qcar_sweep_workspace qcar_sweep_workspace;
-/* NULL when out of memory. */
+/* NULL when out of memory (it holds a qcar_modes_workspace). */
 QCAR_API qcar_sweep_workspace *qcar_sweep_workspace_alloc(void);
 /* NULL is a no-op. */
 QCAR_API void qcar_sweep_workspace_free(qcar_sweep_workspace *ws);
@@ -166,10 +207,15 @@ QCAR_API void qcar_sweep_workspace_free(qcar_sweep_workspace *ws);
  * feasibility by sweep->max) and adds the comparisons made to *check (may
  * be NULL: nothing compared).  Reentrant: disjoint or not, blocks may be
  * evaluated at once in several threads, each with its own ws and check.
- * QCAR_EINVAL for bad arguments or i1 beyond the space; a numerical
- * failure of one design returns its status with err (may be NULL) naming
- * the design (err->line unused, field "design", the message giving its
- * index and parameters); rows are then partly written. */
+ * i0 = i1 evaluates nothing.  QCAR_EINVAL for NULL sweep or ws, NULL
+ * rows with i1 > i0, i0 > i1, an invalid space, i1 beyond it, a road that
+ * is not qcar_road_velocity_is_white or a NaN in max; the status of
+ * qcar_road_check (err filled by it) for a road it refuses.  A failure of
+ * one design returns its status with err (may be NULL) naming the design
+ * (err->line unused, field "design", the message "design I (m1 X, m2 X,
+ * k X, c X, kt X): STAGE: WHAT", STAGE "modes", "model", "ride metrics" or
+ * "modal cross-check"); the rows before it are written, the rest
+ * undefined. */
 QCAR_API qcar_status qcar_sweep_eval(const qcar_sweep *sweep, uint64_t i0, uint64_t i1,
                                      qcar_design *rows, qcar_sweep_workspace *ws,
                                      qcar_sweep_check *check, qcar_error *err);
@@ -181,9 +227,11 @@ QCAR_API qcar_status qcar_sweep_eval(const qcar_sweep *sweep, uint64_t i0, uint6
  * other feasible design offered dominates; designs with equal objective
  * vectors do not dominate each other, so all of them stay.  A design with
  * a NaN objective is never on the front.  Designs may be offered in any
- * order; the front is the same.  Two objectives: O(log h) per design
- * offered (h the front's size) plus the moves of the sorted front; more:
- * O(h) per design. */
+ * order; the front is the same.  Each design is to be offered once (a
+ * second offer of an index on the front is a second member).  Two
+ * objectives: O(log h) per design offered (h the front's size) plus the
+ * moves of the sorted front; more: O(h) per design.  Memory: the front
+ * alone (a qcar_design per member). */
 typedef struct qcar_pareto qcar_pareto;
 
 /* The most objectives of a front. */
@@ -200,8 +248,9 @@ QCAR_API void qcar_pareto_free(qcar_pareto *front);
 QCAR_API qcar_status qcar_pareto_add(qcar_pareto *front, const qcar_design *d);
 /* The designs on the front now, in index order: *n of them at the
  * returned pointer, valid until the next add or free.  NULL with *n = 0
- * when the front is empty; NULL with *n = 0 and QCAR_ENOMEM are not
- * distinguished (sorting happens in place). */
+ * when the front is empty or front is NULL (NULL n: NULL).  Sorts in
+ * place, without allocating (the next add sorts back: reading the front
+ * between offers costs O(h log h) each time). */
 QCAR_API const qcar_design *qcar_pareto_designs(qcar_pareto *front, size_t *n);
 
 #endif

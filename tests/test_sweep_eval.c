@@ -1,0 +1,350 @@
+/* test_sweep_eval.c - a block of designs evaluated: the rows against
+ * qcar_modes_compute (dgeev) and qcar_road_lyapunov called design by
+ * design, the mode columns against the labels of the eigenvectors, the
+ * constraints, the sample that is cross-checked, independence of the
+ * partition into blocks and threads, and every refusal. */
+#include <criterion/criterion.h>
+#include <float.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+#include "qcar.h"
+
+static qcar_range parse_ok(const char *text, qcar_param p, int random)
+{
+	qcar_range r;
+	qcar_error err;
+	qcar_status st = qcar_range_parse(text, p, random, &r, &err);
+	cr_assert_eq(st, QCAR_OK, "'%s': %s", text, err.message);
+	return r;
+}
+
+/* The ranges of issue 14, c with a few exact zeros among the draws. */
+static qcar_sweep issue_sweep(uint64_t n, uint64_t seed)
+{
+	qcar_space s;
+	memset(&s, 0, sizeof s);
+	const char *text[QCAR_PARAM_COUNT] = { "20:200", "100:2000", "5e3:2e5", "0:2e4",
+		                                   "5e4:1e6" };
+	for (int p = 0; p < QCAR_PARAM_COUNT; p++)
+		s.range[p] = parse_ok(text[p], (qcar_param)p, 1);
+	s.random_n = n;
+	s.seed = seed;
+	return qcar_sweep_default(&s);
+}
+
+static void same_value(double got, double want, double rtol, const char *what, uint64_t index)
+{
+	if (isnan(want)) {
+		cr_assert(isnan(got), "%s of design %llu: %g, not empty", what,
+		          (unsigned long long)index, got);
+		return;
+	}
+	const double d = want != 0.0 ? fabs(got - want) / fabs(want) : fabs(got - want);
+	cr_assert(d <= rtol, "%s of design %llu: %.17g against %.17g", what,
+	          (unsigned long long)index, got, want);
+}
+
+/* The oracle of one row: dgeev's modes, the pole labelled body and the
+ * one labelled wheel-hop (when the labels are distinct); Lyapunov on the
+ * model; the constraints read from their definition. */
+static void check_row(const qcar_sweep *sw, const qcar_design *row, qcar_modes_workspace *mws)
+{
+	qcar_vehicle v;
+	cr_assert_eq(qcar_space_design(&sw->space, row->index, &v), QCAR_OK);
+	cr_assert(memcmp(&v, &row->vehicle, sizeof v) == 0);
+	qcar_model model;
+	cr_assert_eq(qcar_model_init(&model, &v), QCAR_OK);
+	qcar_modes modes;
+	cr_assert_eq(qcar_modes_compute(&model, &modes, mws), QCAR_OK);
+	const qcar_pole *body = NULL, *wheel = NULL;
+	int n_body = 0, n_wheel = 0;
+	for (int i = 0; i < QCAR_NSTATE; i++) {
+		const qcar_pole *p = &modes.pole[i];
+		if (!(p->im > 0.0))
+			continue;
+		if (p->label == QCAR_MODE_BODY) {
+			body = p;
+			n_body++;
+		} else if (p->label == QCAR_MODE_WHEEL_HOP) {
+			wheel = p;
+			n_wheel++;
+		}
+	}
+	if (n_body < 2 && n_wheel < 2) {
+		same_value(row->value[QCAR_SWEEP_BODY_FN], body ? body->fn_hz : NAN,
+		           QCAR_SWEEP_CHECK_FN_RTOL, "body_fn_hz", row->index);
+		same_value(row->value[QCAR_SWEEP_BODY_ZETA], body ? body->zeta : NAN,
+		           QCAR_SWEEP_CHECK_ZETA_RTOL, "body_zeta", row->index);
+		same_value(row->value[QCAR_SWEEP_WHEEL_FN], wheel ? wheel->fn_hz : NAN,
+		           QCAR_SWEEP_CHECK_FN_RTOL, "wheel_fn_hz", row->index);
+		same_value(row->value[QCAR_SWEEP_WHEEL_ZETA], wheel ? wheel->zeta : NAN,
+		           QCAR_SWEEP_CHECK_ZETA_RTOL, "wheel_zeta", row->index);
+	}
+	double rms[QCAR_ROAD_METRIC_COUNT];
+	if (v.damping_ns_m == 0.0) {
+		for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
+			rms[m] = INFINITY;
+		cr_assert_eq(qcar_road_lyapunov(&model, &sw->road, rms, NULL), QCAR_ENONFINITE);
+	} else {
+		cr_assert_eq(qcar_road_lyapunov(&model, &sw->road, rms, NULL), QCAR_OK);
+	}
+	cr_assert(row->value[QCAR_SWEEP_BODY_ACC] == rms[QCAR_ROAD_BODY_ACC]);
+	cr_assert(row->value[QCAR_SWEEP_BODY_ACC_WK] == rms[QCAR_ROAD_BODY_ACC_WK]);
+	cr_assert(row->value[QCAR_SWEEP_TRAVEL] == rms[QCAR_ROAD_TRAVEL]);
+	cr_assert(row->value[QCAR_SWEEP_TIRE_LOAD] == rms[QCAR_ROAD_TIRE_LOAD]);
+	cr_assert(row->value[QCAR_SWEEP_TIRE_LOAD_RATIO] == rms[QCAR_ROAD_TIRE_LOAD_RATIO]);
+	int feasible = 1;
+	for (int c = 0; c < QCAR_SWEEP_VALUE_COUNT; c++)
+		if (isfinite(sw->max[c]) && (isnan(row->value[c]) || row->value[c] > sw->max[c]))
+			feasible = 0;
+	cr_assert_eq(row->feasible, feasible, "design %llu", (unsigned long long)row->index);
+}
+
+Test(sweep_eval, rows_are_dgeev_and_lyapunov)
+{
+	enum { N = 400 };
+	qcar_sweep sw = issue_sweep(N, 14);
+	sw.max[QCAR_SWEEP_BODY_ACC_WK] = 1.0;
+	sw.max[QCAR_SWEEP_WHEEL_ZETA] = 0.5;   /* fails where no wheel-hop mode is */
+	sw.max[QCAR_SWEEP_TIRE_LOAD_RATIO] = 0.3;
+	qcar_design *rows = malloc(N * sizeof *rows);
+	qcar_sweep_workspace *ws = qcar_sweep_workspace_alloc();
+	qcar_modes_workspace *mws = qcar_modes_workspace_alloc();
+	cr_assert(rows && ws && mws);
+	qcar_sweep_check check = qcar_sweep_check_init();
+	cr_assert_eq(qcar_sweep_eval(&sw, 0, N, rows, ws, &check, NULL), QCAR_OK);
+	int feasible = 0, no_wheel = 0;
+	for (uint64_t i = 0; i < N; i++) {
+		cr_assert_eq(rows[i].index, i);
+		check_row(&sw, &rows[i], mws);
+		feasible += rows[i].feasible;
+		no_wheel += isnan(rows[i].value[QCAR_SWEEP_WHEEL_FN]);
+	}
+	/* the sample exercised what it should: both outcomes of the constraints, missing modes */
+	cr_assert(feasible > 0 && feasible < N, "%d feasible", feasible);
+	cr_assert(no_wheel > 0, "no overdamped wheel among %d designs", N);
+	cr_assert_eq(check.checked, 1);   /* index 0 only */
+	cr_assert_eq(check.label_mismatches, 0);
+	cr_assert(check.max_fn_rel <= QCAR_SWEEP_CHECK_FN_RTOL);
+	cr_assert(check.max_zeta_rel <= QCAR_SWEEP_CHECK_ZETA_RTOL);
+	free(rows);
+	qcar_sweep_workspace_free(ws);
+	qcar_modes_workspace_free(mws);
+}
+
+/* Designs at the edges: undamped (C = 0: infinite RMS, zeta 0), heavily
+ * overdamped (no oscillatory mode), and a Cartesian grid across them. */
+Test(sweep_eval, undamped_and_overdamped_designs)
+{
+	qcar_space s;
+	memset(&s, 0, sizeof s);
+	s.range[QCAR_PARAM_M1] = parse_ok("20,45.4,200", QCAR_PARAM_M1, 0);
+	s.range[QCAR_PARAM_M2] = parse_ok("100:2000:3:log", QCAR_PARAM_M2, 0);
+	s.range[QCAR_PARAM_K] = parse_ok("5e3,2e5", QCAR_PARAM_K, 0);
+	s.range[QCAR_PARAM_C] = parse_ok("0,1520,2e4,1e6", QCAR_PARAM_C, 0);
+	s.range[QCAR_PARAM_KT] = parse_ok("5e4:1e6:3", QCAR_PARAM_KT, 0);
+	qcar_sweep sw = qcar_sweep_default(&s);
+	sw.check_all = 1;
+	sw.max[QCAR_SWEEP_TRAVEL] = 0.5;
+	uint64_t n;
+	cr_assert_eq(qcar_space_count(&s, &n), QCAR_OK);
+	qcar_design *rows = malloc(n * sizeof *rows);
+	qcar_sweep_workspace *ws = qcar_sweep_workspace_alloc();
+	qcar_modes_workspace *mws = qcar_modes_workspace_alloc();
+	qcar_sweep_check check = qcar_sweep_check_init();
+	cr_assert_eq(qcar_sweep_eval(&sw, 0, n, rows, ws, &check, NULL), QCAR_OK);
+	int undamped = 0, no_mode = 0;
+	for (uint64_t i = 0; i < n; i++) {
+		check_row(&sw, &rows[i], mws);
+		if (rows[i].vehicle.damping_ns_m == 0.0) {
+			undamped++;
+			cr_assert(rows[i].value[QCAR_SWEEP_BODY_ZETA] == 0.0);
+			cr_assert(rows[i].value[QCAR_SWEEP_WHEEL_ZETA] == 0.0);
+			for (int c = QCAR_SWEEP_BODY_ACC; c < QCAR_SWEEP_VALUE_COUNT; c++)
+				cr_assert(rows[i].value[c] == INFINITY);
+			cr_assert(!rows[i].feasible);
+		}
+		no_mode += isnan(rows[i].value[QCAR_SWEEP_BODY_FN]) &&
+		           isnan(rows[i].value[QCAR_SWEEP_WHEEL_FN]);
+	}
+	cr_assert_eq(undamped, (int)n / 4);
+	cr_assert(no_mode > 0, "C = 1e6 leaves some design without an oscillatory mode");
+	cr_assert_eq(check.checked, n);
+	cr_assert_eq(check.label_mismatches, 0);
+	cr_assert(check.max_fn_rel <= QCAR_SWEEP_CHECK_FN_RTOL, "%g", check.max_fn_rel);
+	cr_assert(check.max_zeta_rel <= QCAR_SWEEP_CHECK_ZETA_RTOL, "%g", check.max_zeta_rel);
+	cr_assert(check.worst_fn_index < n && check.worst_zeta_index < n);
+	free(rows);
+	qcar_sweep_workspace_free(ws);
+	qcar_modes_workspace_free(mws);
+}
+
+static int same_rows(const qcar_design *a, const qcar_design *b, size_t n)
+{
+	for (size_t i = 0; i < n; i++)
+		if (a[i].index != b[i].index || a[i].feasible != b[i].feasible ||
+		    memcmp(&a[i].vehicle, &b[i].vehicle, sizeof a[i].vehicle) != 0 ||
+		    memcmp(a[i].value, b[i].value, sizeof a[i].value) != 0)
+			return 0;
+	return 1;
+}
+
+static int same_check(const qcar_sweep_check *a, const qcar_sweep_check *b)
+{
+	return a->checked == b->checked && a->fallbacks == b->fallbacks &&
+	       a->label_mismatches == b->label_mismatches && a->max_fn_rel == b->max_fn_rel &&
+	       a->max_zeta_rel == b->max_zeta_rel && a->worst_fn_index == b->worst_fn_index &&
+	       a->worst_zeta_index == b->worst_zeta_index;
+}
+
+/* [0, n) at once equals its blocks of random sizes, in any order, the
+ * check records merged: rows bit for bit, records field for field. */
+Test(sweep_eval, blocks_are_independent_of_the_partition)
+{
+	enum { N = 5000 };
+	qcar_sweep sw = issue_sweep(N, 99);
+	qcar_design *whole = malloc(N * sizeof *whole), *parts = malloc(N * sizeof *parts);
+	qcar_sweep_workspace *ws = qcar_sweep_workspace_alloc();
+	qcar_sweep_check all = qcar_sweep_check_init();
+	cr_assert_eq(qcar_sweep_eval(&sw, 0, N, whole, ws, &all, NULL), QCAR_OK);
+	cr_assert_eq(all.checked, 5);   /* 0, 1024, 2048, 3072, 4096 */
+	uint64_t seed = 12345;
+	for (int trial = 0; trial < 3; trial++) {
+		uint64_t cut[64];
+		int nb = 0;
+		cut[nb++] = 0;
+		while (cut[nb - 1] < N && nb < 63) {
+			seed = seed * 6364136223846793005u + 1442695040888963407u;
+			cut[nb] = cut[nb - 1] + (seed >> 33) % 400;
+			if (cut[nb] > N)
+				cut[nb] = N;
+			nb++;
+		}
+		cut[nb - 1] = N;
+		qcar_sweep_check merged = qcar_sweep_check_init();
+		for (int b = nb - 2; b >= 0; b--) {   /* the last block first */
+			qcar_sweep_check one = qcar_sweep_check_init();
+			cr_assert_eq(qcar_sweep_eval(&sw, cut[b], cut[b + 1], parts + cut[b], ws, &one,
+			                             NULL),
+			             QCAR_OK);
+			qcar_sweep_check_merge(&merged, &one);
+		}
+		cr_assert(same_rows(whole, parts, N), "trial %d", trial);
+		cr_assert(same_check(&all, &merged), "trial %d", trial);
+	}
+	/* check_all compares every design; the rows are the same */
+	sw.check_all = 1;
+	qcar_sweep_check every = qcar_sweep_check_init();
+	cr_assert_eq(qcar_sweep_eval(&sw, 0, N, parts, ws, &every, NULL), QCAR_OK);
+	cr_assert(same_rows(whole, parts, N));
+	cr_assert_eq(every.checked, N);
+	cr_assert(every.max_fn_rel <= QCAR_SWEEP_CHECK_FN_RTOL);
+	cr_assert(every.max_zeta_rel <= QCAR_SWEEP_CHECK_ZETA_RTOL);
+	cr_assert_eq(every.label_mismatches, 0);
+	/* a NULL check compares nothing and changes no row */
+	cr_assert_eq(qcar_sweep_eval(&sw, 100, 200, parts, ws, NULL, NULL), QCAR_OK);
+	cr_assert(same_rows(whole + 100, parts, 100));
+	free(whole);
+	free(parts);
+	qcar_sweep_workspace_free(ws);
+}
+
+typedef struct job {
+	const qcar_sweep *sw;
+	uint64_t i0, i1;
+	qcar_design *rows;
+	qcar_sweep_check check;
+	qcar_status st;
+} job;
+
+static void *run_job(void *arg)
+{
+	job *j = arg;
+	qcar_sweep_workspace *ws = qcar_sweep_workspace_alloc();
+	j->check = qcar_sweep_check_init();
+	j->st = ws ? qcar_sweep_eval(j->sw, j->i0, j->i1, j->rows, ws, &j->check, NULL)
+	           : QCAR_ENOMEM;
+	qcar_sweep_workspace_free(ws);
+	return NULL;
+}
+
+/* Reentrant: four threads on the blocks of qcar_shard_bounds give the
+ * rows of one serial call. */
+Test(sweep_eval, threads_give_the_serial_rows)
+{
+	enum { N = 6000, T = 4 };
+	qcar_sweep sw = issue_sweep(N, 7);
+	sw.check_all = 1;
+	qcar_design *serial = malloc(N * sizeof *serial), *threaded = malloc(N * sizeof *threaded);
+	qcar_sweep_workspace *ws = qcar_sweep_workspace_alloc();
+	qcar_sweep_check want = qcar_sweep_check_init();
+	cr_assert_eq(qcar_sweep_eval(&sw, 0, N, serial, ws, &want, NULL), QCAR_OK);
+	job jobs[T];
+	pthread_t tid[T];
+	for (int t = 0; t < T; t++) {
+		jobs[t].sw = &sw;
+		cr_assert_eq(qcar_shard_bounds(N, (uint64_t)t, T, &jobs[t].i0, &jobs[t].i1), QCAR_OK);
+		jobs[t].rows = threaded + jobs[t].i0;
+		cr_assert_eq(pthread_create(&tid[t], NULL, run_job, &jobs[t]), 0);
+	}
+	qcar_sweep_check got = qcar_sweep_check_init();
+	for (int t = 0; t < T; t++) {
+		pthread_join(tid[t], NULL);
+		cr_assert_eq(jobs[t].st, QCAR_OK);
+		qcar_sweep_check_merge(&got, &jobs[t].check);
+	}
+	cr_assert(same_rows(serial, threaded, N));
+	cr_assert(same_check(&want, &got));
+	free(serial);
+	free(threaded);
+	qcar_sweep_workspace_free(ws);
+}
+
+Test(sweep_eval, refusals)
+{
+	qcar_sweep sw = issue_sweep(100, 1);
+	qcar_sweep_workspace *ws = qcar_sweep_workspace_alloc();
+	qcar_design rows[4];
+	qcar_error err;
+	cr_assert_eq(qcar_sweep_eval(NULL, 0, 1, rows, ws, NULL, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_sweep_eval(&sw, 0, 1, NULL, ws, NULL, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_sweep_eval(&sw, 0, 1, rows, NULL, NULL, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_sweep_eval(&sw, 2, 1, rows, ws, NULL, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_sweep_eval(&sw, 98, 101, rows, ws, NULL, NULL), QCAR_EINVAL);
+	cr_assert_eq(qcar_sweep_eval(&sw, 100, 100, NULL, ws, NULL, NULL), QCAR_OK);
+	cr_assert_eq(qcar_sweep_eval(&sw, 96, 100, rows, ws, NULL, NULL), QCAR_OK);
+	qcar_sweep bad = sw;
+	bad.max[QCAR_SWEEP_TRAVEL] = NAN;
+	cr_assert_eq(qcar_sweep_eval(&bad, 0, 1, rows, ws, NULL, NULL), QCAR_EINVAL);
+	bad = sw;
+	bad.road.waviness = 2.5;   /* not white: no Lyapunov route */
+	cr_assert_eq(qcar_sweep_eval(&bad, 0, 1, rows, ws, NULL, NULL), QCAR_EINVAL);
+	bad = sw;
+	bad.road.gd0_m3 = -1.0;
+	cr_assert_eq(qcar_sweep_eval(&bad, 0, 1, rows, ws, NULL, &err), QCAR_ERANGE);
+	cr_assert_str_eq(err.field, "gd0");
+	bad = sw;
+	bad.space.range[QCAR_PARAM_K].n = 0;
+	cr_assert_eq(qcar_sweep_eval(&bad, 0, 1, rows, ws, NULL, NULL), QCAR_EINVAL);
+	/* A design that fails is named with its index and parameters. */
+	bad = sw;
+	bad.space.range[QCAR_PARAM_M2].lo = 0.0;   /* past qcar_range_parse: body mass 0 */
+	bad.space.range[QCAR_PARAM_M2].kind = QCAR_RANGE_FIXED;
+	bad.space.range[QCAR_PARAM_M2].hi = 0.0;
+	bad.space.range[QCAR_PARAM_M2].n = 1;
+	bad.space.range[QCAR_PARAM_K].kind = QCAR_RANGE_FIXED;
+	bad.space.range[QCAR_PARAM_K].lo = bad.space.range[QCAR_PARAM_K].hi = 22000.0;
+	bad.space.range[QCAR_PARAM_K].n = 1;
+	cr_assert_eq(qcar_sweep_eval(&bad, 3, 5, rows, ws, NULL, &err), QCAR_EBODY_MASS);
+	cr_assert_str_eq(err.field, "design");
+	cr_assert(strstr(err.message, "design 3 (m1 "), "%s", err.message);
+	cr_assert(strstr(err.message, ", m2 0, k 22000, c "), "%s", err.message);
+	cr_assert(strstr(err.message, "modes: "), "%s", err.message);
+	cr_assert_eq(rows[0].index, 3);
+	qcar_sweep_workspace_free(ws);
+	qcar_sweep_workspace_free(NULL);
+}

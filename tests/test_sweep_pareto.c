@@ -150,6 +150,54 @@ Test(sweep_pareto, one_objective_keeps_every_tie_of_the_least)
 		check_front(1, n, 4, 1);
 }
 
+/* Large fronts: points on a few parallel lines f + g = c with ties, now
+ * and then one far below that removes a long run; offered in order,
+ * backwards and shuffled. */
+Test(sweep_pareto, large_fronts_and_long_runs_removed)
+{
+	enum { N = 6000 };
+	qcar_design *d = malloc(N * sizeof *d);
+	uint64_t *want = malloc(N * sizeof *want);
+	size_t *order = malloc(N * sizeof *order);
+	cr_assert(d && want && order);
+	for (int m = 2; m <= 3; m++) {
+		for (size_t i = 0; i < N; i++) {
+			memset(&d[i], 0, sizeof d[i]);
+			d[i].index = i;
+			d[i].feasible = 1;
+			const double f = (double)(rng_next() % 4000) / 4000.0;
+			d[i].value[objectives[0]] = f;
+			d[i].value[objectives[1]] = 1.0 - f + (double)(rng_next() % 3) * 1e-4 -
+			                            (i % 1500 == 1499 ? 0.02 : 0.0);
+			d[i].value[objectives[2]] = (double)(rng_next() % 2);
+		}
+		const size_t h = brute_front(d, N, m, want);
+		cr_assert(h > 300, "a large front: %zu", h);
+		for (int how = 0; how < 3; how++) {
+			for (size_t i = 0; i < N; i++)
+				order[i] = how == 1 ? N - 1 - i : i;
+			if (how == 2)
+				for (size_t i = N; i > 1; i--) {
+					const size_t j = (size_t)(rng_next() % i), t = order[i - 1];
+					order[i - 1] = order[j];
+					order[j] = t;
+				}
+			qcar_pareto *f = qcar_pareto_alloc(objectives, m);
+			for (size_t i = 0; i < N; i++)
+				cr_assert_eq(qcar_pareto_add(f, &d[order[i]]), QCAR_OK);
+			size_t got;
+			const qcar_design *front = qcar_pareto_designs(f, &got);
+			cr_assert_eq(got, h, "m %d order %d: %zu, not %zu", m, how, got, h);
+			for (size_t i = 0; i < h; i++)
+				cr_assert_eq(front[i].index, want[i]);
+			qcar_pareto_free(f);
+		}
+	}
+	free(d);
+	free(want);
+	free(order);
+}
+
 /* A front that is all ties, and one that grows to every point offered. */
 Test(sweep_pareto, all_equal_and_all_incomparable)
 {

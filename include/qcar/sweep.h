@@ -229,9 +229,10 @@ QCAR_API qcar_status qcar_sweep_eval(const qcar_sweep *sweep, uint64_t i0, uint6
  * a NaN objective is never on the front.  Designs may be offered in any
  * order; the front is the same.  Each design is to be offered once (a
  * second offer of an index on the front is a second member).  Two
- * objectives: O(log h) per design offered (h the front's size) plus the
- * moves of the sorted front; more: O(h) per design.  Memory: the front
- * alone (a qcar_design per member). */
+ * objectives: O(log h) expected per design offered (h the front's size; a
+ * treap in the order of the first objective, doc/theory-sweep.md); more:
+ * O(h) per design.  Memory: the front alone (a qcar_design and a few
+ * words per member, and the sorted copy qcar_pareto_designs hands out). */
 typedef struct qcar_pareto qcar_pareto;
 
 /* The most objectives of a front. */
@@ -248,9 +249,9 @@ QCAR_API void qcar_pareto_free(qcar_pareto *front);
 QCAR_API qcar_status qcar_pareto_add(qcar_pareto *front, const qcar_design *d);
 /* The designs on the front now, in index order: *n of them at the
  * returned pointer, valid until the next add or free.  NULL with *n = 0
- * when the front is empty or front is NULL (NULL n: NULL).  Sorts in
- * place, without allocating (the next add sorts back: reading the front
- * between offers costs O(h log h) each time). */
+ * when the front is empty, front or n is NULL, or out of memory for the
+ * copy (two objectives: the front is copied out of its tree; O(h log h)
+ * when it changed since the last call, else O(1)). */
 QCAR_API const qcar_design *qcar_pareto_designs(qcar_pareto *front, size_t *n);
 
 #endif

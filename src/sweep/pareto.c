@@ -1,22 +1,38 @@
 /* pareto.c - the exact Pareto front of the designs offered, holding only
- * the front: sorted by the first objective and searched by bisection for
- * two objectives, scanned for more (doc/theory-sweep.md). */
+ * the front: for two objectives a treap in the order of the first, so
+ * that testing an offer, removing what it dominates and inserting it take
+ * O(log h) each; for more, one scan of the front (doc/theory-sweep.md). */
 #include "sweep/sweep_private.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#define NIL SIZE_MAX
+
+/* A member of a two-objective front: the design, its two objectives
+ * (f, g) and its place in the treap (a binary search tree in the order
+ * (f, g, index), a heap in prio). */
+typedef struct node {
+	qcar_design d;
+	double f, g;
+	size_t left, right;     /* NIL: none; a free node's right links the free list */
+	uint64_t prio;
+} node;
+
 struct qcar_pareto {
 	int n_obj;
 	qcar_sweep_value obj[QCAR_PARETO_MAX_OBJECTIVES];
-	qcar_design *d;          /* the front, d[0 .. n) */
+	/* Two objectives: the treap, its nodes in node[0 .. node_cap), of
+	 * which members; the unused ones on a free list. */
+	node *node;
+	size_t node_cap, members, root, free_list;
+	uint64_t rng;           /* the priorities: deterministic, per front */
+	/* More objectives: the front, d[0 .. n), in no order.  Two: the
+	 * copy qcar_pareto_designs hands out. */
+	qcar_design *d;
 	size_t n, cap;
-	/* Two objectives keep d by (objective 1, objective 2, index), so that
-	 * objective 2 is non-increasing along it; qcar_pareto_designs sorts it
-	 * by index instead (by_index), and the next offer sorts it back.  More
-	 * objectives keep d in no order; by_index says whether it is sorted. */
-	int by_index;
+	int by_index;           /* d sorted by index and, for two, up to date */
 };
 
 qcar_pareto *qcar_pareto_alloc(const qcar_sweep_value *objectives, int n)
@@ -35,6 +51,8 @@ qcar_pareto *qcar_pareto_alloc(const qcar_sweep_value *objectives, int n)
 		return NULL;
 	f->n_obj = n;
 	memcpy(f->obj, objectives, (size_t)n * sizeof *objectives);
+	f->root = f->free_list = NIL;
+	f->rng = UINT64_C(0x9e3779b97f4a7c15);
 	return f;
 }
 
@@ -42,15 +60,19 @@ void qcar_pareto_free(qcar_pareto *front)
 {
 	if (!front)
 		return;
+	free(front->node);
 	free(front->d);
 	free(front);
 }
 
-static qcar_status reserve(qcar_pareto *f)
+/* Room for one more design in d. */
+static qcar_status reserve_d(qcar_pareto *f, size_t need)
 {
-	if (f->n < f->cap)
+	if (need <= f->cap)
 		return QCAR_OK;
-	const size_t cap = f->cap ? 2 * f->cap : 64;
+	size_t cap = f->cap ? f->cap : 64;
+	while (cap < need)
+		cap *= 2;
 	if (cap > SIZE_MAX / sizeof *f->d)
 		return QCAR_ENOMEM;
 	qcar_design *d = realloc(f->d, cap * sizeof *d);
@@ -61,122 +83,167 @@ static qcar_status reserve(qcar_pareto *f)
 	return QCAR_OK;
 }
 
-/* The order of d: by_objectives, objective 1, objective 2, index (the
- * order of add_two); else index alone. */
-static int before(const qcar_pareto *f, const qcar_design *x, const qcar_design *y,
-                  int by_objectives)
+/* ---- two objectives: the treap ----
+ *
+ * Along the in-order sequence f rises and g falls strictly between
+ * distinct points, equal points side by side.  Splits are by predicates
+ * that hold on a prefix of that sequence. */
+
+static size_t node_new(qcar_pareto *f, const qcar_design *d)
 {
-	for (int k = 0; by_objectives && k < f->n_obj && k < 2; k++) {
-		const double u = x->value[f->obj[k]], v = y->value[f->obj[k]];
-		if (u != v)
-			return u < v;
+	if (f->free_list == NIL) {
+		const size_t cap = f->node_cap ? 2 * f->node_cap : 64;
+		if (cap > SIZE_MAX / sizeof *f->node)
+			return NIL;
+		node *grown = realloc(f->node, cap * sizeof *grown);
+		if (!grown)
+			return NIL;
+		for (size_t i = cap; i-- > f->node_cap;) {
+			grown[i].right = f->free_list;
+			f->free_list = i;
+		}
+		f->node = grown;
+		f->node_cap = cap;
 	}
-	return x->index < y->index;
+	const size_t i = f->free_list;
+	node *x = &f->node[i];
+	f->free_list = x->right;
+	x->d = *d;
+	x->f = d->value[f->obj[0]];
+	x->g = d->value[f->obj[1]];
+	x->left = x->right = NIL;
+	/* xorshift64*: the tree's shape, not the front, depends on it */
+	f->rng ^= f->rng >> 12;
+	f->rng ^= f->rng << 25;
+	f->rng ^= f->rng >> 27;
+	x->prio = f->rng * UINT64_C(2685821657736338717);
+	f->members++;
+	return i;
 }
 
-static void swap(qcar_design *x, qcar_design *y)
+/* Returns the subtree t to the free list. */
+static void free_subtree(qcar_pareto *f, size_t t)
 {
-	const qcar_design t = *x;
-	*x = *y;
-	*y = t;
+	while (t != NIL) {
+		free_subtree(f, f->node[t].left);
+		const size_t right = f->node[t].right;
+		f->node[t].right = f->free_list;
+		f->free_list = t;
+		f->members--;
+		t = right;
+	}
 }
 
-/* Heapsort in place: no memory beyond the front, and qsort could not be
- * told the objectives without a global. */
-static void sort_front(qcar_pareto *f, int by_objectives)
+typedef enum split_by {
+	BEFORE_F,        /* f < a */
+	G_AT_LEAST,      /* g >= b */
+	BEFORE_KEY       /* (f, g, index) < (a, b, index) */
+} split_by;
+
+static int holds(const node *x, split_by by, double a, double b, uint64_t index)
 {
-	qcar_design *d = f->d;
-	const size_t n = f->n;
-	for (size_t end = n, start = n / 2;;) {
-		size_t root;
-		if (start > 0) {
-			root = --start;          /* building the heap */
+	switch (by) {
+	case BEFORE_F:
+		return x->f < a;
+	case G_AT_LEAST:
+		return x->g >= b;
+	case BEFORE_KEY:
+		break;
+	}
+	if (x->f != a)
+		return x->f < a;
+	if (x->g != b)
+		return x->g < b;
+	return x->d.index < index;
+}
+
+/* t into *l (the prefix where the predicate holds) and *r. */
+static void split(qcar_pareto *f, size_t t, split_by by, double a, double b, uint64_t index,
+                  size_t *l, size_t *r)
+{
+	if (t == NIL) {
+		*l = *r = NIL;
+		return;
+	}
+	node *x = &f->node[t];
+	if (holds(x, by, a, b, index)) {
+		split(f, x->right, by, a, b, index, &x->right, r);
+		*l = t;
+	} else {
+		split(f, x->left, by, a, b, index, l, &x->left);
+		*r = t;
+	}
+}
+
+/* l followed by r. */
+static size_t merge(qcar_pareto *f, size_t l, size_t r)
+{
+	if (l == NIL)
+		return r;
+	if (r == NIL)
+		return l;
+	if (f->node[l].prio > f->node[r].prio) {
+		f->node[l].right = merge(f, f->node[l].right, r);
+		return l;
+	}
+	f->node[r].left = merge(f, l, f->node[r].left);
+	return r;
+}
+
+/* The member with the least g among those with f <= a: the last of them. */
+static const node *last_at_most(const qcar_pareto *f, double a)
+{
+	const node *best = NULL;
+	for (size_t t = f->root; t != NIL;) {
+		const node *x = &f->node[t];
+		if (x->f <= a) {
+			best = x;
+			t = x->right;
 		} else {
-			if (end < 2)
-				break;
-			swap(&d[0], &d[--end]);   /* the greatest to its place */
-			root = 0;
-		}
-		for (size_t child; (child = 2 * root + 1) < end; root = child) {
-			if (child + 1 < end && before(f, &d[child], &d[child + 1], by_objectives))
-				child++;
-			if (!before(f, &d[root], &d[child], by_objectives))
-				break;
-			swap(&d[root], &d[child]);
+			t = x->left;
 		}
 	}
+	return best;
 }
 
-/* Two objectives.  Along d, objective 1 rises and objective 2 falls
- * strictly between distinct points, equal points side by side.  The
- * member with the least objective 2 among those with objective 1 <= a is
- * the last of them: p is dominated exactly when it is no better than that
- * one.  What p dominates has objective 1 >= a and objective 2 >= b: a run
- * that begins at the first member with objective 1 >= a. */
+/* p = (a, b) is dominated exactly when the last member with f <= a is no
+ * better; else it dominates exactly the members with f >= a and g >= b,
+ * a run from the first member with f >= a. */
 static qcar_status add_two(qcar_pareto *f, const qcar_design *p)
 {
-	if (f->by_index) {
-		sort_front(f, 1);
-		f->by_index = 0;
-	}
 	const double a = p->value[f->obj[0]], b = p->value[f->obj[1]];
-	const qcar_sweep_value o1 = f->obj[0], o2 = f->obj[1];
-	qcar_design *d = f->d;
-	size_t lo = 0, hi = f->n;   /* first member with objective 1 > a */
-	while (lo < hi) {
-		const size_t mid = lo + (hi - lo) / 2;
-		if (d[mid].value[o1] <= a)
-			lo = mid + 1;
-		else
-			hi = mid;
+	const node *q = last_at_most(f, a);
+	if (q && (q->g < b || (q->g == b && q->f < a)))
+		return QCAR_OK;
+	const int tie = q && q->g == b;   /* equal to q; read before node_new moves q */
+	const size_t x = node_new(f, p);
+	if (x == NIL)
+		return QCAR_ENOMEM;
+	f->by_index = 0;
+	size_t l, r;
+	if (tie) {   /* kept beside its equals */
+		split(f, f->root, BEFORE_KEY, a, b, p->index, &l, &r);
+		f->root = merge(f, merge(f, l, x), r);
+		return QCAR_OK;
 	}
-	const size_t after = lo;
-	if (after > 0) {
-		const double q1 = d[after - 1].value[o1], q2 = d[after - 1].value[o2];
-		if (q2 < b || (q2 == b && q1 < a))
-			return QCAR_OK;   /* dominated */
-		if (q2 == b) {          /* equal to the points before after: a tie */
-			qcar_status st = reserve(f);
-			if (st != QCAR_OK)
-				return st;
-			memmove(&f->d[after + 1], &f->d[after], (f->n - after) * sizeof *f->d);
-			f->d[after] = *p;
-			f->n++;
-			return QCAR_OK;
-		}
-	}
-	lo = 0;
-	hi = after;                  /* first member with objective 1 >= a */
-	while (lo < hi) {
-		const size_t mid = lo + (hi - lo) / 2;
-		if (d[mid].value[o1] < a)
-			lo = mid + 1;
-		else
-			hi = mid;
-	}
-	const size_t start = lo;
-	hi = f->n;                   /* first member from start with objective 2 < b */
-	while (lo < hi) {
-		const size_t mid = lo + (hi - lo) / 2;
-		if (d[mid].value[o2] >= b)
-			lo = mid + 1;
-		else
-			hi = mid;
-	}
-	const size_t end = lo;
-	if (end == start) {
-		qcar_status st = reserve(f);
-		if (st != QCAR_OK)
-			return st;
-		memmove(&f->d[start + 1], &f->d[start], (f->n - start) * sizeof *f->d);
-		f->n++;
-	} else if (end > start + 1) {
-		memmove(&f->d[start + 1], &f->d[end], (f->n - end) * sizeof *f->d);
-		f->n -= end - start - 1;
-	}
-	f->d[start] = *p;
+	size_t run, rest;
+	split(f, f->root, BEFORE_F, a, b, 0, &l, &r);
+	split(f, r, G_AT_LEAST, a, b, 0, &run, &rest);
+	free_subtree(f, run);
+	f->root = merge(f, merge(f, l, x), rest);
 	return QCAR_OK;
 }
+
+static void copy_in_order(const qcar_pareto *f, size_t t, qcar_design *out, size_t *n)
+{
+	while (t != NIL) {
+		copy_in_order(f, f->node[t].left, out, n);
+		out[(*n)++] = f->node[t].d;
+		t = f->node[t].right;
+	}
+}
+
+/* ---- more objectives: the scan ---- */
 
 /* 1: q dominates p; -1: p dominates q; 0: neither (equal points too). */
 static int dominance(const qcar_pareto *f, const qcar_design *q, const qcar_design *p)
@@ -190,12 +257,12 @@ static int dominance(const qcar_pareto *f, const qcar_design *q, const qcar_desi
 	return q_better && !p_better ? 1 : p_better && !q_better ? -1 : 0;
 }
 
-/* Any number of objectives: one pass.  A member that dominates p ends it
- * before anything was dropped: had p dominated an earlier member, that
- * member would be dominated by a member of the front. */
+/* One pass.  A member that dominates p ends it before anything was
+ * dropped: had p dominated an earlier member, that member would be
+ * dominated by a member of the front. */
 static qcar_status add_scan(qcar_pareto *f, const qcar_design *p)
 {
-	qcar_status st = reserve(f);
+	qcar_status st = reserve_d(f, f->n + 1);
 	if (st != QCAR_OK)
 		return st;
 	size_t keep = 0;
@@ -227,16 +294,28 @@ qcar_status qcar_pareto_add(qcar_pareto *front, const qcar_design *d)
 	return front->n_obj == 2 ? add_two(front, d) : add_scan(front, d);
 }
 
+static int by_index(const void *pa, const void *pb)
+{
+	const qcar_design *a = pa, *b = pb;
+	return (a->index > b->index) - (a->index < b->index);
+}
+
 const qcar_design *qcar_pareto_designs(qcar_pareto *front, size_t *n)
 {
 	if (n)
 		*n = 0;
-	if (!front || !n || front->n == 0)
+	if (!front || !n)
 		return NULL;
 	if (!front->by_index) {
-		sort_front(front, 0);
+		if (front->n_obj == 2) {
+			if (reserve_d(front, front->members) != QCAR_OK)
+				return NULL;
+			front->n = 0;
+			copy_in_order(front, front->root, front->d, &front->n);
+		}
+		qsort(front->d, front->n, sizeof *front->d, by_index);
 		front->by_index = 1;
 	}
 	*n = front->n;
-	return front->d;
+	return front->n ? front->d : NULL;
 }

@@ -183,6 +183,55 @@ Test(sweep_eval, undamped_and_overdamped_designs)
 	qcar_modes_workspace_free(mws);
 }
 
+/* Heavy damping can leave both oscillatory modes with most of their
+ * kinetic energy in the body (designs found in the issue's ranges): the
+ * body columns take the mode with the greater body share by dgeev's
+ * eigenvectors, the wheel columns stay empty. */
+Test(sweep_eval, both_modes_labelled_body)
+{
+	const char *designs[][QCAR_PARAM_COUNT] = {
+		{ "178.51534816757962", "506.60950774153008", "158703.13564500239",
+		  "12734.384412061605", "430381.28439930209" },
+		{ "132.13183760697706", "786.71842400520211", "69942.617839541665",
+		  "13814.129793383674", "629795.23285964015" },
+		{ "116.98495791612785", "254.71141291387858", "179714.94962876532",
+		  "11276.950344468682", "903519.5695486184" },
+	};
+	qcar_sweep_workspace *ws = qcar_sweep_workspace_alloc();
+	qcar_modes_workspace *mws = qcar_modes_workspace_alloc();
+	for (size_t i = 0; i < sizeof designs / sizeof designs[0]; i++) {
+		qcar_space s;
+		memset(&s, 0, sizeof s);
+		for (int p = 0; p < QCAR_PARAM_COUNT; p++)
+			s.range[p] = parse_ok(designs[i][p], (qcar_param)p, 0);
+		qcar_sweep sw = qcar_sweep_default(&s);
+		qcar_design row;
+		cr_assert_eq(qcar_sweep_eval(&sw, 0, 1, &row, ws, NULL, NULL), QCAR_OK);
+		qcar_model model;
+		cr_assert_eq(qcar_model_init(&model, &row.vehicle), QCAR_OK);
+		qcar_modes modes;
+		cr_assert_eq(qcar_modes_compute(&model, &modes, mws), QCAR_OK);
+		const qcar_pole *most = NULL;
+		int bodies = 0;
+		for (int k = 0; k < QCAR_NSTATE; k++) {
+			const qcar_pole *p = &modes.pole[k];
+			if (p->im > 0.0 && p->label == QCAR_MODE_BODY) {
+				bodies++;
+				if (!most || p->body_energy > most->body_energy)
+					most = p;
+			}
+		}
+		cr_assert_eq(bodies, 2, "design %zu: both modes labelled body", i);
+		same_value(row.value[QCAR_SWEEP_BODY_FN], most->fn_hz, QCAR_SWEEP_CHECK_FN_RTOL,
+		           "body_fn_hz", i);
+		same_value(row.value[QCAR_SWEEP_BODY_ZETA], most->zeta, QCAR_SWEEP_CHECK_ZETA_RTOL,
+		           "body_zeta", i);
+		cr_assert(isnan(row.value[QCAR_SWEEP_WHEEL_FN]) && isnan(row.value[QCAR_SWEEP_WHEEL_ZETA]));
+	}
+	qcar_sweep_workspace_free(ws);
+	qcar_modes_workspace_free(mws);
+}
+
 static int same_rows(const qcar_design *a, const qcar_design *b, size_t n)
 {
 	for (size_t i = 0; i < n; i++)

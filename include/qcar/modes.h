@@ -191,6 +191,11 @@ typedef struct qcar_modes_brief {
 #define QCAR_MODES_QUARTIC_STEP_TOL 1e-9
 #define QCAR_MODES_QUARTIC_MIN_SEPARATION 1e-3
 #define QCAR_MODES_QUARTIC_LABEL_MARGIN 1e-6
+/* Where the coefficients bound both damping ratios below this, Newton
+ * starts from the undamped modes (two or three steps); elsewhere from
+ * Ferrari's closed form (one or two steps, worth its cube root or cosine
+ * there).  Either start serves as the other's second chance. */
+#define QCAR_MODES_QUARTIC_LIGHT_ZETA 0.25
 
 /* The modes of vehicle into *out, as qcar_modes_compute would give them
  * (same labels, same mode order), at a fraction of its cost.  ws serves

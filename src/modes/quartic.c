@@ -93,8 +93,9 @@ static int factor(const quartic *q, double f[4])
 	return 0;
 }
 
-/* A start for factor from the constant coefficients c1 and c2 = a4 / c1 of
- * the factors: the b's from the two equations linear in them. */
+/* A start for factor from the constant coefficient c1 of one factor and
+ * c2 = a4 / c1 of the other: the b's from the two equations linear in
+ * them, b1 + b2 = a1 and b1 c2 + b2 c1 = a3. */
 static void start_from(const quartic *q, double c1, double f[4])
 {
 	const double c2 = q->a4 / c1;
@@ -102,6 +103,60 @@ static void start_from(const quartic *q, double c1, double f[4])
 	f[1] = c1;
 	f[2] = q->a1 - f[0];
 	f[3] = c2;
+}
+
+/* The largest real root of y^3 + e2 y^2 + e1 y + e0, in closed form
+ * (Cardano with one real root, Viete's cosine with three), then two
+ * Newton steps to repair the closed form's cancellations. */
+static double cubic_largest_root(double e2, double e1, double e0)
+{
+	const double s = e2 / 3.0;
+	const double p = e1 - e2 * s, r = (2.0 * s * s - e1) * s + e0;   /* t^3 + p t + r */
+	const double h = 0.25 * r * r + p * p * p / 27.0;
+	double t;
+	if (h > 0.0) {
+		const double u = cbrt(-0.5 * r - copysign(sqrt(h), r));
+		t = u != 0.0 ? u - p / (3.0 * u) : 0.0;
+	} else {
+		const double m = sqrt(-p / 3.0);
+		const double x = m > 0.0 ? fmax(-1.0, fmin(1.0, -0.5 * r / (m * m * m))) : 0.0;
+		t = 2.0 * m * cos(acos(x) / 3.0);
+	}
+	double y = t - s;
+	for (int i = 0; i < 2; i++) {
+		const double f = ((y + e2) * y + e1) * y + e0, d = (3.0 * y + 2.0 * e2) * y + e1;
+		if (d != 0.0)
+			y -= f / d;
+	}
+	return y;
+}
+
+/* Ferrari's start: y = c1 + c2 is a root of the resolvent cubic
+ *   y^3 - a2 y^2 + (a1 a3 - 4 a4) y + (4 a2 a4 - a1^2 a4 - a3^2),
+ * and its largest root gives a factorisation into real quadratics
+ * (y = |r1|^2 + |r2|^2 for two pairs, the only real one of the three
+ * pairings then).  c1 c2 = a4 gives the c's, the linear equations the b's;
+ * where the c's nearly coincide those equations are singular and
+ * b1 b2 = a2 - y with b1 + b2 = a1 serves instead, paired by the
+ * remaining equation b1 c2 + b2 c1 = a3. */
+static void ferrari_start(const quartic *q, double f[4])
+{
+	const double y = cubic_largest_root(-q->a2, q->a1 * q->a3 - 4.0 * q->a4,
+	                                    4.0 * q->a2 * q->a4 - q->a1 * q->a1 * q->a4 -
+	                                            q->a3 * q->a3);
+	const double dc = sqrt(fmax(0.0, y * y - 4.0 * q->a4));
+	const double cb = 0.5 * (y + dc), cs = q->a4 / cb;
+	if (cb - cs > QCAR_MODES_QUARTIC_MIN_SEPARATION * cb) {
+		start_from(q, cs, f);
+		return;
+	}
+	const double db = sqrt(fmax(0.0, q->a1 * q->a1 - 4.0 * (q->a2 - y)));
+	const double bb = 0.5 * (q->a1 + db), bs = (q->a2 - y) / bb;
+	const int swap = fabs(bb * cb + bs * cs - q->a3) < fabs(bs * cb + bb * cs - q->a3);
+	f[0] = swap ? bb : bs;
+	f[1] = cs;
+	f[2] = swap ? bs : bb;
+	f[3] = cb;
 }
 
 /* Body share of the kinetic energy at the pole sigma = (x, y) of the
@@ -217,9 +272,24 @@ static int modes_by_quartic(const qcar_vehicle *v, qcar_modes_brief *out)
 		f[3] = 0.5 * (q.a2 + sqrt(q.disc));
 		f[1] = q.a4 / f[3];
 	} else {
-		start_from(&q, q.a4 / (0.5 * (q.a2 + sqrt(q.disc))), f);
+		/* The undamped start (first-order modal damping) serves lightly
+		 * damped designs, where Newton needs two or three steps from it;
+		 * beyond QCAR_MODES_QUARTIC_LIGHT_ZETA Ferrari's start, within
+		 * rounding of the factors, needs one or two whatever the damping.
+		 * Where one fails the other is tried. */
+		/* Light: both b < a1 and both c > a4 / a2, so a1^2 a2 < 4 z^2 a4
+		 * bounds both damping ratios by z without a square root. */
+		const double z = QCAR_MODES_QUARTIC_LIGHT_ZETA;
+		const int light = q.a1 * q.a1 * q.a2 < 4.0 * z * z * q.a4;
+		if (light)
+			start_from(&q, q.a4 / (0.5 * (q.a2 + sqrt(q.disc))), f);
+		else
+			ferrari_start(&q, f);
 		if (!factor(&q, f)) {
-			start_from(&q, q.tau * q.mu / (1.0 + q.mu), f);
+			if (light)
+				ferrari_start(&q, f);
+			else
+				start_from(&q, q.a4 / (0.5 * (q.a2 + sqrt(q.disc))), f);
 			if (!factor(&q, f))
 				return 0;
 		}

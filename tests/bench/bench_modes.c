@@ -3,7 +3,11 @@
  * kg, m2 100-2000 kg, K 5e3-2e5 N/m, C 0-2e4 N s/m, Kt 5e4-1e6 N/m.  Both
  * regimes occur: oscillatory pairs and, for heavy damping on light
  * springs, real poles; the share of each is printed.  The model build
- * alone is timed on the same designs for scale.  Figures only. */
+ * alone is timed on the same designs for scale.  The quartic path
+ * (qcar_modes_quartic, from the vehicle) is timed in the same runs,
+ * interleaved with qcar_modes_compute (model build included, as a caller
+ * with only a vehicle pays it), and their ratio is taken per run.
+ * Figures only. */
 #include "bench.h"
 #include <qcar.h>
 #include <stdint.h>
@@ -40,8 +44,8 @@ int main(void)
 	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
 	if (!ws)
 		return 1;
-	double rate[RUNS], build[RUNS], sink = 0.0;
-	int real_poles = 0;
+	double rate[RUNS], build[RUNS], quartic[RUNS], paired[RUNS], ratio[RUNS], sink = 0.0;
+	int real_poles = 0, fallbacks = 0;
 	for (int r = 0; r < RUNS; r++) {
 		double t0 = bench_now_s();
 		for (int i = 0; i < DESIGNS; i++) {
@@ -60,8 +64,29 @@ int main(void)
 					real_poles += modes.pole[p].label == QCAR_MODE_REAL;
 		}
 		double t2 = bench_now_s();
+		for (int i = 0; i < DESIGNS; i++) {
+			qcar_modes_brief brief;
+			if (qcar_modes_quartic(&models[i].vehicle, &brief, ws) != QCAR_OK)
+				return 1;
+			sink += brief.n_osc > 0 ? brief.osc[0].fn_hz : brief.real[0];
+			if (r == 0)
+				fallbacks += brief.fallback != 0;
+		}
+		double t3 = bench_now_s();
+		for (int i = 0; i < DESIGNS; i++) {
+			qcar_model m;
+			qcar_modes modes;
+			qcar_model_init(&m, &models[i].vehicle);
+			if (qcar_modes_compute(&m, &modes, ws) != QCAR_OK)
+				return 1;
+			sink += modes.pole[0].fn_hz;
+		}
+		double t4 = bench_now_s();
 		build[r] = (t1 - t0) / DESIGNS * 1e9;
 		rate[r] = DESIGNS / (t2 - t1);
+		quartic[r] = (t3 - t2) / DESIGNS * 1e9;
+		paired[r] = (t4 - t3) / DESIGNS * 1e9;
+		ratio[r] = paired[r] / quartic[r];
 	}
 	qsort(rate, RUNS, sizeof rate[0], bench_cmp);
 	qsort(build, RUNS, sizeof build[0], bench_cmp);
@@ -74,6 +99,13 @@ int main(void)
 	printf("  = %.0f ns per analysis; model build alone %.1f ns (median)\n",
 	       1e9 / rate[RUNS / 2], build[RUNS / 2]);
 	printf("  target >= 300000/s; peers: make bench-peers\n");
+	const double quartic_ns = bench_median(quartic, RUNS), paired_ns = bench_median(paired, RUNS);
+	const double speedup = bench_median(ratio, RUNS);   /* sorts ratio */
+	printf("quartic path (qcar_modes_quartic from the vehicle), same designs, same runs:\n"
+	       "  median %.0f ns per design against %.0f ns for model build + "
+	       "qcar_modes_compute;\n  %.1fx faster (median of the per-run ratios, %.1fx to "
+	       "%.1fx); %d of %d designs fell back\n",
+	       quartic_ns, paired_ns, speedup, ratio[0], ratio[RUNS - 1], fallbacks, DESIGNS);
 	qcar_modes_workspace_free(ws);
 	return sink == 0.0 ? 1 : 0;
 }

@@ -106,29 +106,27 @@ static void start_from(const quartic *q, double c1, double f[4])
 }
 
 /* The largest real root of y^3 + e2 y^2 + e1 y + e0, in closed form
- * (Cardano with one real root, Viete's cosine with three), then two
- * Newton steps to repair the closed form's cancellations. */
+ * (Cardano with one real root, Viete's cosine with three), then a Newton
+ * step to repair the closed form's cancellations (a start: the factors'
+ * Newton polishes what is left; with the step it needs one step for all
+ * but 2 in 10^5 random designs, without it for all but 10). */
 static double cubic_largest_root(double e2, double e1, double e0)
 {
-	const double s = e2 / 3.0;
+	const double s = e2 * (1.0 / 3.0);
 	const double p = e1 - e2 * s, r = (2.0 * s * s - e1) * s + e0;   /* t^3 + p t + r */
-	const double h = 0.25 * r * r + p * p * p / 27.0;
+	const double h = 0.25 * r * r + p * p * p * (1.0 / 27.0);
 	double t;
 	if (h > 0.0) {
 		const double u = cbrt(-0.5 * r - copysign(sqrt(h), r));
 		t = u != 0.0 ? u - p / (3.0 * u) : 0.0;
 	} else {
-		const double m = sqrt(-p / 3.0);
+		const double m = sqrt(-p * (1.0 / 3.0));
 		const double x = m > 0.0 ? fmax(-1.0, fmin(1.0, -0.5 * r / (m * m * m))) : 0.0;
-		t = 2.0 * m * cos(acos(x) / 3.0);
+		t = 2.0 * m * cos(acos(x) * (1.0 / 3.0));
 	}
-	double y = t - s;
-	for (int i = 0; i < 2; i++) {
-		const double f = ((y + e2) * y + e1) * y + e0, d = (3.0 * y + 2.0 * e2) * y + e1;
-		if (d != 0.0)
-			y -= f / d;
-	}
-	return y;
+	const double y = t - s;
+	const double f = ((y + e2) * y + e1) * y + e0, d = (3.0 * y + 2.0 * e2) * y + e1;
+	return d != 0.0 ? y - f / d : y;
 }
 
 /* Ferrari's start: y = c1 + c2 is a root of the resolvent cubic

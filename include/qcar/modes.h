@@ -165,7 +165,10 @@ QCAR_API qcar_status qcar_sensitivity_numeric(const qcar_vehicle *vehicle, int m
  * instead, and fallback says so. */
 typedef struct qcar_mode_brief {
 	qcar_mode_label label;   /* QCAR_MODE_BODY or QCAR_MODE_WHEEL_HOP */
-	double re, im;           /* the pole with im > 0, 1/s */
+	/* The pole with im > 0, 1/s.  C = 0: re = +0 and zeta = +0 exactly, as
+	 * qcar_modes_compute sets them; C > 0: re < 0 and zeta > 0 on the
+	 * quartic path however small (zeta keeps its relative accuracy). */
+	double re, im;
 	double fn_hz;            /* |lambda| / (2 pi) */
 	double zeta;             /* -re / |lambda| */
 	double body_energy;      /* as in qcar_pole */

@@ -1,7 +1,7 @@
 /* quartic.c - the modes of a design from its characteristic quartic: two
- * real quadratic factors by Newton from the undamped frequencies, the
- * poles from the factors, shapes from the null vector of M s^2 + C s + K;
- * qcar_modes_compute where the roots nearly coincide. */
+ * real quadratic factors by Newton from the undamped modes or Ferrari's
+ * closed form, the poles from the factors, shapes from the null vector of
+ * M s^2 + C s + K; qcar_modes_compute where the roots nearly coincide. */
 #include "core/core_private.h"
 
 #include <float.h>
@@ -193,9 +193,9 @@ typedef struct root {
 	double zeta;     /* -re / mag, for a pair */
 } root;
 
-/* The roots of sigma^2 + b sigma + c; 0 for a pair, 1 for two reals.
- * Zeta of a pair is b / (2 sqrt(c)), exact to rounding however small b. */
-static int quadratic_roots(double b, double c, root r[2])
+/* The roots of sigma^2 + b sigma + c, a pair with im >= 0 first.  Zeta
+ * of a pair is b / (2 sqrt(c)), exact to rounding however small b. */
+static void quadratic_roots(double b, double c, root r[2])
 {
 	const double h = 0.5 * b, d = c - h * h;
 	if (d > 0.0) {
@@ -204,7 +204,7 @@ static int quadratic_roots(double b, double c, root r[2])
 		r[1].im = -r[0].im;
 		r[0].mag = r[1].mag = sqrt(c);
 		r[0].zeta = r[1].zeta = h / r[0].mag;
-		return 0;
+		return;
 	}
 	/* The larger root without cancellation, the smaller from the product. */
 	const double big = -(h + copysign(sqrt(-d), h));
@@ -213,7 +213,7 @@ static int quadratic_roots(double b, double c, root r[2])
 	r[0].im = r[1].im = 0.0;
 	r[0].mag = fabs(r[0].re);
 	r[1].mag = fabs(r[1].re);
-	return 1;
+	r[0].zeta = r[1].zeta = 1.0;
 }
 
 /* Whether two roots are apart by at least QCAR_MODES_QUARTIC_MIN_SEPARATION
@@ -225,7 +225,7 @@ static int apart(const root *x, const root *y)
 	return dr * dr + di * di >= sep * sep * (m * m);
 }
 
-static void fill_brief(const quartic *q, const root r[4], int nosc, qcar_modes_brief *out)
+static void fill_brief(const quartic *q, const root r[4], qcar_modes_brief *out)
 {
 	memset(out, 0, sizeof *out);
 	for (int i = 0; i < 4; i++) {
@@ -241,7 +241,6 @@ static void fill_brief(const quartic *q, const root r[4], int nosc, qcar_modes_b
 			out->real[out->n_real++] = r[i].re * q->w0;
 		}
 	}
-	(void)nosc;
 	if (out->n_osc == 2 && out->osc[1].fn_hz < out->osc[0].fn_hz) {
 		qcar_mode_brief t = out->osc[0];
 		out->osc[0] = out->osc[1];
@@ -272,11 +271,10 @@ static int modes_by_quartic(const qcar_vehicle *v, qcar_modes_brief *out)
 	} else {
 		/* The undamped start (first-order modal damping) serves lightly
 		 * damped designs, where Newton needs two or three steps from it;
-		 * beyond QCAR_MODES_QUARTIC_LIGHT_ZETA Ferrari's start, within
-		 * rounding of the factors, needs one or two whatever the damping.
-		 * Where one fails the other is tried. */
-		/* Light: both b < a1 and both c > a4 / a2, so a1^2 a2 < 4 z^2 a4
-		 * bounds both damping ratios by z without a square root. */
+		 * elsewhere Ferrari's start, within rounding of the factors, needs
+		 * one.  Where one fails the other is tried.  Light: both b < a1
+		 * and both c > a4 / a2, so a1^2 a2 < 4 z^2 a4 bounds both damping
+		 * ratios by z without a square root. */
 		const double z = QCAR_MODES_QUARTIC_LIGHT_ZETA;
 		const int light = q.a1 * q.a1 * q.a2 < 4.0 * z * z * q.a4;
 		if (light)
@@ -295,22 +293,17 @@ static int modes_by_quartic(const qcar_vehicle *v, qcar_modes_brief *out)
 			return 0;   /* a factor outside the left half-plane */
 	}
 	root r[4];
-	int nosc = 2 - quadratic_roots(f[0], f[1], r) - quadratic_roots(f[2], f[3], r + 2);
-	/* Nearly coincident roots: poles ill-conditioned, and whether a pair
-	 * is oscillatory or two reals, or which of two modes is lower, is for
+	quadratic_roots(f[0], f[1], r);
+	quadratic_roots(f[2], f[3], r + 2);
+	/* Nearly coincident roots (a pair and its conjugate included: a factor
+	 * near critical damping): poles ill-conditioned, and whether a pair is
+	 * oscillatory or two reals, or which of two modes is lower, is for
 	 * rounding to decide; qcar_modes_compute decides it. */
 	for (int i = 0; i < 4; i++)
-		for (int j = i + 1; j < 4; j++) {
-			if ((i == 0 && j == 1) || (i == 2 && j == 3))
-				if (r[i].im != 0.0)
-					continue;   /* a pair: separated by 2 im, tested below */
+		for (int j = i + 1; j < 4; j++)
 			if (!apart(&r[i], &r[j]))
 				return 0;
-		}
-	for (int i = 0; i < 4; i += 2)
-		if (r[i].im != 0.0 && !(2.0 * r[i].im >= QCAR_MODES_QUARTIC_MIN_SEPARATION * r[i].mag))
-			return 0;
-	fill_brief(&q, r, nosc, out);
+	fill_brief(&q, r, out);
 	for (int i = 0; i < out->n_osc; i++) {
 		const qcar_mode_brief *m = &out->osc[i];
 		if (!isfinite(m->re) || !isfinite(m->im) || !isfinite(m->fn_hz) ||

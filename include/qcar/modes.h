@@ -165,7 +165,10 @@ QCAR_API qcar_status qcar_sensitivity_numeric(const qcar_vehicle *vehicle, int m
  * instead, and fallback says so. */
 typedef struct qcar_mode_brief {
 	qcar_mode_label label;   /* QCAR_MODE_BODY or QCAR_MODE_WHEEL_HOP */
-	double re, im;           /* the pole with im > 0, 1/s */
+	/* The pole with im > 0, 1/s.  C = 0: re = +0 and zeta = +0 exactly, as
+	 * qcar_modes_compute sets them; C > 0: re < 0 and zeta > 0 on the
+	 * quartic path however small (zeta keeps its relative accuracy). */
+	double re, im;
 	double fn_hz;            /* |lambda| / (2 pi) */
 	double zeta;             /* -re / |lambda| */
 	double body_energy;      /* as in qcar_pole */
@@ -191,6 +194,11 @@ typedef struct qcar_modes_brief {
 #define QCAR_MODES_QUARTIC_STEP_TOL 1e-9
 #define QCAR_MODES_QUARTIC_MIN_SEPARATION 1e-3
 #define QCAR_MODES_QUARTIC_LABEL_MARGIN 1e-6
+/* Where the coefficients bound both damping ratios below this, Newton
+ * starts from the undamped modes (two or three steps); elsewhere from
+ * Ferrari's closed form (one or two steps, worth its cube root or cosine
+ * there).  Either start serves as the other's second chance. */
+#define QCAR_MODES_QUARTIC_LIGHT_ZETA 0.25
 
 /* The modes of vehicle into *out, as qcar_modes_compute would give them
  * (same labels, same mode order), at a fraction of its cost.  ws serves

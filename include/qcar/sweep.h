@@ -170,7 +170,7 @@ QCAR_API qcar_sweep qcar_sweep_default(const qcar_space *space);
 /* The differences beyond which the check has failed: a label mismatch, or
  * max_fn_rel > QCAR_SWEEP_CHECK_FN_RTOL, or max_zeta_rel >
  * QCAR_SWEEP_CHECK_ZETA_RTOL.  Over 10^6 random designs in the ranges of
- * issue 14 the two routes agree to 7e-13 (fn) and 2e-14 (zeta); over
+ * issue 14 the two routes agree to 7e-13 (fn) and 1e-14 (zeta); over
  * ranges ten times wider each way to 2e-10 and 1e-9, where dgeev's own
  * error, about eps ||A|| / |lambda| for a pole far smaller than the
  * largest, sets the figure (doc/theory-sweep.md).  A wrong root, pairing

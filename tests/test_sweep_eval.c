@@ -394,6 +394,10 @@ Test(sweep_eval, refusals)
 	cr_assert(strstr(err.message, ", m2 0, k 22000, c "), "%s", err.message);
 	cr_assert(strstr(err.message, "modes: "), "%s", err.message);
 	cr_assert_eq(rows[0].index, 3);
+	/* a range built by hand may hold what qcar_range_parse refuses */
+	bad.space.range[QCAR_PARAM_M2].lo = bad.space.range[QCAR_PARAM_M2].hi = INFINITY;
+	cr_assert_eq(qcar_sweep_eval(&bad, 0, 1, rows, ws, NULL, &err), QCAR_EBODY_MASS);
+	cr_assert(strstr(err.message, ", m2 inf, k 22000, c "), "%s", err.message);
 	qcar_sweep_workspace_free(ws);
 	qcar_sweep_workspace_free(NULL);
 }

@@ -122,6 +122,10 @@ static void compare(const qcar_modes_brief *b, const qcar_modes *m, uint64_t ind
  * %.17g would (plain from 1e-5 to below 1e17): "22000", not "2.2e+04". */
 static const char *shortest(double x, char buf[40])
 {
+	if (!isfinite(x)) {
+		snprintf(buf, 40, "%g", x);
+		return buf;
+	}
 	int digits = 1;
 	for (; digits < 17; digits++) {
 		snprintf(buf, 40, "%.*g", digits, x);

@@ -186,12 +186,18 @@ typedef struct qcar_modes_brief {
  * Newton steps on the factors before giving up (the fallback answers);
  * the largest step, relative to each factor coefficient, after which the
  * iterate is taken as converged (Newton converges quadratically, so the
- * step just taken left an error of about its square); the smallest
- * distance between two poles, relative to the larger modulus, below which
- * they count as nearly coincident; and how far from 1/2 body_energy must
- * be for the quartic path's label to stand. */
+ * step just taken left an error of about its square times the inverse
+ * of the resultant, at most some 1e6 for poles as apart as below); the
+ * residuals, in eps times the sum of the moduli of their terms, at which
+ * factors whose steps stopped shrinking are taken as converged too (exact
+ * for coefficients that near: the steps are rounding noise, as for a tiny
+ * b that the others fix by cancellation); the smallest distance between two poles,
+ * relative to the larger modulus, below which they count as nearly
+ * coincident; and how far from 1/2 body_energy must be for the quartic
+ * path's label to stand. */
 #define QCAR_MODES_QUARTIC_MAX_ITER 24
-#define QCAR_MODES_QUARTIC_STEP_TOL 1e-9
+#define QCAR_MODES_QUARTIC_STEP_TOL 1e-12
+#define QCAR_MODES_QUARTIC_BACKWARD_EPS 8.0
 #define QCAR_MODES_QUARTIC_MIN_SEPARATION 1e-3
 #define QCAR_MODES_QUARTIC_LABEL_MARGIN 1e-6
 /* Where the coefficients bound both damping ratios below this, Newton

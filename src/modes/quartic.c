@@ -50,45 +50,69 @@ static int quartic_of(const qcar_vehicle *v, quartic *q)
 	return q->w0 > 0.0 && q->a2 > 0.0 && q->a4 > 0.0 && q->mu > 0.0;
 }
 
+/* Stores the factors (b1, c1, b2, c2) into f; steps when they are finite,
+ * else 0. */
+static int store(double f[4], double b1, double c1, double b2, double c2, int steps)
+{
+	f[0] = b1;
+	f[1] = c1;
+	f[2] = b2;
+	f[3] = c2;
+	return isfinite(b1 + b2 + c1 + c2) ? steps : 0;
+}
+
 /* Newton on (sigma^2 + b1 sigma + c1)(sigma^2 + b2 sigma + c2) = quartic,
- * f = (b1 + b2 - a1, c1 + c2 + b1 b2 - a2, b1 c2 + b2 c1 - a3, c1 c2 - a4).
- * The Jacobian is the Sylvester matrix of the two factors; eliminating db2
- * and dc2 leaves a 2 x 2 system whose determinant is their resultant,
- * D^2 + b1 e D + c1 e^2 with D = c2 - c1, e = b1 - b2.  The equations
- * for the b's carry no term of the c's size, so a tiny b (2 zeta w of a
- * lightly damped pair) keeps its relative accuracy.  f holds the start
- * (b1, c1, b2, c2) and receives the factors; the number of steps when one
- * below QCAR_MODES_QUARTIC_STEP_TOL was taken, 0 when none was. */
+ * residuals (b1 + b2 - a1, c1 + c2 + b1 b2 - a2, b1 c2 + b2 c1 - a3,
+ * c1 c2 - a4).  The Jacobian is the Sylvester matrix of the two factors;
+ * eliminating db2 and dc2 leaves a 2 x 2 system whose determinant is
+ * their resultant, D^2 + b1 e D + c1 e^2 with D = c2 - c1, e = b1 - b2.
+ * The equations for the b's carry no term of the c's size, so a tiny b
+ * (2 zeta w of a lightly damped pair) keeps its relative accuracy.  f
+ * holds the start (b1, c1, b2, c2) and receives the factors.  Converged
+ * after a step below QCAR_MODES_QUARTIC_STEP_TOL relative to every
+ * coefficient; or when the steps stopped shrinking with every residual
+ * within QCAR_MODES_QUARTIC_BACKWARD_EPS eps of the sum of its terms'
+ * moduli: the factors are then exact for coefficients that near, and the
+ * steps are noise (where a tiny b is fixed by a cancellation among the
+ * others, they stay above the step tolerance).  Returns the steps taken,
+ * 0 when not converged in QCAR_MODES_QUARTIC_MAX_ITER. */
 static int factor(const quartic *q, double f[4])
 {
-	double b1 = f[0], c1 = f[1], b2 = f[2], c2 = f[3];
+	const double tol = QCAR_MODES_QUARTIC_STEP_TOL;
+	const double be = QCAR_MODES_QUARTIC_BACKWARD_EPS * DBL_EPSILON;
+	double b1 = f[0], c1 = f[1], b2 = f[2], c2 = f[3], prev = INFINITY;
+	int stalled = 0;
 	for (int it = 0; it < QCAR_MODES_QUARTIC_MAX_ITER; it++) {
 		const double r1 = b1 + b2 - q->a1, r2 = c1 + c2 + b1 * b2 - q->a2;
 		const double r3 = b1 * c2 + b2 * c1 - q->a3, r4 = c1 * c2 - q->a4;
+		if (stalled && fabs(r1) <= be * (fabs(b1) + fabs(b2) + q->a1) &&
+		    fabs(r2) <= be * (fabs(c1) + fabs(c2) + fabs(b1 * b2) + q->a2) &&
+		    fabs(r3) <= be * (fabs(b1 * c2) + fabs(b2 * c1) + q->a3) &&
+		    fabs(r4) <= be * (fabs(c1 * c2) + q->a4))
+			return store(f, b1, c1, b2, c2, it);
 		const double dd = c2 - c1, e = b1 - b2;
 		const double g2 = r2 - b1 * r1;
 		const double h1 = r3 - c1 * r1 - b1 * g2, h2 = r4 - c1 * g2;
 		const double det = dd * (dd + b1 * e) + c1 * e * e;
 		if (!(fabs(det) > 0.0))
 			return 0;
-		const double db1 = (h1 * dd + e * h2) / det;
-		const double dc1 = ((dd + b1 * e) * h2 - c1 * e * h1) / det;
+		const double inv = 1.0 / det;
+		const double db1 = (h1 * dd + e * h2) * inv;
+		const double dc1 = ((dd + b1 * e) * h2 - c1 * e * h1) * inv;
 		const double db2 = r1 - db1, dc2 = g2 + e * db1 - dc1;
 		b1 -= db1;
 		c1 -= dc1;
 		b2 -= db2;
 		c2 -= dc2;
-		/* Each step at most the tolerance relative to its coefficient,
-		 * written without division (and false for NaN: the fallback). */
-		const double tol = QCAR_MODES_QUARTIC_STEP_TOL;
+		/* Written without division, and false for a NaN (the fallback). */
 		if (fabs(db1) <= tol * fabs(b1) && fabs(db2) <= tol * fabs(b2) &&
-		    fabs(dc1) <= tol * fabs(c1) && fabs(dc2) <= tol * fabs(c2)) {
-			f[0] = b1;
-			f[1] = c1;
-			f[2] = b2;
-			f[3] = c2;
-			return isfinite(b1 + b2 + c1 + c2) ? it + 1 : 0;
-		}
+		    fabs(dc1) <= tol * fabs(c1) && fabs(dc2) <= tol * fabs(c2))
+			return store(f, b1, c1, b2, c2, it + 1);
+		/* Quadratic convergence more than halves the step each time. */
+		const double rel = fmax(fmax(fabs(db1 / b1), fabs(db2 / b2)),
+		                        fmax(fabs(dc1 / c1), fabs(dc2 / c2)));
+		stalled = rel > 0.5 * prev;
+		prev = rel;
 	}
 	return 0;
 }

@@ -459,9 +459,17 @@ Test(modes_quartic, tiny_damping_keeps_its_relative_accuracy)
 		 * at about 1e-7 by the rounding of the quartic's coefficients. */
 		{ vehicle(1000.0, 1.0, 1e6, 1.0, 1000.0), 1e-6 },
 		{ vehicle(1.0, 1000.0, 1e3, 1e-6, 1e6), 16.0 * EPS },
+		/* zeta = 5.9e-18 for the wheel, fixed by a cancellation among the
+		 * coefficients: Newton's steps stall at the rounding of the
+		 * residuals (the backward test ends it; 3e-6 against 60 digits). */
+		{ vehicle(2597.1939386812437, 3.0436803626480855, 771698728.72644484,
+		          140.75373023925692, 15095.142763939988),
+		  1e-4 },
 	};
 	for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
 		qcar_modes_brief b = quartic_of(cases[i].v);
+		cr_assert_eq(b.fallback, 0, "case %zu", i);
+		check_against_compute(cases[i].v, &b);
 		long double zeta[2], wn[2];
 		modal_damping(cases[i].v, zeta, wn);
 		cr_assert_eq(b.n_osc, 2);

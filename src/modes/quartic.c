@@ -131,9 +131,9 @@ static void start_from(const quartic *q, double c1, double f[4])
 
 /* The largest real root of y^3 + e2 y^2 + e1 y + e0, in closed form
  * (Cardano with one real root, Viete's cosine with three), then a Newton
- * step to repair the closed form's cancellations (a start: the factors'
- * Newton polishes what is left; with the step it needs one step for all
- * but 2 in 10^5 random designs, without it for all but 10). */
+ * step to repair the closed form's cancellations (it is a start: the
+ * factors' Newton polishes what is left, in one step for 99.5 % of
+ * random designs). */
 static double cubic_largest_root(double e2, double e1, double e0)
 {
 	const double s = e2 * (1.0 / 3.0);

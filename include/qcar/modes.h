@@ -160,9 +160,11 @@ QCAR_API qcar_status qcar_sensitivity_numeric(const qcar_vehicle *vehicle, int m
  * solver with Newton polishing on its two quadratic factors, so that small
  * damping ratios keep their relative accuracy; the mode shapes from the
  * null vector of M s^2 + C s + K at each pole, and the labels by the
- * energy rule of qcar_pole.  Where roots nearly coincide (the test is
- * documented in doc/theory.md) the poles come from qcar_modes_compute
- * instead, and fallback says so. */
+ * energy rule of qcar_pole.  Where roots nearly coincide, Newton does not
+ * converge, a factor leaves the left half-plane or a label is within
+ * rounding of the rule's threshold (the tests and their constants, below,
+ * are documented in doc/theory.md, "The quartic path"), the poles come
+ * from qcar_modes_compute instead, and fallback says so. */
 typedef struct qcar_mode_brief {
 	qcar_mode_label label;   /* QCAR_MODE_BODY or QCAR_MODE_WHEEL_HOP */
 	/* The pole with im > 0, 1/s.  C = 0: re = +0 and zeta = +0 exactly, as

@@ -192,11 +192,11 @@ typedef struct qcar_modes_brief {
  * of the resultant, at most some 1e6 for poles as apart as below); the
  * residuals, in eps times the sum of the moduli of their terms, at which
  * factors whose steps stopped shrinking are taken as converged too (exact
- * for coefficients that near: the steps are rounding noise, as for a tiny
- * b that the others fix by cancellation); the smallest distance between two poles,
- * relative to the larger modulus, below which they count as nearly
- * coincident; and how far from 1/2 body_energy must be for the quartic
- * path's label to stand. */
+ * for coefficients that near: the steps are rounding noise, as for a
+ * tiny b that the others fix by cancellation); the smallest distance
+ * between two poles, relative to the larger modulus, below which they
+ * count as nearly coincident; and how far from 1/2 body_energy must be
+ * for the quartic path's label to stand. */
 #define QCAR_MODES_QUARTIC_MAX_ITER 24
 #define QCAR_MODES_QUARTIC_STEP_TOL 1e-12
 #define QCAR_MODES_QUARTIC_BACKWARD_EPS 8.0

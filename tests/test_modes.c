@@ -3,6 +3,7 @@
  * trace and determinant identities, and the eigen-equation itself. */
 #include <criterion/criterion.h>
 #include <complex.h>
+#include <stdint.h>
 
 #include "testutil.h"
 #include "qcar.h"
@@ -316,13 +317,12 @@ static qcar_vehicle ref_vehicle(const struct modes_ref *r, double scale)
 	return v;
 }
 
-/* Bound on the relative error of zeta: rounding for every vehicle but one,
- * whose light mode (zeta 5e-16, masses 1000:1) is conditioned through the
- * polynomial's coefficients at about 1e-7 (a coefficient perturbed by eps
- * moves that zeta by 1e-7 of itself). */
+/* Bound on the relative error of zeta: rounding, for every vehicle, the
+ * light mode of masses 1000:1 (zeta 5e-16) included. */
 static double zeta_bound(const char *name)
 {
-	return strcmp(name, "light_wheel_mode") == 0 ? 1e-6 : 64.0 * DBL_EPSILON;
+	(void)name;
+	return 64.0 * DBL_EPSILON;
 }
 
 Test(modes, damping_ratios_match_the_60_digit_reference)
@@ -367,6 +367,107 @@ Test(modes, a_damped_vehicle_is_never_shown_unstable)
 	qcar_vehicle v = ref_vehicle(&modes_ref[1], 1.0);   /* the vehicle */
 	qcar_modes m = modes_of(v);
 	cr_assert(m.pole[0].re < 0.0 && m.pole[0].zeta > 0.0);
+}
+
+/* ---- random extreme vehicles ---- */
+
+/* xorshift64, fixed seed: the same vehicles on every run. */
+static double unit_random(uint64_t *s)
+{
+	*s ^= *s << 13;
+	*s ^= *s >> 7;
+	*s ^= *s << 17;
+	return (double)(*s >> 11) / 9007199254740992.0;
+}
+
+static double log_uniform(uint64_t *s, double lo, double hi)
+{
+	return exp(log(lo) + unit_random(s) * (log(hi) - log(lo)));
+}
+
+static qcar_vehicle extreme_vehicle(uint64_t *s)
+{
+	qcar_vehicle v;
+	v.wheel_mass_kg = log_uniform(s, 1e-3, 1e4);
+	v.body_mass_kg = log_uniform(s, 1e-3, 1e4);
+	v.spring_n_m = log_uniform(s, 1e-2, 1e12);
+	v.damping_ns_m = log_uniform(s, 1e-9, 1e6);
+	v.tire_n_m = log_uniform(s, 1e-2, 1e12);
+	return v;
+}
+
+Test(modes, random_extreme_vehicles_are_never_shown_unstable)
+{
+	/* Masses 1e-3..1e4 kg, stiffnesses 1e-2..1e12 N/m, C 1e-9..1e6 N s/m,
+	 * log-uniform: light modes far below eps ||A|| (a heavy wheel on a soft
+	 * tire under a stiff spring) included. */
+	uint64_t seed = 88172645463325252u;
+	for (int n = 0; n < 200000; n++) {
+		qcar_vehicle v = extreme_vehicle(&seed);
+		qcar_modes m = modes_of(v);
+		for (int i = 0; i < QCAR_NSTATE; i++) {
+			const qcar_pole *p = &m.pole[i];
+			cr_assert(p->re < 0.0 && p->zeta > 0.0 && p->tau_s > 0.0,
+			          "m1 %.17g m2 %.17g K %.17g C %.17g Kt %.17g: pole %g%+gj zeta %g",
+			          v.wheel_mass_kg, v.body_mass_kg, v.spring_n_m, v.damping_ns_m,
+			          v.tire_n_m, p->re, p->im, p->zeta);
+		}
+	}
+}
+
+/* First-order perturbation theory in long double, an oracle that owes
+ * nothing to the eigensolver: with phi the undamped modes normalised to
+ * phi^T M phi = 1 and D the damper's matrix C [[1, -1], [-1, 1]],
+ * zeta_i = phi_i^T D phi_i / (2 w_i) + O(C^2) = C (phi_b - phi_w)^2 / (2 w_i).
+ * phi_b / phi_w - 1 comes from the row with the smaller cancellation; 0 when
+ * both cancel by more than 1e3 (then the oracle itself is not trusted). */
+static int perturbation_zeta(const qcar_vehicle *v, long double fn_hz[2], long double zeta[2])
+{
+	long double m1 = v->wheel_mass_kg, m2 = v->body_mass_kg, k = v->spring_n_m;
+	long double kt = v->tire_n_m, c = v->damping_ns_m;
+	long double t = m1 * k + m2 * (k + kt), disc = t * t - 4.0L * m1 * m2 * k * kt;
+	if (!(disc > 0.0L))
+		return 0;
+	long double hi = (t + sqrtl(disc)) / (2.0L * m1 * m2), w2[2] = { k * kt / (m1 * m2 * hi), hi };
+	for (int i = 0; i < 2; i++) {
+		long double body_row = k - w2[i] * m2, wheel_row = kt - w2[i] * m1;
+		long double lose_body = fmaxl(k, w2[i] * m2) / fabsl(body_row);
+		long double lose_wheel = fmaxl(kt, w2[i] * m1) / fabsl(wheel_row);
+		if (fminl(lose_body, lose_wheel) > 1e3L)
+			return 0;
+		long double rel = lose_body <= lose_wheel ? w2[i] * m2 / body_row : wheel_row / k;
+		long double shape = 1.0L + rel, w = sqrtl(w2[i]);
+		zeta[i] = c * rel * rel / (2.0L * w * (m1 + m2 * shape * shape));
+		fn_hz[i] = w / (2.0L * 3.14159265358979323846264338L);
+	}
+	return 1;
+}
+
+Test(modes, tiny_damping_ratios_keep_their_relative_accuracy)
+{
+	/* gamma = C / sqrt(K m2) <= 1e-10: the first-order oracle is then good
+	 * to about gamma, and the damping ratios span 1e-25 to 1e-10. */
+	uint64_t seed = 0x9e3779b97f4a7c15u;
+	int compared = 0;
+	for (int n = 0; n < 20000; n++) {
+		qcar_vehicle v = extreme_vehicle(&seed);
+		v.damping_ns_m = 1e-10 * sqrt(v.spring_n_m * v.body_mass_kg) * log_uniform(&seed, 1e-3, 1.0);
+		long double fn[2], zeta[2];
+		if (!perturbation_zeta(&v, fn, zeta))
+			continue;
+		qcar_modes m = modes_of(v);
+		for (int i = 0; i < 2; i++) {
+			const qcar_pole *p = qcar_modes_nearest(&m, (double)fn[i]);
+			cr_assert_not_null(p);
+			double err = fabs((double)((long double)p->zeta / zeta[i] - 1.0L));
+			cr_assert(err <= 1e-7,
+			          "m1 %.17g m2 %.17g K %.17g C %.17g Kt %.17g: zeta %.17g, oracle %.17Lg",
+			          v.wheel_mass_kg, v.body_mass_kg, v.spring_n_m, v.damping_ns_m,
+			          v.tire_n_m, p->zeta, zeta[i]);
+		}
+		compared++;
+	}
+	cr_assert_gt(compared, 19000);
 }
 
 Test(modes, uniform_scaling_leaves_frequencies_and_damping_unchanged)

@@ -84,6 +84,11 @@ typedef struct qcar_undamped {
  * rounding of the residuals, not a lack of convergence. */
 #define QCAR_MODES_REFINE_STALL_EPS 1e6
 #define QCAR_MODES_REFINE_MAX_SHIFT 1e4
+/* Where the rounding of the polynomial's coefficients could magnify the
+ * relative error of a factor's linear coefficient (2 zeta w) by more than
+ * this, the factors come from the structured route that works on the
+ * physical groups instead (doc/theory.md). */
+#define QCAR_MODES_COEF_COND_MAX 64.0
 
 /* Reusable scratch space for qcar_modes_compute; one per thread. */
 typedef struct qcar_modes_workspace qcar_modes_workspace;
@@ -105,9 +110,13 @@ QCAR_API void qcar_modes_workspace_free(qcar_modes_workspace *ws);
  * error of about eps ||A||, which can exceed the pole's true real part (and
  * flip its sign); the oscillatory pairs are therefore refined as the two
  * quadratic factors s^2 + 2 zeta w s + w^2 of the characteristic polynomial
- * (Newton on the factors' coefficients, which keeps the small linear
- * coefficients to their relative accuracy), so that re < 0, zeta > 0 and
- * tau_s > 0, each accurate to what the data allow.  The polynomial is used
+ * (Newton on the factors' coefficients, or, where the coefficients'
+ * rounding would cost a small linear coefficient its relative accuracy
+ * (QCAR_MODES_COEF_COND_MAX), the factors written in the physical groups,
+ * doc/theory.md), so that re < 0, zeta > 0 and tau_s > 0, each accurate to
+ * what the data allow; real poles beside a pair come from the same
+ * factors then, and where dgeev saw a pair as two real poles, the
+ * eigenvectors come from the null vector of M s^2 + C s + K.  The polynomial is used
  * in dimensionless form (mass ratio, stiffness ratio, damping group), so
  * the poles of a vehicle with every parameter scaled by one factor are
  * those of the unscaled vehicle. */

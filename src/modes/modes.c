@@ -77,6 +77,15 @@ static double half_open_deg(double deg)
 	return deg <= -180.0 ? deg + 360.0 : deg;
 }
 
+/* The dimensionless groups mu = m2/m1, kappa = Kt/K,
+ * gamma = C/sqrt(K m2). */
+static void groups_of(const qcar_vehicle *v, double *mu, double *kappa, double *gamma)
+{
+	*mu = v->body_mass_kg / v->wheel_mass_kg;
+	*kappa = v->tire_n_m / v->spring_n_m;
+	*gamma = v->damping_ns_m / (sqrt(v->spring_n_m) * sqrt(v->body_mass_kg));
+}
+
 /* The characteristic polynomial of qcar_model_charpoly divided by m1 m2 and
  * written in sigma = lambda / w0, w0 = sqrt(K / m2): its coefficients are
  * the dimensionless groups mu = m2/m1, kappa = Kt/K, gamma = C/sqrt(K m2),
@@ -86,9 +95,8 @@ static double half_open_deg(double deg)
  * the same factor (the poles depend on ratios only). */
 static void scaled_charpoly(const qcar_vehicle *v, double *w0, double a[5])
 {
-	const double mu = v->body_mass_kg / v->wheel_mass_kg;
-	const double kappa = v->tire_n_m / v->spring_n_m;
-	const double gamma = v->damping_ns_m / (sqrt(v->spring_n_m) * sqrt(v->body_mass_kg));
+	double mu, kappa, gamma;
+	groups_of(v, &mu, &kappa, &gamma);
 	*w0 = sqrt(v->spring_n_m) / sqrt(v->body_mass_kg);
 	a[0] = 1.0;
 	a[1] = gamma * (1.0 + mu);
@@ -258,13 +266,174 @@ static int refine_factors(const double a[5], double q[4])
 	return 0;
 }
 
-/* Replaces dgeev's oscillatory pairs by the roots of the refined quadratic
- * factors (see refine_factors) when the refinement converges, keeps every
- * pole where theory puts it for C > 0 (re < 0) and moves none by more than
- * QCAR_MODES_REFINE_MAX_SHIFT eps ||A||_F.  Returns the largest shift in
- * those units, 0 when nothing was refined. */
-static double refine_pairs(double wr[QCAR_NSTATE], double wi[QCAR_NSTATE], double w0,
-                           const double a[5], double anorm)
+/* The positive root of e^2 + B e - g = 0 (g > 0), without cancellation. */
+static double positive_root(double bcoef, double g)
+{
+	double r = sqrt(bcoef * bcoef + 4.0 * g);
+	return bcoef >= 0.0 ? 2.0 * g / (bcoef + r) : 0.5 * (r - bcoef);
+}
+
+/* The quadratic factors (s^2 + b1 s + c1)(s^2 + b2 s + c2), c1 < c2, of the
+ * scaled polynomial (scaled_charpoly), by a route that never subtracts the
+ * data's large terms from each other.  Written with P = 1 + mu and
+ * e = c2 - P, the four coefficient equations are exactly
+ *   c1 = mu kappa / c2,   b1 = gamma c1 e / (c2 - c1),
+ *   b2 = gamma c2 (P - c1) / (c2 - c1),
+ *   e^2 + B e - mu^2 kappa = 0,  B = P - mu kappa + gamma^2 mu kappa c2 (P - c1) / (c2 - c1)^2,
+ * and every stable factorisation has c1 < P < c2 (b1, b2 > 0), so e is the
+ * positive root: b1 and b2 come out positive and to their own relative
+ * accuracy however small, where the coefficients a1 = gamma (1 + mu) and
+ * a3 = gamma mu kappa determine a tiny b1 only through their difference.
+ * B depends on e only through the damping term, so e is found by fixed
+ * point from the undamped value.  1 when it converged. */
+static int structured_factors(const qcar_vehicle *v, double q[4])
+{
+	double mu, kappa, gamma;
+	groups_of(v, &mu, &kappa, &gamma);
+	const double mk = mu * kappa, p = 1.0 + mu, g = mu * mk;
+	double e = positive_root(p - mk, g), c1 = 0.0, c2 = 0.0, d = 0.0, pc1 = 0.0;
+	for (int it = 0; it < QCAR_MODES_REFINE_MAX_ITER; it++) {
+		c2 = p + e;
+		c1 = mk / c2;
+		d = c2 - c1;
+		pc1 = p - c1;
+		if (!(d > 0.0) || !(pc1 > 0.0) || !isfinite(c2))
+			return 0;
+		double x = gamma * gamma * mk * (c2 / d) * (pc1 / d);
+		double next = positive_root(p - mk + x, g);
+		int done = fabs(next - e) <= QCAR_MODES_REFINE_STEP_TOL * DBL_EPSILON * next;
+		e = next;
+		if (done) {
+			c2 = p + e;
+			c1 = mk / c2;
+			d = c2 - c1;
+			pc1 = p - c1;
+			if (!(d > 0.0) || !(pc1 > 0.0))
+				return 0;
+			q[0] = gamma * c1 * (e / d);
+			q[1] = c1;
+			q[2] = gamma * c2 * (pc1 / d);
+			q[3] = c2;
+			return isfinite(q[0]) && isfinite(q[2]) && q[0] > 0.0 && q[2] > 0.0;
+		}
+	}
+	return 0;
+}
+
+/* The roots of s^2 + b s + c with real roots (b^2 >= 4 c), b, c > 0, both
+ * negative, the larger in magnitude first, without cancellation. */
+static void real_roots(double b, double c, double r[2])
+{
+	double h = 0.5 * b, disc = h * h - c;
+	r[0] = -(h + sqrt(disc > 0.0 ? disc : 0.0));
+	r[1] = c / r[0];
+}
+
+/* The roots of the factor s^2 + b s + c (sigma units) times w0 into
+ * re[0..1], im[0..1]: a conjugate pair, im[0] > 0, or two real roots. */
+static int factor_roots(double b, double c, double w0, double re[2], double im[2])
+{
+	double disc = c - 0.25 * b * b;
+	if (disc > 0.0) {
+		re[0] = re[1] = -0.5 * b * w0;
+		im[0] = sqrt(disc) * w0;
+		im[1] = -im[0];
+		return 1;
+	}
+	double r[2];
+	real_roots(b, c, r);
+	re[0] = r[0] * w0;
+	re[1] = r[1] * w0;
+	im[0] = im[1] = 0.0;
+	return 0;
+}
+
+/* An eigenvector of A at the pole lambda = sigma w0 from the null vector
+ * of M s^2 + C s + K (divided by K, in sigma): (z1, z2) from the row whose
+ * candidate is larger, then the velocities lambda z. */
+static void null_vector(const qcar_vehicle *v, double complex sigma, double w0,
+                        double complex vec[QCAR_NSTATE])
+{
+	double mu, kappa, gamma;
+	groups_of(v, &mu, &kappa, &gamma);
+	double complex link = gamma * sigma + 1.0;
+	double complex wheel_row = sigma * sigma / mu + link + kappa;
+	double complex body_row = sigma * sigma + link;
+	double complex z1 = link, z2 = wheel_row;   /* from the wheel's equation */
+	if (fmax(modulus_of(body_row), modulus_of(link)) > fmax(modulus_of(link), modulus_of(wheel_row))) {
+		z1 = body_row;                           /* from the body's */
+		z2 = link;
+	}
+	vec[QCAR_X_WHEEL] = z1;
+	vec[QCAR_X_BODY] = z2;
+	vec[QCAR_X_WHEEL_VEL] = sigma * w0 * z1;
+	vec[QCAR_X_BODY_VEL] = sigma * w0 * z2;
+}
+
+/* How much the rounding of the coefficients a1 and a3 can magnify the
+ * relative error of the b's of the factors q (refine_factors): the b's
+ * solve b1 + b2 = a1, c2 b1 + c1 b2 = a3, so |db_i| / b_i <=
+ * eps (a3 + c_other a1) / (b_i |c2 - c1|); the largest factor. */
+static double coefficient_condition(const double a[5], const double q[4])
+{
+	if (!(q[0] > 0.0) || !(q[2] > 0.0))
+		return INFINITY;   /* an unstable factor: not to be trusted */
+	double gap = fabs(q[3] - q[1]);
+	double k1 = (a[3] + q[1] * a[1]) / (q[0] * gap);
+	double k2 = (a[3] + q[3] * a[1]) / (q[2] * gap);
+	double k = fmax(k1, k2);
+	return isnan(k) ? INFINITY : k;
+}
+
+/* dgeev paired the poles otherwise than the factors do (a pair far below
+ * eps ||A|| split into two reals): every pole from the factors, every
+ * eigenvector from the null vector, each pole within
+ * QCAR_MODES_REFINE_MAX_SHIFT eps ||A||_F of one of dgeev's. */
+static double rebuild_from_factors(const qcar_vehicle *v, const double q[4], double w0,
+                                   double anorm, double wr[QCAR_NSTATE],
+                                   double wi[QCAR_NSTATE], double vr[QCAR_NSTATE * QCAR_NSTATE])
+{
+	enum { N = QCAR_NSTATE };
+	double re[N], im[N], shift = 0.0;
+	for (int f = 0; f < 2; f++)
+		factor_roots(q[2 * f], q[2 * f + 1], w0, &re[2 * f], &im[2 * f]);
+	for (int i = 0; i < N; i++) {
+		double d = INFINITY;
+		for (int j = 0; j < N; j++)
+			d = fmin(d, hypot(re[i] - wr[j], im[i] - wi[j]) / (anorm * DBL_EPSILON));
+		if (!(d <= QCAR_MODES_REFINE_MAX_SHIFT) || !(re[i] < 0.0))
+			return 0.0;
+		shift = fmax(shift, d);
+	}
+	for (int j = 0; j < N; j++) {
+		double complex vec[N];
+		null_vector(v, CMPLX(re[j], im[j]) / w0, w0, vec);
+		for (int i = 0; i < N; i++) {
+			vr[i + j * N] = creal(vec[i]);
+			if (im[j] > 0.0)
+				vr[i + (j + 1) * N] = cimag(vec[i]);
+		}
+		wr[j] = re[j];
+		wi[j] = im[j];
+		if (im[j] > 0.0) {
+			wr[j + 1] = re[j + 1];
+			wi[j + 1] = im[j + 1];
+			j++;
+		}
+	}
+	return shift;
+}
+
+/* Replaces dgeev's poles by the roots of the quadratic factors of the
+ * characteristic polynomial (structured_factors, else Newton on the
+ * factors from dgeev's poles), keeps every pole where theory puts it for
+ * C > 0 (re < 0) and moves none by more than QCAR_MODES_REFINE_MAX_SHIFT
+ * eps ||A||_F.  dgeev's eigenvectors are kept where its pairing agrees with
+ * the factors'.  Returns the largest shift in those units, 0 when nothing
+ * was refined. */
+static double refine_poles(const qcar_vehicle *v, double wr[QCAR_NSTATE],
+                           double wi[QCAR_NSTATE], double vr[QCAR_NSTATE * QCAR_NSTATE],
+                           double w0, const double a[5], double anorm)
 {
 	int first[2], nreal = 0, npair = 0, reals[QCAR_NSTATE];
 	for (int j = 0; j < QCAR_NSTATE; j++) {
@@ -274,37 +443,76 @@ static double refine_pairs(double wr[QCAR_NSTATE], double wi[QCAR_NSTATE], doubl
 			reals[nreal++] = j;
 		}
 	}
+	/* Newton from dgeev's poles first: where the coefficients determine the
+	 * b's well it is the more accurate route. */
 	double q[4];
-	if (npair == 0 || (npair == 1 && nreal != 2))
-		return 0.0;
-	for (int i = 0; i < npair; i++) {
+	int newton = npair == 2 || (npair == 1 && nreal == 2);
+	for (int i = 0; newton && i < npair; i++) {
 		double sr = wr[first[i]] / w0, si = wi[first[i]] / w0;
 		q[2 * i] = -2.0 * sr;
 		q[2 * i + 1] = sr * sr + si * si;
 	}
-	if (npair == 1) {
+	if (newton && npair == 1) {
 		double r1 = wr[reals[0]] / w0, r2 = wr[reals[1]] / w0;
 		q[2] = -(r1 + r2);
 		q[3] = r1 * r2;
 	}
-	if (!refine_factors(a, q))
+	newton = newton && refine_factors(a, q);
+	if (!newton || coefficient_condition(a, q) > QCAR_MODES_COEF_COND_MAX) {
+		double qs[4];
+		if (structured_factors(v, qs)) {
+			int osc0 = qs[1] - 0.25 * qs[0] * qs[0] > 0.0;
+			int osc1 = qs[3] - 0.25 * qs[2] * qs[2] > 0.0;
+			if (osc0 + osc1 != npair || nreal != QCAR_NSTATE - 2 * npair)
+				return rebuild_from_factors(v, qs, w0, anorm, wr, wi, vr);
+			if (npair == 0)
+				return 0.0;   /* four real poles: dgeev's */
+			/* Factor k of q belongs to slot k: a pair of dgeev's by
+			 * |lambda| (the factors come with c1 < c2), or for one pair
+			 * the oscillatory factor. */
+			int swap = npair == 1 ? !osc0
+			                      : hypot(wr[first[0]], wi[first[0]]) >
+			                                hypot(wr[first[1]], wi[first[1]]);
+			for (int i = 0; i < 4; i++)
+				q[i] = qs[swap ? (i + 2) % 4 : i];
+			newton = 1;
+		}
+	}
+	if (!newton)
 		return 0.0;
-	double re[2], im[2], shift = 0.0;
+	double re[QCAR_NSTATE], im[QCAR_NSTATE], shift = 0.0;
+	int slot[QCAR_NSTATE], n = 0;
 	for (int i = 0; i < npair; i++) {
-		double b = q[2 * i], disc = q[2 * i + 1] - 0.25 * b * b;
-		if (!(b > 0.0) || !(disc > 0.0))
+		double b = q[2 * i];
+		if (!(b > 0.0) || !factor_roots(b, q[2 * i + 1], w0, &re[n], &im[n]))
 			return 0.0;   /* not a damped oscillatory pair: keep dgeev's */
-		re[i] = -0.5 * b * w0;
-		im[i] = sqrt(disc) * w0;
-		double d = hypot(re[i] - wr[first[i]], im[i] - wi[first[i]]) / (anorm * DBL_EPSILON);
+		slot[n++] = first[i];
+	}
+	if (npair == 1) {
+		double r[2];
+		if (!(q[2] > 0.0) || !(q[3] > 0.0) || !(0.25 * q[2] * q[2] - q[3] >= 0.0))
+			return 0.0;
+		real_roots(q[2], q[3], r);
+		int lo = wr[reals[0]] <= wr[reals[1]] ? 0 : 1;   /* r[0] < r[1] */
+		for (int i = 0; i < 2; i++) {
+			re[n] = r[i] * w0;
+			im[n] = 0.0;
+			slot[n++] = reals[i == 0 ? lo : 1 - lo];
+		}
+	}
+	for (int i = 0; i < n; i++) {
+		double d = hypot(re[i] - wr[slot[i]], im[i] - wi[slot[i]]) / (anorm * DBL_EPSILON);
 		if (!(d <= QCAR_MODES_REFINE_MAX_SHIFT))
 			return 0.0;
 		shift = fmax(shift, d);
 	}
-	for (int i = 0; i < npair; i++) {
-		wr[first[i]] = wr[first[i] + 1] = re[i];
-		wi[first[i]] = im[i];
-		wi[first[i] + 1] = -im[i];
+	for (int i = 0; i < n; i++) {
+		wr[slot[i]] = re[i];
+		wi[slot[i]] = im[i];
+		if (im[i] != 0.0) {
+			wr[slot[i] + 1] = re[i];
+			wi[slot[i] + 1] = -im[i];
+		}
 	}
 	return shift;
 }
@@ -367,7 +575,7 @@ qcar_status qcar_modes_compute(const qcar_model *model, qcar_modes *modes,
 	const double anorm = norm2_scaled(&model->a[0][0], N * N);
 	double refine_shift = 0.0;
 	if (model->vehicle.damping_ns_m > 0.0)
-		refine_shift = refine_pairs(wr, wi, w0, a, anorm);
+		refine_shift = refine_poles(&model->vehicle, wr, wi, vr, w0, a, anorm);
 
 	qcar_modes out;
 	memset(&out, 0, sizeof out);

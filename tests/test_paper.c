@@ -45,7 +45,7 @@ Test(paper_study, figures_come_from_their_studies)
 	double worst = 0.0;
 	for (int k = 0; k < QCAR_PAPER_BODE_OUTPUTS; k++) {
 		cr_assert_eq(r.bode.outputs[k], five[k]);
-		worst = fmax(worst, r.bode.max_scaled[k] / DBL_EPSILON);
+		worst = fmax(worst, r.bode.max_conditioned[k] / DBL_EPSILON);
 	}
 	cr_assert_eq(r.bode_diff, worst);
 	cr_assert(r.bode_diff > 0.0 && r.bode_diff <= QCAR_PAPER_BOUND_BODE_EPS);
@@ -92,27 +92,31 @@ Test(paper_study, cross_checks_and_their_bounds)
 	const qcar_evidence *e = &r.evidence;
 	static const char *const names[] = {
 		"poles in the characteristic polynomial (eps)", "eigen residual (eps)",
-		"trace and determinant of A", "Bode: closed form vs state space (scaled, eps)",
-		"pulse: exact vs modal solution", "pulse: exact vs Dormand-Prince",
+		"trace and determinant of A", "Bode: closed form vs state space (eps x condition)",
+		"pulse: exact vs modal solution", "pulse: exact vs Dormand-Prince (scaled)",
 		"FFT vs H(j2pif)Q(f), body and wheel to 20 Hz",
 		"sensitivity: analytic vs central differences",
 	};
 	const double bounds[] = {
 		QCAR_PAPER_BOUND_POLY_EPS, QCAR_PAPER_BOUND_EIG_EPS, QCAR_PAPER_BOUND_TRACE_DET,
-		0.0 /* below */, QCAR_PAPER_BOUND_MODAL, QCAR_PAPER_BOUND_DOPRI,
-		QCAR_PAPER_BOUND_FFT, QCAR_PAPER_BOUND_SENS,
+		QCAR_PAPER_BOUND_BODE_EPS, QCAR_PAPER_BOUND_MODAL, 0.0 /* below */,
+		0.0 /* below */, QCAR_PAPER_BOUND_SENS,
 	};
 	cr_assert_eq(e->n_checks, 8);
 	for (int i = 0; i < 8; i++) {
 		cr_assert_str_eq(e->check[i].name, names[i]);
-		if (i != 3)
+		if (i != 5 && i != 6)
 			cr_assert_eq(e->check[i].bound, bounds[i]);
 		cr_assert(e->check[i].value <= e->check[i].bound, "%s: %g", names[i],
 		          e->check[i].value);
 	}
 	cr_assert_eq(e->check[3].value, r.bode_diff);
 	cr_assert_eq(e->check[4].value, r.pulse.modal.max_rel_diff);
-	cr_assert_eq(e->check[5].value, r.pulse.dopri.max_rel_diff);
+	/* Dormand-Prince, scaled: never more than the unscaled figure, and its
+	 * bound at least the fixed one; the FFT's at least its own. */
+	cr_assert_leq(e->check[5].value, r.pulse.dopri.max_rel_diff);
+	cr_assert_geq(e->check[5].bound, QCAR_PAPER_BOUND_DOPRI);
+	cr_assert_geq(e->check[6].bound, QCAR_PAPER_BOUND_FFT);
 	cr_assert_eq(e->check[6].value, fmax(r.fft.agreement[QCAR_FFT_BODY].max_rel,
 	                                     r.fft.agreement[QCAR_FFT_WHEEL].max_rel));
 	cr_assert_eq(e->check[7].value, r.sens_diff);
@@ -193,35 +197,77 @@ Test(paper_study, errors)
 	qcar_paper_result_free(&r);
 }
 
-/* The Bode check compares in units of the solve's own error, with a bound
- * that grows with the resonance amplification 1 + 1/(2 zeta) of the least
- * damped mode, so that only a wrong result fails it: Kt = 1e9 (|dH|/|H|
- * 2.4e-9 for right results) and masses 1000:1 with C = 1 N s/m. */
-Test(paper_study, bode_check_scales_with_the_conditioning, .timeout = 60)
+/* Every cross-check is judged in units of the conditioning of what it
+ * compares, so that only a wrong result fails it: Kt = 1e9 (closed form vs
+ * state space 2.4e-9 relative for right results), masses 1000:1 with
+ * C = 1 N s/m (Dormand-Prince 2.6e-5 of the travel's peak, travel a small
+ * difference of large displacements; 4.7e-7 with K = 22000), a stiff tire
+ * beside a 2 kg wheel (the wheel-hop mode far above the Nyquist frequency
+ * aliases the FFT).  No check FAILS for any of them. */
+Test(paper_study, no_check_fails_for_right_results, .timeout = 120)
 {
 	const double veh[][5] = {
 		{ 40.0, 300.0, 20000.0, 1520.0, 1e9 },
 		{ 45.4, 317.5, 22000.0, 5e4, 1e9 },
 		{ 1000.0, 1.0, 1e6, 1.0, 1000.0 },
+		{ 1000.0, 1.0, 22000.0, 1.0, 1000.0 },
 		{ 5000.0, 5.0, 22000.0, 1520.0, 192000.0 },
+		{ 1.97977, 6.92422, 1962.82, 21.6425, 4.99152e+09 },
+		{ 4.07398, 1080.52, 1557.22, 27897.5, 1.73002e+09 },
 	};
 	for (size_t i = 0; i < sizeof veh / sizeof veh[0]; i++) {
-		qcar_vehicle v = qcar_vehicle_table1();
-		v.wheel_mass_kg = veh[i][0];
-		v.body_mass_kg = veh[i][1];
-		v.spring_n_m = veh[i][2];
-		v.damping_ns_m = veh[i][3];
-		v.tire_n_m = veh[i][4];
+		qcar_vehicle v = { veh[i][0], veh[i][1], veh[i][2], veh[i][3], veh[i][4] };
 		qcar_paper_result r;
 		qcar_error err;
 		cr_assert_eq(qcar_paper_study(&v, &r, &err), QCAR_OK, "%s", err.message);
-		const qcar_check *c = &r.evidence.check[3];
-		double zmin = INFINITY;
-		for (int j = 0; j < QCAR_NSTATE; j++)
-			if (r.modes.pole[j].im != 0.0)
-				zmin = fmin(zmin, r.modes.pole[j].zeta);
-		cr_assert_eq(c->bound, QCAR_PAPER_BOUND_BODE_EPS * (1.0 + 0.5 / zmin));
-		cr_assert(c->value <= c->bound, "vehicle %zu: %g > %g", i, c->value, c->bound);
+		for (int k = 0; k < r.evidence.n_checks; k++) {
+			const qcar_check *c = &r.evidence.check[k];
+			cr_assert(isnan(c->value) || c->value <= c->bound, "vehicle %zu, %s: %g > %g", i,
+			          c->name, c->value, c->bound);
+		}
+		cr_assert_neq(r.claims[QCAR_CLAIM_MODEL_VALID].verdict, QCAR_REFUTED, "vehicle %zu", i);
+		qcar_paper_result_free(&r);
+	}
+}
+
+/* The scaled bounds still catch a wrong result: each comparison perturbed
+ * by what a real fault would make of it (closed form and state space
+ * apart by 1000 times rounding, a Dormand-Prince sample off by 1e-4 of the
+ * states' peaks, a spectrum off by 20 %) FAILS its check, on Table 1 and on the 1000:1
+ * vehicle whose bounds are the widest. */
+Test(paper_study, a_wrong_result_still_fails, .timeout = 120)
+{
+	qcar_vehicle vs[2] = { qcar_vehicle_table1(), { 1000.0, 1.0, 1e6, 1.0, 1000.0 } };
+	for (int k = 0; k < 2; k++) {
+		qcar_paper_result r;
+		cr_assert_eq(qcar_paper_study(&vs[k], &r, NULL), QCAR_OK);
+		const qcar_check *c = r.evidence.check;
+
+		/* Bode: a difference 1000 times the largest that rounding made
+		 * over 3000 random vehicles (1.4 eps x condition). */
+		double saved = r.bode_diff;
+		r.bode_diff = 1.4e3;
+		cr_assert_eq(qcar_paper_judge(&r), QCAR_OK);
+		cr_assert_gt(c[3].value, c[3].bound, "vehicle %d: a 1e-6 error passes Bode", k);
+		r.bode_diff = saved;
+
+		/* Dormand-Prince: body 1e-4 of the peak of every state away. */
+		qcar_sim_check keep = r.pulse.dopri;
+		r.pulse.dopri.max_diff[QCAR_SIG_BODY] = 1e-4 * (r.pulse.dopri.max_abs[QCAR_SIG_WHEEL] +
+		                                                 r.pulse.dopri.max_abs[QCAR_SIG_BODY] +
+		                                                 r.pulse.dopri.max_abs[QCAR_SIG_WHEEL_VEL] +
+		                                                 r.pulse.dopri.max_abs[QCAR_SIG_BODY_VEL]);
+		cr_assert_eq(qcar_paper_judge(&r), QCAR_OK);
+		cr_assert_gt(c[5].value, c[5].bound, "vehicle %d: %g <= %g", k, c[5].value, c[5].bound);
+		r.pulse.dopri = keep;
+
+		/* FFT (Table 1 only: the other record is truncated, no evidence). */
+		if (!r.fft.truncated) {
+			r.fft.agreement[QCAR_FFT_BODY].max_rel += 0.2;
+			cr_assert_eq(qcar_paper_judge(&r), QCAR_OK);
+			cr_assert_gt(c[6].value, c[6].bound, "vehicle %d", k);
+		}
+		cr_assert_eq(r.claims[QCAR_CLAIM_MODEL_VALID].verdict, QCAR_INCONCLUSIVE);
 		qcar_paper_result_free(&r);
 	}
 }

@@ -197,6 +197,11 @@ typedef struct qcar_bode_result {
 	 * form, S of qcar_freq_ss_plan_scale; doc/theory-freq.md). */
 	double max_rel[QCAR_SIG_COUNT], max_rel_f_hz[QCAR_SIG_COUNT];
 	double max_scaled[QCAR_SIG_COUNT];
+	/* The scaled difference over the condition ||M||_F ||M^-1||_F of the
+	 * balanced solve at each row, M = j w I - S^-1 A S: the largest, of
+	 * order eps when both routes are right, whatever the vehicle (the
+	 * figure qcar paper judges). */
+	double max_conditioned[QCAR_SIG_COUNT];
 	/* Resonance peaks of output k on the grid (qcar_freq_peaks), at most
 	 * QCAR_FREQ_MAX_PEAKS kept. */
 	qcar_peak peaks[QCAR_SIG_COUNT][QCAR_FREQ_MAX_PEAKS];
@@ -492,18 +497,17 @@ QCAR_API void qcar_fft_result_free(qcar_fft_result *result);
 #define QCAR_PAPER_BOUND_EIG_EPS 100.0     /* eigen residual */
 /* Product and sum of the poles against det A and trace A, relative. */
 #define QCAR_PAPER_BOUND_TRACE_DET 1e-12
-/* Closed form against state space, in units of eps: the largest scaled
- * difference |dH| / (|c S| |S^-1 x| + |d|) of the frequency-response study
- * over its five outputs (max_scaled / eps).  The state-space solve errs by
- * about eps |S^-1 x| times the condition of (jwI - A) scaled, so this
- * figure stays of order one to a few thousand for a well-damped vehicle,
- * where |dH| / |H| grows without bound for an output that is small beside
- * the state (Kt = 1e9: 2.4e-9 relative, 492 eps scaled, though both routes
- * are right).  The bound used is this times the resonance amplification
- * 1 + 1/(2 zeta) of the least damped mode, which the condition of
- * (jwI - A) reaches on a resonance (C = 1 N s/m beside m1 = 1000 kg:
- * 2e5 eps). */
-#define QCAR_PAPER_BOUND_BODE_EPS 1e4
+/* Closed form against state space, in units of eps times the condition
+ * of the solve: the largest |dH| / ((|c S| |S^-1 x| + |d|) kappa) of the
+ * frequency-response study over its five outputs (max_conditioned / eps),
+ * kappa = ||M||_F ||M^-1||_F, M = j w I - S^-1 A S at each frequency.  A
+ * backward-stable solve errs by about eps |S^-1 x| kappa, which grows
+ * without bound on a lightly damped resonance or for a stiff vehicle, where
+ * |dH| / |H| grows too for an output small beside the state (Kt = 1e9:
+ * 2.4e-9 relative, 492 eps scaled, though both routes are right); over
+ * 3000 random vehicles (masses 1e-2 to 1e4 kg, K 10 to 1e9, C 1e-6 to 1e6,
+ * Kt 10 to 1e11) this figure stays below 1.4. */
+#define QCAR_PAPER_BOUND_BODE_EPS 100.0
 /* The two exact time-domain routes (zero-order hold, modal) agree to
  * rounding: a few hundred eps of the peak over 5000 steps.  The modal
  * route's poles err by about eps ||A|| (dgeev is backward stable), and
@@ -516,10 +520,29 @@ QCAR_API void qcar_fft_result_free(qcar_fft_result *result);
  * 1.5e-9. */
 #define QCAR_PAPER_BOUND_MODAL 1e-9
 #define QCAR_PAPER_BOUND_MODAL_EPS 100.0
-/* Dormand-Prince: 1000 times its relative tolerance. */
+/* Dormand-Prince against the exact run.  The integrator keeps each step's
+ * error of each state x_j within about rtol |x_j|, so a signal y_s = C_s x
+ * + D_s q errs by rtol times the size of its terms, sum_j |C_sj| max |x_j|
+ * + |D_s| max |q|, not of itself (travel z2 - z1 on a 1000:1 vehicle is a
+ * small difference of large displacements): the check is each signal's
+ * largest difference over that scale.  Local errors add up over the
+ * record in a mode that does not damp them: the bound used is this times
+ * 1 + max over the poles of min(wn T, 1/zeta) (radians over which a mode
+ * carries its errors; min(|lambda| T, 1) for a real pole).  Table 1:
+ * 2.6e-11 against 5.1e-7; m1 1000, m2 1, K 1e6, C 1, Kt 1000: 5.5e-8
+ * against 2e-4 (unscaled, 2.6e-5 of the travel's peak); 150 random
+ * vehicles (masses 1 to 1e4 kg, K 1e3 to 1e7, C 1e-3 to 1e5, Kt 1e3 to
+ * 1e10): at most 6.8e-10 (1 + growth), a 150th of the bound. */
 #define QCAR_PAPER_BOUND_DOPRI (1000 * QCAR_SIM_DOPRI_RTOL)
 /* The FFT of the 5 s record against H(j2pif) Q(f), body and wheel up to
- * the band: the truncation of the body's tail (about 2 %) within 5 %.
+ * the band: the bound used is this beyond what sampling, the record's end
+ * and the window are computed to make of the difference
+ * (qcar_fft_result's sampling_rel + truncation_rel + window_rel, the worse
+ * record; Table 1: 0.0179 of truncation).  Where those effects alone
+ * exceed this bound (an undamped mode, or a wheel-hop mode aliased from
+ * above the Nyquist frequency: Kt 5e9 beside m1 2 kg, 3.9 relative) the
+ * record cannot test the transform, and the check is missing evidence, as
+ * for a truncated record.
  * When the record is truncated (qcar_fft_result.truncated: a response has
  * not decayed, C 5e4, a tiny C, m1 >> m2) the two cannot agree however
  * right both are: the check is then missing evidence (value NaN), which

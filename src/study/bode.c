@@ -125,12 +125,66 @@ static qcar_status state_norms(const qcar_bode_result *r, const qcar_model *mode
 	return QCAR_OK;
 }
 
+/* ||M||_F ||M^-1||_F of M = j w I - S^-1 A S at each row, the condition
+ * of the balanced solve (the inverse by Gauss-Jordan with partial
+ * pivoting); +inf where M is singular. */
+static void solve_conditions(const qcar_bode_result *r, const qcar_model *model,
+                             const double scale[QCAR_NSTATE], double *cond)
+{
+	enum { N = QCAR_NSTATE };
+	for (size_t i = 0; i < r->n; i++) {
+		const double w = CORE_TWO_PI * r->f_hz[i];
+		double complex m[N][2 * N];
+		double fro = 0.0;
+		for (int a = 0; a < N; a++)
+			for (int b = 0; b < N; b++) {
+				m[a][b] = -model->a[a][b] * scale[b] / scale[a] + (a == b ? I * w : 0.0);
+				m[a][N + b] = a == b ? 1.0 : 0.0;
+				fro += creal(m[a][b] * conj(m[a][b]));
+			}
+		cond[i] = INFINITY;
+		int singular = 0;
+		for (int c = 0; c < N && !singular; c++) {
+			int piv = c;
+			for (int a = c + 1; a < N; a++)
+				if (cabs(m[a][c]) > cabs(m[piv][c]))
+					piv = a;
+			if (!(cabs(m[piv][c]) > 0.0)) {
+				singular = 1;
+				break;
+			}
+			for (int b = 0; b < 2 * N; b++) {
+				double complex t = m[c][b];
+				m[c][b] = m[piv][b];
+				m[piv][b] = t;
+			}
+			const double complex inv = 1.0 / m[c][c];
+			for (int b = 0; b < 2 * N; b++)
+				m[c][b] *= inv;
+			for (int a = 0; a < N; a++) {
+				if (a == c)
+					continue;
+				const double complex l = m[a][c];
+				for (int b = 0; b < 2 * N; b++)
+					m[a][b] -= l * m[c][b];
+			}
+		}
+		if (singular)
+			continue;
+		double ifro = 0.0;
+		for (int a = 0; a < N; a++)
+			for (int b = N; b < 2 * N; b++)
+				ifro += creal(m[a][b] * conj(m[a][b]));
+		cond[i] = sqrt(fro) * sqrt(ifro);
+	}
+}
+
 /* Output k: Bode data, the differences against hs (its state-space
  * values), the peaks.  hc is scratch of r->n. */
 static qcar_status one_output(qcar_bode_result *r, size_t k, const qcar_model *model,
                               const double scale[QCAR_NSTATE], const double complex *hs,
-                              const double *xnorm, double complex *hc, int find_peaks,
-                              qcar_error *err)
+                              const double *xnorm, const double *cond, double complex *hc,
+                              int find_peaks, qcar_error *err)
 {
 	const size_t n = r->n;
 	const qcar_signal s = r->outputs[k];
@@ -151,7 +205,7 @@ static qcar_status one_output(qcar_bode_result *r, size_t k, const qcar_model *m
 	for (int j = 0; j < QCAR_NSTATE; j++)
 		cnorm += model->c[s][j] * model->c[s][j] * scale[j] * scale[j];
 	cnorm = sqrt(cnorm);
-	r->max_rel[k] = r->max_scaled[k] = 0.0;
+	r->max_rel[k] = r->max_scaled[k] = r->max_conditioned[k] = 0.0;
 	r->max_rel_f_hz[k] = r->f_hz[0];
 	for (size_t i = 0; i < n; i++) {
 		const double diff = cabs(hc[i] - hs[k * n + i]);
@@ -164,6 +218,9 @@ static qcar_status one_output(qcar_bode_result *r, size_t k, const qcar_model *m
 		}
 		if (scaled > r->max_scaled[k])
 			r->max_scaled[k] = scaled;
+		const double conditioned = scaled / cond[i];
+		if (conditioned > r->max_conditioned[k])
+			r->max_conditioned[k] = conditioned;
 	}
 
 	r->n_peaks[k] = 0;
@@ -201,9 +258,9 @@ static qcar_status compute(qcar_bode_result *r, int find_peaks, qcar_error *err)
 		return core_error_at(err, st, "state space");
 	const size_t n = r->n;
 	double complex *hc = malloc(n * sizeof *hc), *hs = malloc(n * r->n_outputs * sizeof *hs);
-	double *xnorm = malloc(n * sizeof *xnorm);
+	double *xnorm = malloc(n * sizeof *xnorm), *cond = malloc(n * sizeof *cond);
 	double scale[QCAR_NSTATE];
-	if (!hc || !hs || !xnorm) {
+	if (!hc || !hs || !xnorm || !cond) {
 		st = core_error_at(err, QCAR_ENOMEM, "bode");
 		goto done;
 	}
@@ -219,13 +276,15 @@ static qcar_status compute(qcar_bode_result *r, int find_peaks, qcar_error *err)
 		core_error_set(err, st, "bode", "%s (a frequency at an undamped pole?)", qcar_strerror(st));
 		goto done;
 	}
+	solve_conditions(r, &model, scale, cond);
 	for (size_t k = 0; k < r->n_outputs && st == QCAR_OK; k++)
-		st = one_output(r, k, &model, scale, hs, xnorm, hc, find_peaks, err);
+		st = one_output(r, k, &model, scale, hs, xnorm, cond, hc, find_peaks, err);
 done:
 	qcar_freq_ss_plan_free(plan);
 	free(hc);
 	free(hs);
 	free(xnorm);
+	free(cond);
 	return st;
 }
 

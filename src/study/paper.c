@@ -70,7 +70,7 @@ static qcar_status stage_frequency(qcar_paper_result *r, qcar_error *err)
 		return core_error_at(err, st, "bode");
 	r->bode_diff = 0.0;
 	for (size_t k = 0; k < r->bode.n_outputs; k++)
-		r->bode_diff = fmax(r->bode_diff, r->bode.max_scaled[k] / DBL_EPSILON);
+		r->bode_diff = fmax(r->bode_diff, r->bode.max_conditioned[k] / DBL_EPSILON);
 	return QCAR_OK;
 }
 
@@ -167,19 +167,6 @@ static void gather_time_and_spectrum(const qcar_paper_result *r, qcar_evidence *
 
 /* Every cross-check with its bound; QCAR_ERANGE should they outgrow the
  * evidence. */
-/* The bound of the Bode check: QCAR_PAPER_BOUND_BODE_EPS times the
- * resonance amplification 1 + 1/(2 zeta) of the least damped mode, the
- * factor by which the condition of (jwI - A) can grow at a grid point on a
- * resonance.  An undamped vehicle's grid avoids its poles: factor 1. */
-static double bode_bound_eps(const qcar_modes *m)
-{
-	double zmin = INFINITY;
-	for (int i = 0; i < QCAR_NSTATE; i++)
-		if (m->pole[i].im != 0.0 && m->pole[i].zeta > 0.0)
-			zmin = fmin(zmin, m->pole[i].zeta);
-	return QCAR_PAPER_BOUND_BODE_EPS * (isfinite(zmin) ? 1.0 + 0.5 / zmin : 1.0);
-}
-
 /* The bound of the modal check (see QCAR_PAPER_BOUND_MODAL_EPS). */
 static double modal_bound(const qcar_paper_result *r)
 {
@@ -197,6 +184,68 @@ static double modal_bound(const qcar_paper_result *r)
 	            QCAR_PAPER_BOUND_MODAL_EPS * DBL_EPSILON * norm * r->pulse.duration_s);
 }
 
+/* The Dormand-Prince check, scaled: each signal's largest difference over
+ * the largest value the terms it is made of reach, sum_j |C_sj| max |x_j|
+ * + |D_s| max |q| (see QCAR_PAPER_BOUND_DOPRI); the largest over the
+ * signals.  The states are the first QCAR_NSTATE signals. */
+static double dopri_scaled(const qcar_paper_result *r)
+{
+	qcar_model model;
+	if (qcar_model_init(&model, &r->vehicle) != QCAR_OK)
+		return NAN;
+	const qcar_sim_check *c = &r->pulse.dopri;
+	double worst = 0.0;
+	for (int s = 0; s < QCAR_SIG_COUNT; s++) {
+		double scale = fabs(model.d[s]) * fabs(r->pulse.input.amplitude_m);
+		for (int j = 0; j < QCAR_NSTATE; j++)
+			scale += fabs(model.c[s][j]) * c->max_abs[j];
+		double d = scale > 0.0 ? c->max_diff[s] / scale : c->max_diff[s];
+		if (!(d <= worst))
+			worst = d;   /* a NaN stays */
+	}
+	return worst;
+}
+
+/* The bound of the Dormand-Prince check: QCAR_PAPER_BOUND_DOPRI times
+ * 1 + the largest number of radians (of e-folds, for a real pole) over
+ * which a mode carries the integrator's local errors, min(wn T, 1/zeta). */
+static double dopri_bound(const qcar_paper_result *r)
+{
+	const double t = r->pulse.duration_s;
+	double growth = 0.0;
+	for (int i = 0; i < QCAR_NSTATE; i++) {
+		const qcar_pole *p = &r->modes.pole[i];
+		double turns = p->wn_rad_s * t;
+		if (p->im == 0.0)
+			turns = fmin(turns, 1.0);
+		else if (p->zeta > 0.0)
+			turns = fmin(turns, 1.0 / p->zeta);
+		growth = fmax(growth, turns);
+	}
+	return QCAR_PAPER_BOUND_DOPRI * (1.0 + growth);
+}
+
+/* What sampling, the record's end and the window are computed to make of
+ * the FFT's difference from H Q (qcar_fft_result), the worse of body and
+ * wheel; the check's bound is QCAR_PAPER_BOUND_FFT beyond it. */
+static double fft_known(const qcar_fft_result *f)
+{
+	double known = 0.0;
+	for (int s = QCAR_FFT_BODY; s <= QCAR_FFT_WHEEL; s++)
+		known = fmax(known, f->sampling_rel[s] + f->truncation_rel[s] + f->window_rel[s]);
+	return known;
+}
+
+/* The FFT check's figure: NaN (missing evidence) when the record cannot
+ * match H Q however right both are, truncated or with known effects beyond
+ * the bound itself (an undamped or aliased mode). */
+static double fft_value(const qcar_fft_result *f)
+{
+	if (f->truncated || !(fft_known(f) <= QCAR_PAPER_BOUND_FFT))
+		return NAN;
+	return fmax(f->agreement[QCAR_FFT_BODY].max_rel, f->agreement[QCAR_FFT_WHEEL].max_rel);
+}
+
 static qcar_status add_checks(const qcar_paper_result *r, qcar_evidence *e)
 {
 	const qcar_modes *m = &r->modes;
@@ -206,17 +255,12 @@ static qcar_status add_checks(const qcar_paper_result *r, qcar_evidence *e)
 		{ "eigen residual (eps)", m->max_eig_residual, QCAR_PAPER_BOUND_EIG_EPS },
 		{ "trace and determinant of A", fmax(m->trace_rel_error, m->det_rel_error),
 		  QCAR_PAPER_BOUND_TRACE_DET },
-		{ "Bode: closed form vs state space (scaled, eps)", r->bode_diff,
-		  bode_bound_eps(m) },
+		{ "Bode: closed form vs state space (eps x condition)", r->bode_diff,
+		  QCAR_PAPER_BOUND_BODE_EPS },
 		{ "pulse: exact vs modal solution", r->pulse.modal.max_rel_diff, modal_bound(r) },
-		{ "pulse: exact vs Dormand-Prince", r->pulse.dopri.max_rel_diff,
-		  QCAR_PAPER_BOUND_DOPRI },
-		/* A truncated record cannot match H Q: that is missing evidence
-		 * (NaN), not a wrong result. */
-		{ "FFT vs H(j2pif)Q(f), body and wheel to 20 Hz",
-		  r->fft.truncated ? NAN : fmax(r->fft.agreement[QCAR_FFT_BODY].max_rel,
-		                                r->fft.agreement[QCAR_FFT_WHEEL].max_rel),
-		  QCAR_PAPER_BOUND_FFT },
+		{ "pulse: exact vs Dormand-Prince (scaled)", dopri_scaled(r), dopri_bound(r) },
+		{ "FFT vs H(j2pif)Q(f), body and wheel to 20 Hz", fft_value(&r->fft),
+		  QCAR_PAPER_BOUND_FFT + fft_known(&r->fft) },
 		{ "sensitivity: analytic vs central differences", r->sens_diff,
 		  QCAR_PAPER_BOUND_SENS },
 	};

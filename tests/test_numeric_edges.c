@@ -4,6 +4,10 @@
  * and the program exits 1 saying why. */
 #include <criterion/criterion.h>
 
+#include <complex.h>
+#include <float.h>
+#include <math.h>
+#include <string.h>
 #include <strings.h>
 
 #include "reliability.h"
@@ -252,9 +256,7 @@ Test(numeric_edges, extreme_ratios)
 /* What qcar says when a vehicle's numbers leave double precision. */
 #define OVERFLOW "qcar: error: vehicle: parameter ratios beyond double precision: " \
 	"the state matrix overflows\n"
-#define NOT_FINITE "qcar: error: vehicle: result is not finite\n"
-#define MODES_NOT_FINITE "qcar: error: modes: a result is not finite in double precision " \
-	"(parameter ratios too extreme); nothing written\n"
+#define MODES_NOT_FINITE "qcar: error: modes: result is not finite\n"
 
 /* What is wrong with r as the answer a row expects, or NULL: with
  * refusal NULL, exit 0, some output, none of it NaN or infinite, nothing
@@ -302,8 +304,8 @@ static const edge_row edge_rows[] = {
 	{ NULL, { "bode", "--peaks", "--format", "csv", "--m1", "5", "--m2", "2000", "--kt", "1e9" } },
 	{ NULL, { "bode", "--format", "csv", "--fmin", "1e-6", "--fmax", "1e9", "--points", "500",
 	          "--outputs", "body,body_acc,tire" } },
-	{ NOT_FINITE, { "bode", "--m1", "1e-310" } },
-	{ NOT_FINITE, { "bode", "--peaks", "--m1", "1e-300", "--c", "1e200" } },
+	{ OVERFLOW, { "bode", "--m1", "1e-310" } },
+	{ OVERFLOW, { "bode", "--peaks", "--m1", "1e-300", "--c", "1e200" } },
 	{ NULL, { "pulse", "--format", "csv", "--duration", "20000", "--dt", "0.1" } },
 	{ NULL, { "pulse", "--format", "csv", "--c", "0", "--duration", "200", "--dt", "0.01" } },
 	{ NULL, { "pulse", "--format", "csv", "--input", "sine", "--c", "0", "--frequency",
@@ -312,14 +314,26 @@ static const edge_row edge_rows[] = {
 	{ NULL, { "pulse", "--format", "csv", "--c", "200000", "--input", "step" } },
 	{ NULL, { "pulse", "--format", "csv", "--amplitude", "1e300" } },
 	{ NULL, { "pulse", "--format", "csv", "--amplitude", "1e-320" } },
-	{ NOT_FINITE, { "pulse", "--format", "csv", "--m2", "1e-300", "--k", "1e300" } },
+	{ OVERFLOW, { "pulse", "--format", "csv", "--m2", "1e-300", "--k", "1e300" } },
 	{ NULL, { "fft", "--format", "csv", "--c", "0" } },
 	{ NULL, { "fft", "--format", "csv", "--c", "200000" } },
 	{ NULL, { "fft", "--format", "csv", "--m1", "5", "--m2", "2000", "--kt", "1e9" } },
 	{ NULL, { "fft", "--format", "csv", "--amplitude", "1e-300", "--window", "hann" } },
 	{ NULL, { "fft", "--format", "csv", "--amplitude", "1e300" } },
-	{ NOT_FINITE, { "fft", "--m1", "1e-310" } },
-	{ NOT_FINITE, { "paper", "--m1", "1e-310" } },
+	{ OVERFLOW, { "fft", "--m1", "1e-310" } },
+	{ OVERFLOW, { "paper", "--m1", "1e-310" } },
+	{ OVERFLOW, { "road", "--m1", "1e-310" } },
+	/* Table 1 times 1e80 and 1e-160: the same physics, finite output. */
+#define T1_TIMES(f) "--m1", "45.4e" f, "--m2", "317.5e" f, "--k", "22000e" f, "--c", \
+	"1520e" f, "--kt", "192000e" f
+	{ NULL, { "bode", "--peaks", "--format", "csv", T1_TIMES("80") } },
+	{ NULL, { "bode", "--format", "csv", T1_TIMES("-160") } },
+	{ NULL, { "fft", "--format", "csv", T1_TIMES("80") } },
+	{ NULL, { "fft", "--format", "csv", T1_TIMES("-160") } },
+	{ NULL, { "pulse", "--format", "csv", T1_TIMES("80") } },
+	{ NULL, { "paper", "--format", "csv", T1_TIMES("80") } },
+	{ NULL, { "paper", "--format", "csv", T1_TIMES("-160") } },
+	{ NULL, { "modes", "--format", "csv", T1_TIMES("-160") } },
 };
 
 Test(numeric_edges, every_edge_row_gives_what_it_states, .timeout = 600)
@@ -399,4 +413,104 @@ Test(numeric_edges, peaks_are_invariant_under_uniform_scaling)
 			}
 		}
 	}
+}
+
+/* Table 1 with every parameter times s: the physics depends on ratios
+ * only, so the frequencies, damping ratios, transmissibility, pulse
+ * response and spectrum are Table 1's.  The scaled parameters are rounded
+ * (45.4e80 is not 45.4 times 1e80 exactly), so the ratios move by an eps
+ * or two: bounds 64 eps for the modes, 1e-12 relative for |H| and the
+ * peaks (their condition is below 1e3), 1e-9 of its peak for each
+ * summary figure and spectrum bin (measured: 1e-10 at most). */
+static qcar_vehicle table1_times(double s)
+{
+	qcar_vehicle v = qcar_vehicle_table1();
+	v.wheel_mass_kg *= s;
+	v.body_mass_kg *= s;
+	v.spring_n_m *= s;
+	v.damping_ns_m *= s;
+	v.tire_n_m *= s;
+	return v;
+}
+
+static int close_rel(double a, double b, double tol)
+{
+	return fabs(a - b) <= tol * fmax(fabs(a), fabs(b));
+}
+
+Test(numeric_edges, studies_are_invariant_under_uniform_scaling, .timeout = 120)
+{
+	const double factors[] = { 1e-160, 1e-35, 1e35, 1e80 };
+	qcar_bode_options bo = qcar_bode_defaults();
+	const qcar_signal outs[] = { QCAR_SIG_BODY, QCAR_SIG_WHEEL, QCAR_SIG_BODY_ACC,
+	                             QCAR_SIG_TRAVEL, QCAR_SIG_TIRE };
+	bo.n_outputs = 5;
+	memcpy(bo.outputs, outs, sizeof outs);
+	qcar_pulse_options po = qcar_pulse_options_default();
+	qcar_fft_options fo = qcar_fft_options_default();
+	const qcar_vehicle t1 = qcar_vehicle_table1();
+	qcar_bode_result b0;
+	qcar_pulse_result p0;
+	qcar_fft_result f0;
+	cr_assert_eq(qcar_bode_study(&t1, &bo, &b0, NULL), QCAR_OK);
+	cr_assert_eq(qcar_pulse_study(&t1, &po, &p0, NULL), QCAR_OK);
+	cr_assert_eq(qcar_fft_study(&t1, &fo, &f0, NULL), QCAR_OK);
+	for (size_t i = 0; i < sizeof factors / sizeof factors[0]; i++) {
+		const double s = factors[i];
+		const qcar_vehicle v = table1_times(s);
+		qcar_bode_result b;
+		qcar_error err;
+		cr_assert_eq(qcar_bode_study(&v, &bo, &b, &err), QCAR_OK, "%g: %s %s", s,
+		             err.field ? err.field : "", err.message);
+		for (int j = 0; j < QCAR_NSTATE; j++) {
+			cr_assert(close_rel(b.modes.pole[j].fn_hz, b0.modes.pole[j].fn_hz, 64 * DBL_EPSILON),
+			          "%g: fn", s);
+			cr_assert(close_rel(b.modes.pole[j].zeta, b0.modes.pole[j].zeta, 64 * DBL_EPSILON),
+			          "%g: zeta", s);
+		}
+		for (size_t k = 0; k < b.n * b.n_outputs; k++)
+			cr_assert(close_rel(b.mag[k], b0.mag[k], 1e-12), "%g: |H| row %zu", s, k);
+		for (size_t k = 0; k < b.n_outputs; k++) {
+			cr_assert_eq(b.n_peaks[k], b0.n_peaks[k], "%g", s);
+			for (size_t j = 0; j < b.n_peaks[k]; j++)
+				cr_assert(close_rel(b.peaks[k][j].f_hz, b0.peaks[k][j].f_hz, 1e-12) &&
+				          close_rel(b.peaks[k][j].gain, b0.peaks[k][j].gain, 1e-12),
+				          "%g: peak", s);
+		}
+		qcar_bode_result_free(&b);
+
+		qcar_pulse_result p;
+		cr_assert_eq(qcar_pulse_study(&v, &po, &p, &err), QCAR_OK, "%g: %s", s, err.message);
+		for (int k = 0; k < QCAR_SIG_COUNT; k++) {
+			const qcar_signal_summary *a = &p.summary.signal[k], *a0 = &p0.summary.signal[k];
+			double tol = 1e-9 * fmax(fabs(a0->max), fabs(a0->min));
+			cr_assert(fabs(a->max - a0->max) <= tol && fabs(a->min - a0->min) <= tol,
+			          "%g: pulse signal %d", s, k);
+		}
+		qcar_pulse_result_free(&p);
+
+		qcar_fft_result f;
+		cr_assert_eq(qcar_fft_study(&v, &fo, &f, &err), QCAR_OK, "%g: %s", s, err.message);
+		cr_assert_eq(f.n_bins, f0.n_bins);
+		double peak = 0.0;
+		for (size_t k = 0; k < f0.n_bins; k++)
+			peak = fmax(peak, cabs(f0.body_fft[k]));
+		for (size_t k = 0; k < f.n_bins; k++)
+			cr_assert(cabs(f.body_fft[k] - f0.body_fft[k]) <= 1e-9 * peak &&
+			          cabs(f.h_body[k] - f0.h_body[k]) <= 1e-12 * cabs(f0.h_body[k]),
+			          "%g: bin %zu", s, k);
+		qcar_fft_result_free(&f);
+
+		qcar_paper_result r;
+		cr_assert_eq(qcar_paper_study(&v, &r, &err), QCAR_OK, "%g: %s", s, err.message);
+		qcar_paper_result t;
+		cr_assert_eq(qcar_paper_study(&t1, &t, NULL), QCAR_OK);
+		for (int k = 0; k < QCAR_CLAIM_COUNT; k++)
+			cr_assert_eq(r.claims[k].verdict, t.claims[k].verdict, "%g: claim %d", s, k);
+		qcar_paper_result_free(&r);
+		qcar_paper_result_free(&t);
+	}
+	qcar_bode_result_free(&b0);
+	qcar_pulse_result_free(&p0);
+	qcar_fft_result_free(&f0);
 }

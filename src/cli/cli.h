@@ -23,6 +23,10 @@ int cli_error(int code, const char *where, const char *fmt, ...)
  * errors (bad values, a vehicle parameter out of range, bad files) and
  * CLI_RUNTIME for the rest. */
 int cli_status_error(qcar_status status, const char *where);
+/* The error of a vehicle whose model cannot be built (qcar_model_init):
+ * for QCAR_ENONFINITE, parameter ratios beyond double precision; else as
+ * cli_status_error at "vehicle".  Every command reports it so. */
+int cli_vehicle_error(qcar_status status);
 /* Prints the recorded error, if any, to stderr. */
 void cli_report(void);
 /* Forgets the recorded error, for a program that parses more than one

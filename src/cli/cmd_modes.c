@@ -24,11 +24,8 @@ int cmd_modes(int argc, char **argv)
 
 	qcar_model model;
 	qcar_status st = qcar_model_init(&model, &common.vehicle);
-	if (st == QCAR_ENONFINITE)
-		return cli_error(CLI_RUNTIME, "vehicle", "parameter ratios beyond double precision: "
-		                 "the state matrix overflows");
 	if (st != QCAR_OK)
-		return cli_status_error(st, "vehicle");
+		return cli_vehicle_error(st);
 	qcar_modes_workspace *ws = qcar_modes_workspace_alloc();
 	if (!ws)
 		return cli_error(CLI_RUNTIME, "modes", "cannot set up the eigen-solver workspace "
@@ -39,9 +36,6 @@ int cmd_modes(int argc, char **argv)
 	qcar_modes_workspace_free(ws);
 	if (st == QCAR_OK)
 		st = qcar_modes_undamped(&model, &undamped);
-	if (st == QCAR_ENONFINITE)
-		return cli_error(CLI_RUNTIME, "modes", "a result is not finite in double precision "
-		                 "(parameter ratios too extreme); nothing written");
 	if (st != QCAR_OK)
 		return cli_status_error(st, "modes");
 

@@ -51,11 +51,23 @@ int cli_status_error(qcar_status status, const char *where)
 	                 qcar_strerror(status));
 }
 
+int cli_vehicle_error(qcar_status status)
+{
+	/* Each parameter valid, the model not representable: say so, not
+	 * merely that a result is not finite. */
+	if (status == QCAR_ENONFINITE)
+		return cli_error(CLI_RUNTIME, "vehicle", "parameter ratios beyond double precision: "
+		                 "the state matrix overflows");
+	return cli_status_error(status, "vehicle");
+}
+
 int cli_study_error(qcar_status status, const qcar_error *err, const char *stage,
                     const cli_option *options)
 {
 	char where[64];
 	snprintf(where, sizeof where, "%s", err && err->field ? err->field : stage);
+	if (strcmp(where, "vehicle") == 0 && !(err && err->message[0]))
+		return cli_vehicle_error(status);
 	for (const cli_option *o = options; o && o->name; o++)
 		if (strcmp(where, o->name) == 0)
 			snprintf(where, sizeof where, "--%s", o->name);

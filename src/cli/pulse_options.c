@@ -168,7 +168,7 @@ int cli_pulse_fail(const cli_pulse_args *a, const qcar_pulse_result *r, qcar_sta
 	if (!field)
 		return cli_status_error(st, "pulse");
 	if (strcmp(field, "vehicle") == 0)
-		return cli_status_error(st, "vehicle");
+		return cli_vehicle_error(st);
 	if (strcmp(field, "profile") == 0)
 		return file_fail(profile, st, err);
 	if (strcmp(field, "extra") == 0)
@@ -204,7 +204,7 @@ int cli_fft_fail(const cli_pulse_args *a, const qcar_fft_options *o, qcar_status
 	if (!field)
 		return cli_status_error(st, "fft");
 	if (strcmp(field, "vehicle") == 0)
-		return cli_status_error(st, "vehicle");
+		return cli_vehicle_error(st);
 	const double samples = floor(o->duration_s / o->dt_s + 1e-9) + 1.0;
 	char what[160];
 	if (strcmp(field, "pad") == 0 && st == QCAR_ERANGE) {

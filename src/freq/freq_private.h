@@ -18,8 +18,10 @@ qcar_status freq_check_args(const qcar_model *model, qcar_signal sig, const doub
                             size_t n, const void *out);
 
 /* H_sig(s) = num(s) / den(s), coefficients in ASCENDING powers of s
- * (num[k] multiplies s^k), den the characteristic polynomial.  vehicle
- * must be valid and sig in range. */
+ * (num[k] multiplies s^k), den the characteristic polynomial, both of the
+ * vehicle with every parameter times the power of two that centres their
+ * exponents on 1 (H is unchanged, exactly).  vehicle must be valid and sig
+ * in range. */
 void freq_tf(const qcar_vehicle *vehicle, qcar_signal sig, double num[5], double den[5]);
 
 /* Real and imaginary parts of a polynomial p (ascending, 5 coefficients)

@@ -178,31 +178,6 @@ static qcar_status half_power(const tf *t, double u_pk, int dir, int *found, dou
 	}
 }
 
-/* The vehicle with every parameter times one power of two, chosen so that
- * the largest and smallest parameter straddle 1.  Every numerator and the
- * denominator of H are homogeneous of degree two in the parameters, so H
- * is unchanged, exactly (a power of two), while the squared polynomials of
- * the peak search no longer overflow for a vehicle scaled by 1e35. */
-static qcar_vehicle balanced(const qcar_vehicle *v)
-{
-	qcar_vehicle b = *v;
-	double *p[] = { &b.wheel_mass_kg, &b.body_mass_kg, &b.spring_n_m, &b.damping_ns_m,
-	                &b.tire_n_m };
-	int emax = INT_MIN, emin = INT_MAX;
-	for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) {
-		if (!(*p[i] > 0.0))
-			continue;   /* C = 0 */
-		int e;
-		frexp(*p[i], &e);
-		emax = e > emax ? e : emax;
-		emin = e < emin ? e : emin;
-	}
-	const int shift = -(emax + emin) / 2;
-	for (size_t i = 0; i < sizeof p / sizeof p[0]; i++)
-		*p[i] = ldexp(*p[i], shift);
-	return b;
-}
-
 static qcar_status refine(const tf *t, const qcar_vehicle *v, double u_rise, double u_fall,
                           double s_rise, double s_fall, qcar_peak *pk)
 {
@@ -258,8 +233,7 @@ qcar_status qcar_freq_peaks(const qcar_vehicle *vehicle, qcar_signal sig, double
 		return QCAR_ERANGE;
 	*n_peaks = 0;
 	tf t;
-	const qcar_vehicle scaled = balanced(vehicle);
-	freq_tf(&scaled, sig, t.num, t.den);
+	freq_tf(vehicle, sig, t.num, t.den);   /* balanced: no overflow when squared */
 	t.level = 0.0;
 
 	/* Extra points that split a cell holding both a sharp peak and a

@@ -3,15 +3,43 @@
  * frequency-response entry points. */
 #include "freq/freq_private.h"
 
+#include <limits.h>
 #include <math.h>
 #include <string.h>
+
+/* The vehicle with every parameter times one power of two, chosen so that
+ * the largest and smallest parameter straddle 1.  Every numerator and the
+ * denominator of H are homogeneous of degree two in the parameters, so H
+ * is unchanged, exactly (a power of two), while its coefficients (products
+ * of two parameters) and the peak search's squares of them neither
+ * overflow nor underflow for a vehicle scaled by 1e80 or 1e-160. */
+static qcar_vehicle balanced(const qcar_vehicle *v)
+{
+	qcar_vehicle b = *v;
+	double *p[] = { &b.wheel_mass_kg, &b.body_mass_kg, &b.spring_n_m, &b.damping_ns_m,
+	                &b.tire_n_m };
+	int emax = INT_MIN, emin = INT_MAX;
+	for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) {
+		if (!(*p[i] > 0.0))
+			continue;   /* C = 0 */
+		int e;
+		frexp(*p[i], &e);
+		emax = e > emax ? e : emax;
+		emin = e < emin ? e : emin;
+	}
+	const int shift = -(emax + emin) / 2;
+	for (size_t i = 0; i < sizeof p / sizeof p[0]; i++)
+		*p[i] = ldexp(*p[i], shift);
+	return b;
+}
 
 /* Numerators over Delta(s) = m1 m2 s^4 + C (m1 + m2) s^3
  * + (m1 K + m2 K + m2 Kt) s^2 + C Kt s + K Kt; derivation in
  * doc/theory-freq.md.  travel and tire are written without the
  * subtraction z2 - z1 or z1 - q, which would cancel at low frequency. */
-void freq_tf(const qcar_vehicle *v, qcar_signal sig, double num[5], double den[5])
+void freq_tf(const qcar_vehicle *vehicle, qcar_signal sig, double num[5], double den[5])
 {
+	const qcar_vehicle b = balanced(vehicle), *v = &b;
 	const double m1 = v->wheel_mass_kg, m2 = v->body_mass_kg;
 	const double k = v->spring_n_m, c = v->damping_ns_m, kt = v->tire_n_m;
 	den[0] = k * kt;

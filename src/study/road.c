@@ -66,7 +66,7 @@ qcar_status qcar_road_study(const qcar_vehicle *vehicle, const qcar_road_options
 	qcar_model model;
 	qcar_status st = qcar_model_init(&model, vehicle);
 	if (st != QCAR_OK)
-		return fail(err, st, "vehicle", qcar_strerror(st));
+		return fail(err, st, "vehicle", "");   /* the status says it */
 	const qcar_road *road = &options->road;
 	if ((st = qcar_road_check(road, err)) != QCAR_OK)
 		return st;

@@ -257,6 +257,7 @@ Test(numeric_edges, extreme_ratios)
 #define OVERFLOW "qcar: error: vehicle: parameter ratios beyond double precision: " \
 	"the state matrix overflows\n"
 #define MODES_NOT_FINITE "qcar: error: modes: result is not finite\n"
+#define PULSE_NOT_FINITE "qcar: error: pulse: result is not finite\n"
 
 /* What is wrong with r as the answer a row expects, or NULL: with
  * refusal NULL, exit 0, some output, none of it NaN or infinite, nothing
@@ -314,6 +315,8 @@ static const edge_row edge_rows[] = {
 	{ NULL, { "pulse", "--format", "csv", "--c", "200000", "--input", "step" } },
 	{ NULL, { "pulse", "--format", "csv", "--amplitude", "1e300" } },
 	{ NULL, { "pulse", "--format", "csv", "--amplitude", "1e-320" } },
+	/* An overflow found before the first row: stdout stays empty. */
+	{ PULSE_NOT_FINITE, { "pulse", "--format", "csv", "--amplitude", "1.7e308" } },
 	{ OVERFLOW, { "pulse", "--format", "csv", "--m2", "1e-300", "--k", "1e300" } },
 	{ NULL, { "fft", "--format", "csv", "--c", "0" } },
 	{ NULL, { "fft", "--format", "csv", "--c", "200000" } },

@@ -7,13 +7,14 @@
 
 #include "reliability.h"
 
-static char dir[64], target[128];
+static char dir[64], target[128], target_svg[128];
 
 static void setup(void)
 {
 	snprintf(dir, sizeof dir, "/tmp/qcar-won-XXXXXX");
 	cr_assert_not_null(mkdtemp(dir));
 	snprintf(target, sizeof target, "%s/target.csv", dir);
+	snprintf(target_svg, sizeof target_svg, "%s/target.svg", dir);
 }
 
 static void teardown(void)
@@ -101,8 +102,29 @@ static const char *const kill_rows[][12] = {
 	{ "fft", "--format", "csv", "--duration", "2", "--start", "0.5", "--width", "0.5", "-o",
 	  "{OUT}", NULL },
 	{ "paper", "--format", "csv", "-o", "{OUT}", NULL },
+	/* A plot: gnuplot writes the temporary, which is linked in once
+	 * checked; the SVG is byte-identical from run to run. */
+	{ "modes", "--plot", "{OUT}", NULL },
 };
 #define N_KILL_ROWS (sizeof kill_rows / sizeof kill_rows[0])
+
+/* The target of row k (an image for a --plot row) and the prefix of its
+ * temporaries. */
+static int is_plot_row(size_t k)
+{
+	for (int n = 0; n < 12 && kill_rows[k][n]; n++)
+		if (strcmp(kill_rows[k][n], "--plot") == 0)
+			return 1;
+	return 0;
+}
+static const char *row_target(size_t k)
+{
+	return is_plot_row(k) ? target_svg : target;
+}
+static const char *row_temp_prefix(size_t k)
+{
+	return is_plot_row(k) ? ".target.svg.tmp." : ".target.csv.tmp.";
+}
 
 /* Runs each row and kills it at uniformly random moments within its usual
  * run time (fixed seed), a few hundred times in at most about 6 s.  After
@@ -123,11 +145,12 @@ Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 90)
 		argvs[k][0] = QCAR_BIN;
 		int n = 0;
 		for (; n < 12 && kill_rows[k][n]; n++)
-			argvs[k][n + 1] = strcmp(kill_rows[k][n], "{OUT}") == 0 ? target : kill_rows[k][n];
+			argvs[k][n + 1] = strcmp(kill_rows[k][n], "{OUT}") == 0 ? row_target(k)
+			                                                          : kill_rows[k][n];
 		argvs[k][n + 1] = NULL;
 		double t[3];
 		for (int i = 0; i < 3; i++) {
-			unlink(target);
+			unlink(row_target(k));
 			double t0 = now_s();
 			pid_t pid = start(argvs[k]);
 			int ws;
@@ -137,41 +160,46 @@ Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 90)
 		}
 		double lo = fmin(t[0], fmin(t[1], t[2])), hi = fmax(t[0], fmax(t[1], t[2]));
 		run_time[k] = t[0] + t[1] + t[2] - lo - hi;
-		full[k] = tu_slurp(target, &full_len[k]);
+		full[k] = tu_slurp(row_target(k), &full_len[k]);
 		cr_assert(full[k] && full_len[k] > 0);
+		unlink(row_target(k));
 	}
 
 	int runs = 0, absent = 0, old = 0, complete = 0, finished = 0, strays = 0, bad = 0;
+	int plot_strays = 0;
 	/* About 6 s, but at least 40 runs however slow the machine (a
 	 * sanitizer build on loaded cores), within 120 s. */
 	double t_start = now_s(), t_end = t_start + 6.0, t_hard = t_start + 120.0;
 	while (runs < 300 && (now_s() < t_end || (runs < 40 && now_s() < t_hard))) {
 		size_t k = (size_t)runs % N_KILL_ROWS;
+		const char *tgt = row_target(k);
 		int had_target = rng_uniform() < 0.5;
-		unlink(target);
+		unlink(tgt);
 		if (had_target)
-			cr_assert_eq(rl_make_target(target), 0);
+			cr_assert_eq(rl_make_target(tgt), 0);
 		double delay = rng_uniform() * 1.2 * run_time[k];
 		pid_t pid = start(argvs[k]);
 		sleep_s(delay);
 		kill(pid, SIGKILL);
 		int ws;
 		waitpid(pid, &ws, 0);
+		if (is_plot_row(k))
+			sleep_s(0.2);   /* gnuplot, orphaned by the kill, finishes */
 		runs++;
 		finished += WIFEXITED(ws);
 
 		struct stat sb;
-		if (stat(target, &sb) != 0) {
+		if (stat(tgt, &sb) != 0) {
 			absent++;
 			if (had_target) {
 				bad++;
 				cr_expect_fail("run %d: the old target vanished", runs);
 			}
-		} else if (had_target && rl_target_intact(target)) {
+		} else if (had_target && rl_target_intact(tgt)) {
 			old++;
 		} else {
 			size_t len;
-			char *s = tu_slurp(target, &len);
+			char *s = tu_slurp(tgt, &len);
 			if (s && len == full_len[k] && memcmp(s, full[k], len) == 0) {
 				complete++;
 			} else {
@@ -182,24 +210,32 @@ Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 90)
 			free(s);
 		}
 		char name[256];
-		int n = rl_entries(dir, ".target.csv.tmp.", name, sizeof name);
+		int n = rl_entries(dir, row_temp_prefix(k), name, sizeof name);
 		if (n > 0) {
-			strays += n;
+			if (is_plot_row(k))
+				plot_strays += n;
+			else
+				strays += n;
 			char path[512];
 			snprintf(path, sizeof path, "%s/%s", dir, name);
 			size_t len;
 			char *s = tu_slurp(path, &len);
-			cr_expect(n == 1 && s && len == full_len[k] && memcmp(s, full[k], len) == 0,
+			/* A plot's temporary is named while gnuplot writes it: a kill
+			 * then may leave it partial, never under the target's name. */
+			cr_expect(n == 1 && (is_plot_row(k) ||
+			                     (s && len == full_len[k] && memcmp(s, full[k], len) == 0)),
 			          "run %d: %d temporaries, %s incomplete", runs, n, name);
 			free(s);
 			/* The next run on the target removes it. */
 			pid_t next = start(argvs[k]);
 			int ws2;
 			waitpid(next, &ws2, 0);
-			cr_expect_eq(rl_entries(dir, ".target.csv.tmp.", NULL, 0), 0,
+			cr_expect_eq(rl_entries(dir, row_temp_prefix(k), NULL, 0), 0,
 			             "run %d: the next run left the stale temporary", runs);
 			unlink(path);
 		}
+		if (is_plot_row(k))
+			unlink(tgt);   /* the csv rows' last check counts one file */
 	}
 	/* A complete run leaves nothing but the target. */
 	pid_t last = start(argvs[0]);
@@ -207,8 +243,9 @@ Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 90)
 	waitpid(last, &wl, 0);
 	cr_expect_eq(rl_entries(dir, NULL, NULL, 0), 1, "files beside the target at the end");
 	printf("sigkill: %d runs over %zu command lines: absent %d, old %d, complete %d, "
-	       "finished %d, stray temporaries %d (removed by the next run), bad %d\n", runs,
-	       N_KILL_ROWS, absent, old, complete, finished, strays, bad);
+	       "finished %d, stray temporaries %d and %d of plots (removed by the next run), "
+	       "bad %d\n", runs, N_KILL_ROWS, absent, old, complete, finished, strays, plot_strays,
+	       bad);
 	cr_log_info("sigkill: %d runs, absent %d, old %d, complete %d, finished %d, strays %d, "
 	            "bad %d", runs, absent, old, complete, finished, strays, bad);
 	cr_expect_geq(runs, 40, "too few runs in 120 s");

@@ -2,6 +2,7 @@
  * with two independent cross-checks and the summary the paper discusses. */
 #include "cli.h"
 
+#include <math.h>
 #include <string.h>
 
 enum { OPT_INPUT_FILE = 1, OPT_EXTRA, OPT_NO_CHECK };
@@ -113,6 +114,30 @@ static int check_combination(const pulse_args *a)
 	return CLI_OK;
 }
 
+static qcar_status finite_sink(void *ctx, size_t k0, size_t count, const double *q,
+                               const double *y)
+{
+	(void)ctx;
+	(void)k0;
+	for (size_t i = 0; i < count; i++) {
+		int finite = isfinite(q[i]);
+		const double *row = y + i * QCAR_SIG_COUNT;
+		for (int s = 0; s < QCAR_SIG_COUNT; s++)
+			finite &= isfinite(row[s]) != 0;
+		if (!finite)
+			return QCAR_ENONFINITE;
+	}
+	return QCAR_OK;
+}
+
+/* The run of r streamed once without writing: CLI_OK when every sample is
+ * finite, else the error cli_pulse_write_csv would report after its rows. */
+static int check_finite(const qcar_pulse_result *r)
+{
+	qcar_status st = qcar_sim_plan_stream(&r->plan, finite_sink, NULL);
+	return st == QCAR_OK ? CLI_OK : cli_status_error(st, "pulse");
+}
+
 int cmd_pulse(int argc, char **argv)
 {
 	pulse_args a;
@@ -147,6 +172,12 @@ int cmd_pulse(int argc, char **argv)
 
 	/* Everything is computed before any output is opened. */
 	if (common.plot && (rc = cli_pulse_plot(common.plot, &r)) != CLI_OK) {
+		qcar_pulse_result_free(&r);
+		return rc;
+	}
+	/* Rows on stdout cannot be taken back: a first pass proves every
+	 * sample finite (a file is committed whole in any case). */
+	if (!table && !common.output && (rc = check_finite(&r)) != CLI_OK) {
 		qcar_pulse_result_free(&r);
 		return rc;
 	}

@@ -137,6 +137,12 @@ static const char *row_temp_prefix(size_t k)
 Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 90)
 {
 	const char *argvs[N_KILL_ROWS][14];
+	/* A killed plot leaves its scratch directory in TMPDIR (nothing can
+	 * remove it after SIGKILL): a private one, removed at the end. */
+	char plot_tmp[64];
+	snprintf(plot_tmp, sizeof plot_tmp, "/tmp/qcar-won-plot-XXXXXX");
+	cr_assert_not_null(mkdtemp(plot_tmp));
+	setenv("TMPDIR", plot_tmp, 1);
 	char *full[N_KILL_ROWS];
 	size_t full_len[N_KILL_ROWS];
 	double run_time[N_KILL_ROWS];
@@ -256,6 +262,8 @@ Test(whole_or_nothing, sigkill_at_random_moments, .timeout = 90)
 	cr_expect_gt(complete, 0);
 	for (size_t k = 0; k < N_KILL_ROWS; k++)
 		free(full[k]);
+	sleep_s(0.2);   /* the last orphaned gnuplot, if any */
+	rl_rmtree(plot_tmp);
 }
 
 #include "qcar.h"

@@ -131,6 +131,18 @@ $(BUILD)/gen/fftw_wisdom.h: $(BUILD)/gen/fftw_wisdom
 $(BUILD)/obj/core/fftw.o: $(BUILD)/gen/fftw_wisdom.h
 $(BUILD)/obj/core/fftw.o: CPPFLAGS += -I$(BUILD)/gen
 
+# The powers of ten of the shortest number format (src/core/format.c),
+# computed at build time in exact integer arithmetic by tools/format_pow10.c,
+# which also checks the formatter's exponent estimates and fails if one is off.
+$(BUILD)/gen/format_pow10: tools/format_pow10.c src/core/core_private.h
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) -Isrc -std=c11 -O2 -o $@ tools/format_pow10.c
+$(BUILD)/gen/format_pow10.h: $(BUILD)/gen/format_pow10
+	$< > $@.tmp
+	mv $@.tmp $@
+$(BUILD)/obj/core/format.o: $(BUILD)/gen/format_pow10.h
+$(BUILD)/obj/core/format.o: CPPFLAGS += -I$(BUILD)/gen
+
 # Tests may include src/ headers to reach internal routines; they link the
 # static library so those symbols resolve.  Their header dependencies come
 # from -MMD too, into TEST.d.

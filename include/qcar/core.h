@@ -8,19 +8,6 @@
 #define QCAR_API __attribute__((visibility("default")))
 #else
 #define QCAR_API
-/* Room for any double written by qcar_number_format, its NUL included. */
-#define QCAR_NUMBER_FORMAT_MAX 32
-
-/* Writes x into buf as the shortest decimal that reads back (strtod,
- * qcar_number_parse) to exactly x: the fewest significant digits, and of
- * the strings with that many the one nearest x.  The layout is %.17g's
- * with those digits: plain notation ("22000", "0.001", "-1.5") when the
- * decimal exponent e of the first digit has -5 < e + 1 <= 17, otherwise
- * "d.ddde-07", "1e+300" (sign and at least two exponent digits).  -0 is
- * "-0"; NaN and infinities are "nan", "inf", "-inf" as printf writes them.
- * Returns the length written (without the NUL).  Reentrant, no locale. */
-QCAR_API int qcar_number_format(double x, char buf[QCAR_NUMBER_FORMAT_MAX]);
-
 #endif
 
 /* QCAR_OK is 0; every other value names one failure.  The library never
@@ -80,9 +67,14 @@ QCAR_API qcar_status qcar_number_parse(const char *text, double *out);
  * the strings with that many the one nearest x.  The layout is %.17g's
  * with those digits: plain notation ("22000", "0.001", "-1.5") when the
  * decimal exponent e of the first digit has -5 < e + 1 <= 17, otherwise
- * "d.ddde-07", "1e+300" (sign and at least two exponent digits).  -0 is
- * "-0"; NaN and infinities are "nan", "inf", "-inf" as printf writes them.
- * Returns the length written (without the NUL).  Reentrant, no locale. */
+ * "d.ddde-07", "1e+300" (sign and at least two exponent digits), never a
+ * trailing zero after the point or a trailing point.  Of two strings as
+ * near, the one ending in an even digit.  -0 is "-0"; infinities are "inf"
+ * and "-inf"; every NaN is "nan", whatever its sign bit (glibc's printf
+ * would write "-nan").  At most 24 characters.  Returns the length written
+ * (without the NUL).  Reentrant, no locale, no allocation, no
+ * floating-point exception raised (integer arithmetic only).  Algorithm
+ * and tests: doc/theory-format.md. */
 QCAR_API int qcar_number_format(double x, char buf[QCAR_NUMBER_FORMAT_MAX]);
 
 #endif

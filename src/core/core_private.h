@@ -10,6 +10,7 @@
 
 #include <stddef.h>
 #include <complex.h>
+#include <stdint.h>
 
 #ifndef CMPLX
 static inline double complex core_cmplx_(double re, double im)
@@ -111,5 +112,23 @@ void core_fftw_c2r_execute(core_fftw_plan *plan, double _Complex *in, double *ou
 int core_fftw_same_alignment(const void *a, const void *b);
 /* NULL is a no-op. */
 void core_fftw_destroy(core_fftw_plan *plan);
+
+/* core/format.c: the decimal exponents of Schubfach (doc/theory-format.md)
+ * by fixed-point multiplication (arithmetic right shift): floor(q log10 2),
+ * floor(log10(3/4 2^q)) and floor(e log2 10).  tools/format_pow10.c, run
+ * at build time, checks each against exact arithmetic over the exponents
+ * of the doubles and fails the build if one is off. */
+static inline int core_flog10_pow2(int q)
+{
+	return (int)((int64_t)q * 661971961083 >> 41);
+}
+static inline int core_flog10_three_quarters_pow2(int q)
+{
+	return (int)(((int64_t)q * 661971961083 - 274743187321) >> 41);
+}
+static inline int core_flog2_pow10(int e)
+{
+	return (int)((int64_t)e * 913124641741 >> 38);
+}
 
 #endif

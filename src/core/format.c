@@ -99,59 +99,121 @@ static uint64_t shortest(uint64_t c, int q, int *e10)
 	return vb < mid || (vb == mid && (s & 1) == 0) ? s : t;
 }
 
-/* The n digits of f, written to end[-n .. -1], two at a time. */
-static void put_digits(char *end, uint64_t f)
+static const char digit_pairs[] =
+	"00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+	"40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+	"8081828384858687888990919293949596979899";
+
+/* The 8 digits of v < 10^8 into out[0 .. 7], in four independent pairs. */
+static inline void put8(char *out, uint32_t v)
 {
-	static const char pairs[] =
-		"00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-		"40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-		"8081828384858687888990919293949596979899";
-	while (f >= 100) {
-		end -= 2;
-		memcpy(end, pairs + 2 * (f % 100), 2);
-		f /= 100;
+	const uint32_t hi = v / 10000, lo = v % 10000;
+	memcpy(out, digit_pairs + 2 * (hi / 100), 2);
+	memcpy(out + 2, digit_pairs + 2 * (hi % 100), 2);
+	memcpy(out + 4, digit_pairs + 2 * (lo / 100), 2);
+	memcpy(out + 6, digit_pairs + 2 * (lo % 100), 2);
+}
+
+/* The digits of f < 10^17, written to end[-n .. -1]. */
+static inline void put_digits(char *end, uint64_t f)
+{
+	if (f >= 100000000) {
+		const uint64_t hi = f / 100000000;
+		put8(end - 8, (uint32_t)(f - hi * 100000000));
+		end -= 8;
+		f = hi;
+		if (f >= 100000000) {
+			const uint64_t top = f / 100000000;
+			put8(end - 8, (uint32_t)(f - top * 100000000));
+			end -= 8;
+			f = top;
+		}
 	}
-	if (f >= 10) {
+	uint32_t v = (uint32_t)f;
+	while (v >= 100) {
 		end -= 2;
-		memcpy(end, pairs + 2 * f, 2);
+		memcpy(end, digit_pairs + 2 * (v % 100), 2);
+		v /= 100;
+	}
+	if (v >= 10) {
+		end -= 2;
+		memcpy(end, digit_pairs + 2 * v, 2);
 	} else {
-		end[-1] = (char)('0' + f);
+		end[-1] = (char)('0' + v);
 	}
 }
 
-static int digit_count(uint64_t f)
+static const uint64_t pow10_u64[] = {
+	1ull, 10ull, 100ull, 1000ull, 10000ull, 100000ull, 1000000ull, 10000000ull,
+	100000000ull, 1000000000ull, 10000000000ull, 100000000000ull, 1000000000000ull,
+	10000000000000ull, 100000000000000ull, 1000000000000000ull, 10000000000000000ull,
+	100000000000000000ull, 1000000000000000000ull,
+};
+
+/* Decimal digits of 0 < f < 10^18. */
+static inline int digit_count(uint64_t f)
 {
+#ifdef __GNUC__
+	/* floor(log10 2^bits) is t or t - 1: one comparison decides. */
+	const int t = (64 - __builtin_clzll(f)) * 1233 >> 12;
+	return t + (f >= pow10_u64[t]);
+#else
 	int n = 1;
-	for (uint64_t p = 10; n < 20 && f >= p; p *= 10)
+	while (n < 18 && f >= pow10_u64[n])
 		n++;
 	return n;
+#endif
 }
 
-/* f 10^e with f < 10^17 and no trailing zero, laid out as %.17g would. */
+/* f 10^*e without its trailing zeros (0 < f <= 10^16). */
+static inline uint64_t strip_zeros(uint64_t f, int *e)
+{
+	while (f % 100000000 == 0) {
+		f /= 100000000;
+		*e += 8;
+	}
+	if (f % 10000 == 0) {
+		f /= 10000;
+		*e += 4;
+	}
+	if (f % 100 == 0) {
+		f /= 100;
+		*e += 2;
+	}
+	if (f % 10 == 0) {
+		f /= 10;
+		*e += 1;
+	}
+	return f;
+}
+
+/* f 10^e with f < 10^17 and no trailing zero, laid out as %.17g would:
+ * the digits are written once, where most of them belong. */
 static char *layout(char *o, uint64_t f, int e)
 {
 	const int n = digit_count(f);
 	const int x = e + n - 1;   /* the exponent of the first digit */
-	if (x >= -4 && x <= 16) {
-		if (x < 0) {           /* 0.000ddd */
-			o[0] = '0';
-			o[1] = '.';
-			memset(o + 2, '0', (size_t)(-x - 1));
-			put_digits(o + 1 - x + n, f);
-			return o + 1 - x + n;
-		}
-		if (n <= x + 1) {      /* ddd000 */
-			put_digits(o + n, f);
+	const int plain = x >= -4 && x <= 16;
+	int start = 1;              /* ddd.ddd and d.ddde+xx: one place for the point */
+	if (plain && x < 0) {       /* 0.000ddd: the digits overwrite what is too long */
+		memcpy(o, "0.000", 5);
+		start = 1 - x;
+	} else if (plain && n <= x + 1) {
+		start = 0;              /* ddd000 */
+	}
+	put_digits(o + start + n, f);
+	if (plain) {
+		if (x < 0)
+			return o + start + n;
+		if (n <= x + 1) {       /* ddd000 */
 			memset(o + n, '0', (size_t)(x + 1 - n));
 			return o + x + 1;
 		}
-		put_digits(o + n + 1, f);   /* ddd.ddd */
-		memmove(o, o + 1, (size_t)x + 1);
+		memmove(o, o + 1, (size_t)x + 1);   /* ddd.ddd */
 		o[x + 1] = '.';
 		return o + n + 1;
 	}
-	put_digits(o + n + 1, f);       /* d.ddde+xx */
-	o[0] = o[1];
+	o[0] = o[1];                /* d.ddde+xx */
 	if (n > 1) {
 		o[1] = '.';
 		o += n + 1;
@@ -165,9 +227,8 @@ static char *layout(char *o, uint64_t f, int e)
 		*o++ = (char)('0' + ax / 100);
 		ax %= 100;
 	}
-	*o++ = (char)('0' + ax / 10);
-	*o++ = (char)('0' + ax % 10);
-	return o;
+	memcpy(o, digit_pairs + 2 * ax, 2);
+	return o + 2;
 }
 
 int qcar_number_format(double x, char buf[QCAR_NUMBER_FORMAT_MAX])
@@ -203,10 +264,7 @@ int qcar_number_format(double x, char buf[QCAR_NUMBER_FORMAT_MAX])
 	} else {
 		f = shortest(c, q, &e);
 	}
-	while (f % 10 == 0) {
-		f /= 10;
-		e++;
-	}
+	f = strip_zeros(f, &e);
 	o = layout(o, f, e);
 	*o = '\0';
 	return (int)(o - buf);

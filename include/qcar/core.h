@@ -71,8 +71,10 @@ QCAR_API qcar_status qcar_number_parse(const char *text, double *out);
  * trailing zero after the point or a trailing point.  Of two strings as
  * near, the one ending in an even digit.  -0 is "-0"; infinities are "inf"
  * and "-inf"; every NaN is "nan", whatever its sign bit (glibc's printf
- * would write "-nan").  At most 24 characters.  Returns the length written
- * (without the NUL).  Reentrant, no locale, no allocation, no
+ * would write "-nan").  At most 24 characters.  buf must hold
+ * QCAR_NUMBER_FORMAT_MAX bytes: a few bytes after the NUL may be used as
+ * scratch, none beyond buf[QCAR_NUMBER_FORMAT_MAX - 1].  Returns the length
+ * written (without the NUL).  Reentrant, no locale, no allocation, no
  * floating-point exception raised (integer arithmetic only).  Algorithm
  * and tests: doc/theory-format.md. */
 QCAR_API int qcar_number_format(double x, char buf[QCAR_NUMBER_FORMAT_MAX]);

@@ -114,35 +114,6 @@ static inline void put8(char *out, uint32_t v)
 	memcpy(out + 6, digit_pairs + 2 * (lo % 100), 2);
 }
 
-/* The digits of f < 10^17, written to end[-n .. -1]. */
-static inline void put_digits(char *end, uint64_t f)
-{
-	if (f >= 100000000) {
-		const uint64_t hi = f / 100000000;
-		put8(end - 8, (uint32_t)(f - hi * 100000000));
-		end -= 8;
-		f = hi;
-		if (f >= 100000000) {
-			const uint64_t top = f / 100000000;
-			put8(end - 8, (uint32_t)(f - top * 100000000));
-			end -= 8;
-			f = top;
-		}
-	}
-	uint32_t v = (uint32_t)f;
-	while (v >= 100) {
-		end -= 2;
-		memcpy(end, digit_pairs + 2 * (v % 100), 2);
-		v /= 100;
-	}
-	if (v >= 10) {
-		end -= 2;
-		memcpy(end, digit_pairs + 2 * v, 2);
-	} else {
-		end[-1] = (char)('0' + v);
-	}
-}
-
 static const uint64_t pow10_u64[] = {
 	1ull, 10ull, 100ull, 1000ull, 10000ull, 100000ull, 1000000ull, 10000000ull,
 	100000000ull, 1000000000ull, 10000000000ull, 100000000000ull, 1000000000000ull,
@@ -168,6 +139,8 @@ static inline int digit_count(uint64_t f)
 /* f 10^*e without its trailing zeros (0 < f <= 10^16). */
 static inline uint64_t strip_zeros(uint64_t f, int *e)
 {
+	if (f % 10 != 0)
+		return f;
 	while (f % 100000000 == 0) {
 		f /= 100000000;
 		*e += 8;
@@ -187,39 +160,49 @@ static inline uint64_t strip_zeros(uint64_t f, int *e)
 	return f;
 }
 
-/* f 10^e with f < 10^17 and no trailing zero, laid out as %.17g would:
- * the digits are written once, where most of them belong. */
+/* Bytes of a digit field: 17 digits, then zeros enough for every fixed-size
+ * copy below to read. */
+#define FIELD 40
+
+/* f 10^e with f < 10^17 and no trailing zero, laid out as %.17g would.
+ * The digits go to a field of 17, leading zeros included, followed by
+ * zeros; its last n are copied in fixed-size blocks, which may write past
+ * the end of the string (never past o + 25, within buf) before the end is
+ * set. */
 static char *layout(char *o, uint64_t f, int e)
 {
+	char field[FIELD];
+	const uint64_t hi = f / 100000000, top = hi / 100000000;
+	field[0] = (char)('0' + top);
+	put8(field + 1, (uint32_t)(hi - top * 100000000));
+	put8(field + 9, (uint32_t)(f - hi * 100000000));
+	memset(field + 17, '0', FIELD - 17);
 	const int n = digit_count(f);
-	const int x = e + n - 1;   /* the exponent of the first digit */
-	const int plain = x >= -4 && x <= 16;
-	int start = 1;              /* ddd.ddd and d.ddde+xx: one place for the point */
-	if (plain && x < 0) {       /* 0.000ddd: the digits overwrite what is too long */
-		memcpy(o, "0.000", 5);
-		start = 1 - x;
-	} else if (plain && n <= x + 1) {
-		start = 0;              /* ddd000 */
-	}
-	put_digits(o + start + n, f);
-	if (plain) {
-		if (x < 0)
-			return o + start + n;
-		if (n <= x + 1) {       /* ddd000 */
-			memset(o + n, '0', (size_t)(x + 1 - n));
+	const char *d = field + 17 - n;   /* the n digits, then zeros */
+	const int x = e + n - 1;          /* the exponent of the first digit */
+
+	if (x >= -4 && x <= 16) {
+		if (x < 0) {                  /* 0.000ddd */
+			memcpy(o, "0.000", 5);
+			memcpy(o + 1 - x, d, 17);
+			return o + 1 - x + n;
+		}
+		if (n <= x + 1) {             /* ddd000: the zeros come with the digits */
+			memcpy(o, d, 17);
 			return o + x + 1;
 		}
-		memmove(o, o + 1, (size_t)x + 1);   /* ddd.ddd */
+		memcpy(o, d, 16);             /* ddd.ddd */
 		o[x + 1] = '.';
+		if (x < 8)
+			memcpy(o + x + 2, d + x + 1, 16);
+		else                          /* at most 8 digits after the point */
+			memcpy(o + x + 2, d + x + 1, 8);
 		return o + n + 1;
 	}
-	o[0] = o[1];                /* d.ddde+xx */
-	if (n > 1) {
-		o[1] = '.';
-		o += n + 1;
-	} else {
-		o += 1;
-	}
+	o[0] = d[0];                      /* d.ddde+xx */
+	o[1] = '.';
+	memcpy(o + 2, d + 1, 16);
+	o += n > 1 ? n + 1 : 1;
 	*o++ = 'e';
 	*o++ = x < 0 ? '-' : '+';
 	int ax = x < 0 ? -x : x;

@@ -65,26 +65,39 @@ static int by_csv(int i)
 	return (int)cli_csv_format(text[i], x_in[i]);
 }
 
+/* CPU time of this thread, seconds: on a shared machine it counts what the
+ * formatter did, not the time others had the core. */
+static double cpu_now_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static void measure(const char *what)
 {
 	int (*const way[])(int) = { by_qcar, by_printf, by_csv };
 	const char *name[] = { "qcar_number_format", "snprintf %.17g", "csv.c exact %.17g" };
-	double ns[3][RUNS];
+	double ns[3][RUNS], cpu[3][RUNS];
 	long sink = 0;
 	for (int r = 0; r < RUNS; r++)
 		for (int w = 0; w < 3; w++) {
-			const double t0 = bench_now_s();
+			const double t0 = bench_now_s(), c0 = cpu_now_s();
 			for (int i = 0; i < COUNT; i++)
 				sink += way[w](i);
 			ns[w][r] = (bench_now_s() - t0) / COUNT * 1e9;
+			cpu[w][r] = (cpu_now_s() - c0) / COUNT * 1e9;
 		}
-	printf("%s, %d numbers, median of %d runs:\n", what, COUNT, RUNS);
-	double q = 0.0;
+	printf("%s, %d numbers, medians of %d runs, wall (CPU):\n", what, COUNT, RUNS);
+	double q = 0.0, qc = 0.0;
 	for (int w = 0; w < 3; w++) {
-		const double m = bench_median(ns[w], RUNS);
-		if (w == 0)
+		const double m = bench_median(ns[w], RUNS), mc = bench_median(cpu[w], RUNS);
+		if (w == 0) {
 			q = m;
-		printf("  %-20s %7.1f ns per number (%.1fx qcar_number_format)\n", name[w], m, m / q);
+			qc = mc;
+		}
+		printf("  %-20s %7.1f ns (%6.1f ns CPU) per number, %5.1fx (%5.1fx CPU)\n", name[w], m,
+		       mc, m / q, mc / qc);
 	}
 	if (sink == 0)
 		printf("  (no output?)\n");

@@ -14,7 +14,8 @@
  *      power of two allows: then s is the d-digit neighbour above x;
  *   4. layout: s is the string built here from those digits and exponent
  *      by the %.17g rule, and where %.{d}g chooses the same style, it is
- *      printf's %.{d}g byte for byte. */
+ *      printf's %.{d}g byte for byte.
+ * And nothing is written past the QCAR_NUMBER_FORMAT_MAX bytes of buf. */
 #ifndef QCAR_FORMAT_ORACLE_H
 #define QCAR_FORMAT_ORACLE_H
 
@@ -204,13 +205,18 @@ static inline int fo_parse(const char *s, fo_decimal *dec)
  * 1 with what is wrong in why. */
 static inline int fo_check(double x, char *why, size_t size)
 {
-	char s[QCAR_NUMBER_FORMAT_MAX], want[64];
+	char s[QCAR_NUMBER_FORMAT_MAX + 16], want[64];
 	memset(s, 'x', sizeof s);
 	const int len = qcar_number_format(x, s);
 	if (len < 0 || len >= QCAR_NUMBER_FORMAT_MAX || (size_t)len != strlen(s)) {
 		snprintf(why, size, "%a: bad length %d", x, len);
 		return 1;
 	}
+	for (size_t i = QCAR_NUMBER_FORMAT_MAX; i < sizeof s; i++)
+		if (s[i] != 'x') {
+			snprintf(why, size, "%a: wrote past QCAR_NUMBER_FORMAT_MAX bytes", x);
+			return 1;
+		}
 	/* 1. round trip */
 	const double y = strtod(s, NULL);
 	if (fo_bits(y) != fo_bits(x)) {

@@ -136,7 +136,7 @@ static inline int digit_count(uint64_t f)
 #endif
 }
 
-/* f 10^*e without its trailing zeros (0 < f <= 10^16). */
+/* f 10^*e without its trailing zeros (0 < f < 10^17). */
 static inline uint64_t strip_zeros(uint64_t f, int *e)
 {
 	if (f % 10 != 0)
@@ -167,8 +167,7 @@ static inline uint64_t strip_zeros(uint64_t f, int *e)
 /* f 10^e with f < 10^17 and no trailing zero, laid out as %.17g would.
  * The digits go to a field of 17, leading zeros included, followed by
  * zeros; its last n are copied in fixed-size blocks, which may write past
- * the end of the string (never past o + 25, within buf) before the end is
- * set. */
+ * the end of the string, at most to o[24] (o is buf or buf + 1). */
 static char *layout(char *o, uint64_t f, int e)
 {
 	char field[FIELD];

@@ -21,7 +21,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-enum { COUNT = 200000, RUNS = 9, SHOW = 5 };
+enum { COUNT = 100000, RUNS = 9, SHOW = 5 };
 
 /* xorshift64*, fixed seeds. */
 static uint64_t next(uint64_t *s)

@@ -85,18 +85,17 @@ static uint64_t shortest(uint64_t c, int q, int *e10)
 	/* One digit fewer: at most one multiple of 10^(k+1) fits. */
 	const uint64_t sp = s / 10;
 	const int upin = vbl + out <= sp * 40, wpin = sp * 40 + 40 + out <= vbr;
-	if (upin != wpin) {
-		*e10 = k + 1;
-		return sp + (uint64_t)wpin;
-	}
-	/* Else at least one multiple of 10^k fits: the nearer of s and s + 1. */
+	/* Else at least one multiple of 10^k fits: the nearer of s and s + 1
+	 * that does.  Both answers are computed and one is selected, which
+	 * costs less than a branch that random input mispredicts. */
 	const uint64_t t = s + 1;
 	const int uin = vbl + out <= s << 2, win = (t << 2) + out <= vbr;
-	*e10 = k;
-	if (uin != win)
-		return uin ? s : t;
 	const uint64_t mid = (s << 2) + 2;   /* (s + t) / 2, scaled */
-	return vb < mid || (vb == mid && (s & 1) == 0) ? s : t;
+	const int below = vb < mid || (vb == mid && (s & 1) == 0);
+	const uint64_t nearest = (uin != win ? uin : below) ? s : t;
+	const int fewer = upin != wpin;
+	*e10 = k + fewer;
+	return fewer ? sp + (uint64_t)wpin : nearest;
 }
 
 static const char digit_pairs[] =

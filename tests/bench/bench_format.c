@@ -49,20 +49,23 @@ static double typical(uint64_t *s)
 	return pow(10.0, -12.0 + 30.0 * u) * (next(s) & 1 ? -1.0 : 1.0);
 }
 
+/* The output goes round a few lines, as a CSV row's numbers do through
+ * its buffer: the figures are formatting, not memory traffic. */
+enum { LINES = 64 };
 static double x_in[COUNT];
-static char text[COUNT][QCAR_NUMBER_FORMAT_MAX];
+static char text[LINES][QCAR_NUMBER_FORMAT_MAX];
 
 static int by_qcar(int i)
 {
-	return qcar_number_format(x_in[i], text[i]);
+	return qcar_number_format(x_in[i], text[i % LINES]);
 }
 static int by_printf(int i)
 {
-	return snprintf(text[i], QCAR_NUMBER_FORMAT_MAX, "%.17g", x_in[i]);
+	return snprintf(text[i % LINES], QCAR_NUMBER_FORMAT_MAX, "%.17g", x_in[i]);
 }
 static int by_csv(int i)
 {
-	return (int)cli_csv_format(text[i], x_in[i]);
+	return (int)cli_csv_format(text[i % LINES], x_in[i]);
 }
 
 /* CPU time of this thread, seconds: on a shared machine it counts what the

@@ -45,8 +45,8 @@ static void check_string(double x, const char *want)
 	cr_assert_eq(n, (int)strlen(want), "%a", x);
 }
 
-/* Known answers, from the definition worked by hand (and printed alike by
- * every shortest-round-trip printer: Python's repr, Ryu, Grisu-exact). */
+/* Known answers: the digits every shortest round-trip printer gives
+ * (Python's repr, Ryu), in the %.17g layout. */
 Test(number_format, known_answers_and_special_values)
 {
 	const struct { double x; const char *s; } known[] = {

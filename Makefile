@@ -42,6 +42,8 @@ PROGLIBS    := -static-libgcc -Wl,-Bstatic -llapacke $(REF_LAPACK) $(REF_BLAS) -
 # faults it took beyond /bin/true's (doc/performance.md).  The libraries it
 # loads keep their randomised addresses.  PROG_PIE= builds a PIE again.
 PROG_PIE    ?= -no-pie
+# qcar sweep evaluates in threads (the library itself starts none).
+THREADS     := -pthread
 TESTLIBS    := -lcriterion
 
 # One folder per stage of the pipeline under src/ (doc/architecture.md);
@@ -86,7 +88,7 @@ help:
 # program (src/cli/) sees the public ones only.
 $(BUILD)/obj/cli/%.o: src/cli/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -MMD -MP -c $< -o $@
+	$(CC) $(CPPFLAGS) $(CFLAGS) $(THREADS) -MMD -MP -c $< -o $@
 
 $(BUILD)/obj/%.o: src/%.c
 	@mkdir -p $(@D)
@@ -109,13 +111,13 @@ $(BUILD)/libqcar.so: $(SHARED)
 	ln -sf libqcar.so.$(VERSION) $@
 
 $(QCAR): $(CLI_OBJ) $(STATIC)
-	$(CC) $(LDFLAGS) $(PROG_PIE) -o $@ $(CLI_OBJ) $(STATIC) $(PROGLIBS)
+	$(CC) $(LDFLAGS) $(THREADS) $(PROG_PIE) -o $@ $(CLI_OBJ) $(STATIC) $(PROGLIBS)
 
 # The same program linked against the shared LAPACKE and FFTW, for the tests
 # that preload the failure-injection shim in front of them (a call inside
 # the executable cannot be interposed).
 $(BUILD)/tests/qcar-dynamic: $(CLI_OBJ) $(STATIC) | $(BUILD)/tests
-	$(CC) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(DEPLIBS)
+	$(CC) $(LDFLAGS) $(THREADS) -o $@ $(CLI_OBJ) $(STATIC) $(DEPLIBS)
 
 # FFTW wisdom for the default record's plan, made on this machine by the
 # FFTW the program links (tools/fftw_wisdom.c, doc/performance.md): the
@@ -136,7 +138,7 @@ $(BUILD)/obj/core/fftw.o: CPPFLAGS += -I$(BUILD)/gen
 # from -MMD too, into TEST.d.
 $(BUILD)/tests/%: tests/%.c $(STATIC) | $(BUILD)/tests
 	$(CC) $(CPPFLAGS) -Isrc -DQCAR_BUILD_DIR='"$(BUILD)"' $(CFLAGS) -MMD -MP -MF $@.d -MT $@ \
-	  $(LDFLAGS) -o $@ $< $(STATIC) $(TESTLIBS) $(PROGLIBS)
+	  $(LDFLAGS) $(THREADS) -o $@ $< $(STATIC) $(TESTLIBS) $(PROGLIBS) -lutil
 
 $(BUILD)/bench/%: tests/bench/%.c $(STATIC) | $(BUILD)/bench
 	$(CC) $(CPPFLAGS) -Isrc $(CFLAGS) -MMD -MP -MF $@.d -MT $@ $(LDFLAGS) -o $@ $< $(STATIC) $(PROGLIBS)

@@ -290,6 +290,147 @@ void cli_road_write_psd(FILE *f, const qcar_road_result *r, const qcar_road_metr
 int cli_road_plot(const char *path, const qcar_road_result *r);
 /* ---- end road ---- */
 
+/* ---- sweep ---- */
+/* What `qcar sweep` was asked (sweep_options.c): the sweep for the
+ * library, what to write, how to run. */
+typedef struct cli_sweep_args {
+	qcar_sweep sweep;       /* space, road, constraints, check_all */
+	const char *range_text[QCAR_PARAM_COUNT];   /* as typed; NULL: the vehicle's value */
+	const char *max_text[QCAR_SWEEP_VALUE_COUNT];   /* X of --max METRIC=X as typed */
+	qcar_sweep_value objectives[QCAR_PARETO_MAX_OBJECTIVES];
+	int n_objectives;
+	int pareto, quiet, has_class, has_gd0, has_seed;
+	long threads;           /* 0 until resolved: the online processors */
+	int sharded;            /* --shard or a Slurm job array */
+	uint64_t shard_i, shard_n;
+	uint64_t total;         /* designs of the whole space */
+	uint64_t i0, i1;        /* this run's designs, the shard's */
+} cli_sweep_args;
+
+/* The option table of `qcar sweep` (the five vehicle options among them,
+ * taken over for ranges) and its handler. */
+extern const cli_option cli_sweep_options[];
+int cli_sweep_on_option(void *ctx, const cli_option *opt, const char *value);
+/* Defaults before parsing. */
+void cli_sweep_args_init(cli_sweep_args *a);
+/* After parsing: the ranges (a vehicle option not given is fixed at the
+ * vehicle's value), the space's size, the shard (--shard, else the
+ * SLURM_ARRAY_* variables of env, a getenv-like function), the threads.
+ * CLI_OK or CLI_USAGE after cli_error naming the option or variable. */
+int cli_sweep_resolve(cli_sweep_args *a, const cli_common *common,
+                      const char *(*env)(const char *name));
+/* sweep_shard.c.  Without --shard: the shard of a Slurm job array, from
+ * SLURM_ARRAY_TASK_ID, _MIN and _COUNT of env (I = ID - MIN, N = COUNT);
+ * nothing when SLURM_ARRAY_TASK_ID is not set.  CLI_OK or CLI_USAGE after
+ * cli_error naming the variable. */
+int cli_sweep_slurm_shard(cli_sweep_args *a, const char *(*env)(const char *name));
+/* The 64-bit FNV-1a hash of a canonical text of the sweep (ranges,
+ * random/seed, road, constraints, objectives) that shard trailers carry. */
+uint64_t cli_sweep_hash(const cli_sweep_args *a);
+
+/* sweep_writer.c: the rows of the CSV and the trailer of a shard, one
+ * place for the writer and for merge, which reads them. */
+extern const char cli_sweep_header[];   /* the header line, without its newline */
+/* Columns of a row, and the most bytes a row takes, newline included. */
+#define CLI_SWEEP_COLUMNS 16
+#define CLI_SWEEP_ROW_MAX (CLI_SWEEP_COLUMNS * QCAR_NUMBER_FORMAT_MAX + 16)
+/* The row of d, newline included, into buf (CLI_SWEEP_ROW_MAX bytes);
+ * returns its length.  Numbers by qcar_number_format, NaN as an empty
+ * field, index and feasible as integers. */
+size_t cli_sweep_format_row(char *buf, const qcar_design *d);
+/* The trailer of a shard's CSV, one comment line. */
+typedef struct cli_shard_trailer {
+	uint64_t i, n, total, hash;
+	int pareto;
+	qcar_sweep_value objectives[QCAR_PARETO_MAX_OBJECTIVES];   /* with pareto */
+	int n_objectives;
+} cli_shard_trailer;
+/* "# qcar shard I/N of T designs, sweep HHHHHHHHHHHHHHHH[, pareto LIST]\n". */
+void cli_sweep_write_trailer(FILE *f, const cli_shard_trailer *t);
+/* Parses a line (without its newline) as a trailer: 1 if it is one. */
+int cli_sweep_parse_trailer(const char *line, cli_shard_trailer *t);
+/* Parses an objective list "a,b" into out (distinct names of
+ * qcar_sweep_value); returns the count, 0 when malformed, and *bad
+ * (static text) says why. */
+int cli_sweep_parse_objectives(const char *list, qcar_sweep_value *out, const char **bad);
+
+/* sweep_progress.c: the progress line on a terminal. */
+typedef struct cli_progress {
+	int on;
+	uint64_t total, done;
+	double start_s, last_s;
+	size_t drawn;           /* width of what is on the line */
+} cli_progress;
+/* on nonzero: draw (the caller checks isatty and --quiet). */
+void cli_progress_start(cli_progress *p, uint64_t total, int on);
+/* done designs of total: redrawn at most CLI_PROGRESS_HZ times a second. */
+#define CLI_PROGRESS_HZ 5
+void cli_progress_update(cli_progress *p, uint64_t done);
+/* Erases the line. */
+void cli_progress_end(cli_progress *p);
+
+/* sweep_run.c: the evaluation in threads.  Designs [a->i0, a->i1) in
+ * blocks of CLI_SWEEP_BLOCK, evaluated by a->threads workers into a ring of
+ * slots and handed to sink in index order by the calling thread, with
+ * text (their CSV rows) when want_text.  The comparisons made are folded
+ * into *check in block order.  Returns CLI_OK, the code of sink, or
+ * CLI_RUNTIME after cli_error (a design that failed, out of memory). */
+#define CLI_SWEEP_BLOCK 4096
+typedef int (*cli_sweep_sink)(void *ctx, const qcar_design *rows, size_t n, const char *text,
+                              size_t text_len);
+int cli_sweep_run(const cli_sweep_args *a, int want_text, cli_sweep_sink sink, void *ctx,
+                  qcar_sweep_check *check, cli_progress *progress);
+
+/* fmt_sweep.c: the table format's summary. */
+typedef struct cli_sweep_summary {
+	uint64_t evaluated, feasible, overdamped;   /* overdamped: a mode not oscillatory */
+	int has_best[QCAR_PARETO_MAX_OBJECTIVES];
+	qcar_design best[QCAR_PARETO_MAX_OBJECTIVES];   /* per objective of the args */
+} cli_sweep_summary;
+/* The front rows shown in full; a larger front shows its first rows. */
+#define CLI_SWEEP_TABLE_FRONT 20
+void cli_sweep_summary_init(cli_sweep_summary *s);
+void cli_sweep_summary_add(cli_sweep_summary *s, const cli_sweep_args *a,
+                           const qcar_design *rows, size_t n);
+void cli_sweep_write_table(FILE *f, const cli_sweep_args *a, const cli_sweep_summary *s,
+                           const qcar_design *front, size_t n_front,
+                           const qcar_sweep_check *check);
+/* ---- end sweep ---- */
+
+/* ---- merge ---- */
+/* merge_scan.c: one shard file of `qcar merge`, read line by line (memory:
+ * the longest line).  Checked: the header is cli_sweep_header; every row
+ * has CLI_SWEEP_COLUMNS fields, a whole-number index, a feasible of 0 or 1;
+ * indices increase; the trailer is the last line; the rows lie in the
+ * trailer's shard, every one of them unless the shard holds a front. */
+typedef struct cli_merge_file {
+	const char *path;
+	cli_shard_trailer trailer;
+	uint64_t i0, i1;        /* the shard's designs */
+	uint64_t rows, first, last;
+	unsigned long long lines;
+} cli_merge_file;
+/* Called for each row: its index and text (newline included). */
+typedef int (*cli_merge_row)(void *ctx, const cli_merge_file *f, uint64_t index,
+                             const char *line, size_t len);
+/* Reads f->path.  The first time (f->lines 0) it learns f; later reads
+ * (row not NULL) hand each row on, and fail with CLI_RUNTIME if the file
+ * changed meanwhile.  CLI_OK, CLI_USAGE after cli_error naming FILE or
+ * FILE:LINE, CLI_RUNTIME (cannot read), or the code of row. */
+int cli_merge_scan(cli_merge_file *f, cli_merge_row row, void *ctx);
+/* The field k (0-based) of a row: its start and length; 0 if it has none. */
+int cli_merge_field(const char *line, int k, const char **start, size_t *len);
+/* merge_front.c.  The objectives of --pareto: those the shards' trailers
+ * name, else text (--objectives, may be NULL), else the default; CLI_OK or
+ * CLI_USAGE naming --objectives when text is bad or differs from them. */
+int cli_merge_objectives(const cli_merge_file *files, const char *text, qcar_sweep_value *obj,
+                         int *n);
+/* Writes the rows of files[0 .. n_files) (learnt and in shard order) that
+ * are on the front over obj[0 .. n_obj), in index order, to out. */
+int cli_merge_write_front(cli_merge_file *files, int n_files, const qcar_sweep_value *obj,
+                          int n_obj, FILE *out);
+/* ---- end merge ---- */
+
 /* Commands. */
 int cmd_modes(int argc, char **argv);
 int cmd_bode(int argc, char **argv);
@@ -297,5 +438,7 @@ int cmd_pulse(int argc, char **argv);
 int cmd_fft(int argc, char **argv);
 int cmd_paper(int argc, char **argv);
 int cmd_road(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);
+int cmd_merge(int argc, char **argv);
 
 #endif

@@ -14,6 +14,8 @@ static const struct {
 	{ "fft", cmd_fft, "spectra of the pulse response against H Q; modes from the FFT" },
 	{ "paper", cmd_paper, "the paper's study on one vehicle, with its claims checked" },
 	{ "road", cmd_road, "ride metrics on an ISO 8608 random road: comfort, tire load, travel" },
+	{ "sweep", cmd_sweep, "many designs: modes, ride metrics, constraints, Pareto fronts" },
+	{ "merge", cmd_merge, "joins the CSV files of sweep shards into one" },
 };
 
 static void usage(FILE *f)

@@ -1,0 +1,181 @@
+/* cmd_merge.c - `qcar merge`: the CSV files of a sweep's shards joined
+ * into the file one run would have written, byte for byte.
+ *
+ * Every file is read through once to check it (header, rows, trailer) and
+ * the set of shards (one sweep, each shard once, none missing) before
+ * anything is written; then the rows are copied as read, shard after
+ * shard, or with --pareto offered to a front whose rows are copied in a
+ * last pass.  Memory: a line per file, and the front. */
+#include "cli.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct merge_args {
+	int pareto;
+	const char *output, *objectives_text;
+	cli_merge_file *files;
+	int n_files;
+} merge_args;
+
+static void help(void)
+{
+	printf("usage: qcar merge [--pareto] [--objectives LIST] [-o FILE] FILE...\n\n"
+	       "Joins the CSV files of the shards of one qcar sweep (--shard I/N, or a Slurm\n"
+	       "job array) into the file a single run would have written: one header, every\n"
+	       "row in index order, no trailer.  Each file must end in its shard trailer; the\n"
+	       "files may be given in any order, and every shard must be there.\n\n"
+	       "merge options:\n"
+	       "  --pareto                 keep only the front (needed for shards of sweep\n"
+	       "                           --pareto; re-filters the union of their fronts)\n"
+	       "  --objectives LIST        objectives of --pareto for shards that do not name\n"
+	       "                           them; default body_acc_wk,tire_load_ratio\n"
+	       "  --output FILE            write to FILE instead of stdout (also -o)\n"
+	       "  --help                   show this help\n\n"
+	       "Exit status: 0 success, 1 runtime failure, 2 usage or input error.\n");
+}
+
+/* The value of option name at argv[*i] ("--name=V" or "--name V"). */
+static int value_of(int argc, char **argv, int *i, const char *name, const char **out)
+{
+	const char *arg = argv[*i];
+	size_t n = strlen(name);
+	if (arg[n] == '=') {
+		*out = arg + n + 1;
+	} else if (*i + 1 < argc) {
+		*out = argv[++*i];
+	} else {
+		return cli_error(CLI_USAGE, name, "missing value");
+	}
+	return **out ? CLI_OK : cli_error(CLI_USAGE, name, "empty value");
+}
+
+static int is_option(const char *arg, const char *name)
+{
+	size_t n = strlen(name);
+	return strncmp(arg, name, n) == 0 && (arg[n] == '\0' || arg[n] == '=');
+}
+
+static int parse(int argc, char **argv, merge_args *m)
+{
+	int rc, only_files = 0;
+	for (int i = 1; i < argc; i++) {
+		const char *arg = argv[i];
+		if (only_files || arg[0] != '-' || !arg[1]) {
+			m->files[m->n_files++].path = arg;
+		} else if (strcmp(arg, "--") == 0) {
+			only_files = 1;
+		} else if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+			help();
+			return CLI_HELP;
+		} else if (strcmp(arg, "--pareto") == 0) {
+			m->pareto = 1;
+		} else if (strcmp(arg, "-o") == 0 || is_option(arg, "--output")) {
+			if ((rc = value_of(argc, argv, &i, arg[1] == 'o' ? "-o" : "--output",
+			                   &m->output)) != CLI_OK)
+				return rc;
+		} else if (is_option(arg, "--objectives")) {
+			if ((rc = value_of(argc, argv, &i, "--objectives", &m->objectives_text)) != CLI_OK)
+				return rc;
+		} else {
+			char shown[80];
+			snprintf(shown, sizeof shown, "%.*s", (int)strcspn(arg, "="), arg);
+			return cli_error(CLI_USAGE, shown, "unknown option (see qcar merge --help)");
+		}
+	}
+	if (!m->n_files)
+		return cli_error(CLI_USAGE, "merge", "no files (qcar merge [--pareto] [-o FILE] "
+		                 "FILE...)");
+	return CLI_OK;
+}
+
+static int by_shard(const void *a, const void *b)
+{
+	const uint64_t x = ((const cli_merge_file *)a)->trailer.i;
+	const uint64_t y = ((const cli_merge_file *)b)->trailer.i;
+	return x < y ? -1 : x > y;
+}
+
+/* One sweep, each shard once, all of them; sorts m->files by shard. */
+static int check_set(merge_args *m)
+{
+	const cli_shard_trailer *t0 = &m->files[0].trailer;
+	for (int k = 0; k < m->n_files; k++) {
+		const cli_merge_file *f = &m->files[k];
+		const cli_shard_trailer *t = &f->trailer;
+		if (t->hash != t0->hash || t->total != t0->total || t->n != t0->n)
+			return cli_error(CLI_USAGE, f->path, "a shard of another sweep (sweep %016llx, "
+			                 "%llu designs in %llu shards; %s: sweep %016llx, %llu in %llu)",
+			                 (unsigned long long)t->hash, (unsigned long long)t->total,
+			                 (unsigned long long)t->n, m->files[0].path,
+			                 (unsigned long long)t0->hash, (unsigned long long)t0->total,
+			                 (unsigned long long)t0->n);
+		if (t->pareto && !m->pareto)
+			return cli_error(CLI_USAGE, f->path, "holds a Pareto front (sweep --pareto): "
+			                 "merge it with qcar merge --pareto");
+	}
+	qsort(m->files, (size_t)m->n_files, sizeof *m->files, by_shard);
+	for (int k = 0; k < m->n_files; k++) {
+		const cli_merge_file *f = &m->files[k];
+		if (k && f->trailer.i == m->files[k - 1].trailer.i)
+			return cli_error(CLI_USAGE, f->path, "shard %llu/%llu given twice (also %s): its "
+			                 "indices repeat", (unsigned long long)f->trailer.i,
+			                 (unsigned long long)f->trailer.n, m->files[k - 1].path);
+		if (f->trailer.i != (uint64_t)k) {
+			uint64_t i0, i1;
+			qcar_shard_bounds(t0->total, (uint64_t)k, t0->n, &i0, &i1);
+			return cli_error(CLI_USAGE, k ? m->files[k - 1].path : f->path, "shard %d/%llu "
+			                 "missing (designs %llu to %llu)", k, (unsigned long long)t0->n,
+			                 (unsigned long long)i0, (unsigned long long)i1 - 1);
+		}
+	}
+	if ((uint64_t)m->n_files != t0->n) {
+		const uint64_t k = (uint64_t)m->n_files;
+		uint64_t i0, i1;
+		qcar_shard_bounds(t0->total, k, t0->n, &i0, &i1);
+		return cli_error(CLI_USAGE, m->files[k - 1].path, "shard %llu/%llu missing (designs "
+		                 "%llu to %llu)", (unsigned long long)k, (unsigned long long)t0->n,
+		                 (unsigned long long)i0, (unsigned long long)i1 - 1);
+	}
+	return CLI_OK;
+}
+
+static int copy_row(void *ctx, const cli_merge_file *f, uint64_t index, const char *line,
+                    size_t len)
+{
+	(void)f, (void)index;
+	return fwrite(line, 1, len, ctx) == len ? CLI_OK : cli_error(CLI_RUNTIME, "-o",
+	                                                             "write failed");
+}
+
+int cmd_merge(int argc, char **argv)
+{
+	merge_args m;
+	memset(&m, 0, sizeof m);
+	m.files = calloc((size_t)argc, sizeof *m.files);
+	if (!m.files)
+		return cli_error(CLI_RUNTIME, "merge", "out of memory");
+	int rc = parse(argc, argv, &m);
+	for (int k = 0; rc == CLI_OK && k < m.n_files; k++)
+		rc = cli_merge_scan(&m.files[k], NULL, NULL);
+	if (rc == CLI_OK)
+		rc = check_set(&m);
+	qcar_sweep_value obj[QCAR_PARETO_MAX_OBJECTIVES];
+	int n_obj = 0;
+	if (rc == CLI_OK && m.pareto)
+		rc = cli_merge_objectives(m.files, m.objectives_text, obj, &n_obj);
+	cli_out out;
+	if (rc == CLI_OK && (rc = cli_out_open(&out, m.output)) == CLI_OK) {
+		fprintf(out.stream, "%s\n", cli_sweep_header);
+		if (m.pareto)
+			rc = cli_merge_write_front(m.files, m.n_files, obj, n_obj, out.stream);
+		for (int k = 0; !m.pareto && rc == CLI_OK && k < m.n_files; k++)
+			rc = cli_merge_scan(&m.files[k], copy_row, out.stream);
+		if (rc == CLI_OK)
+			rc = cli_out_close(&out);
+		else
+			cli_out_abort(&out);
+	}
+	free(m.files);
+	return rc;
+}

@@ -1,0 +1,146 @@
+/* cmd_sweep.c - `qcar sweep`: many designs, their modes and ride metrics,
+ * constraints and the Pareto front, in threads and in shards. */
+#include "cli.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+/* The largest relative differences from dgeev accepted by the check: far
+ * above what either route errs by (doc/theory-sweep.md: dgeev's zeta errs by
+ * about 1e-10 on lightly damped designs), far below a wrong root. */
+#define SWEEP_CHECK_FN_REL_MAX 1e-9
+#define SWEEP_CHECK_ZETA_REL_MAX 1e-6
+
+static const cli_command sweep_command = {
+	"sweep", "many designs: modes, ride metrics, constraints, Pareto fronts",
+	"Evaluates every design of a space: each vehicle option takes a range, X\n"
+	"(fixed), LO:HI:N (N values, linear, both ends), LO:HI:N:log or A,B,C; the\n"
+	"designs are their product, numbered from 0 with kt varying fastest, then c,\n"
+	"k, m2, m1 (or --random N designs drawn in the ranges).  For each design: the\n"
+	"body and wheel-hop modes and the RMS ride metrics on the ISO 8608 road\n"
+	"(w = 2, no band, as qcar road's lyapunov column).  CSV: one row per design in\n"
+	"index order, numbers in their shortest exact form; --pareto keeps the feasible\n"
+	"designs no other dominates.  The table is a summary.  --shard I/N (or a Slurm\n"
+	"job array) evaluates one part; qcar merge joins the parts.",
+	cli_sweep_options, cli_sweep_on_option,
+};
+
+typedef struct sink_ctx {
+	FILE *f;
+	const char *where;
+	qcar_pareto *front;
+	cli_sweep_summary *summary;
+	const cli_sweep_args *a;
+} sink_ctx;
+
+static int sink(void *ctx, const qcar_design *rows, size_t n, const char *text, size_t len)
+{
+	sink_ctx *s = ctx;
+	if (text && (fwrite(text, 1, len, s->f) != len || ferror(s->f)))
+		return cli_error(CLI_RUNTIME, s->where, "write failed");
+	for (size_t i = 0; s->front && i < n; i++)
+		if (qcar_pareto_add(s->front, &rows[i]) != QCAR_OK)
+			return cli_error(CLI_RUNTIME, "--pareto", "out of memory");
+	if (s->summary)
+		cli_sweep_summary_add(s->summary, s->a, rows, n);
+	return CLI_OK;
+}
+
+static const char *environment(const char *name)
+{
+	return getenv(name);
+}
+
+static int check_failed(const qcar_sweep_check *c)
+{
+	if (c->label_mismatches)
+		return cli_error(CLI_RUNTIME, "check", "%llu designs whose mode labels differ from "
+		                 "dgeev's", (unsigned long long)c->label_mismatches);
+	if (!(c->max_fn_rel <= SWEEP_CHECK_FN_REL_MAX))
+		return cli_error(CLI_RUNTIME, "check", "design %llu: fn differs from dgeev's by %.3g "
+		                 "(relative), above %g", (unsigned long long)c->worst_fn_index,
+		                 c->max_fn_rel, SWEEP_CHECK_FN_REL_MAX);
+	if (!(c->max_zeta_rel <= SWEEP_CHECK_ZETA_REL_MAX))
+		return cli_error(CLI_RUNTIME, "check", "design %llu: zeta differs from dgeev's by "
+		                 "%.3g (relative), above %g", (unsigned long long)c->worst_zeta_index,
+		                 c->max_zeta_rel, SWEEP_CHECK_ZETA_REL_MAX);
+	return CLI_OK;
+}
+
+/* What follows the rows: the front (--pareto) and a shard's trailer, or
+ * the table. */
+static int finish(const cli_sweep_args *a, int csv, sink_ctx *s, const qcar_sweep_check *check)
+{
+	size_t n_front = 0;
+	const qcar_design *front = s->front ? qcar_pareto_designs(s->front, &n_front) : NULL;
+	if (!csv) {
+		cli_sweep_write_table(s->f, a, s->summary, front, n_front, check);
+		return CLI_OK;
+	}
+	char row[CLI_SWEEP_ROW_MAX];
+	for (size_t i = 0; i < n_front; i++)
+		fwrite(row, 1, cli_sweep_format_row(row, &front[i]), s->f);
+	if (a->sharded) {
+		cli_shard_trailer t = { a->shard_i, a->shard_n, a->total, cli_sweep_hash(a), a->pareto,
+		                        { 0 }, a->n_objectives };
+		for (int k = 0; k < a->n_objectives; k++)
+			t.objectives[k] = a->objectives[k];
+		cli_sweep_write_trailer(s->f, &t);
+	}
+	return CLI_OK;
+}
+
+static int run(const cli_sweep_args *a, const cli_common *common, qcar_pareto *front)
+{
+	const int csv = common->format == CLI_CSV;
+	cli_sweep_summary summary;
+	cli_sweep_summary_init(&summary);
+	cli_out out;
+	int rc = cli_out_open(&out, common->output);
+	if (rc != CLI_OK)
+		return rc;
+	sink_ctx s = { out.stream, out.where, front, csv ? NULL : &summary, a };
+	if (csv)
+		fprintf(out.stream, "%s\n", cli_sweep_header);
+	/* Rows streaming onto a terminal show the progress themselves. */
+	const int rows_on_tty = csv && !a->pareto && !common->output && isatty(1);
+	cli_progress progress;
+	cli_progress_start(&progress, a->i1 - a->i0, !a->quiet && isatty(2) && !rows_on_tty);
+	qcar_sweep_check check = qcar_sweep_check_init();
+	rc = cli_sweep_run(a, csv && !a->pareto, sink, &s, &check, &progress);
+	cli_progress_end(&progress);
+	if (rc == CLI_OK)
+		rc = check_failed(&check);
+	if (rc == CLI_OK)
+		rc = finish(a, csv, &s, &check);
+	if (rc != CLI_OK) {
+		cli_out_abort(&out);
+		return rc;
+	}
+	if ((rc = cli_out_close(&out)) != CLI_OK)
+		return rc;
+	if (csv && !a->quiet)
+		fprintf(stderr, "qcar: checked %llu designs against dgeev: fn %.2g, zeta %.2g, %llu "
+		        "fallbacks\n", (unsigned long long)check.checked, check.max_fn_rel,
+		        check.max_zeta_rel, (unsigned long long)check.fallbacks);
+	return CLI_OK;
+}
+
+int cmd_sweep(int argc, char **argv)
+{
+	cli_sweep_args a;
+	cli_sweep_args_init(&a);
+	cli_common common;
+	int rc = cli_parse(argc, argv, &sweep_command, &a, &common);
+	if (rc)
+		return rc;
+	if ((rc = cli_sweep_resolve(&a, &common, environment)) != CLI_OK)
+		return rc;
+	qcar_pareto *front = NULL;
+	if (a.pareto && !(front = qcar_pareto_alloc(a.objectives, a.n_objectives)))
+		return cli_error(CLI_RUNTIME, "--pareto", "out of memory");
+	rc = run(&a, &common, front);
+	qcar_pareto_free(front);
+	return rc;
+}

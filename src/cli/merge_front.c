@@ -1,0 +1,90 @@
+/* merge_front.c - `qcar merge --pareto`: the rows of the shards offered
+ * to one front (their numbers, written shortest, read back exactly), and
+ * the rows on it copied as read. */
+#include "cli.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct front_pass {
+	qcar_pareto *front;
+	FILE *out;
+	const qcar_design *keep;   /* the front, in index order, for the last pass */
+	size_t n_keep, next;
+} front_pass;
+
+/* A row as a design: its index, objectives (all value columns) and
+ * feasible; the numbers read back exactly, being written shortest. */
+static int offer_row(void *ctx, const cli_merge_file *f, uint64_t index, const char *line,
+                     size_t len)
+{
+	(void)f;
+	front_pass *p = ctx;
+	qcar_design d;
+	memset(&d, 0, sizeof d);
+	d.index = index;
+	for (int v = 0; v < QCAR_SWEEP_VALUE_COUNT; v++) {
+		const char *s;
+		size_t n;
+		cli_merge_field(line, 1 + QCAR_PARAM_COUNT + v, &s, &n);
+		d.value[v] = n ? strtod(s, NULL) : NAN;
+	}
+	d.feasible = line[len - 2] == '1';
+	return qcar_pareto_add(p->front, &d) == QCAR_OK
+	       ? CLI_OK : cli_error(CLI_RUNTIME, "--pareto", "out of memory");
+}
+
+static int keep_row(void *ctx, const cli_merge_file *f, uint64_t index, const char *line,
+                    size_t len)
+{
+	(void)f;
+	front_pass *p = ctx;
+	if (p->next < p->n_keep && p->keep[p->next].index == index) {
+		p->next++;
+		if (fwrite(line, 1, len, p->out) != len)
+			return cli_error(CLI_RUNTIME, "-o", "write failed");
+	}
+	return CLI_OK;
+}
+
+int cli_merge_objectives(const cli_merge_file *files, const char *text, qcar_sweep_value *obj,
+                         int *n)
+{
+	const char *bad;
+	const cli_shard_trailer *t = &files[0].trailer;
+	*n = 2;
+	obj[0] = QCAR_SWEEP_BODY_ACC_WK;
+	obj[1] = QCAR_SWEEP_TIRE_LOAD_RATIO;
+	if (text &&
+	    !(*n = cli_sweep_parse_objectives(text, obj, &bad)))
+		return cli_error(CLI_USAGE, "--objectives", "%s in '%s'", bad, text);
+	if (!t->pareto)
+		return CLI_OK;
+	int same = *n == t->n_objectives;
+	for (int k = 0; same && k < *n; k++)
+		same = obj[k] == t->objectives[k];
+	if (text && !same)
+		return cli_error(CLI_USAGE, "--objectives", "the shards' fronts are on other "
+		                 "objectives (%s's trailer)", files[0].path);
+	*n = t->n_objectives;
+	memcpy(obj, t->objectives, sizeof t->objectives);
+	return CLI_OK;
+}
+
+int cli_merge_write_front(cli_merge_file *files, int n_files, const qcar_sweep_value *obj,
+                          int n_obj, FILE *out)
+{
+	int rc = CLI_OK;
+	front_pass p = { qcar_pareto_alloc(obj, n_obj), out, NULL, 0, 0 };
+	if (!p.front)
+		return cli_error(CLI_RUNTIME, "--pareto", "out of memory");
+	for (int k = 0; rc == CLI_OK && k < n_files; k++)
+		rc = cli_merge_scan(&files[k], offer_row, &p);
+	p.keep = qcar_pareto_designs(p.front, &p.n_keep);
+	for (int k = 0; rc == CLI_OK && k < n_files; k++)
+		rc = cli_merge_scan(&files[k], keep_row, &p);
+	qcar_pareto_free(p.front);
+	return rc;
+}
+

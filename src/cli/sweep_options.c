@@ -1,0 +1,244 @@
+/* sweep_options.c - the command line of `qcar sweep`: ranges, the road,
+ * constraints, objectives, threads and --shard. */
+#include "cli.h"
+
+#include <limits.h>
+#include <math.h>
+#include <string.h>
+#include <unistd.h>
+
+enum {
+	OPT_RANDOM = 1, OPT_SEED, OPT_CLASS, OPT_GD0, OPT_SPEED, OPT_MAX, OPT_PARETO,
+	OPT_OBJECTIVES, OPT_CHECK, OPT_THREADS, OPT_SHARD, OPT_QUIET, OPT_RANGE = 100
+};
+
+/* The most threads --threads takes. */
+#define SWEEP_THREADS_MAX 1024
+
+const cli_option cli_sweep_options[] = {
+	{ "m1", "RANGE", "wheel mass, kg: X, LO:HI:N, LO:HI:N:log or A,B,C", OPT_RANGE },
+	{ "m2", "RANGE", "body mass, kg (a range as --m1)", OPT_RANGE + 1 },
+	{ "k", "RANGE", "suspension stiffness, N/m (a range as --m1)", OPT_RANGE + 2 },
+	{ "c", "RANGE", "damping, N s/m (a range as --m1)", OPT_RANGE + 3 },
+	{ "kt", "RANGE", "tire stiffness, N/m (a range as --m1)", OPT_RANGE + 4 },
+	{ "random", "N", "N random designs in the ranges (LO:HI, LO:HI:log) instead of "
+	  "their product", OPT_RANDOM },
+	{ "seed", "S", "seed of --random, default 1", OPT_SEED },
+	{ "class", "A..H", "ISO 8608 road class; default C", OPT_CLASS },
+	{ "gd0", "M3", "Gd(n0) in m^3 directly (instead of --class)", OPT_GD0 },
+	{ "speed", "M/S", "forward speed; default 20", OPT_SPEED },
+	{ "max", "METRIC=X", "constraint: feasible only where METRIC <= X (repeatable)", OPT_MAX },
+	{ "pareto", NULL, "write only the feasible designs no other dominates", OPT_PARETO },
+	{ "objectives", "LIST", "objectives of --pareto, minimised; default "
+	  "body_acc_wk,tire_load_ratio", OPT_OBJECTIVES },
+	{ "check", NULL, "compare every design's modes with dgeev (default: a sample)",
+	  OPT_CHECK },
+	{ "threads", "N", "worker threads, default the online processors", OPT_THREADS },
+	{ "shard", "I/N", "evaluate shard I of N (0 <= I < N) only; default from "
+	  "SLURM_ARRAY_TASK_*", OPT_SHARD },
+	{ "quiet", NULL, "no progress line and no check line on stderr", OPT_QUIET },
+	{ NULL, NULL, NULL, 0 },
+};
+
+void cli_sweep_args_init(cli_sweep_args *a)
+{
+	memset(a, 0, sizeof *a);
+	qcar_space space;
+	memset(&space, 0, sizeof space);
+	space.seed = 1;
+	a->sweep = qcar_sweep_default(&space);
+	a->objectives[0] = QCAR_SWEEP_BODY_ACC_WK;
+	a->objectives[1] = QCAR_SWEEP_TIRE_LOAD_RATIO;
+	a->n_objectives = 2;
+}
+
+int cli_sweep_parse_objectives(const char *list, qcar_sweep_value *out, const char **bad)
+{
+	char buf[256];
+	int n = 0;
+	*bad = "expected metric names separated by commas";
+	if (!*list || strlen(list) >= sizeof buf || list[strlen(list) - 1] == ',')
+		return 0;
+	strcpy(buf, list);
+	for (char *tok = buf, *next; tok; tok = next) {
+		next = strchr(tok, ',');
+		if (next)
+			*next++ = '\0';
+		qcar_sweep_value v;
+		if (qcar_sweep_value_from_name(tok, &v) != QCAR_OK) {
+			*bad = "unknown metric";
+			return 0;
+		}
+		for (int i = 0; i < n; i++)
+			if (out[i] == v) {
+				*bad = "a metric listed twice";
+				return 0;
+			}
+		out[n++] = v;
+	}
+	return n;
+}
+
+static int parse_max(cli_sweep_args *a, const char *value)
+{
+	const char *eq = strchr(value, '=');
+	char name[64];
+	qcar_sweep_value v;
+	if (!eq || (size_t)(eq - value) >= sizeof name)
+		return cli_error(CLI_USAGE, "--max", "expected METRIC=X, got '%s'", value);
+	memcpy(name, value, (size_t)(eq - value));
+	name[eq - value] = '\0';
+	if (qcar_sweep_value_from_name(name, &v) != QCAR_OK)
+		return cli_error(CLI_USAGE, "--max", "unknown metric '%s' (body_fn_hz, body_zeta, "
+		                 "wheel_fn_hz, wheel_zeta, body_acc, body_acc_wk, travel, tire_load, "
+		                 "tire_load_ratio)", name);
+	if (a->max_text[v])
+		return cli_error(CLI_USAGE, "--max", "metric '%s' constrained twice", name);
+	double x;
+	if (qcar_number_parse(eq + 1, &x) != QCAR_OK)
+		return cli_error(CLI_USAGE, "--max", "expected a decimal number after '%s=', got "
+		                 "'%s'", name, eq + 1);
+	a->sweep.max[v] = x;
+	a->max_text[v] = eq + 1;
+	return CLI_OK;
+}
+
+/* "I/N" with 0 <= I < N. */
+static int parse_shard(cli_sweep_args *a, const char *value)
+{
+	const char *slash = strchr(value, '/');
+	char left[32];
+	long i, n;
+	if (!slash || (size_t)(slash - value) >= sizeof left)
+		return cli_error(CLI_USAGE, "--shard", "expected I/N, got '%s'", value);
+	memcpy(left, value, (size_t)(slash - value));
+	left[slash - value] = '\0';
+	if (cli_count("--shard", left, 0, LONG_MAX, &i) || cli_count("--shard", slash + 1, 1,
+	                                                              LONG_MAX, &n))
+		return CLI_USAGE;
+	if (i >= n)
+		return cli_error(CLI_USAGE, "--shard", "need 0 <= I < N, got '%s'", value);
+	a->sharded = 1;
+	a->shard_i = (uint64_t)i;
+	a->shard_n = (uint64_t)n;
+	return CLI_OK;
+}
+
+int cli_sweep_on_option(void *ctx, const cli_option *opt, const char *value)
+{
+	cli_sweep_args *a = ctx;
+	qcar_road *road = &a->sweep.road;
+	qcar_road_class cls;
+	const char *bad;
+	long n;
+	if (opt->id >= OPT_RANGE && opt->id < OPT_RANGE + QCAR_PARAM_COUNT) {
+		a->range_text[opt->id - OPT_RANGE] = value;
+		return CLI_OK;
+	}
+	switch (opt->id) {
+	case OPT_RANDOM:
+		if (cli_count("--random", value, 1, LONG_MAX, &n))
+			return CLI_USAGE;
+		a->sweep.space.random_n = (uint64_t)n;
+		return CLI_OK;
+	case OPT_SEED:
+		if (cli_count("--seed", value, 0, LONG_MAX, &n))
+			return CLI_USAGE;
+		a->sweep.space.seed = (uint64_t)n;
+		a->has_seed = 1;
+		return CLI_OK;
+	case OPT_CLASS:
+		if (qcar_road_class_from_name(value, &cls) != QCAR_OK)
+			return cli_error(CLI_USAGE, "--class", "unknown class '%s' (A to H)", value);
+		road->gd0_m3 = qcar_road_class_gd0(cls);
+		a->has_class = 1;
+		return CLI_OK;
+	case OPT_GD0:
+		a->has_gd0 = 1;
+		return cli_positive("--gd0", value, &road->gd0_m3);
+	case OPT_SPEED:
+		return cli_positive("--speed", value, &road->speed_m_s);
+	case OPT_MAX:
+		return parse_max(a, value);
+	case OPT_PARETO:
+		a->pareto = 1;
+		return CLI_OK;
+	case OPT_OBJECTIVES:
+		a->n_objectives = cli_sweep_parse_objectives(value, a->objectives, &bad);
+		return a->n_objectives ? CLI_OK
+		                       : cli_error(CLI_USAGE, "--objectives", "%s in '%s'", bad, value);
+	case OPT_CHECK:
+		a->sweep.check_all = 1;
+		return CLI_OK;
+	case OPT_THREADS:
+		if (cli_count("--threads", value, 1, SWEEP_THREADS_MAX, &a->threads))
+			return CLI_USAGE;
+		return CLI_OK;
+	case OPT_SHARD:
+		return parse_shard(a, value);
+	case OPT_QUIET:
+		a->quiet = 1;
+		return CLI_OK;
+	}
+	return cli_unexpected_option(opt);
+}
+
+/* The ranges, and the option to name when the product is too large. */
+static int make_space(cli_sweep_args *a, const cli_common *common)
+{
+	qcar_space *space = &a->sweep.space;
+	const int random = space->random_n != 0;
+	uint64_t product = 1;
+	for (int p = 0; p < QCAR_PARAM_COUNT; p++) {
+		char where[16];
+		snprintf(where, sizeof where, "--%s", qcar_param_describe((qcar_param)p)->option);
+		qcar_range *r = &space->range[p];
+		if (!a->range_text[p]) {
+			memset(r, 0, sizeof *r);
+			r->kind = QCAR_RANGE_FIXED;
+			r->lo = r->hi = qcar_vehicle_get(&common->vehicle, (qcar_param)p);
+			r->n = 1;
+		} else {
+			qcar_error err;
+			err.message[0] = '\0';
+			qcar_status st = qcar_range_parse(a->range_text[p], (qcar_param)p, random, r, &err);
+			if (st != QCAR_OK)
+				return cli_error(CLI_USAGE, where, "%s", err.message[0] ? err.message
+				                                                         : qcar_strerror(st));
+		}
+		if (!random && product > QCAR_SPACE_MAX_DESIGNS / r->n)
+			return cli_error(CLI_USAGE, where, "more than 2^63 designs in the product of the "
+			                 "ranges");
+		product *= r->n;
+	}
+	if (qcar_space_count(space, &a->total) != QCAR_OK)
+		return cli_error(CLI_USAGE, random ? "--random" : "--kt", "more than 2^63 designs");
+	return CLI_OK;
+}
+
+int cli_sweep_resolve(cli_sweep_args *a, const cli_common *common,
+                      const char *(*env)(const char *name))
+{
+	int rc;
+	if (a->has_class && a->has_gd0)
+		return cli_error(CLI_USAGE, "--gd0", "not with --class (both set Gd(n0))");
+	if (a->has_seed && !a->sweep.space.random_n)
+		return cli_error(CLI_USAGE, "--seed", "applies to --random only");
+	if (common->plot)
+		return cli_error(CLI_USAGE, "--plot", "sweep draws no plot (write --format csv and "
+		                 "plot its columns)");
+	if ((rc = make_space(a, common)) != CLI_OK)
+		return rc;
+	if (!a->sharded && (rc = cli_sweep_slurm_shard(a, env)) != CLI_OK)
+		return rc;
+	if (!a->sharded) {
+		a->shard_i = 0;
+		a->shard_n = 1;
+	}
+	qcar_shard_bounds(a->total, a->shard_i, a->shard_n, &a->i0, &a->i1);
+	if (!a->threads) {
+		long n = sysconf(_SC_NPROCESSORS_ONLN);
+		a->threads = n < 1 ? 1 : n > SWEEP_THREADS_MAX ? SWEEP_THREADS_MAX : n;
+	}
+	return CLI_OK;
+}

@@ -189,6 +189,8 @@ static const char *const alloc_rows[][16] = {
 	{ "paper", "--format", "csv", "-o", "{OUT}", NULL },
 	{ "road", "--duration", "60", "--dt", "0.01", "--psd", "--format", "csv", "-o", "{OUT}",
 	  NULL },
+	{ "sweep", "--k", "15000:40000:3", "--format", "csv", "--threads", "2", "-o", "{OUT}", NULL },
+	{ "sweep", "--k", "15000:40000:3", "--pareto", "--threads", "2", "-o", "{OUT}", NULL },
 };
 
 Test(failure, every_allocation_in_turn, .timeout = 60)

@@ -101,6 +101,8 @@ static const char *const kill_rows[][12] = {
 	{ "fft", "--format", "csv", "--duration", "2", "--start", "0.5", "--width", "0.5", "-o",
 	  "{OUT}", NULL },
 	{ "paper", "--format", "csv", "-o", "{OUT}", NULL },
+	{ "sweep", "--k", "10000:40000:200", "--c", "500:3000:100", "--format", "csv", "--quiet",
+	  "-o", "{OUT}", NULL },
 };
 #define N_KILL_ROWS (sizeof kill_rows / sizeof kill_rows[0])
 

@@ -31,6 +31,7 @@ static void help(void)
 	       "  --objectives LIST        objectives of --pareto for shards that do not name\n"
 	       "                           them; default body_acc_wk,tire_load_ratio\n"
 	       "  --output FILE            write to FILE instead of stdout (also -o)\n"
+	       "  --format csv             the only format (accepted for symmetry with sweep)\n"
 	       "  --help                   show this help\n\n"
 	       "Exit status: 0 success, 1 runtime failure, 2 usage or input error.\n");
 }
@@ -74,9 +75,21 @@ static int parse(int argc, char **argv, merge_args *m)
 			if ((rc = value_of(argc, argv, &i, arg[1] == 'o' ? "-o" : "--output",
 			                   &m->output)) != CLI_OK)
 				return rc;
+		} else if (is_option(arg, "--format")) {
+			const char *format;
+			if ((rc = value_of(argc, argv, &i, "--format", &format)) != CLI_OK)
+				return rc;
+			if (strcmp(format, "csv") != 0)
+				return cli_error(CLI_USAGE, "--format", "merge writes CSV only, got '%s'",
+				                 format);
 		} else if (is_option(arg, "--objectives")) {
+			qcar_sweep_value obj[QCAR_PARETO_MAX_OBJECTIVES];
+			const char *bad;
 			if ((rc = value_of(argc, argv, &i, "--objectives", &m->objectives_text)) != CLI_OK)
 				return rc;
+			if (!cli_sweep_parse_objectives(m->objectives_text, obj, &bad))
+				return cli_error(CLI_USAGE, "--objectives", "%s in '%s'", bad,
+				                 m->objectives_text);
 		} else {
 			char shown[80];
 			snprintf(shown, sizeof shown, "%.*s", (int)strcspn(arg, "="), arg);

@@ -166,8 +166,11 @@ int cli_merge_scan(cli_merge_file *f, cli_merge_row row, void *ctx)
 		else
 			rc = one_line(&s, line, (size_t)n, row, ctx);
 	}
+	/* getline stops on a read error or for want of memory, as at the end. */
 	if (rc == CLI_OK && ferror(in))
 		rc = cli_error(CLI_USAGE, f->path, "cannot read: %s", strerror(errno));
+	else if (rc == CLI_OK && !feof(in))
+		rc = cli_error(CLI_RUNTIME, f->path, "out of memory");
 	free(line);
 	fclose(in);
 	return rc == CLI_OK ? judge(&s) : rc;

@@ -203,8 +203,8 @@ static int make_space(cli_sweep_args *a, const cli_common *common)
 			err.message[0] = '\0';
 			qcar_status st = qcar_range_parse(a->range_text[p], (qcar_param)p, random, r, &err);
 			if (st != QCAR_OK)
-				return cli_error(CLI_USAGE, where, "%s", err.message[0] ? err.message
-				                                                         : qcar_strerror(st));
+				return cli_error(st == QCAR_ENOMEM ? CLI_RUNTIME : CLI_USAGE, where, "%s",
+				                 err.message[0] ? err.message : qcar_strerror(st));
 		}
 		if (!random && product > QCAR_SPACE_MAX_DESIGNS / r->n)
 			return cli_error(CLI_USAGE, where, "more than 2^63 designs in the product of the "

@@ -28,18 +28,30 @@ static void duration_text(char *buf, size_t cap, double s)
 		         (int)s % 60);
 }
 
+/* Designs per second as 950, 12.3k or 1.25M. */
+static void rate_text(char *buf, size_t cap, double r)
+{
+	if (r >= 1e6)
+		snprintf(buf, cap, "%.3gM", r / 1e6);
+	else if (r >= 1e3)
+		snprintf(buf, cap, "%.3gk", r / 1e3);
+	else
+		snprintf(buf, cap, "%.0f", r);
+}
+
 static void draw(cli_progress *p, double t)
 {
 	const double elapsed = t - p->start_s;
 	const double rate = elapsed > 0.0 ? (double)p->done / elapsed : 0.0;
-	char el[32], left[32], line[160];
+	char el[32], left[32], per_s[32], line[160];
+	rate_text(per_s, sizeof per_s, rate);
 	duration_text(el, sizeof el, elapsed);
 	duration_text(left, sizeof left,
 	              rate > 0.0 ? (double)(p->total - p->done) / rate : -1.0);
-	int n = snprintf(line, sizeof line, "qcar sweep: %llu/%llu designs (%.0f%%), %.3g/s, %s "
+	int n = snprintf(line, sizeof line, "qcar sweep: %llu/%llu designs (%.0f%%), %s/s, %s "
 	                 "elapsed, %s left", (unsigned long long)p->done,
 	                 (unsigned long long)p->total,
-	                 p->total ? 100.0 * (double)p->done / (double)p->total : 100.0, rate, el,
+	                 p->total ? 100.0 * (double)p->done / (double)p->total : 100.0, per_s, el,
 	                 left);
 	size_t len = n < 0 ? 0 : (size_t)n >= sizeof line ? sizeof line - 1 : (size_t)n;
 	/* Blanks over what a longer line left. */

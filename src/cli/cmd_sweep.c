@@ -2,15 +2,8 @@
  * constraints and the Pareto front, in threads and in shards. */
 #include "cli.h"
 
-#include <math.h>
 #include <stdlib.h>
 #include <unistd.h>
-
-/* The largest relative differences from dgeev accepted by the check: far
- * above what either route errs by (doc/theory-sweep.md: dgeev's zeta errs by
- * about 1e-10 on lightly damped designs), far below a wrong root. */
-#define SWEEP_CHECK_FN_REL_MAX 1e-9
-#define SWEEP_CHECK_ZETA_REL_MAX 1e-6
 
 static const cli_command sweep_command = {
 	"sweep", "many designs: modes, ride metrics, constraints, Pareto fronts",
@@ -57,14 +50,14 @@ static int check_failed(const qcar_sweep_check *c)
 	if (c->label_mismatches)
 		return cli_error(CLI_RUNTIME, "check", "%llu designs whose mode labels differ from "
 		                 "dgeev's", (unsigned long long)c->label_mismatches);
-	if (!(c->max_fn_rel <= SWEEP_CHECK_FN_REL_MAX))
+	if (!(c->max_fn_rel <= QCAR_SWEEP_CHECK_FN_RTOL))
 		return cli_error(CLI_RUNTIME, "check", "design %llu: fn differs from dgeev's by %.3g "
 		                 "(relative), above %g", (unsigned long long)c->worst_fn_index,
-		                 c->max_fn_rel, SWEEP_CHECK_FN_REL_MAX);
-	if (!(c->max_zeta_rel <= SWEEP_CHECK_ZETA_REL_MAX))
+		                 c->max_fn_rel, QCAR_SWEEP_CHECK_FN_RTOL);
+	if (!(c->max_zeta_rel <= QCAR_SWEEP_CHECK_ZETA_RTOL))
 		return cli_error(CLI_RUNTIME, "check", "design %llu: zeta differs from dgeev's by "
 		                 "%.3g (relative), above %g", (unsigned long long)c->worst_zeta_index,
-		                 c->max_zeta_rel, SWEEP_CHECK_ZETA_REL_MAX);
+		                 c->max_zeta_rel, QCAR_SWEEP_CHECK_ZETA_RTOL);
 	return CLI_OK;
 }
 

@@ -370,7 +370,8 @@ void cli_progress_update(cli_progress *p, uint64_t done);
 void cli_progress_end(cli_progress *p);
 
 /* sweep_run.c: the evaluation in threads.  Designs [a->i0, a->i1) in
- * blocks of CLI_SWEEP_BLOCK, evaluated by a->threads workers into a ring of
+ * blocks of CLI_SWEEP_BLOCK, evaluated by a->threads workers (no more than
+ * there are blocks) into a ring of
  * slots and handed to sink in index order by the calling thread, with
  * text (their CSV rows) when want_text.  The comparisons made are folded
  * into *check in block order.  Returns CLI_OK, the code of sink, or

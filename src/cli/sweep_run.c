@@ -25,7 +25,7 @@ typedef struct slot {
 	qcar_sweep_check check;
 	qcar_design *rows;
 	char *text;
-	size_t text_len;
+	size_t text_len, text_cap;
 } slot;
 
 typedef struct engine {
@@ -33,6 +33,7 @@ typedef struct engine {
 	pthread_cond_t done, freed;
 	const cli_sweep_args *a;
 	int want_text, stop;
+	long n_threads;         /* --threads, but no more than there are blocks */
 	uint64_t n_blocks, next_claim, next_hand;
 	slot *slots;
 	size_t n_slots;
@@ -54,9 +55,19 @@ static void evaluate(engine *e, slot *s, uint64_t k, qcar_sweep_workspace *ws)
 	s->err.message[0] = '\0';
 	s->status = qcar_sweep_eval(&e->a->sweep, i0, i1, s->rows, ws, &s->check, &s->err);
 	s->text_len = 0;
-	if (s->status == QCAR_OK && e->want_text)
-		for (uint64_t i = 0; i < i1 - i0; i++)
-			s->text_len += cli_sweep_format_row(s->text + s->text_len, &s->rows[i]);
+	for (uint64_t i = 0; s->status == QCAR_OK && e->want_text && i < i1 - i0; i++) {
+		/* Rows are far shorter than CLI_SWEEP_ROW_MAX: the text grows. */
+		if (s->text_cap - s->text_len < CLI_SWEEP_ROW_MAX) {
+			char *more = realloc(s->text, 2 * s->text_cap);
+			if (!more) {
+				s->status = QCAR_ENOMEM;
+				break;
+			}
+			s->text = more;
+			s->text_cap *= 2;
+		}
+		s->text_len += cli_sweep_format_row(s->text + s->text_len, &s->rows[i]);
+	}
 }
 
 typedef struct worker_arg {
@@ -146,26 +157,27 @@ static void free_slots(engine *e)
 		free(e->slots[k].text);
 	}
 	free(e->slots);
-	for (long t = 0; e->ws && t < e->a->threads; t++)
+	for (long t = 0; e->ws && t < e->n_threads; t++)
 		qcar_sweep_workspace_free(e->ws[t]);
 	free(e->ws);
 }
 
 static int alloc_slots(engine *e)
 {
-	e->n_slots = (size_t)e->a->threads + 2;
+	e->n_slots = (size_t)e->n_threads + 2;
 	e->slots = calloc(e->n_slots, sizeof *e->slots);
-	e->ws = calloc((size_t)e->a->threads, sizeof *e->ws);
+	e->ws = calloc((size_t)e->n_threads, sizeof *e->ws);
 	if (!e->slots || !e->ws)
 		return 0;
 	for (size_t k = 0; k < e->n_slots; k++) {
-		e->slots[k].rows = malloc(CLI_SWEEP_BLOCK * sizeof *e->slots[k].rows);
-		e->slots[k].text = e->want_text ? malloc((size_t)CLI_SWEEP_BLOCK * CLI_SWEEP_ROW_MAX)
-		                                : NULL;
-		if (!e->slots[k].rows || (e->want_text && !e->slots[k].text))
+		slot *s = &e->slots[k];
+		s->rows = malloc(CLI_SWEEP_BLOCK * sizeof *s->rows);
+		s->text_cap = e->want_text ? (size_t)CLI_SWEEP_BLOCK * CLI_SWEEP_ROW_MAX / 2 : 0;
+		s->text = e->want_text ? malloc(s->text_cap) : NULL;
+		if (!s->rows || (e->want_text && !s->text))
 			return 0;
 	}
-	for (long t = 0; t < e->a->threads; t++)
+	for (long t = 0; t < e->n_threads; t++)
 		if (!(e->ws[t] = qcar_sweep_workspace_alloc()))
 			return 0;
 	return 1;
@@ -179,6 +191,9 @@ int cli_sweep_run(const cli_sweep_args *a, int want_text, cli_sweep_sink sink, v
 	e.a = a;
 	e.want_text = want_text;
 	e.n_blocks = (a->i1 - a->i0 + CLI_SWEEP_BLOCK - 1) / CLI_SWEEP_BLOCK;
+	e.n_threads = e.n_blocks < (uint64_t)a->threads ? (long)e.n_blocks : a->threads;
+	if (e.n_threads < 1)
+		e.n_threads = 1;
 	if (!alloc_slots(&e)) {
 		free_slots(&e);
 		return cli_error(CLI_RUNTIME, "sweep", "out of memory");
@@ -186,11 +201,11 @@ int cli_sweep_run(const cli_sweep_args *a, int want_text, cli_sweep_sink sink, v
 	pthread_mutex_init(&e.mu, NULL);
 	pthread_cond_init(&e.done, NULL);
 	pthread_cond_init(&e.freed, NULL);
-	pthread_t *tid = calloc((size_t)a->threads, sizeof *tid);
-	worker_arg *warg = calloc((size_t)a->threads, sizeof *warg);
+	pthread_t *tid = calloc((size_t)e.n_threads, sizeof *tid);
+	worker_arg *warg = calloc((size_t)e.n_threads, sizeof *warg);
 	long started = 0;
 	int rc = CLI_OK;
-	for (; tid && warg && started < a->threads; started++) {
+	for (; tid && warg && started < e.n_threads; started++) {
 		warg[started] = (worker_arg){ &e, e.ws[started] };
 		if (pthread_create(&tid[started], NULL, worker, &warg[started]) != 0)
 			break;

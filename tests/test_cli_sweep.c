@@ -296,12 +296,13 @@ static run_result sweep_env(const char *const *env, const char *shard)
 
 Test(cli_sweep, slurm_variables_give_the_shards_of_shard, .timeout = 60)
 {
-	/* sbatch --array=3-6: IDs 3 to 6, MIN 3, COUNT 4. */
+	/* sbatch --array=3-6: IDs 3 to 6, MIN 3, COUNT 4, STEP 1. */
 	for (int i = 0; i < 4; i++) {
 		char id[48], shard[16];
 		snprintf(id, sizeof id, "SLURM_ARRAY_TASK_ID=%d", 3 + i);
 		snprintf(shard, sizeof shard, "%d/4", i);
-		const char *env[] = { id, "SLURM_ARRAY_TASK_MIN=3", "SLURM_ARRAY_TASK_COUNT=4", NULL };
+		const char *env[] = { id, "SLURM_ARRAY_TASK_MIN=3", "SLURM_ARRAY_TASK_COUNT=4",
+			                  "SLURM_ARRAY_TASK_STEP=1", NULL };
 		run_result a = sweep_env(env, NULL), b = sweep_env(NULL, shard);
 		cr_assert_eq(a.status, 0, "%s", a.err);
 		cr_expect(a.out_len == b.out_len && memcmp(a.out, b.out, a.out_len) == 0,
@@ -321,7 +322,7 @@ Test(cli_sweep, slurm_variables_give_the_shards_of_shard, .timeout = 60)
 Test(cli_sweep, bad_slurm_variables_are_refused_naming_them)
 {
 	static const struct {
-		const char *env[4];
+		const char *env[5];
 		const char *where, *what;
 	} rows[] = {
 		{ { "SLURM_ARRAY_TASK_ID=1", "SLURM_ARRAY_TASK_COUNT=2", NULL }, "SLURM_ARRAY_TASK_MIN",
@@ -338,6 +339,9 @@ Test(cli_sweep, bad_slurm_variables_are_refused_naming_them)
 		  "SLURM_ARRAY_TASK_ID", "not a shard" },
 		{ { "SLURM_ARRAY_TASK_ID=2", "SLURM_ARRAY_TASK_MIN=3", "SLURM_ARRAY_TASK_COUNT=4" },
 		  "SLURM_ARRAY_TASK_ID", "not a shard" },
+		/* --array=0-6:2: IDs 0, 2, 4, 6, COUNT 4 */
+		{ { "SLURM_ARRAY_TASK_ID=2", "SLURM_ARRAY_TASK_MIN=0", "SLURM_ARRAY_TASK_COUNT=4",
+		    "SLURM_ARRAY_TASK_STEP=2" }, "SLURM_ARRAY_TASK_STEP", "a step of '2'" },
 	};
 	for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {
 		run_result r = sweep_env(rows[i].env, NULL);

@@ -4,6 +4,7 @@
 
 #include <limits.h>
 #include <math.h>
+#include <string.h>
 
 /* A whole number >= 0 from a Slurm variable; -1 when malformed. */
 static long slurm_number(const char *text)
@@ -38,6 +39,12 @@ int cli_sweep_slurm_shard(cli_sweep_args *a, const char *(*env)(const char *name
 			return cli_error(CLI_USAGE, names[k], "expected a whole number%s, got '%s'",
 			                 k == 2 ? " >= 1" : "", t);
 	}
+	/* With a step the IDs are not MIN ... MIN + COUNT - 1: some would
+	 * take shards beyond COUNT, others leave theirs undone. */
+	const char *step = env("SLURM_ARRAY_TASK_STEP");
+	if (step && strcmp(step, "1") != 0)
+		return cli_error(CLI_USAGE, "SLURM_ARRAY_TASK_STEP", "an array with a step of '%s' "
+		                 "does not number its shards 0 to COUNT - 1 (use --shard I/N)", step);
 	if (v[0] < v[1] || v[0] - v[1] >= v[2])
 		return cli_error(CLI_USAGE, "SLURM_ARRAY_TASK_ID", "%ld - SLURM_ARRAY_TASK_MIN %ld is "
 		                 "not a shard of SLURM_ARRAY_TASK_COUNT %ld (an array with a step? "

@@ -338,6 +338,11 @@ extern const char cli_sweep_header[];   /* the header line, without its newline 
  * returns its length.  Numbers by qcar_number_format, NaN as an empty
  * field, index and feasible as integers. */
 size_t cli_sweep_format_row(char *buf, const qcar_design *d);
+/* Whether d can be on a front over objectives[0 .. n): feasible, no NaN
+ * objective.  A front offered one is never empty, which tells an empty
+ * qcar_pareto_designs from one that failed for want of memory (it may
+ * allocate, whatever sweep.h says). */
+int cli_pareto_candidate(const qcar_design *d, const qcar_sweep_value *objectives, int n);
 /* The trailer of a shard's CSV, one comment line. */
 typedef struct cli_shard_trailer {
 	uint64_t i, n, total, hash;

@@ -23,6 +23,7 @@ typedef struct sink_ctx {
 	FILE *f;
 	const char *where;
 	qcar_pareto *front;
+	uint64_t candidates;    /* designs offered that can be on the front */
 	cli_sweep_summary *summary;
 	const cli_sweep_args *a;
 } sink_ctx;
@@ -32,9 +33,12 @@ static int sink(void *ctx, const qcar_design *rows, size_t n, const char *text, 
 	sink_ctx *s = ctx;
 	if (text && (fwrite(text, 1, len, s->f) != len || ferror(s->f)))
 		return cli_error(CLI_RUNTIME, s->where, "write failed");
-	for (size_t i = 0; s->front && i < n; i++)
+	for (size_t i = 0; s->front && i < n; i++) {
 		if (qcar_pareto_add(s->front, &rows[i]) != QCAR_OK)
 			return cli_error(CLI_RUNTIME, "--pareto", "out of memory");
+		s->candidates += (uint64_t)cli_pareto_candidate(&rows[i], s->a->objectives,
+		                                                s->a->n_objectives);
+	}
 	if (s->summary)
 		cli_sweep_summary_add(s->summary, s->a, rows, n);
 	return CLI_OK;
@@ -67,6 +71,8 @@ static int finish(const cli_sweep_args *a, int csv, sink_ctx *s, const qcar_swee
 {
 	size_t n_front = 0;
 	const qcar_design *front = s->front ? qcar_pareto_designs(s->front, &n_front) : NULL;
+	if (!front && s->candidates)
+		return cli_error(CLI_RUNTIME, "--pareto", "out of memory");
 	if (!csv) {
 		cli_sweep_write_table(s->f, a, s->summary, front, n_front, check);
 		return CLI_OK;
@@ -93,7 +99,7 @@ static int run(const cli_sweep_args *a, const cli_common *common, qcar_pareto *f
 	int rc = cli_out_open(&out, common->output);
 	if (rc != CLI_OK)
 		return rc;
-	sink_ctx s = { out.stream, out.where, front, csv ? NULL : &summary, a };
+	sink_ctx s = { out.stream, out.where, front, 0, csv ? NULL : &summary, a };
 	if (csv)
 		fprintf(out.stream, "%s\n", cli_sweep_header);
 	/* Rows streaming onto a terminal show the progress themselves. */

@@ -12,6 +12,9 @@ typedef struct front_pass {
 	FILE *out;
 	const qcar_design *keep;   /* the front, in index order, for the last pass */
 	size_t n_keep, next;
+	const qcar_sweep_value *obj;
+	int n_obj;
+	uint64_t candidates;       /* rows offered that can be on the front */
 } front_pass;
 
 /* A row as a design: its index, objectives (all value columns) and
@@ -31,6 +34,7 @@ static int offer_row(void *ctx, const cli_merge_file *f, uint64_t index, const c
 		d.value[v] = n ? strtod(s, NULL) : NAN;
 	}
 	d.feasible = line[len - 2] == '1';
+	p->candidates += (uint64_t)cli_pareto_candidate(&d, p->obj, p->n_obj);
 	return qcar_pareto_add(p->front, &d) == QCAR_OK
 	       ? CLI_OK : cli_error(CLI_RUNTIME, "--pareto", "out of memory");
 }
@@ -76,12 +80,14 @@ int cli_merge_write_front(cli_merge_file *files, int n_files, const qcar_sweep_v
                           int n_obj, FILE *out)
 {
 	int rc = CLI_OK;
-	front_pass p = { qcar_pareto_alloc(obj, n_obj), out, NULL, 0, 0 };
+	front_pass p = { qcar_pareto_alloc(obj, n_obj), out, NULL, 0, 0, obj, n_obj, 0 };
 	if (!p.front)
 		return cli_error(CLI_RUNTIME, "--pareto", "out of memory");
 	for (int k = 0; rc == CLI_OK && k < n_files; k++)
 		rc = cli_merge_scan(&files[k], offer_row, &p);
 	p.keep = qcar_pareto_designs(p.front, &p.n_keep);
+	if (rc == CLI_OK && !p.keep && p.candidates)
+		rc = cli_error(CLI_RUNTIME, "--pareto", "out of memory");
 	for (int k = 0; rc == CLI_OK && k < n_files; k++)
 		rc = cli_merge_scan(&files[k], keep_row, &p);
 	qcar_pareto_free(p.front);

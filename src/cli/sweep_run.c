@@ -162,25 +162,27 @@ static void free_slots(engine *e)
 	free(e->ws);
 }
 
+/* CLI_OK, or CLI_RUNTIME after cli_error. */
 static int alloc_slots(engine *e)
 {
 	e->n_slots = (size_t)e->n_threads + 2;
 	e->slots = calloc(e->n_slots, sizeof *e->slots);
 	e->ws = calloc((size_t)e->n_threads, sizeof *e->ws);
 	if (!e->slots || !e->ws)
-		return 0;
+		return cli_error(CLI_RUNTIME, "sweep", "out of memory");
 	for (size_t k = 0; k < e->n_slots; k++) {
 		slot *s = &e->slots[k];
 		s->rows = malloc(CLI_SWEEP_BLOCK * sizeof *s->rows);
 		s->text_cap = e->want_text ? (size_t)CLI_SWEEP_BLOCK * CLI_SWEEP_ROW_MAX / 2 : 0;
 		s->text = e->want_text ? malloc(s->text_cap) : NULL;
 		if (!s->rows || (e->want_text && !s->text))
-			return 0;
+			return cli_error(CLI_RUNTIME, "sweep", "out of memory");
 	}
 	for (long t = 0; t < e->n_threads; t++)
 		if (!(e->ws[t] = qcar_sweep_workspace_alloc()))
-			return 0;
-	return 1;
+			return cli_error(CLI_RUNTIME, "sweep", "cannot set up the eigen-solver workspace "
+			                 "(out of memory, or the LAPACK workspace query failed)");
+	return CLI_OK;
 }
 
 int cli_sweep_run(const cli_sweep_args *a, int want_text, cli_sweep_sink sink, void *ctx,
@@ -194,9 +196,10 @@ int cli_sweep_run(const cli_sweep_args *a, int want_text, cli_sweep_sink sink, v
 	e.n_threads = e.n_blocks < (uint64_t)a->threads ? (long)e.n_blocks : a->threads;
 	if (e.n_threads < 1)
 		e.n_threads = 1;
-	if (!alloc_slots(&e)) {
+	int rc = alloc_slots(&e);
+	if (rc != CLI_OK) {
 		free_slots(&e);
-		return cli_error(CLI_RUNTIME, "sweep", "out of memory");
+		return rc;
 	}
 	pthread_mutex_init(&e.mu, NULL);
 	pthread_cond_init(&e.done, NULL);
@@ -204,7 +207,6 @@ int cli_sweep_run(const cli_sweep_args *a, int want_text, cli_sweep_sink sink, v
 	pthread_t *tid = calloc((size_t)e.n_threads, sizeof *tid);
 	worker_arg *warg = calloc((size_t)e.n_threads, sizeof *warg);
 	long started = 0;
-	int rc = CLI_OK;
 	for (; tid && warg && started < e.n_threads; started++) {
 		warg[started] = (worker_arg){ &e, e.ws[started] };
 		if (pthread_create(&tid[started], NULL, worker, &warg[started]) != 0)

@@ -115,3 +115,13 @@ int cli_sweep_parse_trailer(const char *line, cli_shard_trailer *t)
 	}
 	return *p == '\0' && t->n >= 1 && t->i < t->n;
 }
+
+int cli_pareto_candidate(const qcar_design *d, const qcar_sweep_value *objectives, int n)
+{
+	if (!d->feasible)
+		return 0;
+	for (int k = 0; k < n; k++)
+		if (isnan(d->value[objectives[k]]))
+			return 0;
+	return 1;
+}

@@ -92,8 +92,7 @@ static int parse_max(cli_sweep_args *a, const char *value)
 		return cli_error(CLI_USAGE, "--max", "unknown metric '%s' (body_fn_hz, body_zeta, "
 		                 "wheel_fn_hz, wheel_zeta, body_acc, body_acc_wk, travel, tire_load, "
 		                 "tire_load_ratio)", name);
-	if (a->max_text[v])
-		return cli_error(CLI_USAGE, "--max", "metric '%s' constrained twice", name);
+	/* The same metric again: its last value, as for any option. */
 	double x;
 	if (qcar_number_parse(eq + 1, &x) != QCAR_OK)
 		return cli_error(CLI_USAGE, "--max", "expected a decimal number after '%s=', got "

@@ -437,3 +437,40 @@ Test(cli_sweep, table_summarises_the_sweep, .timeout = 60)
 	cr_expect(strstr(r.out, "Check against dgeev"));
 	tu_free(&r);
 }
+
+/* --plot: an SVG whose key counts the front the CSV's --pareto gives (the
+ * front drawn whole), and names the sample; the data beside it unchanged.
+ * Skipped without gnuplot. */
+Test(cli_sweep, plot_draws_the_whole_front, .timeout = 120)
+{
+	char dir[] = "/tmp/qcar-test-sweep-XXXXXX", img[64], out[64], want[64];
+	cr_assert(mkdtemp(dir));
+	snprintf(img, sizeof img, "%s/s.svg", dir);
+	snprintf(out, sizeof out, "%s/s.csv", dir);
+	run_result r = SWEEP(SPACE, "--format", "csv", "--quiet", "--plot", img, "-o", out);
+	if (r.status == 1 && strstr(r.err, "gnuplot not found")) {
+		cr_log_warn("gnuplot missing: plot not tested");
+		tu_free(&r);
+		rmdir(dir);
+		return;
+	}
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	run_result plain = SWEEP(SPACE, "--format", "csv", "--quiet");
+	run_result front = SWEEP(SPACE, "--format", "csv", "--quiet", "--pareto");
+	size_t len, n;
+	char *csv = tu_slurp(out, &len), *svg = tu_slurp(img, &n);
+	cr_assert(csv && svg);
+	cr_expect(len == plain.out_len && memcmp(csv, plain.out, len) == 0, "the data as without");
+	snprintf(want, sizeof want, "Pareto front, %d designs", tu_lines(front.out) - 1);
+	cr_expect(strstr(svg, want), "'%s' in the key", want);
+	cr_expect(strstr(svg, "Table 1 vehicle") && strstr(svg, "every design"), "the key");
+	cr_expect(strstr(svg, "body_acc_wk (m/s^2)") && strstr(svg, "tire_load_ratio (1)"));
+	free(csv);
+	free(svg);
+	unlink(img);
+	unlink(out);
+	rmdir(dir);
+	tu_free(&r);
+	tu_free(&plain);
+	tu_free(&front);
+}

@@ -268,6 +268,8 @@ static const char *const plot_rows[][12] = {
 	{ "fft", "--format", "csv", "--plot", "{IMG}", NULL },
 	{ "road", "--duration", "60", "--plot", "{IMG}", "-o", "{OUT}", NULL },
 	{ "road", "--duration", "60", "--format", "csv", "--plot", "{IMG}", NULL },
+	{ "sweep", "--k", "15000:40000:3", "--plot", "{IMG}", "-o", "{OUT}", NULL },
+	{ "sweep", "--k", "15000:40000:3", "--format", "csv", "--quiet", "--plot", "{IMG}", NULL },
 	/* further commands with --plot: add their rows here. */
 };
 
@@ -277,8 +279,8 @@ Test(failure, plotter_failures, .timeout = 60)
 	snprintf(plots, sizeof plots, "/tmp/qcar-badplots-XXXXXX");
 	cr_assert_not_null(mkdtemp(plots));
 	/* Scripts gnuplot rejects, and scripts that exit 0 without an image. */
-	static const char *const scripts[] = { "poles", "bode", "pulse", "fft", "road" };
-	for (int i = 0; i < 5; i++) {
+	static const char *const scripts[] = { "poles", "bode", "pulse", "fft", "road", "sweep" };
+	for (int i = 0; i < 6; i++) {
 		char p[128];
 		snprintf(p, sizeof p, "%s/%s.gp", plots, scripts[i]);
 		const char *text = i % 2 ? "this is not gnuplot\n" : "print 'no image'\n";

@@ -347,6 +347,7 @@ static const char *const plot_rows[][12] = {
 	{ "pulse", "--duration", "2", "-o", "{OUT}", "--plot", "{IMG}", NULL },
 	{ "fft", "--format", "csv", "-o", "{OUT}", "--plot", "{IMG}", NULL },
 	{ "road", "--duration", "60", "-o", "{OUT}", "--plot", "{IMG}", NULL },
+	{ "sweep", "--k", "15000:40000:3", "-o", "{OUT}", "--plot", "{IMG}", NULL },
 };
 
 Test(images, every_plot_refuses_a_cut_off_image, .timeout = 120)

@@ -401,6 +401,26 @@ void cli_sweep_summary_add(cli_sweep_summary *s, const cli_sweep_args *a,
 void cli_sweep_write_table(FILE *f, const cli_sweep_args *a, const cli_sweep_summary *s,
                            const qcar_design *front, size_t n_front,
                            const qcar_sweep_check *check);
+/* fmt_sweep_plot.c: --plot, the designs on the plane of the first two
+ * objectives: a sample of at most CLI_SWEEP_PLOT_POINTS (every stride-th
+ * design), the whole front, the Table 1 vehicle (plots/sweep.gp). */
+#define CLI_SWEEP_PLOT_POINTS 20000
+typedef struct cli_sweep_plot {
+	uint64_t stride;
+	size_t n;
+	double *x, *y;
+	unsigned char *feasible;
+	double table1[2];       /* Table 1's objectives on the sweep's road */
+	int has_table1;
+} cli_sweep_plot;
+/* CLI_OK or CLI_RUNTIME after cli_error; cli_sweep_plot_free in any case. */
+int cli_sweep_plot_init(cli_sweep_plot *p, const cli_sweep_args *a);
+void cli_sweep_plot_add(cli_sweep_plot *p, const cli_sweep_args *a, const qcar_design *rows,
+                        size_t n);
+/* Draws into path (cli_plot): CLI_OK or its code. */
+int cli_sweep_plot_draw(const cli_sweep_plot *p, const cli_sweep_args *a, const char *path,
+                        const qcar_design *front, size_t n_front);
+void cli_sweep_plot_free(cli_sweep_plot *p);
 /* ---- end sweep ---- */
 
 /* ---- merge ---- */

@@ -25,6 +25,7 @@ typedef struct sink_ctx {
 	qcar_pareto *front;
 	uint64_t candidates;    /* designs offered that can be on the front */
 	cli_sweep_summary *summary;
+	cli_sweep_plot *plot;   /* NULL without --plot */
 	const cli_sweep_args *a;
 } sink_ctx;
 
@@ -41,6 +42,8 @@ static int sink(void *ctx, const qcar_design *rows, size_t n, const char *text, 
 	}
 	if (s->summary)
 		cli_sweep_summary_add(s->summary, s->a, rows, n);
+	if (s->plot)
+		cli_sweep_plot_add(s->plot, s->a, rows, n);
 	return CLI_OK;
 }
 
@@ -65,20 +68,25 @@ static int check_failed(const qcar_sweep_check *c)
 	return CLI_OK;
 }
 
-/* What follows the rows: the front (--pareto) and a shard's trailer, or
- * the table. */
-static int finish(const cli_sweep_args *a, int csv, sink_ctx *s, const qcar_sweep_check *check)
+/* What follows the rows: the plot, then the front (--pareto) and a
+ * shard's trailer, or the table. */
+static int finish(const cli_sweep_args *a, int csv, sink_ctx *s, const qcar_sweep_check *check,
+                  const char *plot_path)
 {
 	size_t n_front = 0;
 	const qcar_design *front = s->front ? qcar_pareto_designs(s->front, &n_front) : NULL;
 	if (!front && s->candidates)
 		return cli_error(CLI_RUNTIME, "--pareto", "out of memory");
+	/* The plot before the data are complete: if it fails, no file. */
+	int rc = s->plot ? cli_sweep_plot_draw(s->plot, a, plot_path, front, n_front) : CLI_OK;
+	if (rc != CLI_OK)
+		return rc;
 	if (!csv) {
 		cli_sweep_write_table(s->f, a, s->summary, front, n_front, check);
 		return CLI_OK;
 	}
 	char row[CLI_SWEEP_ROW_MAX];
-	for (size_t i = 0; i < n_front; i++)
+	for (size_t i = 0; a->pareto && i < n_front; i++)
 		fwrite(row, 1, cli_sweep_format_row(row, &front[i]), s->f);
 	if (a->sharded) {
 		cli_shard_trailer t = { a->shard_i, a->shard_n, a->total, cli_sweep_hash(a), a->pareto,
@@ -95,11 +103,18 @@ static int run(const cli_sweep_args *a, const cli_common *common, qcar_pareto *f
 	const int csv = common->format == CLI_CSV;
 	cli_sweep_summary summary;
 	cli_sweep_summary_init(&summary);
+	cli_sweep_plot plot;
+	int rc = common->plot ? cli_sweep_plot_init(&plot, a) : CLI_OK;
 	cli_out out;
-	int rc = cli_out_open(&out, common->output);
-	if (rc != CLI_OK)
+	if (rc == CLI_OK)
+		rc = cli_out_open(&out, common->output);
+	if (rc != CLI_OK) {
+		if (common->plot)
+			cli_sweep_plot_free(&plot);
 		return rc;
-	sink_ctx s = { out.stream, out.where, front, 0, csv ? NULL : &summary, a };
+	}
+	sink_ctx s = { out.stream, out.where, front, 0, csv ? NULL : &summary,
+	               common->plot ? &plot : NULL, a };
 	if (csv)
 		fprintf(out.stream, "%s\n", cli_sweep_header);
 	/* Rows streaming onto a terminal show the progress themselves. */
@@ -112,7 +127,9 @@ static int run(const cli_sweep_args *a, const cli_common *common, qcar_pareto *f
 	if (rc == CLI_OK)
 		rc = check_failed(&check);
 	if (rc == CLI_OK)
-		rc = finish(a, csv, &s, &check);
+		rc = finish(a, csv, &s, &check, common->plot);
+	if (common->plot)
+		cli_sweep_plot_free(&plot);
 	if (rc != CLI_OK) {
 		cli_out_abort(&out);
 		return rc;
@@ -137,7 +154,7 @@ int cmd_sweep(int argc, char **argv)
 	if ((rc = cli_sweep_resolve(&a, &common, environment)) != CLI_OK)
 		return rc;
 	qcar_pareto *front = NULL;
-	if (a.pareto && !(front = qcar_pareto_alloc(a.objectives, a.n_objectives)))
+	if ((a.pareto || common.plot) && !(front = qcar_pareto_alloc(a.objectives, a.n_objectives)))
 		return cli_error(CLI_RUNTIME, "--pareto", "out of memory");
 	rc = run(&a, &common, front);
 	qcar_pareto_free(front);

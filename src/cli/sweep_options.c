@@ -223,9 +223,8 @@ int cli_sweep_resolve(cli_sweep_args *a, const cli_common *common,
 		return cli_error(CLI_USAGE, "--gd0", "not with --class (both set Gd(n0))");
 	if (a->has_seed && !a->sweep.space.random_n)
 		return cli_error(CLI_USAGE, "--seed", "applies to --random only");
-	if (common->plot)
-		return cli_error(CLI_USAGE, "--plot", "sweep draws no plot (write --format csv and "
-		                 "plot its columns)");
+	if (common->plot && a->n_objectives < 2)
+		return cli_error(CLI_USAGE, "--plot", "needs two objectives to draw (--objectives A,B)");
 	if ((rc = make_space(a, common)) != CLI_OK)
 		return rc;
 	if (!a->sharded && (rc = cli_sweep_slurm_shard(a, env)) != CLI_OK)

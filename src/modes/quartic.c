@@ -1,7 +1,7 @@
 /* quartic.c - the modes of a design from its characteristic quartic: two
- * real quadratic factors by Newton from the undamped frequencies, the
- * poles from the factors, shapes from the null vector of M s^2 + C s + K;
- * qcar_modes_compute where the roots nearly coincide. */
+ * real quadratic factors by Newton from the undamped modes or Ferrari's
+ * closed form, the poles from the factors, shapes from the null vector of
+ * M s^2 + C s + K; qcar_modes_compute where the roots nearly coincide. */
 #include "core/core_private.h"
 
 #include <float.h>
@@ -93,8 +93,9 @@ static int factor(const quartic *q, double f[4])
 	return 0;
 }
 
-/* A start for factor from the constant coefficients c1 and c2 = a4 / c1 of
- * the factors: the b's from the two equations linear in them. */
+/* A start for factor from the constant coefficient c1 of one factor and
+ * c2 = a4 / c1 of the other: the b's from the two equations linear in
+ * them, b1 + b2 = a1 and b1 c2 + b2 c1 = a3. */
 static void start_from(const quartic *q, double c1, double f[4])
 {
 	const double c2 = q->a4 / c1;
@@ -102,6 +103,58 @@ static void start_from(const quartic *q, double c1, double f[4])
 	f[1] = c1;
 	f[2] = q->a1 - f[0];
 	f[3] = c2;
+}
+
+/* The largest real root of y^3 + e2 y^2 + e1 y + e0, in closed form
+ * (Cardano with one real root, Viete's cosine with three), then a Newton
+ * step to repair the closed form's cancellations (a start: the factors'
+ * Newton polishes what is left; with the step it needs one step for all
+ * but 2 in 10^5 random designs, without it for all but 10). */
+static double cubic_largest_root(double e2, double e1, double e0)
+{
+	const double s = e2 * (1.0 / 3.0);
+	const double p = e1 - e2 * s, r = (2.0 * s * s - e1) * s + e0;   /* t^3 + p t + r */
+	const double h = 0.25 * r * r + p * p * p * (1.0 / 27.0);
+	double t;
+	if (h > 0.0) {
+		const double u = cbrt(-0.5 * r - copysign(sqrt(h), r));
+		t = u != 0.0 ? u - p / (3.0 * u) : 0.0;
+	} else {
+		const double m = sqrt(-p * (1.0 / 3.0));
+		const double x = m > 0.0 ? fmax(-1.0, fmin(1.0, -0.5 * r / (m * m * m))) : 0.0;
+		t = 2.0 * m * cos(acos(x) * (1.0 / 3.0));
+	}
+	const double y = t - s;
+	const double f = ((y + e2) * y + e1) * y + e0, d = (3.0 * y + 2.0 * e2) * y + e1;
+	return d != 0.0 ? y - f / d : y;
+}
+
+/* Ferrari's start: y = c1 + c2 is a root of the resolvent cubic
+ *   y^3 - a2 y^2 + (a1 a3 - 4 a4) y + (4 a2 a4 - a1^2 a4 - a3^2),
+ * and its largest root gives a factorisation into real quadratics
+ * (y = |r1|^2 + |r2|^2 for two pairs, the only real one of the three
+ * pairings then).  c1 c2 = a4 gives the c's, the linear equations the b's;
+ * where the c's nearly coincide those equations are singular and
+ * b1 b2 = a2 - y with b1 + b2 = a1 serves instead, paired by the
+ * remaining equation b1 c2 + b2 c1 = a3. */
+static void ferrari_start(const quartic *q, double f[4])
+{
+	const double y = cubic_largest_root(-q->a2, q->a1 * q->a3 - 4.0 * q->a4,
+	                                    4.0 * q->a2 * q->a4 - q->a1 * q->a1 * q->a4 -
+	                                            q->a3 * q->a3);
+	const double dc = sqrt(fmax(0.0, y * y - 4.0 * q->a4));
+	const double cb = 0.5 * (y + dc), cs = q->a4 / cb;
+	if (cb - cs > QCAR_MODES_QUARTIC_MIN_SEPARATION * cb) {
+		start_from(q, cs, f);
+		return;
+	}
+	const double db = sqrt(fmax(0.0, q->a1 * q->a1 - 4.0 * (q->a2 - y)));
+	const double bb = 0.5 * (q->a1 + db), bs = (q->a2 - y) / bb;
+	const int swap = fabs(bb * cb + bs * cs - q->a3) < fabs(bs * cb + bb * cs - q->a3);
+	f[0] = swap ? bb : bs;
+	f[1] = cs;
+	f[2] = swap ? bs : bb;
+	f[3] = cb;
 }
 
 /* Body share of the kinetic energy at the pole sigma = (x, y) of the
@@ -140,9 +193,9 @@ typedef struct root {
 	double zeta;     /* -re / mag, for a pair */
 } root;
 
-/* The roots of sigma^2 + b sigma + c; 0 for a pair, 1 for two reals.
- * Zeta of a pair is b / (2 sqrt(c)), exact to rounding however small b. */
-static int quadratic_roots(double b, double c, root r[2])
+/* The roots of sigma^2 + b sigma + c, a pair with im >= 0 first.  Zeta
+ * of a pair is b / (2 sqrt(c)), exact to rounding however small b. */
+static void quadratic_roots(double b, double c, root r[2])
 {
 	const double h = 0.5 * b, d = c - h * h;
 	if (d > 0.0) {
@@ -151,7 +204,7 @@ static int quadratic_roots(double b, double c, root r[2])
 		r[1].im = -r[0].im;
 		r[0].mag = r[1].mag = sqrt(c);
 		r[0].zeta = r[1].zeta = h / r[0].mag;
-		return 0;
+		return;
 	}
 	/* The larger root without cancellation, the smaller from the product. */
 	const double big = -(h + copysign(sqrt(-d), h));
@@ -160,7 +213,7 @@ static int quadratic_roots(double b, double c, root r[2])
 	r[0].im = r[1].im = 0.0;
 	r[0].mag = fabs(r[0].re);
 	r[1].mag = fabs(r[1].re);
-	return 1;
+	r[0].zeta = r[1].zeta = 1.0;
 }
 
 /* Whether two roots are apart by at least QCAR_MODES_QUARTIC_MIN_SEPARATION
@@ -172,7 +225,7 @@ static int apart(const root *x, const root *y)
 	return dr * dr + di * di >= sep * sep * (m * m);
 }
 
-static void fill_brief(const quartic *q, const root r[4], int nosc, qcar_modes_brief *out)
+static void fill_brief(const quartic *q, const root r[4], qcar_modes_brief *out)
 {
 	memset(out, 0, sizeof *out);
 	for (int i = 0; i < 4; i++) {
@@ -188,7 +241,6 @@ static void fill_brief(const quartic *q, const root r[4], int nosc, qcar_modes_b
 			out->real[out->n_real++] = r[i].re * q->w0;
 		}
 	}
-	(void)nosc;
 	if (out->n_osc == 2 && out->osc[1].fn_hz < out->osc[0].fn_hz) {
 		qcar_mode_brief t = out->osc[0];
 		out->osc[0] = out->osc[1];
@@ -217,9 +269,23 @@ static int modes_by_quartic(const qcar_vehicle *v, qcar_modes_brief *out)
 		f[3] = 0.5 * (q.a2 + sqrt(q.disc));
 		f[1] = q.a4 / f[3];
 	} else {
-		start_from(&q, q.a4 / (0.5 * (q.a2 + sqrt(q.disc))), f);
+		/* The undamped start (first-order modal damping) serves lightly
+		 * damped designs, where Newton needs two or three steps from it;
+		 * elsewhere Ferrari's start, within rounding of the factors, needs
+		 * one.  Where one fails the other is tried.  Light: both b < a1
+		 * and both c > a4 / a2, so a1^2 a2 < 4 z^2 a4 bounds both damping
+		 * ratios by z without a square root. */
+		const double z = QCAR_MODES_QUARTIC_LIGHT_ZETA;
+		const int light = q.a1 * q.a1 * q.a2 < 4.0 * z * z * q.a4;
+		if (light)
+			start_from(&q, q.a4 / (0.5 * (q.a2 + sqrt(q.disc))), f);
+		else
+			ferrari_start(&q, f);
 		if (!factor(&q, f)) {
-			start_from(&q, q.tau * q.mu / (1.0 + q.mu), f);
+			if (light)
+				ferrari_start(&q, f);
+			else
+				start_from(&q, q.a4 / (0.5 * (q.a2 + sqrt(q.disc))), f);
 			if (!factor(&q, f))
 				return 0;
 		}
@@ -227,22 +293,17 @@ static int modes_by_quartic(const qcar_vehicle *v, qcar_modes_brief *out)
 			return 0;   /* a factor outside the left half-plane */
 	}
 	root r[4];
-	int nosc = 2 - quadratic_roots(f[0], f[1], r) - quadratic_roots(f[2], f[3], r + 2);
-	/* Nearly coincident roots: poles ill-conditioned, and whether a pair
-	 * is oscillatory or two reals, or which of two modes is lower, is for
+	quadratic_roots(f[0], f[1], r);
+	quadratic_roots(f[2], f[3], r + 2);
+	/* Nearly coincident roots (a pair and its conjugate included: a factor
+	 * near critical damping): poles ill-conditioned, and whether a pair is
+	 * oscillatory or two reals, or which of two modes is lower, is for
 	 * rounding to decide; qcar_modes_compute decides it. */
 	for (int i = 0; i < 4; i++)
-		for (int j = i + 1; j < 4; j++) {
-			if ((i == 0 && j == 1) || (i == 2 && j == 3))
-				if (r[i].im != 0.0)
-					continue;   /* a pair: separated by 2 im, tested below */
+		for (int j = i + 1; j < 4; j++)
 			if (!apart(&r[i], &r[j]))
 				return 0;
-		}
-	for (int i = 0; i < 4; i += 2)
-		if (r[i].im != 0.0 && !(2.0 * r[i].im >= QCAR_MODES_QUARTIC_MIN_SEPARATION * r[i].mag))
-			return 0;
-	fill_brief(&q, r, nosc, out);
+	fill_brief(&q, r, out);
 	for (int i = 0; i < out->n_osc; i++) {
 		const qcar_mode_brief *m = &out->osc[i];
 		if (!isfinite(m->re) || !isfinite(m->im) || !isfinite(m->fn_hz) ||

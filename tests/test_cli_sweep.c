@@ -50,19 +50,32 @@ static int split_fields(char *row, char **field)
 	return n;
 }
 
-Test(cli_sweep, byte_identical_for_every_thread_count, .timeout = 120)
+/* 5 x 20 x 20 x 10 = 20000 designs: five of the program's blocks of 4096,
+ * the last one short, so that threads finish them out of order. */
+#define BIG_SPACE "--m2", "200:400:5", "--k", "15000:40000:20", "--c", "500:3000:20", "--kt", \
+	"150000:250000:10"
+
+Test(cli_sweep, byte_identical_for_every_thread_count, .timeout = 240)
 {
-	run_result one = SWEEP(SPACE, "--format", "csv", "--quiet", "--threads", "1");
+	run_result one = SWEEP(BIG_SPACE, "--format", "csv", "--quiet", "--threads", "1");
 	cr_assert_eq(one.status, 0, "%s", one.err);
-	cr_expect_eq(tu_lines(one.out), SPACE_COUNT + 1, "a header and one row per design");
+	cr_expect_eq(tu_lines(one.out), 20000 + 1, "a header and one row per design");
+	cr_expect(strstr(one.out, "\n19999,"), "the last design");
 	static const char *const threads[] = { "2", "3", "7" };
 	for (int k = 0; k < 3; k++) {
-		run_result r = SWEEP(SPACE, "--format", "csv", "--quiet", "--threads", threads[k]);
+		run_result r = SWEEP(BIG_SPACE, "--format", "csv", "--quiet", "--threads", threads[k]);
 		cr_assert_eq(r.status, 0, "%s", r.err);
 		cr_expect(r.out_len == one.out_len && memcmp(r.out, one.out, r.out_len) == 0,
 		          "--threads %s differs from --threads 1", threads[k]);
 		tu_free(&r);
 	}
+	/* The front and the table too. */
+	run_result f1 = SWEEP(BIG_SPACE, "--pareto", "--threads", "1");
+	run_result f7 = SWEEP(BIG_SPACE, "--pareto", "--threads", "7");
+	cr_expect(f1.status == 0 && f7.status == 0 && strcmp(f1.out, f7.out) == 0,
+	          "the table with --threads 7 differs");
+	tu_free(&f1);
+	tu_free(&f7);
 	tu_free(&one);
 }
 

@@ -149,6 +149,15 @@ static const struct {
 	  "FFTW could not plan the transform" },
 	{ "fftw_alloc", { "road", "--duration", "60", "-o", "{OUT}", NULL }, "synthesis",
 	  "out of memory" },
+	/* sweep: the workspace query of each worker's dgeev, the sampled
+	 * cross-check (dgeev), the ride metrics (dgees) */
+	{ "dgeev:1", { "sweep", "--k", "15000:40000:3", "--format", "csv", "-o", "{OUT}", NULL },
+	  "sweep", "cannot set up the eigen-solver workspace" },
+	{ "dgeev:2", { "sweep", "--k", "15000:40000:3", "--format", "csv", "-o", "{OUT}", NULL },
+	  "sweep", "design 0 (m1 45.4, m2 317.5, k 15000, c 1520, kt 192000): modal cross-check: "
+	  "LAPACK routine failed" },
+	{ "dgees", { "sweep", "--k", "15000:40000:3", "--pareto", "-o", "{OUT}", NULL }, "sweep",
+	  "ride metrics: LAPACK routine failed" },
 };
 
 Test(failure, library_routines)
@@ -188,6 +197,8 @@ static const char *const alloc_rows[][16] = {
 	{ "paper", "--format", "csv", "-o", "{OUT}", NULL },
 	{ "road", "--duration", "60", "--dt", "0.01", "--psd", "--format", "csv", "-o", "{OUT}",
 	  NULL },
+	{ "sweep", "--k", "15000:40000:3", "--format", "csv", "--threads", "2", "-o", "{OUT}", NULL },
+	{ "sweep", "--k", "15000:40000:3", "--pareto", "--threads", "2", "-o", "{OUT}", NULL },
 };
 
 Test(failure, every_allocation_in_turn, .timeout = 60)
@@ -256,6 +267,8 @@ static const char *const plot_rows[][12] = {
 	{ "fft", "--format", "csv", "--plot", "{IMG}", NULL },
 	{ "road", "--duration", "60", "--plot", "{IMG}", "-o", "{OUT}", NULL },
 	{ "road", "--duration", "60", "--format", "csv", "--plot", "{IMG}", NULL },
+	{ "sweep", "--k", "15000:40000:3", "--plot", "{IMG}", "-o", "{OUT}", NULL },
+	{ "sweep", "--k", "15000:40000:3", "--format", "csv", "--quiet", "--plot", "{IMG}", NULL },
 	/* further commands with --plot: add their rows here. */
 };
 
@@ -265,8 +278,8 @@ Test(failure, plotter_failures, .timeout = 60)
 	snprintf(plots, sizeof plots, "/tmp/qcar-badplots-XXXXXX");
 	cr_assert_not_null(mkdtemp(plots));
 	/* Scripts gnuplot rejects, and scripts that exit 0 without an image. */
-	static const char *const scripts[] = { "poles", "bode", "pulse", "fft", "road" };
-	for (int i = 0; i < 5; i++) {
+	static const char *const scripts[] = { "poles", "bode", "pulse", "fft", "road", "sweep" };
+	for (int i = 0; i < 6; i++) {
 		char p[128];
 		snprintf(p, sizeof p, "%s/%s.gp", plots, scripts[i]);
 		const char *text = i % 2 ? "this is not gnuplot\n" : "print 'no image'\n";

@@ -105,6 +105,8 @@ static const char *const kill_rows[][12] = {
 	/* A plot: gnuplot writes the temporary, which is linked in once
 	 * checked; the SVG is byte-identical from run to run. */
 	{ "modes", "--plot", "{OUT}", NULL },
+	{ "sweep", "--k", "10000:40000:200", "--c", "500:3000:100", "--format", "csv", "--quiet",
+	  "-o", "{OUT}", NULL },
 };
 #define N_KILL_ROWS (sizeof kill_rows / sizeof kill_rows[0])
 

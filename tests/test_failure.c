@@ -149,15 +149,14 @@ static const struct {
 	  "FFTW could not plan the transform" },
 	{ "fftw_alloc", { "road", "--duration", "60", "-o", "{OUT}", NULL }, "synthesis",
 	  "out of memory" },
-	/* sweep: the workspace query of each worker's dgeev, the sampled
-	 * cross-check (dgeev), the ride metrics (dgees) */
+	/* sweep: the workspace query of each worker's dgeev and the sampled
+	 * cross-check (dgeev); its ride metrics take the Lyapunov route that
+	 * uses no LAPACK */
 	{ "dgeev:1", { "sweep", "--k", "15000:40000:3", "--format", "csv", "-o", "{OUT}", NULL },
 	  "sweep", "cannot set up the eigen-solver workspace" },
 	{ "dgeev:2", { "sweep", "--k", "15000:40000:3", "--format", "csv", "-o", "{OUT}", NULL },
 	  "sweep", "design 0 (m1 45.4, m2 317.5, k 15000, c 1520, kt 192000): modal cross-check: "
 	  "LAPACK routine failed" },
-	{ "dgees", { "sweep", "--k", "15000:40000:3", "--pareto", "-o", "{OUT}", NULL }, "sweep",
-	  "ride metrics: LAPACK routine failed" },
 };
 
 Test(failure, library_routines)

@@ -449,6 +449,20 @@ Test(cli_sweep, table_summarises_the_sweep, .timeout = 60)
 	cr_expect(strstr(r.out, "Pareto front (feasible designs no other dominates): "));
 	cr_expect(strstr(r.out, "Check against dgeev"));
 	tu_free(&r);
+
+	/* Without --pareto the table still shows the front: as many designs
+	 * as the CSV's --pareto writes. */
+	run_result front = SWEEP(SPACE, "--max", "travel=0.02", "--pareto", "--format", "csv",
+	                         "--quiet");
+	cr_assert_eq(front.status, 0, "%s", front.err);
+	r = SWEEP(SPACE, "--max", "travel=0.02");
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	char want[96];
+	snprintf(want, sizeof want, "Pareto front (feasible designs no other dominates): %d designs",
+	         tu_lines(front.out) - 1);
+	cr_expect(strstr(r.out, want), "want '%s' in:\n%s", want, r.out);
+	tu_free(&r);
+	tu_free(&front);
 }
 
 /* --plot: an SVG whose key counts the front the CSV's --pareto gives (the

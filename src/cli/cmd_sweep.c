@@ -153,8 +153,10 @@ int cmd_sweep(int argc, char **argv)
 		return rc;
 	if ((rc = cli_sweep_resolve(&a, &common, environment)) != CLI_OK)
 		return rc;
+	/* The table's summary shows the front too. */
 	qcar_pareto *front = NULL;
-	if ((a.pareto || common.plot) && !(front = qcar_pareto_alloc(a.objectives, a.n_objectives)))
+	const int want_front = a.pareto || common.plot || common.format != CLI_CSV;
+	if (want_front && !(front = qcar_pareto_alloc(a.objectives, a.n_objectives)))
 		return cli_error(CLI_RUNTIME, "--pareto", "out of memory");
 	rc = run(&a, &common, front);
 	qcar_pareto_free(front);

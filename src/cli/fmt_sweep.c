@@ -141,8 +141,7 @@ void cli_sweep_write_table(FILE *f, const cli_sweep_args *a, const cli_sweep_sum
 		else
 			fprintf(f, "  %-16s none feasible\n", name);
 	}
-	if (a->pareto)
-		write_front(f, a, front, n_front);
+	write_front(f, a, front, n_front);
 	fprintf(f, "\nCheck against dgeev (qcar_modes_compute): %llu designs compared%s\n",
 	        (unsigned long long)check->checked, a->sweep.check_all ? " (--check: all)"
 	                                                               : ", a fixed sample");

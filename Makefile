@@ -75,7 +75,7 @@ help:
 	@echo 'make run      set up dependencies, build, run the paper study into plots/out'
 	@echo 'make test     set up dependencies, build, run the whole test suite'
 	@echo 'make bench    build and run the benchmarks (figures, no pass/fail)'
-	@echo 'make bench-peers   the paper study in SciPy and Octave, timed beside qcar paper'
+	@echo 'make bench-peers   the paper, road and sweep studies in SciPy/NumPy and Octave, timed beside qcar'
 	@echo 'make install  PREFIX=$(PREFIX) DESTDIR=... install binary, libraries, headers, qcar.pc, man page, plot scripts'
 	@echo 'make check-layers   no file cycle, no edge up the pipeline $(LAYERS) (nm)'
 	@echo 'make test-san       the suite under ASan+UBSan: gcc into $(SAN_DIR)/, clang into $(SANC_DIR)/'
@@ -252,7 +252,7 @@ fuzz: fuzz-build
 	done
 
 # Figures, never pass/fail (doc/performance.md); bench_startup times the
-# built program.  bench-peers: the same study in SciPy and Octave, when
+# built program.  bench-peers: the same studies in SciPy, NumPy and Octave, when
 # they are installed ("not measured" otherwise).
 bench: all $(BENCH_BIN)
 	@for b in $(BENCH_BIN); do echo "== $$b"; \

@@ -5,7 +5,8 @@
 # paper, paired medians (bench_startup --rounds), then each script's own
 # split between start-up (interpreter, imports, package) and compute.  A
 # peer that is not installed is reported "not measured", never estimated.
-# Then the road study against SciPy (road.py).
+# Then the road study against SciPy (road.py), and the sweep against a
+# vectorised NumPy script (sweep.py).
 #   run.sh BENCH_STARTUP QCAR [ROUNDS]
 set -u
 bench=$1 qcar=$2 rounds=${3:-11}
@@ -50,4 +51,22 @@ if [ -n "$python" ]; then
 	"$python" "$here/road.py"
 else
 	echo "road study in SciPy: not measured (no python3 with numpy and scipy)"
+fi
+
+# The sweep: 10^5 random designs in the ranges, modes and every
+# ride metric (Wk included) written as CSV, against NumPy's stacked
+# eigenvalues of as many designs (modes only: the script's whole process),
+# then the script's own split and its per-design Lyapunov cost.
+echo
+if [ -n "$python" ]; then
+	tmp=$(mktemp -d "${TMPDIR:-/tmp}/qcar-peers-XXXXXX") || exit 1
+	echo "the sweep, 10^5 designs, whole processes (x 2nd: against qcar sweep):"
+	"$bench" --rounds 5 -- /bin/true -- "$qcar" sweep --random 100000 --seed 1 \
+		--m1 20:200 --m2 100:2000 --k 5e3:2e5 --c 0:2e4 --kt 5e4:1e6 \
+		--format csv --quiet -o "$tmp/sweep.csv" -- "$python" "$here/sweep.py" 100000 0 || {
+		rm -rf "$tmp"; exit 1; }
+	rm -rf "$tmp"
+	"$python" "$here/sweep.py"
+else
+	echo "sweep in NumPy: not measured (no python3 with numpy and scipy)"
 fi

@@ -121,6 +121,42 @@ Test(road_simulate, rms_within_the_expected_error_of_the_band)
 	}
 }
 
+/* The vehicle scaled uniformly moves exactly as Table 1's (the ratios are
+ * the same): every expected error relative to its RMS is the same, finite
+ * and > 0, though a stiff tire's PSD squared would overflow (1e80) and a
+ * soft one's underflow (1e-160). */
+Test(road_simulate, the_expected_error_is_scale_free)
+{
+	const qcar_road road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	const qcar_vehicle t1 = qcar_vehicle_table1();
+	qcar_model ref_model;
+	cr_assert_eq(qcar_model_init(&ref_model, &t1), QCAR_OK);
+	qcar_road_sim_options o = qcar_road_sim_options_default();
+	o.duration_s = 40.0;
+	o.dt_s = 0.002;
+	qcar_road_sim ref;
+	cr_assert_eq(qcar_road_simulate(&ref_model, &road, &o, &ref, NULL), QCAR_OK);
+	const double factors[] = { 1e-160, 1e80 };
+	for (int f = 0; f < 2; f++) {
+		qcar_vehicle v = t1;
+		for (int p = 0; p < QCAR_PARAM_COUNT; p++)
+			qcar_vehicle_set(&v, (qcar_param)p, factors[f] * qcar_vehicle_get(&t1, (qcar_param)p));
+		qcar_model m;
+		cr_assert_eq(qcar_model_init(&m, &v), QCAR_OK);
+		qcar_road_sim s;
+		cr_assert_eq(qcar_road_simulate(&m, &road, &o, &s, NULL), QCAR_OK);
+		for (int k = 0; k < QCAR_ROAD_METRIC_COUNT; k++) {
+			const double want = ref.rms_sd[k] / ref.rms_band[k];
+			const double got = s.rms_sd[k] / s.rms_band[k];
+			cr_expect(isfinite(got) && got > 0.0 && fabs(got - want) <= 1e-9 * want,
+			          "x%g %s: sd/rms %g, Table 1 %g", factors[f],
+			          qcar_road_metric_name((qcar_road_metric)k), got, want);
+		}
+		qcar_road_sim_free(&s);
+	}
+	qcar_road_sim_free(&ref);
+}
+
 Test(road_simulate, the_synthesised_band_misses_only_the_ends)
 {
 	const qcar_model m = table1();

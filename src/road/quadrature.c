@@ -46,10 +46,24 @@ typedef struct car_gains {
 	double kt2, c2, k2, m2sq, km, m12, cm;
 } car_gains;
 
+/* The gains of the vehicle scaled by a power of two (exactly): every ratio
+ * above is homogeneous of degree 0 in (m1, m2, K, C, Kt), so a vehicle
+ * scaled uniformly has the same PSDs, and the products of two parameters
+ * stay far from overflow and underflow when the parameters' binary
+ * exponents are centred on 0. */
 static car_gains car_gains_of(const qcar_vehicle *v)
 {
-	const double m1 = v->wheel_mass_kg, m2 = v->body_mass_kg, k = v->spring_n_m;
-	const double c = v->damping_ns_m, kt = v->tire_n_m, m = m1 + m2;
+	const double p[] = { v->wheel_mass_kg, v->body_mass_kg, v->spring_n_m, v->damping_ns_m,
+		                 v->tire_n_m };
+	int sum = 0, n = 0;
+	for (int i = 0; i < 5; i++)
+		if (p[i] > 0.0) {
+			sum += ilogb(p[i]);
+			n++;
+		}
+	const int e = n ? -sum / n : 0;
+	const double m1 = ldexp(p[0], e), m2 = ldexp(p[1], e), k = ldexp(p[2], e);
+	const double c = ldexp(p[3], e), kt = ldexp(p[4], e), m = m1 + m2;
 	return (car_gains){ .a0 = k * kt, .a1 = c * kt, .a2 = k * m + m2 * kt, .a3 = c * m,
 		                .a4 = m1 * m2, .kt2 = kt * kt, .c2 = c * c, .k2 = k * k,
 		                .m2sq = m2 * m2, .km = k * m, .m12 = m1 * m2, .cm = c * m };

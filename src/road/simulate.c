@@ -249,9 +249,11 @@ static qcar_status slowest_tau(const road_car *car, double *tau)
 	return QCAR_OK;
 }
 
-/* integral of the metrics' PSDs squared over [lo, hi], log trapezoid. */
+/* integral of (G / var)^2 over [lo, hi] for each metric, G its PSD and var
+ * its variance (0 gives 0), log trapezoid. */
 static qcar_status psd_squared(const qcar_model *model, const qcar_road *road, double lo,
-                               double hi, double out[QCAR_ROAD_METRIC_COUNT])
+                               double hi, const double var[QCAR_ROAD_METRIC_COUNT],
+                               double out[QCAR_ROAD_METRIC_COUNT])
 {
 	const int n = QCAR_ROAD_SIM_ERR_POINTS;
 	const double step = log(hi / lo) / (n - 1);
@@ -264,8 +266,10 @@ static qcar_status psd_squared(const qcar_model *model, const qcar_road *road, d
 		if (st != QCAR_OK)
 			return st;
 		const double w = (i == 0 || i == n - 1 ? 0.5 : 1.0) * step * f;
-		for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
-			out[m] += w * p[m] * p[m];
+		for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++) {
+			const double r = var[m] > 0.0 ? p[m] / var[m] : 0.0;
+			out[m] += w * r * r;
+		}
 	}
 	return QCAR_OK;
 }
@@ -435,16 +439,22 @@ qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
 			goto done;
 		}
 		memcpy(out->rms_band, quad.rms, sizeof out->rms_band);
-		double g2[QCAR_ROAD_METRIC_COUNT];
+		double g2[QCAR_ROAD_METRIC_COUNT], var[QCAR_ROAD_METRIC_COUNT];
+		for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
+			var[m] = out->rms_band[m] * out->rms_band[m];
 		const double lo = band.band_lo_cyc_m * road->speed_m_s;
 		const double hi = band.band_hi_cyc_m * road->speed_m_s;
-		if ((st = psd_squared(model, &band, lo, hi, g2)) != QCAR_OK) {
+		if ((st = psd_squared(model, &band, lo, hi, var, g2)) != QCAR_OK) {
 			fail(err, st, "simulation", "the expected error", 0.0);
 			goto done;
 		}
+		/* sd = sqrt(integral of G^2 / T) / (2 rms), with G measured in
+		 * units of the variance (g2 holds the integral of (G / rms^2)^2),
+		 * so that neither a stiff tire's G^2 overflows nor a soft one's
+		 * underflows (a vehicle scaled uniformly by 1e80 or 1e-160). */
 		for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
 			out->rms_sd[m] = out->rms_band[m] > 0.0
-			                 ? sqrt(g2[m] / out->record_s) / (2.0 * out->rms_band[m]) : 0.0;
+			                 ? 0.5 * out->rms_band[m] * sqrt(g2[m] / out->record_s) : 0.0;
 	}
 	if (options->welch)
 		welch_finish(&model->vehicle, &r, dt, out);

@@ -255,3 +255,27 @@ Test(cli_modes, minus_zero_prints_zero)
 	tu_free(&d);
 	unlink(path);
 }
+
+/* Every command's table echoes the vehicle as typed: all the digits of
+ * 317.51234567 (not %g's 317.512), a damping of -0 as 0, and 1e9 in
+ * exponent form rather than ten digits. */
+Test(cli_modes, tables_echo_the_vehicle_as_typed, .timeout = 120)
+{
+	const char *cmds[][3] = { { "modes", NULL, NULL }, { "bode", NULL, NULL },
+		                      { "pulse", NULL, NULL }, { "fft", NULL, NULL },
+		                      { "road", "--duration", "40" }, { "paper", NULL, NULL } };
+	for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
+		run_result r = cmds[i][1]
+		               ? RUN(cmds[i][0], cmds[i][1], cmds[i][2], "--m2", "317.51234567",
+		                     "--kt", "1e9")
+		               : RUN(cmds[i][0], "--m2", "317.51234567", "--kt", "1e9");
+		cr_assert_eq(r.status, 0, "%s: %s", cmds[i][0], r.err);
+		cr_expect(strstr(r.out, "m2 317.51234567 kg"), "%s:\n%.400s", cmds[i][0], r.out);
+		cr_expect(strstr(r.out, "Kt 1e+09 N/m"), "%s:\n%.400s", cmds[i][0], r.out);
+		tu_free(&r);
+	}
+	run_result r = RUN("modes", "--c", "-0");
+	cr_assert_eq(r.status, 0, "%s", r.err);
+	cr_expect(strstr(r.out, "C 0 N s/m"), "%.200s", r.out);
+	tu_free(&r);
+}

@@ -140,9 +140,15 @@ void cli_csv_number(FILE *f, double x);
  * 1.6e-102, not 1.602e-102); a zero prints "0", never "-0".  Returns buf. */
 const char *cli_fit_number(char *buf, size_t cap, double x, int digits, int width);
 
+/* x as the user would have typed it: the shortest text that reads back to
+ * x (qcar_number_format), "0" for -0.  buf holds QCAR_NUMBER_FORMAT_MAX
+ * bytes.  Returns buf. */
+const char *cli_echo_number(char buf[QCAR_NUMBER_FORMAT_MAX], double x);
+
 /* The vehicle as text, every parameter of the table as "SYMBOL VALUE UNIT"
- * (%g) joined by ", ": "m1 45.4 kg, m2 317.5 kg, K 22000 N/m, C 1520 N s/m,
- * Kt 192000 N/m" for Table 1.  Truncated to cap - 1 bytes. */
+ * (cli_echo_number, the values as typed) joined by ", ": "m1 45.4 kg,
+ * m2 317.5 kg, K 22000 N/m, C 1520 N s/m, Kt 192000 N/m" for Table 1.
+ * Truncated to cap - 1 bytes. */
 void cli_vehicle_text(const qcar_vehicle *vehicle, char *buf, size_t cap);
 
 /* plot.c: gnuplot. */

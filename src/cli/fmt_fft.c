@@ -135,8 +135,9 @@ void cli_fft_write_table(FILE *f, const qcar_fft_result *r)
 	const qcar_fft_options *o = &r->options;
 	const qcar_input *in = &o->input;
 	const qcar_vehicle *v = &r->vehicle;
-	fprintf(f, "vehicle: m1 %g kg, m2 %g kg, K %g N/m, C %g N s/m, Kt %g N/m\n", v->wheel_mass_kg,
-	        v->body_mass_kg, v->spring_n_m, v->damping_ns_m, v->tire_n_m);
+	char vehicle[200];
+	cli_vehicle_text(v, vehicle, sizeof vehicle);
+	fprintf(f, "vehicle: %s\n", vehicle);
 	fprintf(f, "pulse: %g m from %g s to %g s; record %g s, dt %g s, %zu samples\n",
 	        in->amplitude_m, in->start_s, in->start_s + in->width_s, o->duration_s, o->dt_s,
 	        r->n_samples);

@@ -52,10 +52,12 @@ void cli_paper_write_table(FILE *f, const qcar_paper_result *s)
 	const qcar_vehicle *v = &s->vehicle;
 	const qcar_modes *m = &s->modes;
 	fprintf(f, "qcar paper: the quarter-car study of the paper, re-done and cross-checked\n\n");
+	char num[QCAR_PARAM_COUNT][QCAR_NUMBER_FORMAT_MAX];
 	fprintf(f, "1. Parameters\n"
-	           "   m1 %g kg (wheel), m2 %g kg (body), K %g N/m, C %g N s/m, Kt %g N/m\n\n",
-	        v->wheel_mass_kg, v->body_mass_kg, v->spring_n_m,
-	        v->damping_ns_m == 0.0 ? 0.0 : v->damping_ns_m, v->tire_n_m);   /* no "C -0" */
+	           "   m1 %s kg (wheel), m2 %s kg (body), K %s N/m, C %s N s/m, Kt %s N/m\n\n",
+	        cli_echo_number(num[0], v->wheel_mass_kg), cli_echo_number(num[1], v->body_mass_kg),
+	        cli_echo_number(num[2], v->spring_n_m), cli_echo_number(num[3], v->damping_ns_m),
+	        cli_echo_number(num[4], v->tire_n_m));
 
 	fprintf(f, "2. Modes (eigenvalues of A)\n"
 	           "   mode  label       fn (Hz)   zeta (%%)  fd (Hz)   |body/wheel|  phase (deg)  body energy (%%)\n");

@@ -23,8 +23,11 @@ void cli_paper_write_report(FILE *f, const qcar_paper_result *s)
 {
 	const qcar_vehicle *v = &s->vehicle;
 	fprintf(f, "# qcar paper: the quarter-car study, re-done\n\n");
-	fprintf(f, "Vehicle: m1 %g kg (wheel), m2 %g kg (body), K %g N/m, C %g N s/m, Kt %g N/m.\n\n",
-	        v->wheel_mass_kg, v->body_mass_kg, v->spring_n_m, v->damping_ns_m, v->tire_n_m);
+	char num[QCAR_PARAM_COUNT][QCAR_NUMBER_FORMAT_MAX];
+	fprintf(f, "Vehicle: m1 %s kg (wheel), m2 %s kg (body), K %s N/m, C %s N s/m, Kt %s N/m.\n\n",
+	        cli_echo_number(num[0], v->wheel_mass_kg), cli_echo_number(num[1], v->body_mass_kg),
+	        cli_echo_number(num[2], v->spring_n_m), cli_echo_number(num[3], v->damping_ns_m),
+	        cli_echo_number(num[4], v->tire_n_m));
 	fprintf(f, "## Claims\n\n");
 	const char *head[] = { "id", "the paper says", "paper", "measured", "verdict", "criterion" };
 	md_row(f, head, 6);

@@ -229,8 +229,9 @@ void cli_pulse_write_table(FILE *f, const qcar_pulse_result *r)
 	        : p->disc.hold == QCAR_HOLD_FIRST ? "first-order-hold"
 	                                          : "sinusoidal-hold",
 	        p->disc.expm.degree, p->disc.expm.squarings);
-	fprintf(f, "vehicle: m1 %g kg, m2 %g kg, K %g N/m, C %g N s/m, Kt %g N/m\n\n",
-	        v->wheel_mass_kg, v->body_mass_kg, v->spring_n_m, v->damping_ns_m, v->tire_n_m);
+	char vehicle[200];
+	cli_vehicle_text(v, vehicle, sizeof vehicle);
+	fprintf(f, "vehicle: %s\n\n", vehicle);
 	write_signals(f, r);
 	if (sm->input_ends)
 		write_settling(f, r);

@@ -3,6 +3,8 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 int cli_out_open(cli_out *out, const char *path)
@@ -67,6 +69,36 @@ const char *cli_fit_number(char *buf, size_t cap, double x, int digits, int widt
 	return buf;
 }
 
+const char *cli_echo_number(char buf[QCAR_NUMBER_FORMAT_MAX], double x)
+{
+	if (x == 0.0)
+		x = 0.0;   /* "c = -0" in a file means zero */
+	const int n = qcar_number_format(x, buf);
+	if (!isfinite(x) || strchr(buf, 'e'))
+		return buf;
+	/* Plain layout: its significant digits, the zeros that pad an integer
+	 * aside; the same digits in exponent form where that is shorter by four
+	 * characters or more ("1e+09", not "1000000000"; but "200000", as
+	 * typed more often than 2e5), if it reads back the same. */
+	int first = -1, last = -1;
+	for (int i = 0; i < n; i++)
+		if (buf[i] >= '1' && buf[i] <= '9') {
+			if (first < 0)
+				first = i;
+			last = i;
+		}
+	if (first < 0)
+		return buf;
+	int digits = 0;
+	for (int i = first; i <= last; i++)
+		digits += buf[i] != '.';
+	char sci[QCAR_NUMBER_FORMAT_MAX];
+	const int m = snprintf(sci, sizeof sci, "%.*e", digits - 1, x);
+	if (m > 0 && m + 4 <= n && strtod(sci, NULL) == x)
+		memcpy(buf, sci, (size_t)m + 1);
+	return buf;
+}
+
 void cli_vehicle_text(const qcar_vehicle *vehicle, char *buf, size_t cap)
 {
 	size_t n = 0;
@@ -74,10 +106,9 @@ void cli_vehicle_text(const qcar_vehicle *vehicle, char *buf, size_t cap)
 		buf[0] = '\0';
 	for (int p = 0; p < QCAR_PARAM_COUNT && n < cap; p++) {
 		const qcar_param_info *info = qcar_param_describe((qcar_param)p);
-		double x = qcar_vehicle_get(vehicle, (qcar_param)p);
-		if (x == 0.0)
-			x = 0.0;   /* "c = -0" in a file means zero */
-		int w = snprintf(buf + n, cap - n, "%s%s %g %s", p ? ", " : "", info->symbol, x,
+		char num[QCAR_NUMBER_FORMAT_MAX];
+		int w = snprintf(buf + n, cap - n, "%s%s %s %s", p ? ", " : "", info->symbol,
+		                 cli_echo_number(num, qcar_vehicle_get(vehicle, (qcar_param)p)),
 		                 info->unit);
 		if (w < 0)
 			break;

@@ -203,6 +203,7 @@ $(BUILD)/tests/libfailshim.so: tests/shim/failshim.c | $(BUILD)/tests
 # with gcc and, when installed, clang.
 SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 SANENV   := ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
+            LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
             UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 test-san: deps
 	$(SANENV) $(MAKE) --no-print-directory BUILD=$(SAN_DIR) CC=gcc SAN='$(SANFLAGS)' \

@@ -313,7 +313,8 @@ const qcar_design *qcar_pareto_designs(qcar_pareto *front, size_t *n)
 			front->n = 0;
 			copy_in_order(front, front->root, front->d, &front->n);
 		}
-		qsort(front->d, front->n, sizeof *front->d, by_index);
+		if (front->n > 1)   /* qsort must not see the NULL of an empty front */
+			qsort(front->d, front->n, sizeof *front->d, by_index);
 		front->by_index = 1;
 	}
 	*n = front->n;

@@ -92,6 +92,12 @@ int cli_number(const char *opt, const char *value, double *out);       /* finite
 int cli_positive(const char *opt, const char *value, double *out);     /* > 0 */
 int cli_nonnegative(const char *opt, const char *value, double *out);  /* >= 0 */
 int cli_count(const char *opt, const char *value, long min, long max, long *out);
+/* The road options that road and sweep share, by option name ("class",
+ * "gd0", "speed"), into *road; *has_class and *has_gd0 record which of the
+ * two ways of setting Gd(n0) was taken.  cli_road_given then refuses both. */
+int cli_road_option(const char *name, const char *value, qcar_road *road, int *has_class,
+                    int *has_gd0);
+int cli_road_given(int has_class, int has_gd0);
 /* A value of vehicle parameter param: finite and within its bound
  * ("must be > 0, got 'VALUE'" otherwise). */
 int cli_param_value(const char *opt, qcar_param param, const char *value, double *out);

@@ -86,23 +86,15 @@ static int on_option(void *ctx, const cli_option *opt, const char *value)
 	road_args *a = ctx;
 	qcar_road *road = &a->study.road;
 	long seed;
-	qcar_road_class cls;
 	switch (opt->id) {
 	case OPT_CLASS:
-		if (qcar_road_class_from_name(value, &cls) != QCAR_OK)
-			return cli_error(CLI_USAGE, "--class", "unknown class '%s' (A to H)", value);
-		road->gd0_m3 = qcar_road_class_gd0(cls);
-		a->has_class = 1;
-		return CLI_OK;
 	case OPT_GD0:
-		a->has_gd0 = 1;
-		return cli_positive("--gd0", value, &road->gd0_m3);
+	case OPT_SPEED:
+		return cli_road_option(opt->name, value, road, &a->has_class, &a->has_gd0);
 	case OPT_WAVINESS:
 		return cli_number("--waviness", value, &road->waviness);
 	case OPT_BAND:
 		return parse_band(a, value);
-	case OPT_SPEED:
-		return cli_positive("--speed", value, &road->speed_m_s);
 	case OPT_DURATION:
 		return cli_positive("--duration", value, &a->study.sim.duration_s);
 	case OPT_DT:
@@ -142,8 +134,9 @@ static const cli_command road_command = {
 
 static int check_combination(const road_args *a, const cli_common *common)
 {
-	if (a->has_class && a->has_gd0)
-		return cli_error(CLI_USAGE, "--gd0", "not with --class (both set Gd(n0))");
+	int rc = cli_road_given(a->has_class, a->has_gd0);
+	if (rc)
+		return rc;
 	if (a->psd && a->no_sim)
 		return cli_error(CLI_USAGE, "--psd", "needs the simulation (not with --no-simulation)");
 	if (a->n_outputs && !a->psd)

@@ -127,7 +127,6 @@ int cli_sweep_on_option(void *ctx, const cli_option *opt, const char *value)
 {
 	cli_sweep_args *a = ctx;
 	qcar_road *road = &a->sweep.road;
-	qcar_road_class cls;
 	const char *bad;
 	long n;
 	if (opt->id >= OPT_RANGE && opt->id < OPT_RANGE + QCAR_PARAM_COUNT) {
@@ -147,16 +146,9 @@ int cli_sweep_on_option(void *ctx, const cli_option *opt, const char *value)
 		a->has_seed = 1;
 		return CLI_OK;
 	case OPT_CLASS:
-		if (qcar_road_class_from_name(value, &cls) != QCAR_OK)
-			return cli_error(CLI_USAGE, "--class", "unknown class '%s' (A to H)", value);
-		road->gd0_m3 = qcar_road_class_gd0(cls);
-		a->has_class = 1;
-		return CLI_OK;
 	case OPT_GD0:
-		a->has_gd0 = 1;
-		return cli_positive("--gd0", value, &road->gd0_m3);
 	case OPT_SPEED:
-		return cli_positive("--speed", value, &road->speed_m_s);
+		return cli_road_option(opt->name, value, road, &a->has_class, &a->has_gd0);
 	case OPT_MAX:
 		return parse_max(a, value);
 	case OPT_PARETO:
@@ -219,8 +211,8 @@ int cli_sweep_resolve(cli_sweep_args *a, const cli_common *common,
                       const char *(*env)(const char *name))
 {
 	int rc;
-	if (a->has_class && a->has_gd0)
-		return cli_error(CLI_USAGE, "--gd0", "not with --class (both set Gd(n0))");
+	if ((rc = cli_road_given(a->has_class, a->has_gd0)) != CLI_OK)
+		return rc;
 	if (a->has_seed && !a->sweep.space.random_n)
 		return cli_error(CLI_USAGE, "--seed", "applies to --random only");
 	if (common->plot && a->n_objectives < 2)

@@ -2,6 +2,8 @@
  * name and the text given. */
 #include "cli.h"
 
+#include <string.h>
+
 int cli_number(const char *opt, const char *value, double *out)
 {
 	qcar_status st = qcar_number_parse(value, out);
@@ -75,5 +77,29 @@ int cli_count(const char *opt, const char *value, long min, long max, long *out)
 		return cli_error(CLI_USAGE, opt, "must be between %ld and %ld, got '%s'", min, max,
 		                 value);
 	*out = n;
+	return CLI_OK;
+}
+
+int cli_road_option(const char *name, const char *value, qcar_road *road, int *has_class,
+                    int *has_gd0)
+{
+	if (!strcmp(name, "speed"))
+		return cli_positive("--speed", value, &road->speed_m_s);
+	if (!strcmp(name, "gd0")) {
+		*has_gd0 = 1;
+		return cli_positive("--gd0", value, &road->gd0_m3);
+	}
+	qcar_road_class cls;
+	if (qcar_road_class_from_name(value, &cls) != QCAR_OK)
+		return cli_error(CLI_USAGE, "--class", "unknown class '%s' (A to H)", value);
+	road->gd0_m3 = qcar_road_class_gd0(cls);
+	*has_class = 1;
+	return CLI_OK;
+}
+
+int cli_road_given(int has_class, int has_gd0)
+{
+	if (has_class && has_gd0)
+		return cli_error(CLI_USAGE, "--gd0", "not with --class (both set Gd(n0))");
 	return CLI_OK;
 }

@@ -596,6 +596,35 @@ Test(road_quadrature, agrees_with_lyapunov_within_its_bound)
 	}
 }
 
+/* Lightly damped vehicles: a peak 1e-9 wide, which the undamped cuts
+ * alone missed until the interval limit (QCAR_ENOCONVERGE), and a PSD
+ * rounded to eps / zeta near it.  Quadrature converges to its rounding
+ * floor and agrees with the Lyapunov route (a different algorithm, the
+ * same linear system) within its bound. */
+Test(road_quadrature, lightly_damped_peaks_are_found_within_the_bound)
+{
+	const qcar_vehicle v[] = {
+		{ 376.87, 14221.2, 1.08e6, 2.856, 6172 },   /* body zeta 4.6e-9 */
+		{ 45.4, 317.5, 22000, 1e-3, 192000 },        /* Table 1, C 1e-3 */
+		{ 45.4, 317.5, 22000, 1.0, 192000 },
+	};
+	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+		const qcar_model m = model_of(v[i]);
+		double exact[QCAR_ROAD_METRIC_COUNT];
+		qcar_road_quad q;
+		cr_assert_eq(qcar_road_lyapunov(&m, &r, exact, NULL), QCAR_OK);
+		cr_assert_eq(qcar_road_quadrature(&m, &r, &q), QCAR_OK, "vehicle %zu", i);
+		for (int k = 0; k < QCAR_ROAD_METRIC_COUNT; k++) {
+			const double diff = fabs(q.rms[k] - exact[k]);
+			cr_expect(diff <= q.rms_err[k] + 1e-12 * exact[k] && q.rms_err[k] <= 1e-6 * exact[k],
+			          "vehicle %zu %s: |quad - lyap| %.3g, bound %.3g (relative)", i,
+			          qcar_road_metric_name((qcar_road_metric)k), diff / exact[k],
+			          q.rms_err[k] / exact[k]);
+		}
+	}
+}
+
 /* |H|^2 from the road displacement, from the closed-form transfer
  * functions of equation (1) (doc/theory-road.md), times G(f) and |Wk|^2
  * as ISO writes them: the PSDs of body_acc, body_acc_wk, travel, tire. */

@@ -267,6 +267,14 @@ QCAR_API qcar_status qcar_road_lyapunov_schur(const qcar_model *model, const qca
  * ((1 + delta) / (1 - delta))^(2 QCAR_ROAD_QUAD_TAIL_FACTORS) - 1 on
  * their relative error (doc/theory-road.md). */
 #define QCAR_ROAD_QUAD_REL_TOL 1e-12
+/* Near a resonance of damping ratio zeta the PSD is a difference of
+ * nearly equal terms, rounded to about eps / zeta of itself, so the error
+ * estimates cannot fall below that: the target is then
+ * max(QCAR_ROAD_QUAD_REL_TOL, QCAR_ROAD_QUAD_ROUNDING eps / zeta), zeta
+ * the smaller modal damping ratio (to first order in C).  Below zeta =
+ * 2e-4 only; the intervals are also cut at w (1 -+ 4^k zeta) around each
+ * undamped frequency w, so that a peak of width zeta is found. */
+#define QCAR_ROAD_QUAD_ROUNDING 1.0
 #define QCAR_ROAD_QUAD_TAIL_DELTA 1e-8
 /* An upper bound on the poles and nonzero zeros of any metric's transfer
  * function from the road velocity: 4 poles of the car, at most 2 zeros of

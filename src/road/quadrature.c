@@ -165,6 +165,32 @@ static void factor_bounds(const qcar_vehicle *v, double *r, double *R)
 	}
 }
 
+/* Cuts on each side of a lightly damped resonance, per mode and side. */
+enum { MODE_CUTS = 26 };
+
+/* Cuts at w (1 -+ s) for s = zeta, 4 zeta, 16 zeta, ... below 1/2 (s at
+ * least 4 eps), w an undamped natural frequency (rad/s) and zeta its
+ * modal damping ratio to first order in C: with the shape r = phi_body /
+ * phi_wheel = K / (K - m2 w^2), zeta = C (r - 1)^2 / (2 w (m1 + m2 r^2)).
+ * The peak of a mode with zeta = 1e-9 is 1e-9 wide on the log scale the
+ * spans bisect; cut there, the bisection starts at its width.  Returns
+ * the cuts written to out (at most 2 MODE_CUTS). */
+static int resonance_cuts(const qcar_vehicle *v, double w, double *out, double *zeta_min)
+{
+	const double m1 = v->wheel_mass_kg, m2 = v->body_mass_kg, k = v->spring_n_m;
+	const double r = k / (k - m2 * w * w);
+	const double zeta = v->damping_ns_m * (r - 1.0) * (r - 1.0) / (2.0 * w * (m1 + m2 * r * r));
+	int n = 0;
+	if (!isfinite(zeta) || !(zeta > 0.0))
+		return 0;
+	*zeta_min = fmin(*zeta_min, zeta);
+	for (double s = fmax(zeta, 4.0 * DBL_EPSILON); s < 0.5 && n < 2 * MODE_CUTS; s *= 4.0) {
+		out[n++] = w * (1.0 - s);
+		out[n++] = w * (1.0 + s);
+	}
+	return n;
+}
+
 /* (exp(x) - 1) / x, 1 at x = 0. */
 static double expm1_x(double x)
 {
@@ -260,19 +286,22 @@ qcar_status qcar_road_quadrature(const qcar_model *model, const qcar_road *road,
 	 * the corners of Wk. */
 	span spans[QCAR_ROAD_QUAD_MAX_INTERVALS];
 	int n = 0;
+	double zeta_min = INFINITY;
 	if (mid_lo < mid_hi) {
 		const double m1 = v->wheel_mass_kg, m2 = v->body_mass_kg, k = v->spring_n_m;
 		const double c = v->damping_ns_m, kt = v->tire_n_m;
 		const double pb = (m1 * k + m2 * k + m2 * kt) / (m1 * m2), pc = k * kt / (m1 * m2);
 		const double disc = sqrt(fmax(pb * pb - 4.0 * pc, 0.0));
-		double cut[16] = {
-			0.5 * (pb - disc) > 0.0 ? sqrt(0.5 * (pb - disc)) : sqrt(pc / pb),
+		double cut[11 + 4 * MODE_CUTS] = {
+			sqrt(pc / (0.5 * (pb + disc))),   /* the product of the roots: no cancellation */
 			sqrt(0.5 * (pb + disc)), sqrt(kt / (m1 + m2)), sqrt(k / m2), sqrt((k + kt) / m1),
 			k / c, CORE_TWO_PI * QCAR_WK_F1_HZ, CORE_TWO_PI * QCAR_WK_F2_HZ,
 			CORE_TWO_PI * QCAR_WK_F3_HZ, CORE_TWO_PI * QCAR_WK_F5_HZ,
 			CORE_TWO_PI * QCAR_WK_F6_HZ
 		};
 		int ncut = 11;
+		for (int i = 0; i < 2; i++)
+			ncut += resonance_cuts(v, cut[i], cut + ncut, &zeta_min);
 		for (int i = 0; i < ncut; i++)
 			cut[i] /= CORE_TWO_PI;
 		qsort(cut, (size_t)ncut, sizeof cut[0], cmp_double);
@@ -293,6 +322,7 @@ qcar_status qcar_road_quadrature(const qcar_model *model, const qcar_road *road,
 	/* Bisect the span with the largest error relative to its variance
 	 * until every variance meets the tolerance. */
 	double k[ROAD_NOUT], e[ROAD_NOUT];
+	const double tol = fmax(QCAR_ROAD_QUAD_REL_TOL, QCAR_ROAD_QUAD_ROUNDING * DBL_EPSILON / zeta_min);
 	for (;;) {
 		add_span_totals(spans, n, k, e);
 		int worst = -1;
@@ -300,7 +330,7 @@ qcar_status qcar_road_quadrature(const qcar_model *model, const qcar_road *road,
 		for (int m = 0; m < ROAD_NOUT; m++) {
 			const double total = k[m] + tail[m];
 			if (total > 0.0)
-				over = fmax(over, e[m] / (QCAR_ROAD_QUAD_REL_TOL * total));
+				over = fmax(over, e[m] / (tol * total));
 		}
 		if (n == 0 || over <= 1.0)
 			break;
@@ -328,7 +358,7 @@ qcar_status qcar_road_quadrature(const qcar_model *model, const qcar_road *road,
 	for (int m = 0; m < ROAD_NOUT; m++) {
 		var[m] = k[m] + tail[m];
 		bound[m] = e[m] + tail_err[m];
-		if (e[m] > QCAR_ROAD_QUAD_REL_TOL * var[m])
+		if (e[m] > tol * var[m])
 			converged = 0;
 	}
 	qcar_road_quad res;

@@ -439,12 +439,12 @@ qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
 			goto done;
 		}
 		memcpy(out->rms_band, quad.rms, sizeof out->rms_band);
-		double g2[QCAR_ROAD_METRIC_COUNT], var[QCAR_ROAD_METRIC_COUNT];
+		double g2[QCAR_ROAD_METRIC_COUNT], var_band[QCAR_ROAD_METRIC_COUNT];
 		for (int m = 0; m < QCAR_ROAD_METRIC_COUNT; m++)
-			var[m] = out->rms_band[m] * out->rms_band[m];
+			var_band[m] = out->rms_band[m] * out->rms_band[m];
 		const double lo = band.band_lo_cyc_m * road->speed_m_s;
 		const double hi = band.band_hi_cyc_m * road->speed_m_s;
-		if ((st = psd_squared(model, &band, lo, hi, var, g2)) != QCAR_OK) {
+		if ((st = psd_squared(model, &band, lo, hi, var_band, g2)) != QCAR_OK) {
 			fail(err, st, "simulation", "the expected error", 0.0);
 			goto done;
 		}

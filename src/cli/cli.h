@@ -473,7 +473,12 @@ int cli_merge_write_front(cli_merge_file *files, int n_files, const qcar_sweep_v
                           int n_obj, FILE *out);
 /* ---- end merge ---- */
 
-/* Commands. */
+/* Commands: each runs with argv[0] its name; each is described once, by
+ * its table (name, summary for `qcar --help`, options) in its own file. */
+extern const cli_command cli_modes_command, cli_bode_command, cli_pulse_command,
+	cli_fft_command, cli_paper_command, cli_road_command, cli_sweep_command;
+/* merge reads file arguments, which cli_parse refuses: only its summary. */
+extern const char cli_merge_summary[];
 int cmd_modes(int argc, char **argv);
 int cmd_bode(int argc, char **argv);
 int cmd_pulse(int argc, char **argv);

@@ -135,7 +135,7 @@ static int on_option(void *ctx, const cli_option *opt, const char *value)
 	return cli_unexpected_option(opt);
 }
 
-static const cli_command bode_command = {
+const cli_command cli_bode_command = {
 	"bode", "frequency response to the road: magnitude, phase, resonance peaks",
 	"Transfer functions H(j 2 pi f) from the road displacement q to each output,\n"
 	"evaluated by the hand-derived closed form and checked against the state-space\n"
@@ -160,7 +160,7 @@ int cmd_bode(int argc, char **argv)
 	o.study = qcar_bode_defaults();
 	o.points = (long)o.study.points;
 	cli_common common;
-	int rc = cli_parse(argc, argv, &bode_command, &o, &common);
+	int rc = cli_parse(argc, argv, &cli_bode_command, &o, &common);
 	if (rc)
 		goto done;
 	/* --peaks drops the data rows, the only thing --freq chooses. */

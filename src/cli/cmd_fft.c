@@ -68,7 +68,7 @@ static int on_option(void *ctx, const cli_option *opt, const char *value)
 	return cli_unexpected_option(opt);
 }
 
-static const cli_command fft_command = {
+const cli_command cli_fft_command = {
 	"fft", "spectra of the pulse response against H(j2pif) Q(f); modes from the FFT",
 	"Simulates the road pulse of qcar pulse, transforms the road, body and wheel\n"
 	"records with FFTW (X(f) = dt * DFT(x), one-sided, m s) and sets them beside the\n"
@@ -90,7 +90,7 @@ int cmd_fft(int argc, char **argv)
 	a.study = qcar_fft_options_default();
 	a.band_text = NULL;
 	cli_common common;
-	int rc = cli_parse(argc, argv, &fft_command, &a, &common);
+	int rc = cli_parse(argc, argv, &cli_fft_command, &a, &common);
 	if (rc)
 		return rc;
 	/* No bin lies above the Nyquist frequency: a band beyond it would

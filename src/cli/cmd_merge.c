@@ -18,6 +18,8 @@ typedef struct merge_args {
 	int n_files;
 } merge_args;
 
+const char cli_merge_summary[] = "joins the CSV files of sweep shards into one";
+
 static void help(void)
 {
 	printf("usage: qcar merge [--pareto] [--objectives LIST] [-o FILE] FILE...\n\n"

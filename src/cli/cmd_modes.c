@@ -3,7 +3,7 @@
 
 static const cli_option modes_options[] = { { NULL, NULL, NULL, 0 } };
 
-static const cli_command modes_command = {
+const cli_command cli_modes_command = {
 	"modes", "poles, natural frequencies, damping ratios and mode shapes",
 	"Eigenvalues of the state matrix A of equation (1): one row per pole, sorted by\n"
 	"natural frequency, with damping ratio, damped frequency, mode shape (body\n"
@@ -18,7 +18,7 @@ static const cli_command modes_command = {
 int cmd_modes(int argc, char **argv)
 {
 	cli_common common;
-	int rc = cli_parse(argc, argv, &modes_command, NULL, &common);
+	int rc = cli_parse(argc, argv, &cli_modes_command, NULL, &common);
 	if (rc)
 		return rc;
 

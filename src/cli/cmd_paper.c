@@ -34,7 +34,7 @@ static int on_option(void *ctx, const cli_option *opt, const char *value)
 	return CLI_OK;
 }
 
-static const cli_command paper_command = {
+const cli_command cli_paper_command = {
 	"paper", "the paper's study on one vehicle, with its claims checked",
 	"Re-does the study of the paper on the vehicle (Table 1 by default): the\n"
 	"parameters, the modes, the transmissibility peaks, the response to the paper's\n"
@@ -136,7 +136,7 @@ int cmd_paper(int argc, char **argv)
 {
 	paper_opts o = { NULL };
 	cli_common common;
-	int rc = cli_parse(argc, argv, &paper_command, &o, &common);
+	int rc = cli_parse(argc, argv, &cli_paper_command, &o, &common);
 	if (rc)
 		return rc;
 

@@ -70,7 +70,7 @@ static int on_option(void *ctx, const cli_option *opt, const char *value)
 	return cli_unexpected_option(opt);
 }
 
-static const cli_command pulse_command = {
+const cli_command cli_pulse_command = {
 	"pulse", "time response to a road pulse, step, bump, sine or profile",
 	"Simulates equation (1) for a road input q(t), by default the paper's pulse of\n"
 	"0.8 m from t = 1 s to 2 s over 5 s.  The run has no time-stepping error: each\n"
@@ -145,7 +145,7 @@ int cmd_pulse(int argc, char **argv)
 	cli_pulse_args_init(&a.pulse, default_text);
 	a.study = qcar_pulse_options_default();
 	cli_common common;
-	int rc = cli_parse(argc, argv, &pulse_command, &a, &common);
+	int rc = cli_parse(argc, argv, &cli_pulse_command, &a, &common);
 	if (rc)
 		return rc;
 	if ((rc = check_combination(&a)) != CLI_OK)

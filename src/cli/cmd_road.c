@@ -116,7 +116,7 @@ static int on_option(void *ctx, const cli_option *opt, const char *value)
 	return cli_unexpected_option(opt);
 }
 
-static const cli_command road_command = {
+const cli_command cli_road_command = {
 	"road", "ride metrics on an ISO 8608 random road: comfort, tire load, travel",
 	"The vehicle on a stationary random road with the ISO 8608 displacement PSD\n"
 	"Gd(n) = Gd(n0) (n/n0)^-w (n0 = 0.1 cycles/m), driven at constant speed.  Six\n"
@@ -155,7 +155,7 @@ int cmd_road(int argc, char **argv)
 	memset(&a, 0, sizeof a);
 	a.study = qcar_road_options_default();
 	cli_common common;
-	int rc = cli_parse(argc, argv, &road_command, &a, &common);
+	int rc = cli_parse(argc, argv, &cli_road_command, &a, &common);
 	if (rc)
 		return rc;
 	if ((rc = check_combination(&a, &common)) != CLI_OK)

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-static const cli_command sweep_command = {
+const cli_command cli_sweep_command = {
 	"sweep", "many designs: modes, ride metrics, constraints, Pareto fronts",
 	"Evaluates every design of a space: each vehicle option takes a range, X\n"
 	"(fixed), LO:HI:N (N values, linear, both ends), LO:HI:N:log or A,B,C; the\n"
@@ -148,7 +148,7 @@ int cmd_sweep(int argc, char **argv)
 	cli_sweep_args a;
 	cli_sweep_args_init(&a);
 	cli_common common;
-	int rc = cli_parse(argc, argv, &sweep_command, &a, &common);
+	int rc = cli_parse(argc, argv, &cli_sweep_command, &a, &common);
 	if (rc)
 		return rc;
 	if ((rc = cli_sweep_resolve(&a, &common, environment)) != CLI_OK)

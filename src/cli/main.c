@@ -6,16 +6,16 @@
 static const struct {
 	const char *name;
 	int (*run)(int argc, char **argv);
-	const char *summary;
+	const char *const *summary;   /* the command's own line */
 } commands[] = {
-	{ "modes", cmd_modes, "poles, natural frequencies, damping ratios and mode shapes" },
-	{ "bode", cmd_bode, "frequency response to the road: magnitude, phase, resonance peaks" },
-	{ "pulse", cmd_pulse, "time response to a road pulse, step, bump, sine or profile" },
-	{ "fft", cmd_fft, "spectra of the pulse response against H Q; modes from the FFT" },
-	{ "paper", cmd_paper, "the paper's study on one vehicle, with its claims checked" },
-	{ "road", cmd_road, "ride metrics on an ISO 8608 random road: comfort, tire load, travel" },
-	{ "sweep", cmd_sweep, "many designs: modes, ride metrics, constraints, Pareto fronts" },
-	{ "merge", cmd_merge, "joins the CSV files of sweep shards into one" },
+	{ "modes", cmd_modes, &cli_modes_command.summary },
+	{ "bode", cmd_bode, &cli_bode_command.summary },
+	{ "pulse", cmd_pulse, &cli_pulse_command.summary },
+	{ "fft", cmd_fft, &cli_fft_command.summary },
+	{ "paper", cmd_paper, &cli_paper_command.summary },
+	{ "road", cmd_road, &cli_road_command.summary },
+	{ "sweep", cmd_sweep, &cli_sweep_command.summary },
+	{ "merge", cmd_merge, NULL },
 };
 
 static void usage(FILE *f)
@@ -25,7 +25,8 @@ static void usage(FILE *f)
 	           "Modal and frequency-domain analysis of the two-mass quarter-car.\n\n"
 	           "commands:\n");
 	for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-		fprintf(f, "  %-8s %s\n", commands[i].name, commands[i].summary);
+		fprintf(f, "  %-8s %s\n", commands[i].name,
+		        commands[i].summary ? *commands[i].summary : cli_merge_summary);
 	fprintf(f, "\nThe default vehicle is Table 1 of the paper; see qcar(1).\n");
 }
 

@@ -63,7 +63,66 @@ static size_t fft_size(size_t n)
 	}
 }
 
-/* q[0 .. n_fft-1] = sum_j A_j cos(2 pi j k / n_fft + phi_j). */
+/* Bins drawn and weighted a block at a time: the draws are a serial
+ * chain, the rest vectorises. */
+enum { SYNTH_BLOCK = 512 };
+
+/* cos and sin of 2 pi u for u in [0, 1) (u = m 2^-53, m an integer).  u
+ * is reduced exactly to r = u - q / 4 in [-1/8, 1/8] (both multiples of
+ * 2^-53), so the only rounding of the angle is that of x = 2 pi r in
+ * [-pi/4, pi/4]; sine and cosine of x are the minimax polynomials of
+ * fdlibm's __kernel_sin and __kernel_cos (FreeBSD's k_cos.c form), under
+ * 1 ulp there, and the quarter turns q pi / 2 are exact swaps and signs.
+ * Branch-free, so that a loop of it vectorises. */
+static inline void sincos_turn(double u, double *c, double *s)
+{
+	const double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+	             S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+	             S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+	const double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+	             C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+	             C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+	const double qd = floor(4.0 * u + 0.5), r = u - 0.25 * qd, x = CORE_TWO_PI * r;
+	const int q = (int)qd;
+	const double z = x * x, w = z * z;
+	const double sr = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+	const double sx = x + z * x * (S1 + z * sr);
+	const double cr = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+	const double hz = 0.5 * z, cw = 1.0 - hz;
+	const double cx = cw + (((1.0 - cw) - hz) + z * cr);
+	/* (cos, sin) of q pi / 2 + x: q = 0 (c, s), 1 (-s, c), 2 (-c, -s), 3 (s, -c) */
+	const double cs = (q & 1) ? sx : cx, sc = (q & 1) ? cx : sx;
+	*c = ((q + 1) & 2) ? -cs : cs;
+	*s = (q & 2) ? -sc : sc;
+}
+
+/* X_j = A_j e^(i phi_j) / 2 for j = j0 .. j0 + count - 1, from the
+ * phases' fractions of a turn u; amp0 and the exponent as in synthesise. */
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+static void synth_block(const qcar_road *road, double df, double amp0, size_t j0, size_t count,
+                        const double *u, double complex *restrict spec)
+{
+	const double v = road->speed_m_s, lo = road->band_lo_cyc_m, hi = road->band_hi_cyc_m;
+	const int white = road->waviness == 2.0;
+	const double half_w = -0.5 * road->waviness, scale = 1.0 / (v * QCAR_ROAD_N0_CYC_M);
+	double *restrict re = (double *)(spec + j0);
+	for (size_t i = 0; i < count; i++) {
+		const double j = (double)(j0 + i), n = j * df / v;
+		/* (n / n0)^(-w/2): for w = 2 the division of the white velocity */
+		double a = white ? amp0 / j : amp0 * pow(j * df * scale, half_w);
+		if (n < lo || n > hi)
+			a = 0.0;
+		double c, s;
+		sincos_turn(u[i], &c, &s);
+		re[2 * i] = a * c;
+		re[2 * i + 1] = a * s;
+	}
+}
+
+/* q[0 .. n_fft-1] = sum_j A_j cos(2 pi j k / n_fft + phi_j),
+ * A_j = sqrt(2 G(f_j) df) = sqrt(2 Gd(n0) df / v) (f_j / (v n0))^(-w/2). */
 static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
                               unsigned long long seed, double *q)
 {
@@ -78,15 +137,20 @@ static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
 		return st;
 	}
 	const double df = 1.0 / ((double)n_fft * dt);
+	/* c2r sums X_j e^(...) + conj: X_j = A_j / 2 e^(i phi_j); for w = 2,
+	 * A_j = sqrt(2 Gd(n0) v / df) n0 / j. */
+	const double v = road->speed_m_s, gd0 = road->gd0_m3;
+	const double amp0 = road->waviness == 2.0 ? 0.5 * QCAR_ROAD_N0_CYC_M * sqrt(2.0 * gd0 * v / df)
+	                                          : 0.5 * sqrt(2.0 * gd0 * df / v);
 	uint64_t state = seed;
 	spec[0] = spec[half] = 0.0;
-	for (size_t j = 1; j < half; j++) {
+	double u[SYNTH_BLOCK];
+	for (size_t j0 = 1; j0 < half; j0 += SYNTH_BLOCK) {
+		const size_t count = half - j0 < SYNTH_BLOCK ? half - j0 : SYNTH_BLOCK;
 		/* a phase for every bin, so that a band leaves the others' alone */
-		const double phi = CORE_TWO_PI * (double)(splitmix64(&state) >> 11) * 0x1p-53;
-		const double g = qcar_road_psd_temporal(road, (double)j * df);
-		/* A = sqrt(2 G df); c2r sums X_j e^(...) + conj: X_j = A/2 e^(j phi) */
-		const double a = sqrt(2.0 * g * df);
-		spec[j] = CMPLX(0.5 * a * cos(phi), 0.5 * a * sin(phi));
+		for (size_t i = 0; i < count; i++)
+			u[i] = (double)(splitmix64(&state) >> 11) * 0x1p-53;
+		synth_block(road, df, amp0, j0, count, u, spec);
 	}
 	core_fftw_c2r_execute(plan, spec, q);
 	core_fftw_destroy(plan);

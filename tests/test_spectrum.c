@@ -736,3 +736,67 @@ Test(spectrum, split_refuses_bad_arguments)
 	cr_expect_eq(qcar_spectrum_tail(&df, QCAR_SIG_BODY, x, 10, f, 1, h), QCAR_EINVAL);
 	cr_expect_eq(qcar_spectrum_tail(&dz, QCAR_SIG_BODY, x, 10, f, 2, h), QCAR_EINVAL);
 }
+
+/* The split c2r against a direct sum in long double (small lengths, m
+ * prime, square and composite) and against FFTW's own c2r at the default
+ * road record's length: within a multiple of DBL_EPSILON of the largest
+ * sample that grows like log n (the rounding of a transform's stages). */
+static double split_error(size_t n, int direct)
+{
+	const size_t h = n / 2 + 1;
+	double complex *x = core_fftw_alloc_complex(h), *x2 = core_fftw_alloc_complex(h);
+	double *q = core_fftw_alloc_real(n), *ref = core_fftw_alloc_real(n);
+	cr_assert(x && x2 && q && ref);
+	uint64_t s = 0x9E3779B97F4A7C15u + n;
+	for (size_t k = 0; k < h; k++)
+		x[k] = x2[k] = CMPLX(uniform(&s), uniform(&s));
+	if (direct) {
+		for (size_t j = 0; j < n; j++) {
+			long double sum = creal(x[0]) + ((j % 2) ? -1.0L : 1.0L) * creal(x[n / 2]);
+			for (size_t k = 1; k < n / 2; k++) {
+				const long double a = 2.0L * 3.141592653589793238462643383279503L *
+				                      (long double)((j * k) % n) / (long double)n;
+				sum += 2.0L * (creal(x[k]) * cosl(a) - cimag(x[k]) * sinl(a));
+			}
+			ref[j] = (double)sum;
+		}
+	} else {
+		core_fftw_plan *p = NULL;
+		cr_assert_eq(core_fftw_c2r_plan(n, x2, ref, &p), QCAR_OK);
+		core_fftw_c2r_execute(p, x2, ref);
+		core_fftw_destroy(p);
+	}
+	cr_assert_eq(core_fftw_c2r_split(n, x, q), QCAR_OK, "n = %zu", n);
+	double worst = 0.0, scale = 0.0;
+	for (size_t j = 0; j < n; j++) {
+		worst = fmax(worst, fabs(q[j] - ref[j]));
+		scale = fmax(scale, fabs(ref[j]));
+	}
+	core_fftw_free(x);
+	core_fftw_free(x2);
+	core_fftw_free(q);
+	core_fftw_free(ref);
+	return worst / (scale * DBL_EPSILON);
+}
+
+Test(spectrum, split_c2r_agrees_with_the_direct_sum_and_with_fftw)
+{
+	/* m = 2, 7 (prime: one transform of m), 9 (square), 210, 2^11 */
+	static const size_t direct[] = { 4, 14, 18, 420, 4096 };
+	for (size_t i = 0; i < sizeof direct / sizeof direct[0]; i++) {
+		const double e = split_error(direct[i], 1);
+		cr_assert(e <= 16.0, "n = %zu: error %.3g eps of the largest sample", direct[i], e);
+	}
+	const double e = split_error(600250, 0);
+	cr_assert(e <= 32.0, "n = 600250: %.3g eps of the largest sample from FFTW's c2r", e);
+}
+
+Test(spectrum, split_c2r_refuses_odd_and_short_lengths)
+{
+	double complex x[4] = { 0 };
+	double q[6];
+	cr_assert_eq(core_fftw_c2r_split(2, x, q), QCAR_EINVAL);
+	cr_assert_eq(core_fftw_c2r_split(5, x, q), QCAR_EINVAL);
+	cr_assert_eq(core_fftw_c2r_split(6, NULL, q), QCAR_EINVAL);
+	cr_assert_eq(core_fftw_c2r_split(6, x, NULL), QCAR_EINVAL);
+}

@@ -119,6 +119,18 @@ void core_fftw_r2c_execute(core_fftw_plan *plan, double *in, double _Complex *ou
  * QCAR_EINVAL (n < 2), QCAR_EFFTW. */
 qcar_status core_fftw_c2r_plan(size_t n, double _Complex *in, double *out, core_fftw_plan **plan);
 void core_fftw_c2r_execute(core_fftw_plan *plan, double _Complex *in, double *out);
+/* The same complex-to-real DFT as core_fftw_c2r_plan's, for even n >= 4,
+ * computed as one complex DFT of m = n/2 (even and odd samples as real
+ * and imaginary parts) in four steps, m = m1 m2 with m1 the largest
+ * divisor <= sqrt m: m1 transforms of m2, twiddles, m2 transforms of m1.
+ * Its twiddle factors come from two tables of about sqrt n values each
+ * (correctly rounded, products within 2 ulp), where FFTW's plan of n
+ * computes every one of them in long double on every plan: the dearest
+ * part of a long record's synthesis (doc/theory-road.md, section 9).
+ * in (n/2 + 1 values) is overwritten; out (n doubles) must have FFTW's
+ * alignment (core_fftw_alloc_*).  Planned, executed and destroyed in one
+ * call.  QCAR_EINVAL, QCAR_ENOMEM, QCAR_EFFTW. */
+qcar_status core_fftw_c2r_split(size_t n, double _Complex *in, double *out);
 /* Nonzero when a and b have the same SIMD alignment. */
 int core_fftw_same_alignment(const void *a, const void *b);
 /* NULL is a no-op. */

@@ -4,6 +4,7 @@
 
 #include <complex.h>
 #include <limits.h>
+#include <math.h>
 #include <stdlib.h>
 #include <sys/mman.h>
 #include <fftw3.h>
@@ -174,4 +175,96 @@ qcar_status core_fftw_c2r_plan(size_t n, double _Complex *in, double *out, core_
 void core_fftw_c2r_execute(core_fftw_plan *plan, double _Complex *in, double *out)
 {
 	fftw_execute_dft_c2r(plan->plan, in, out);
+}
+
+/* e^(2 pi i a / n) = lo[a % CORE_FFTW_SPLIT_LO] hi[a / CORE_FFTW_SPLIT_LO]
+ * for 0 <= a < n: both tables in long double, then rounded. */
+enum { SPLIT_LO_BITS = 10, SPLIT_LO = 1 << SPLIT_LO_BITS };
+
+typedef struct split_tw {
+	double complex lo[SPLIT_LO], *hi;
+} split_tw;
+
+static double complex turn(size_t a, size_t n)
+{
+	const long double x = 6.283185307179586476925286766559005768L * (long double)a / (long double)n;
+	return CMPLX((double)cosl(x), (double)sinl(x));
+}
+
+static int split_tw_init(split_tw *t, size_t n)
+{
+	const size_t hi = n / SPLIT_LO + 1;
+	t->hi = malloc(hi * sizeof *t->hi);
+	if (!t->hi)
+		return 0;
+	for (size_t i = 0; i < SPLIT_LO; i++)
+		t->lo[i] = turn(i, n);
+	for (size_t i = 0; i < hi; i++)
+		t->hi[i] = turn(i << SPLIT_LO_BITS, n);
+	return 1;
+}
+
+static inline double complex split_tw_at(const split_tw *t, size_t a)
+{
+	const double complex l = t->lo[a & (SPLIT_LO - 1)], h = t->hi[a >> SPLIT_LO_BITS];
+	/* the plain product: both finite, no special values to mind */
+	return CMPLX(creal(l) * creal(h) - cimag(l) * cimag(h),
+	             creal(l) * cimag(h) + cimag(l) * creal(h));
+}
+
+static inline double complex cmul(double complex a, double complex b)
+{
+	return CMPLX(creal(a) * creal(b) - cimag(a) * cimag(b),
+	             creal(a) * cimag(b) + cimag(a) * creal(b));
+}
+
+qcar_status core_fftw_c2r_split(size_t n, double complex *in, double *out)
+{
+	if (!in || !out || n < 4 || n % 2 || n > (size_t)INT_MAX)
+		return QCAR_EINVAL;
+	const size_t m = n / 2;
+	size_t m1 = 1;
+	for (size_t d = 1; d * d <= m; d++)
+		if (m % d == 0)
+			m1 = d;
+	const size_t m2 = m / m1;
+	double complex *y = (double complex *)out;   /* m complex = n doubles */
+	const int n1 = (int)m1, n2 = (int)m2;
+	fftw_plan cols = fftw_plan_many_dft(1, &n2, n1, in, NULL, n1, 1, y, NULL, 1, n2,
+	                                    FFTW_BACKWARD, FFTW_ESTIMATE);
+	fftw_plan rows = fftw_plan_many_dft(1, &n1, n2, y, NULL, n2, 1, y, NULL, n2, 1,
+	                                    FFTW_BACKWARD, FFTW_ESTIMATE);
+	split_tw tw;
+	tw.hi = NULL;
+	qcar_status st = !cols || !rows ? QCAR_EFFTW : split_tw_init(&tw, n) ? QCAR_OK : QCAR_ENOMEM;
+	if (st == QCAR_OK) {
+		/* z_j = (X_j + conj X_(m-j)) + i w^j (X_j - conj X_(m-j)), w =
+		 * e^(2 pi i / n): its length-m inverse DFT holds the even samples
+		 * in its real parts, the odd ones in its imaginary parts.  In
+		 * place, j with m - j; X_0 and X_m real, as c2r reads them. */
+		in[0] = CMPLX(creal(in[0]), 0.0);
+		in[m] = CMPLX(creal(in[m]), 0.0);
+		for (size_t j = 0; j <= m / 2; j++) {
+			const size_t k = m - j;
+			const double complex xj = in[j], xk = in[k];
+			const double complex dj = cmul(xj - conj(xk), split_tw_at(&tw, j));
+			in[j] = (xj + conj(xk)) + CMPLX(-cimag(dj), creal(dj));
+			if (k != j && j > 0) {
+				const double complex dk = cmul(xk - conj(xj), split_tw_at(&tw, k));
+				in[k] = (xk + conj(xj)) + CMPLX(-cimag(dk), creal(dk));
+			}
+		}
+		fftw_execute(cols);
+		/* y[j1 m2 + k2] *= e^(2 pi i j1 k2 / m) = w^(2 j1 k2), 2 j1 k2 < n */
+		for (size_t j1 = 1; j1 < m1; j1++)
+			for (size_t k2 = 1; k2 < m2; k2++)
+				y[j1 * m2 + k2] = cmul(y[j1 * m2 + k2], split_tw_at(&tw, 2 * j1 * k2));
+		fftw_execute(rows);
+	}
+	free(tw.hi);
+	if (cols)
+		fftw_destroy_plan(cols);
+	if (rows)
+		fftw_destroy_plan(rows);
+	return st;
 }

@@ -130,12 +130,6 @@ static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
 	double complex *spec = core_fftw_alloc_huge(bytes);
 	if (!spec)
 		return QCAR_ENOMEM;
-	core_fftw_plan *plan = NULL;
-	qcar_status st = core_fftw_c2r_plan(n_fft, spec, q, &plan);
-	if (st != QCAR_OK) {
-		core_fftw_free_huge(spec, bytes);
-		return st;
-	}
 	const double df = 1.0 / ((double)n_fft * dt);
 	/* c2r sums X_j e^(...) + conj: X_j = A_j / 2 e^(i phi_j); for w = 2,
 	 * A_j = sqrt(2 Gd(n0) v / df) n0 / j. */
@@ -152,10 +146,9 @@ static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
 			u[i] = (double)(splitmix64(&state) >> 11) * 0x1p-53;
 		synth_block(road, df, amp0, j0, count, u, spec);
 	}
-	core_fftw_c2r_execute(plan, spec, q);
-	core_fftw_destroy(plan);
+	qcar_status st = core_fftw_c2r_split(n_fft, spec, q);
 	core_fftw_free_huge(spec, bytes);
-	return QCAR_OK;
+	return st;
 }
 
 /* Wk stepped exactly for a body acceleration linear between samples:

@@ -6,7 +6,8 @@
  *       NAME is a LAPACKE routine without prefix and suffix (dgeev for
  *       LAPACKE_dgeev_work, dsygv, dgebal, dgehrd, dorghr, dgesv, zgesv,
  *       dgetrf, zgetrf, dgees), "fftw" for every FFTW planner,
- *       "fftw_c2r" for the complex-to-real one alone, "fftw_r2c" for the
+ *       "fftw_c2r" for the complex-to-real one alone (and the complex
+ *       planner of its split form, fftw_plan_many_dft), "fftw_r2c" for the
  *       one-dimensional real-to-complex one alone, or "fftw_alloc" for
  *       fftw_malloc, fftw_alloc_real and fftw_alloc_complex.  Without :N every call fails; with :N only the
  *       N-th call (1-based) does.  A failing LAPACKE call returns info = 1
@@ -212,6 +213,24 @@ fftw_plan fftw_plan_dft_c2r_1d(int n, void *in, double *out, unsigned flags)
 	if (!real)
 		*(void **)&real = next("fftw_plan_dft_c2r_1d");
 	return real(n, in, out, flags);
+}
+/* Fails for "fftw" and for "fftw_c2r" (core_fftw_c2r_split's planner). */
+fftw_plan fftw_plan_many_dft(int rank, const int *n, int howmany, void *in, const int *inembed,
+                             int istride, int idist, void *out, const int *onembed, int ostride,
+                             int odist, int sign, unsigned flags);
+fftw_plan fftw_plan_many_dft(int rank, const int *n, int howmany, void *in, const int *inembed,
+                             int istride, int idist, void *out, const int *onembed, int ostride,
+                             int odist, int sign, unsigned flags)
+{
+	static unsigned long calls, c2r_calls;
+	static fftw_plan (*real)(int, const int *, int, void *, const int *, int, int, void *,
+	                         const int *, int, int, int, unsigned);
+	if (should_fail("fftw", &calls) | should_fail("fftw_c2r", &c2r_calls))
+		return NULL;
+	if (!real)
+		*(void **)&real = next("fftw_plan_many_dft");
+	return real(rank, n, howmany, in, inembed, istride, idist, out, onembed, ostride, odist,
+	            sign, flags);
 }
 FFTW_SHIM(fftw_plan_dft_1d, (int n, void *in, void *out, int sign, unsigned flags),
           (n, in, out, sign, flags))

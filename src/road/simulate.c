@@ -63,8 +63,7 @@ static size_t fft_size(size_t n)
 	}
 }
 
-/* Bins drawn and weighted a block at a time: the draws are a serial
- * chain, the rest vectorises. */
+/* Bins drawn and weighted a block at a time. */
 enum { SYNTH_BLOCK = 512 };
 
 /* cos and sin of 2 pi u for u in [0, 1) (u = m 2^-53, m an integer).  u
@@ -72,8 +71,7 @@ enum { SYNTH_BLOCK = 512 };
  * 2^-53), so the only rounding of the angle is that of x = 2 pi r in
  * [-pi/4, pi/4]; sine and cosine of x are the minimax polynomials of
  * fdlibm's __kernel_sin and __kernel_cos (FreeBSD's k_cos.c form), under
- * 1 ulp there, and the quarter turns q pi / 2 are exact swaps and signs.
- * Branch-free, so that a loop of it vectorises. */
+ * 1 ulp there, and the quarter turns q pi / 2 are exact swaps and signs. */
 static inline void sincos_turn(double u, double *c, double *s)
 {
 	const double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
@@ -98,9 +96,6 @@ static inline void sincos_turn(double u, double *c, double *s)
 
 /* X_j = A_j e^(i phi_j) / 2 for j = j0 .. j0 + count - 1, from the
  * phases' fractions of a turn u; amp0 and the exponent as in synthesise. */
-#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__clang__)
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-#endif
 static void synth_block(const qcar_road *road, double df, double amp0, size_t j0, size_t count,
                         const double *u, double complex *restrict spec)
 {

@@ -80,18 +80,28 @@ static inline void sincos_turn(double u, double *c, double *s)
 	const double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
 	             C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
 	             C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
-	const double qd = floor(4.0 * u + 0.5), r = u - 0.25 * qd, x = CORE_TWO_PI * r;
-	const int q = (int)qd;
+	/* 4 u + 1/2 > 0: truncation is the floor */
+	const unsigned q = (unsigned)(4.0 * u + 0.5);
+	const double r = u - 0.25 * (double)q, x = CORE_TWO_PI * r;
 	const double z = x * x, w = z * z;
 	const double sr = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
 	const double sx = x + z * x * (S1 + z * sr);
 	const double cr = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
 	const double hz = 0.5 * z, cw = 1.0 - hz;
 	const double cx = cw + (((1.0 - cw) - hz) + z * cr);
-	/* (cos, sin) of q pi / 2 + x: q = 0 (c, s), 1 (-s, c), 2 (-c, -s), 3 (s, -c) */
-	const double cs = (q & 1) ? sx : cx, sc = (q & 1) ? cx : sx;
-	*c = ((q + 1) & 2) ? -cs : cs;
-	*s = (q & 2) ? -sc : sc;
+	/* (cos, sin) of q pi / 2 + x: q = 0 (c, s), 1 (-s, c), 2 (-c, -s), 3
+	 * (s, -c); by masks on the bits, as the quadrant is random and a
+	 * branch on it mispredicted half the time */
+	uint64_t cb, sb;
+	memcpy(&cb, &cx, sizeof cb);
+	memcpy(&sb, &sx, sizeof sb);
+	const uint64_t swap = (cb ^ sb) & (0 - (uint64_t)(q & 1));
+	cb ^= swap;
+	sb ^= swap;
+	cb ^= (uint64_t)(((q + 1) >> 1) & 1) << 63;
+	sb ^= (uint64_t)((q >> 1) & 1) << 63;
+	memcpy(c, &cb, sizeof cb);
+	memcpy(s, &sb, sizeof sb);
 }
 
 /* X_j = A_j e^(i phi_j) / 2 for j = j0 .. j0 + count - 1, from the

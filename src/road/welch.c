@@ -34,16 +34,49 @@ qcar_status road_welch_init(road_welch *w, size_t segment)
 	return QCAR_OK;
 }
 
+/* out[i] = w[i] x[i], and s[k] += |X_(k+1)|^2 for x the bins 1 .. n
+ * as pairs of doubles: four at a time, straight-line code that GCC's -O2
+ * packs into vectors (its loop vectoriser there only takes trip counts
+ * it knows), the same products and sums, element by element, as one at a
+ * time.  restrict parameters: what lets the compiler pack them. */
+static inline void window_times(size_t n, const double *restrict w, const double *restrict x,
+                                double *restrict out)
+{
+	size_t i = 0;
+	for (; i + 4 <= n; i += 4) {
+		out[i] = w[i] * x[i];
+		out[i + 1] = w[i + 1] * x[i + 1];
+		out[i + 2] = w[i + 2] * x[i + 2];
+		out[i + 3] = w[i + 3] * x[i + 3];
+	}
+	for (; i < n; i++)
+		out[i] = w[i] * x[i];
+}
+
+static inline void add_power(size_t n, const double *restrict x, double *restrict s)
+{
+	size_t k = 0;
+	for (; k + 4 <= n; k += 4) {
+		const double *p = x + 2 * k;
+		s[k] += p[0] * p[0] + p[1] * p[1];
+		s[k + 1] += p[2] * p[2] + p[3] * p[3];
+		s[k + 2] += p[4] * p[4] + p[5] * p[5];
+		s[k + 3] += p[6] * p[6] + p[7] * p[7];
+	}
+	for (; k < n; k++)
+		s[k] += x[2 * k] * x[2 * k] + x[2 * k + 1] * x[2 * k + 1];
+}
+
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
 void road_welch_add(road_welch *w, const double *first, const double *second, double *sum)
 {
 	const size_t half = w->segment / 2;
-	for (size_t i = 0; i < half; i++) {
-		w->in[i] = w->window[i] * first[i];
-		w->in[half + i] = w->window[half + i] * second[i];
-	}
+	window_times(half, w->window, first, w->in);
+	window_times(half, w->window + half, second, w->in + half);
 	core_fftw_r2c_execute(w->plan, w->in, w->out);
-	for (size_t k = 1; k <= half; k++)
-		sum[k - 1] += creal(w->out[k]) * creal(w->out[k]) + cimag(w->out[k]) * cimag(w->out[k]);
+	add_power(half, (const double *)(w->out + 1), sum);
 }
 
 void road_welch_finish(const road_welch *w, double dt_s, size_t count, double *sum)

@@ -69,26 +69,33 @@ enum { SYNTH_BLOCK = 512 };
 /* cos and sin of 2 pi u for u in [0, 1) (u = m 2^-53, m an integer).  u
  * is reduced exactly to r = u - q / 4 in [-1/8, 1/8] (both multiples of
  * 2^-53), so the only rounding of the angle is that of x = 2 pi r in
- * [-pi/4, pi/4]; sine and cosine of x are the minimax polynomials of
- * fdlibm's __kernel_sin and __kernel_cos (FreeBSD's k_cos.c form), under
- * 1 ulp there, and the quarter turns q pi / 2 are exact swaps and signs. */
+ * [-pi/4, pi/4]; there sine and cosine are their Taylor series, sin to
+ * x^17 and cos to x^18: the first terms left out, (pi/4)^19 / 19! and
+ * (pi/4)^20 / 20!, are below 1e-19, far under an ulp, so what remains is
+ * the rounding of the sums (measured within 1.5 ulp, doc/theory-road.md).
+ * The quarter turns q pi / 2 are exact swaps and signs. */
 static inline void sincos_turn(double u, double *c, double *s)
 {
-	const double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
-	             S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
-	             S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
-	const double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
-	             C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
-	             C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+	/* (-1)^k / (2k+1)! and (-1)^k / (2k)!, correctly rounded at compile time */
+	const double S1 = -1.0 / 6.0, S2 = 1.0 / 120.0, S3 = -1.0 / 5040.0, S4 = 1.0 / 362880.0,
+	             S5 = -1.0 / 39916800.0, S6 = 1.0 / 6227020800.0, S7 = -1.0 / 1307674368000.0,
+	             S8 = 1.0 / 355687428096000.0;
+	const double C2 = 1.0 / 24.0, C3 = -1.0 / 720.0, C4 = 1.0 / 40320.0,
+	             C5 = -1.0 / 3628800.0, C6 = 1.0 / 479001600.0, C7 = -1.0 / 87178291200.0,
+	             C8 = 1.0 / 20922789888000.0, C9 = -1.0 / 6402373705728000.0;
 	/* 4 u + 1/2 > 0: truncation is the floor */
 	const unsigned q = (unsigned)(4.0 * u + 0.5);
 	const double r = u - 0.25 * (double)q, x = CORE_TWO_PI * r;
 	const double z = x * x, w = z * z;
-	const double sr = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+	/* sin x = x + x z (S1 + z (S2 + ...)), the small part summed first */
+	const double sr = S2 + z * (S3 + z * S4) + w * z * (S5 + z * S6) + w * w * z * (S7 + z * S8);
 	const double sx = x + z * x * (S1 + z * sr);
-	const double cr = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+	/* cos x = 1 - z/2 + z^2 (C2 + z C3 + ...): 1 - z/2 with its rounding
+	 * error recovered, then the rest */
+	const double cr = C2 + z * (C3 + z * C4) + w * z * (C5 + z * C6) +
+	                  w * w * z * (C7 + z * (C8 + z * C9));
 	const double hz = 0.5 * z, cw = 1.0 - hz;
-	const double cx = cw + (((1.0 - cw) - hz) + z * cr);
+	const double cx = cw + (((1.0 - cw) - hz) + w * cr);
 	/* (cos, sin) of q pi / 2 + x: q = 0 (c, s), 1 (-s, c), 2 (-c, -s), 3
 	 * (s, -c); by masks on the bits, as the quadrant is random and a
 	 * branch on it mispredicted half the time */

@@ -63,7 +63,78 @@ static size_t fft_size(size_t n)
 	}
 }
 
-/* q[0 .. n_fft-1] = sum_j A_j cos(2 pi j k / n_fft + phi_j). */
+/* Bins drawn and weighted a block at a time. */
+enum { SYNTH_BLOCK = 512 };
+
+/* cos and sin of 2 pi u for u in [0, 1) (u = m 2^-53, m an integer).  u
+ * is reduced exactly to r = u - q / 4 in [-1/8, 1/8] (both multiples of
+ * 2^-53), so the only rounding of the angle is that of x = 2 pi r in
+ * [-pi/4, pi/4]; there sine and cosine are their Taylor series, sin to
+ * x^17 and cos to x^18: the first terms left out, (pi/4)^19 / 19! and
+ * (pi/4)^20 / 20!, are below 1e-19, far under an ulp, so what remains is
+ * the rounding of the sums (measured within 1.5 ulp, doc/theory-road.md).
+ * The quarter turns q pi / 2 are exact swaps and signs. */
+static inline void sincos_turn(double u, double *c, double *s)
+{
+	/* (-1)^k / (2k+1)! and (-1)^k / (2k)!, correctly rounded at compile time */
+	const double S1 = -1.0 / 6.0, S2 = 1.0 / 120.0, S3 = -1.0 / 5040.0, S4 = 1.0 / 362880.0,
+	             S5 = -1.0 / 39916800.0, S6 = 1.0 / 6227020800.0, S7 = -1.0 / 1307674368000.0,
+	             S8 = 1.0 / 355687428096000.0;
+	const double C2 = 1.0 / 24.0, C3 = -1.0 / 720.0, C4 = 1.0 / 40320.0,
+	             C5 = -1.0 / 3628800.0, C6 = 1.0 / 479001600.0, C7 = -1.0 / 87178291200.0,
+	             C8 = 1.0 / 20922789888000.0, C9 = -1.0 / 6402373705728000.0;
+	/* 4 u + 1/2 > 0: truncation is the floor */
+	const unsigned q = (unsigned)(4.0 * u + 0.5);
+	const double r = u - 0.25 * (double)q, x = CORE_TWO_PI * r;
+	const double z = x * x, w = z * z;
+	/* sin x = x + x z (S1 + z (S2 + ...)), the small part summed first */
+	const double sr = S2 + z * (S3 + z * S4) + w * z * (S5 + z * S6) + w * w * z * (S7 + z * S8);
+	const double sx = x + z * x * (S1 + z * sr);
+	/* cos x = 1 - z/2 + z^2 (C2 + z C3 + ...): 1 - z/2 with its rounding
+	 * error recovered, then the rest */
+	const double cr = C2 + z * (C3 + z * C4) + w * z * (C5 + z * C6) +
+	                  w * w * z * (C7 + z * (C8 + z * C9));
+	const double hz = 0.5 * z, cw = 1.0 - hz;
+	const double cx = cw + (((1.0 - cw) - hz) + w * cr);
+	/* (cos, sin) of q pi / 2 + x: q = 0 (c, s), 1 (-s, c), 2 (-c, -s), 3
+	 * (s, -c); by masks on the bits, as the quadrant is random and a
+	 * branch on it mispredicted half the time */
+	uint64_t cb, sb;
+	memcpy(&cb, &cx, sizeof cb);
+	memcpy(&sb, &sx, sizeof sb);
+	const uint64_t swap = (cb ^ sb) & (0 - (uint64_t)(q & 1));
+	cb ^= swap;
+	sb ^= swap;
+	cb ^= (uint64_t)(((q + 1) >> 1) & 1) << 63;
+	sb ^= (uint64_t)((q >> 1) & 1) << 63;
+	memcpy(c, &cb, sizeof cb);
+	memcpy(s, &sb, sizeof sb);
+}
+
+/* X_j = A_j e^(i phi_j) / 2 for j = j0 .. j0 + count - 1, from the
+ * phases' fractions of a turn u; amp0 and the exponent as in synthesise. */
+static void synth_block(const qcar_road *road, double df, double amp0, size_t j0, size_t count,
+                        const double *u, double complex *restrict spec)
+{
+	const double v = road->speed_m_s, lo = road->band_lo_cyc_m, hi = road->band_hi_cyc_m;
+	const int white = road->waviness == 2.0;
+	const double half_w = -0.5 * road->waviness, scale = 1.0 / (v * QCAR_ROAD_N0_CYC_M);
+	double *restrict re = (double *)(spec + j0);
+	for (size_t i = 0; i < count; i++) {
+		const double j = (double)(j0 + i), n = j * df / v;
+		/* (n / n0)^(-w/2): for w = 2 the division of the white velocity */
+		double a = white ? amp0 / j : amp0 * pow(j * df * scale, half_w);
+		if (n < lo || n > hi)
+			a = 0.0;
+		double c, s;
+		sincos_turn(u[i], &c, &s);
+		re[2 * i] = a * c;
+		re[2 * i + 1] = a * s;
+	}
+}
+
+/* q[0 .. n_fft-1] = sum_j A_j cos(2 pi j k / n_fft + phi_j),
+ * A_j = sqrt(2 G(f_j) df) = sqrt(2 Gd(n0) df / v) (f_j / (v n0))^(-w/2). */
 static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
                               unsigned long long seed, double *q)
 {
@@ -71,27 +142,25 @@ static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
 	double complex *spec = core_fftw_alloc_huge(bytes);
 	if (!spec)
 		return QCAR_ENOMEM;
-	core_fftw_plan *plan = NULL;
-	qcar_status st = core_fftw_c2r_plan(n_fft, spec, q, &plan);
-	if (st != QCAR_OK) {
-		core_fftw_free_huge(spec, bytes);
-		return st;
-	}
 	const double df = 1.0 / ((double)n_fft * dt);
+	/* c2r sums X_j e^(...) + conj: X_j = A_j / 2 e^(i phi_j); for w = 2,
+	 * A_j = sqrt(2 Gd(n0) v / df) n0 / j. */
+	const double v = road->speed_m_s, gd0 = road->gd0_m3;
+	const double amp0 = road->waviness == 2.0 ? 0.5 * QCAR_ROAD_N0_CYC_M * sqrt(2.0 * gd0 * v / df)
+	                                          : 0.5 * sqrt(2.0 * gd0 * df / v);
 	uint64_t state = seed;
 	spec[0] = spec[half] = 0.0;
-	for (size_t j = 1; j < half; j++) {
+	double u[SYNTH_BLOCK];
+	for (size_t j0 = 1; j0 < half; j0 += SYNTH_BLOCK) {
+		const size_t count = half - j0 < SYNTH_BLOCK ? half - j0 : SYNTH_BLOCK;
 		/* a phase for every bin, so that a band leaves the others' alone */
-		const double phi = CORE_TWO_PI * (double)(splitmix64(&state) >> 11) * 0x1p-53;
-		const double g = qcar_road_psd_temporal(road, (double)j * df);
-		/* A = sqrt(2 G df); c2r sums X_j e^(...) + conj: X_j = A/2 e^(j phi) */
-		const double a = sqrt(2.0 * g * df);
-		spec[j] = CMPLX(0.5 * a * cos(phi), 0.5 * a * sin(phi));
+		for (size_t i = 0; i < count; i++)
+			u[i] = (double)(splitmix64(&state) >> 11) * 0x1p-53;
+		synth_block(road, df, amp0, j0, count, u, spec);
 	}
-	core_fftw_c2r_execute(plan, spec, q);
-	core_fftw_destroy(plan);
+	qcar_status st = core_fftw_c2r_split(n_fft, spec, q);
 	core_fftw_free_huge(spec, bytes);
-	return QCAR_OK;
+	return st;
 }
 
 /* Wk stepped exactly for a body acceleration linear between samples:

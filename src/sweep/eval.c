@@ -5,9 +5,7 @@
 
 #include <inttypes.h>
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
 struct qcar_sweep_workspace {
 	qcar_modes_workspace *modes;
@@ -118,33 +116,12 @@ static void compare(const qcar_modes_brief *b, const qcar_modes *m, uint64_t ind
 	sweep_check_worst(&check->max_zeta_rel, &check->worst_zeta_index, zeta, index);
 }
 
-/* x in the fewest significant digits that read back to it, laid out as
- * %.17g would (plain from 1e-5 to below 1e17): "22000", not "2.2e+04". */
-static const char *shortest(double x, char buf[40])
-{
-	if (!isfinite(x)) {
-		snprintf(buf, 40, "%g", x);
-		return buf;
-	}
-	int digits = 1;
-	for (; digits < 17; digits++) {
-		snprintf(buf, 40, "%.*g", digits, x);
-		if (strtod(buf, NULL) == x)
-			break;
-	}
-	snprintf(buf, 40, "%.*e", digits - 1, x);
-	const int exp10 = atoi(strchr(buf, 'e') + 1);
-	if (exp10 >= -5 && exp10 < 17)
-		snprintf(buf, 40, "%.*f", digits - 1 - exp10 > 0 ? digits - 1 - exp10 : 0, x);
-	return buf;
-}
-
 static qcar_status design_failed(qcar_error *err, qcar_status st, uint64_t index,
                                  const qcar_vehicle *v, const char *stage)
 {
-	char s[QCAR_PARAM_COUNT][40];
+	char s[QCAR_PARAM_COUNT][QCAR_NUMBER_FORMAT_MAX];
 	for (int p = 0; p < QCAR_PARAM_COUNT; p++)
-		shortest(qcar_vehicle_get(v, (qcar_param)p), s[p]);
+		qcar_number_format(qcar_vehicle_get(v, (qcar_param)p), s[p]);
 	return core_error_set(err, st, "design",
 	                      "design %" PRIu64 " (m1 %s, m2 %s, k %s, c %s, kt %s): %s: %s", index,
 	                      s[0], s[1], s[2], s[3], s[4], stage, qcar_strerror(st));

@@ -2,7 +2,8 @@
  * The program uses only the public API of libqcar.  Files: error.c (the
  * error record) is used by all; args.c (the command line), values.c (option
  * values), csv.c (CSV numbers), out.c (the data destination), plot.c
- * (gnuplot); main.c dispatches to the commands cmd_*.c, which format with
+ * (gnuplot), memory.c (the heap, set up before main); main.c dispatches
+ * to the commands cmd_*.c, which format with
  * fmt_*.c. */
 #ifndef QCAR_CLI_H
 #define QCAR_CLI_H

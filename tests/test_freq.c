@@ -6,6 +6,7 @@
 #include <complex.h>
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 
 #include "qcar.h"
 #include "testutil.h"   /* CMPLX for clang */
@@ -409,6 +410,72 @@ Test(freq_phase, coarse_grid_is_continuous)
 				          fph[i * 11111]);
 		}
 	}
+}
+
+/* The rough arctangent that chooses the turn, against libm's atan2 over
+ * every octant's ratio from 1e-300 to 1e300 and the axes. */
+Test(freq_phase, rough_arctangent_is_within_its_bound)
+{
+	cr_assert_eq(freq_atan2_rough(0.0, 0.0), 0.0);
+	cr_assert_eq(freq_atan2_rough(0.0, 3.0), 0.0);
+	cr_assert_eq(freq_atan2_rough(2.0, 0.0), atan2(2.0, 0.0));
+	cr_assert_eq(freq_atan2_rough(-2.0, 0.0), atan2(-2.0, 0.0));
+	cr_assert(isnan(freq_atan2_rough(NAN, 1.0)));
+	double worst = 0.0;
+	for (int e = -300; e <= 300; e += 7)
+		for (int i = 0; i < 2000; i++) {
+			const double x = pow(10.0, e), y = x * tan(CORE_PI * (i + 0.5) / 4000.0 - 0.5 * CORE_PI);
+			worst = fmax(worst, fabs(freq_atan2_rough(y, x) - atan2(y, x)));
+		}
+	cr_assert(worst <= FREQ_ATAN2_ROUGH_ERR, "worst %g", worst);
+	cr_assert(worst > 1e-9, "worst %g: not the polynomial measured", worst);
+}
+
+/* The phase from the rough trend is the phase from the exact one, bit for
+ * bit, over random vehicles (the ranges of bench_modes, a third of them
+ * undamped or nearly), every signal and frequencies from 1e-6 to 1e9 Hz:
+ * the trends differ by far less than the half turn that would change the
+ * choice. */
+Test(freq_phase, rough_trend_chooses_the_exact_turn)
+{
+	uint64_t seed = 12345;
+	double f[400];
+	qcar_freq_grid_log(1e-6, 1e9, 400, f);
+	size_t compared = 0;
+	for (int d = 0; d < 300; d++) {
+		double u[5];
+		for (int j = 0; j < 5; j++) {
+			seed = seed * 6364136223846793005u + 1442695040888963407u;
+			u[j] = (double)(seed >> 11) * 0x1p-53;
+		}
+		qcar_vehicle v = qcar_vehicle_table1();
+		v.wheel_mass_kg = 20.0 + 180.0 * u[0];
+		v.body_mass_kg = 100.0 + 1900.0 * u[1];
+		v.spring_n_m = 5e3 + 1.95e5 * u[2];
+		v.damping_ns_m = d % 3 == 0 ? (d % 2 ? 0.0 : 1e-3 * u[3]) : 2e4 * u[3];
+		v.tire_n_m = 5e4 + 9.5e5 * u[4];
+		qcar_model m = model_of(&v);
+		qcar_modes modes = modes_of(&m);
+		for (int s = 0; s < QCAR_SIG_COUNT; s++) {
+			freq_trend t;
+			freq_trend_init(&t, &v, &modes, (qcar_signal)s);
+			double complex h[400];
+			if (qcar_freq_closed(&m, (qcar_signal)s, f, 400, h) != QCAR_OK)
+				continue;
+			for (int i = 0; i < 400; i++) {
+				const double w = CORE_TWO_PI * f[i];
+				const double exact = freq_snap_deg(h[i], freq_trend_deg(&t, w));
+				const double rough = freq_phase_deg(&t, h[i], w);
+				cr_assert(exact == rough || (isnan(exact) && isnan(rough)),
+				          "design %d %s f %g: %.17g vs %.17g", d,
+				          qcar_signal_name((qcar_signal)s), f[i], rough, exact);
+				const double r = freq_phase_deg(&t, 0.0, w) - freq_trend_deg(&t, w);
+				cr_assert_eq(r, 0.0);   /* h = 0: the exact trend */
+				compared += isfinite(exact);
+			}
+		}
+	}
+	cr_assert(compared > 900000, "%zu phases compared", compared);
 }
 
 Test(freq_phase, limits_and_symmetry)

@@ -33,8 +33,8 @@ qcar_status qcar_freq_bode(const qcar_model *model, const qcar_modes *modes, qca
 				db[at + i] = 20.0 * log10(a);
 			}
 			if (phase_deg)
-				phase_deg[at + i] = freq_snap_deg(
-					h[i], freq_trend_deg(&trend, CORE_TWO_PI * f_hz[at + i]));
+				phase_deg[at + i] = freq_phase_deg(&trend, h[i],
+				                                   CORE_TWO_PI * f_hz[at + i]);
 		}
 	}
 	return QCAR_OK;

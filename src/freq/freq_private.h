@@ -45,6 +45,8 @@ typedef struct freq_trend {
 	int n_zero, n_pole;
 	double zero_re[2], zero_im[2];     /* zeros other than s = 0 */
 	double pole_re[QCAR_NSTATE], pole_im[QCAR_NSTATE];
+	/* freq_atan2_rough(-im, x) of each root: its turn at w = 0 */
+	double zero_base[2], pole_base[QCAR_NSTATE];
 } freq_trend;
 
 /* The trend of signal sig: zeros by formula from the vehicle, poles copied
@@ -56,6 +58,16 @@ void freq_trend_init(freq_trend *t, const qcar_vehicle *vehicle, const qcar_mode
 double freq_trend_deg(const freq_trend *t, double w);
 /* carg(h) in degrees plus the multiple of 360 nearest to trend_deg. */
 double freq_snap_deg(double complex h, double trend_deg);
+/* The unwrapped phase of h = H(jw) in degrees: freq_snap_deg with the
+ * trend summed from freq_atan2_rough, which only chooses the turn, or the
+ * trend itself where h is 0.  The same value as freq_snap_deg(h,
+ * freq_trend_deg(t, w)) unless the two trends fall on either side of a
+ * half turn from carg(h) (doc/theory-freq.md, "Unwrapping"). */
+double freq_phase_deg(const freq_trend *t, double complex h, double w);
+/* atan2(y, x) for x >= 0 (or y and x 0, giving 0) within
+ * FREQ_ATAN2_ROUGH_ERR radians: a polynomial, no libm call. */
+double freq_atan2_rough(double y, double x);
+#define FREQ_ATAN2_ROUGH_ERR 5e-8
 
 /* ---- ss.c ---- */
 

@@ -63,6 +63,32 @@ void freq_trend_init(freq_trend *t, const qcar_vehicle *vehicle, const qcar_mode
 		t->pole_re[i] = modes->pole[i].re;
 		t->pole_im[i] = modes->pole[i].im;
 	}
+	for (int i = 0; i < t->n_zero; i++)
+		t->zero_base[i] = freq_atan2_rough(-t->zero_im[i], t->zero_re[i] < 0.0 ? -t->zero_re[i] : 0.0);
+	for (int i = 0; i < t->n_pole; i++)
+		t->pole_base[i] = freq_atan2_rough(-t->pole_im[i], t->pole_re[i] < 0.0 ? -t->pole_re[i] : 0.0);
+}
+
+/* atan(t) / t as a polynomial in t^2 on [0, 1], least squares on
+ * Chebyshev nodes: within 4.1e-8 of atan(t) (tests/test_freq.c checks
+ * FREQ_ATAN2_ROUGH_ERR against atan2). */
+static const double atan_poly[] = {
+	0.99999943684314718, -0.33330106677687943, 0.19948508985754804, -0.13915802260627813,
+	0.09656256470275984, -0.056063176726411701, 0.021946611030654553, -0.0040733094639073125,
+};
+
+double freq_atan2_rough(double y, double x)
+{
+	const double ay = fabs(y);
+	if (!(ay > 0.0 || x > 0.0))
+		return ay == 0.0 && x == 0.0 ? 0.0 : NAN;
+	const int steep = ay > x;
+	const double t = steep ? x / ay : ay / x, u = t * t;
+	double p = atan_poly[7];
+	for (int k = 6; k >= 0; k--)
+		p = p * u + atan_poly[k];
+	const double a = steep ? 0.5 * CORE_PI - t * p : t * p;
+	return copysign(a, y);
 }
 
 /* arg(jw - r) - arg(-r) for a root r = re + j im in the closed left half
@@ -87,6 +113,29 @@ double freq_trend_deg(const freq_trend *t, double w)
 	return w < 0.0 ? -deg : deg;
 }
 
+/* freq_trend_deg from freq_atan2_rough: within (n_zero + n_pole) 2
+ * FREQ_ATAN2_ROUGH_ERR radians of it. */
+static double trend_rough_deg(const freq_trend *t, double w)
+{
+	const double aw = fabs(w);
+	double sum = 0.0;
+	for (int i = 0; i < t->n_zero; i++)
+		sum += freq_atan2_rough(aw - t->zero_im[i], t->zero_re[i] < 0.0 ? -t->zero_re[i] : 0.0) -
+		       t->zero_base[i];
+	for (int i = 0; i < t->n_pole; i++)
+		sum -= freq_atan2_rough(aw - t->pole_im[i], t->pole_re[i] < 0.0 ? -t->pole_re[i] : 0.0) -
+		       t->pole_base[i];
+	const double deg = t->phi0_deg + sum * DEG;
+	return w < 0.0 ? -deg : deg;
+}
+
+double freq_phase_deg(const freq_trend *t, double complex h, double w)
+{
+	if (creal(h) == 0.0 && cimag(h) == 0.0)
+		return freq_trend_deg(t, w);
+	return freq_snap_deg(h, trend_rough_deg(t, w));
+}
+
 double freq_snap_deg(double complex h, double trend_deg)
 {
 	if (creal(h) == 0.0 && cimag(h) == 0.0)
@@ -107,6 +156,6 @@ qcar_status qcar_freq_phase(const qcar_model *model, const qcar_modes *modes, qc
 	freq_trend t;
 	freq_trend_init(&t, &model->vehicle, modes, sig);
 	for (size_t i = 0; i < n; i++)
-		phase_deg[i] = freq_snap_deg(h[i], freq_trend_deg(&t, CORE_TWO_PI * f_hz[i]));
+		phase_deg[i] = freq_phase_deg(&t, h[i], CORE_TWO_PI * f_hz[i]);
 	return QCAR_OK;
 }

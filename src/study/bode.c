@@ -125,6 +125,13 @@ static qcar_status state_norms(const qcar_bode_result *r, const qcar_model *mode
 	return QCAR_OK;
 }
 
+/* |re z| + |im z|, the size LAPACK's complex pivoting compares (izamax):
+ * no square root, and nothing to overflow. */
+static inline double abs1(double complex z)
+{
+	return fabs(creal(z)) + fabs(cimag(z));
+}
+
 /* ||M||_F ||M^-1||_F of M = j w I - S^-1 A S at each row, the condition
  * of the balanced solve (the inverse by Gauss-Jordan with partial
  * pivoting); +inf where M is singular. */
@@ -147,9 +154,9 @@ static void solve_conditions(const qcar_bode_result *r, const qcar_model *model,
 		for (int c = 0; c < N && !singular; c++) {
 			int piv = c;
 			for (int a = c + 1; a < N; a++)
-				if (cabs(m[a][c]) > cabs(m[piv][c]))
+				if (abs1(m[a][c]) > abs1(m[piv][c]))
 					piv = a;
-			if (!(cabs(m[piv][c]) > 0.0)) {
+			if (!(abs1(m[piv][c]) > 0.0)) {
 				singular = 1;
 				break;
 			}
@@ -179,6 +186,16 @@ static void solve_conditions(const qcar_bode_result *r, const qcar_model *model,
 	}
 }
 
+/* cabs(z) > 0 without the square root: z is not 0, and not NaN unless
+ * infinite (cabs of an infinity is +inf). */
+static int magnitude_positive(double complex z)
+{
+	const double re = creal(z), im = cimag(z);
+	if (isinf(re) || isinf(im))
+		return 1;
+	return !isnan(re) && !isnan(im) && (re != 0.0 || im != 0.0);
+}
+
 /* Output k: Bode data, the differences against hs (its state-space
  * values), the peaks.  hc is scratch of r->n. */
 static qcar_status one_output(qcar_bode_result *r, size_t k, const qcar_model *model,
@@ -193,7 +210,7 @@ static qcar_status one_output(qcar_bode_result *r, size_t k, const qcar_model *m
 	if (st != QCAR_OK)
 		return core_error_set(err, st, name, "%s (a frequency at an undamped pole?)", qcar_strerror(st));
 	for (size_t i = 0; i < n; i++)
-		if (!(cabs(hc[i]) > 0.0))
+		if (!magnitude_positive(hc[i]))
 			return core_error_set(err, QCAR_ENONFINITE, name, "|H| is zero or not finite at %s Hz",
 					      shortest((char[32]){ 0 }, r->f_hz[i]));
 	st = qcar_freq_bode(model, &r->modes, s, r->f_hz, n, r->mag + k * n, r->db + k * n,
@@ -208,8 +225,10 @@ static qcar_status one_output(qcar_bode_result *r, size_t k, const qcar_model *m
 	r->max_rel[k] = r->max_scaled[k] = r->max_conditioned[k] = 0.0;
 	r->max_rel_f_hz[k] = r->f_hz[0];
 	for (size_t i = 0; i < n; i++) {
+		/* r->mag holds cabs(hc[i]): the same closed form at the same
+		 * frequency, from qcar_freq_bode. */
 		const double diff = cabs(hc[i] - hs[k * n + i]);
-		const double rel = diff == 0.0 ? 0.0 : diff / fmax(cabs(hc[i]), cabs(hs[k * n + i]));
+		const double rel = diff == 0.0 ? 0.0 : diff / fmax(r->mag[k * n + i], cabs(hs[k * n + i]));
 		const double scaled = diff == 0.0 ? 0.0
 		                    : diff / (cnorm * xnorm[i] + fabs(model->d[s]));
 		if (rel > r->max_rel[k]) {

@@ -2,14 +2,19 @@
  * estimate against white noise and a sinusoid of known power, the
  * simulated RMS against the exact RMS of the synthesised band within its
  * expected statistical error, determinism of the seed, and the faults the
- * study names. */
+ * study names; Wk's modal time step against the plain exact step and
+ * against |Wk| of the ISO sections. */
 #include <criterion/criterion.h>
+#include <complex.h>
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "testutil.h"
 #include "qcar.h"
+#include "road/road_private.h"   /* Wk's time step */
 
 /* A fixed, portable normal sequence (xorshift64* and Box-Muller), owing
  * nothing to the library's generator. */
@@ -302,4 +307,122 @@ Test(road_study, routes_reading_and_faults)
 	cr_assert_eq(qcar_road_study(&v, &o, NULL, &e), QCAR_EINVAL);
 	qcar_road_result_free(&r);
 	qcar_road_result_free(NULL);
+}
+
+/* ---- Wk's time step ---- */
+
+/* The exact first-order-hold step of Wk's own realisation (upper block
+ * triangular, qcar_wk_state_space), stepped plainly in long double: the
+ * reference of the modal step. */
+static void plain_wk(double dt, const double *u, size_t n, double *y)
+{
+	enum { N = QCAR_WK_NSTATE, NA = QCAR_WK_NSTATE + 2 };
+	qcar_wk wk;
+	cr_assert_eq(qcar_wk_state_space(&wk), QCAR_OK);
+	double m[NA * NA] = { 0 }, e[NA * NA];
+	for (int i = 0; i < N; i++) {
+		for (int j = 0; j < N; j++)
+			m[i * NA + j] = wk.a[i][j] * dt;
+		m[i * NA + N] = wk.b[i] * dt;
+	}
+	m[N * NA + N + 1] = 1.0;
+	qcar_expm_workspace *ws = qcar_expm_workspace_alloc(NA);
+	cr_assert_eq(qcar_expm_compute(NA, m, e, NULL, ws), QCAR_OK);
+	qcar_expm_workspace_free(ws);
+	long double x[N] = { 0 };
+	for (size_t k = 0; k < n; k++) {
+		if (k > 0) {
+			long double nx[N];
+			for (int i = 0; i < N; i++) {
+				nx[i] = (long double)(e[i * NA + N] - e[i * NA + N + 1]) * u[k - 1] +
+				        (long double)e[i * NA + N + 1] * u[k];
+				for (int j = 0; j < N; j++)
+					nx[i] += (long double)e[i * NA + j] * x[j];
+			}
+			memcpy(x, nx, sizeof x);
+		}
+		long double out = 0.0L;
+		for (int i = 0; i < N; i++)
+			out += (long double)wk.c[i] * x[i];
+		y[k] = (double)out;
+	}
+}
+
+Test(road_wk_step, equals_the_plain_exact_step)
+{
+	enum { N = 200000, BLOCK = 777 };
+	const double dts[] = { 1e-4, 1e-3, 4e-3 };
+	double *u = malloc(N * sizeof *u), *ref = malloc(N * sizeof *ref), *got = malloc(N * sizeof *got);
+	cr_assert(u && ref && got);
+	for (size_t d = 0; d < sizeof dts / sizeof dts[0]; d++) {
+		uint64_t seed = 99;
+		for (size_t k = 0; k < N; k++)
+			u[k] = gauss(&seed);
+		plain_wk(dts[d], u, N, ref);
+		road_wk_step f;
+		cr_assert_eq(road_wk_step_init(dts[d], &f), QCAR_OK);
+		cr_assert(f.off <= ROAD_WK_STEP_OFF_MAX, "dt %g: off %g", dts[d], f.off);
+		/* in blocks of an odd size, the state carried between them */
+		double x[QCAR_WK_NSTATE] = { 0 }, u_prev = 0.0;
+		for (size_t k0 = 0; k0 < N; k0 += BLOCK) {
+			const size_t m = N - k0 < BLOCK ? N - k0 : BLOCK;
+			road_wk_step_run(&f, x, &u_prev, k0 == 0, m, u + k0, 1, got + k0);
+		}
+		double scale = 0.0, worst = 0.0;
+		for (size_t k = 0; k < N; k++)
+			scale = fmax(scale, fabs(ref[k]));
+		for (size_t k = 0; k < N; k++)
+			worst = fmax(worst, fabs(got[k] - ref[k]) / scale);
+		cr_assert(scale > 0.0);
+		cr_assert(worst < 1e-12, "dt %g: %g of the largest output", dts[d], worst);
+	}
+	free(u);
+	free(ref);
+	free(got);
+}
+
+/* A sinusoid through the step: after the transient its amplitude and
+ * phase are those of Wk (qcar_wk_eval, the product of the ISO sections),
+ * within the first-order hold's own error, (w dt)^2 / 12 in the gain for
+ * an input linear between samples (doc/theory-road.md). */
+Test(road_wk_step, a_sinusoid_is_weighted_by_wk)
+{
+	const double dt = 1e-3, fs[] = { 0.5, 2.0, 6.31, 16.0 };
+	enum { N = 40000 };
+	double *u = malloc(N * sizeof *u), *y = malloc(N * sizeof *y);
+	cr_assert(u && y);
+	road_wk_step f;
+	cr_assert_eq(road_wk_step_init(dt, &f), QCAR_OK);
+	for (size_t i = 0; i < sizeof fs / sizeof fs[0]; i++) {
+		const double w = 2.0 * M_PI * fs[i];
+		for (size_t k = 0; k < N; k++)
+			u[k] = sin(w * dt * (double)k);
+		double x[QCAR_WK_NSTATE] = { 0 }, u_prev = 0.0;
+		road_wk_step_run(&f, x, &u_prev, 1, N, u, 1, y);
+		/* least squares of the last 10 s on sin and cos */
+		double ss = 0, cc = 0, sc = 0, ys = 0, yc = 0;
+		for (size_t k = N - 10000; k < N; k++) {
+			const double sn = sin(w * dt * (double)k), cs = cos(w * dt * (double)k);
+			ss += sn * sn, cc += cs * cs, sc += sn * cs, ys += y[k] * sn, yc += y[k] * cs;
+		}
+		const double det = ss * cc - sc * sc;
+		const double a = (ys * cc - yc * sc) / det, b = (yc * ss - ys * sc) / det;
+		const double complex h = qcar_wk_eval(fs[i]);
+		const double tol = 4.0 * (w * dt) * (w * dt) / 12.0 + 1e-9;
+		cr_assert(fabs(hypot(a, b) / cabs(h) - 1.0) < tol, "f %g: |y| %g, |Wk| %g", fs[i],
+		          hypot(a, b), cabs(h));
+		cr_assert(fabs(remainder(atan2(b, a) - carg(h), 2.0 * M_PI)) < 2.0 * tol + w * dt * 1e-9,
+		          "f %g: phase %g, Wk %g", fs[i], atan2(b, a), carg(h));
+	}
+	free(u);
+	free(y);
+}
+
+Test(road_wk_step, refusals)
+{
+	road_wk_step f;
+	cr_assert_eq(road_wk_step_init(0.0, &f), QCAR_EINVAL);
+	cr_assert_eq(road_wk_step_init(-1e-3, &f), QCAR_EINVAL);
+	cr_assert_eq(road_wk_step_init(NAN, &f), QCAR_EINVAL);
+	cr_assert_eq(road_wk_step_init(1e-3, NULL), QCAR_EINVAL);
 }

@@ -50,6 +50,30 @@ qcar_status road_car_tf(const road_car *car, double omega_rad_s, double complex 
 /* |Wk(j w)|^2 in real arithmetic (for the quadrature's inner loop). */
 double road_wk_gain2(double omega_rad_s);
 
+/* wk_step.c: Wk stepped exactly for an input linear between samples, in
+ * the real modal basis of its state matrix (states in pairs, one pair per
+ * complex pole pair): x <- p0 .* x + p1 .* swap(x) + g0 u_prev + g1 u,
+ * y = c x, swap exchanging the states of each pair.  off: the largest
+ * entry of T^-1 phi T outside its blocks over the largest inside, the
+ * rounding the form leaves out (at most ROAD_WK_STEP_OFF_MAX). */
+typedef struct road_wk_step {
+	double p0[QCAR_WK_NSTATE], p1[QCAR_WK_NSTATE];
+	double g0[QCAR_WK_NSTATE], g1[QCAR_WK_NSTATE], c[QCAR_WK_NSTATE];
+	double off;
+} road_wk_step;
+#define ROAD_WK_STEP_OFF_MAX 1e-12
+
+/* The step at dt.  QCAR_EINVAL for NULL or dt not positive and finite,
+ * QCAR_ENOMEM, QCAR_ELAPACK when LAPACK fails or the form would leave out
+ * more than rounding. */
+qcar_status road_wk_step_init(double dt, road_wk_step *f);
+/* out[i] = y at input u[i * stride] for i < count, carrying the modal
+ * state x and the previous input *u_prev from block to block; first: the
+ * block starts the run (its row 0 is not stepped, x and *u_prev being
+ * 0 there). */
+void road_wk_step_run(const road_wk_step *f, double x[QCAR_WK_NSTATE], double *u_prev, int first,
+                      size_t count, const double *u, size_t stride, double *restrict out);
+
 /* rms of the six metrics from the variances of the ROAD_NOUT signals (m
  * the vehicle).  QCAR_ENONFINITE
  * when a result is not finite. */

@@ -163,51 +163,13 @@ static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
 	return st;
 }
 
-/* Wk stepped exactly for a body acceleration linear between samples:
- * x <- phi x + g0 u_prev + g1 u, phi stored by columns (pt[b][a] =
- * phi[a][b]) for the loop below. */
-typedef struct wk_foh {
-	double pt[QCAR_WK_NSTATE][QCAR_WK_NSTATE], g0[QCAR_WK_NSTATE], g1[QCAR_WK_NSTATE];
-	double c[QCAR_WK_NSTATE];
-} wk_foh;
-
-static qcar_status wk_discretise(double dt, wk_foh *f)
-{
-	enum { N = QCAR_WK_NSTATE + 2 };
-	qcar_wk wk;
-	qcar_wk_state_space(&wk);
-	/* expm([[A, B, 0], [0, 0, 1/dt], [0, 0, 0]] dt) = [[phi, G0, G1], ...] */
-	double m[N * N] = { 0 }, e[N * N];
-	for (int i = 0; i < QCAR_WK_NSTATE; i++) {
-		for (int j = 0; j < QCAR_WK_NSTATE; j++)
-			m[i * N + j] = wk.a[i][j] * dt;
-		m[i * N + QCAR_WK_NSTATE] = wk.b[i] * dt;
-	}
-	m[QCAR_WK_NSTATE * N + QCAR_WK_NSTATE + 1] = 1.0;
-	qcar_expm_workspace *ws = qcar_expm_workspace_alloc(N);
-	if (!ws)
-		return QCAR_ENOMEM;
-	qcar_status st = qcar_expm_compute(N, m, e, NULL, ws);
-	qcar_expm_workspace_free(ws);
-	if (st != QCAR_OK)
-		return st;
-	for (int i = 0; i < QCAR_WK_NSTATE; i++) {
-		for (int j = 0; j < QCAR_WK_NSTATE; j++)
-			f->pt[j][i] = e[i * N + j];
-		f->g1[i] = e[i * N + QCAR_WK_NSTATE + 1];
-		f->g0[i] = e[i * N + QCAR_WK_NSTATE] - f->g1[i];
-		f->c[i] = wk.c[i];
-	}
-	return QCAR_OK;
-}
-
 /* What the sink accumulates.  With Welch, the signals pass through a
  * buffer of one segment per signal, two halves: when both are full the
  * segment's periodogram is added, and the newer half becomes the first of
  * the next segment while the older one is refilled (50 % overlap), so
  * memory stays at a segment whatever the record. */
 typedef struct run {
-	const wk_foh *wk;
+	const road_wk_step *wk;
 	size_t skip;                      /* first sample kept */
 	double x[QCAR_WK_NSTATE], u_prev;
 	double sum[ROAD_NOUT];
@@ -221,49 +183,12 @@ typedef struct run {
 	size_t n_stretch;
 } run;
 
-/* Wk over the rows of a block: out[i] = c x at row i, x advanced from the
- * row before (none before row 0 of the run).  The sums are pairwise, as
- * in the car's step (src/time/sim.c): the chain of dependent operations
- * from one sample to the next, which bounds the speed, is 4 additions
- * long instead of 10; e^(A dt) is upper block triangular as A is, and its
- * exact zeros add nothing.  Coefficients in locals: the stores to out
- * cannot alias them. */
-#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__clang__)
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-#endif
-static void wk_block(const wk_foh *f, double x[QCAR_WK_NSTATE], double *u_prev, size_t k0,
-                     size_t count, const double *y, double *restrict out)
-{
-	enum { N = QCAR_WK_NSTATE };
-	double pt[N][N], g0[N], g1[N], c[N], s[N], u0 = *u_prev;
-	memcpy(pt, f->pt, sizeof pt);
-	memcpy(g0, f->g0, sizeof g0);
-	memcpy(g1, f->g1, sizeof g1);
-	memcpy(c, f->c, sizeof c);
-	memcpy(s, x, sizeof s);
-	for (size_t i = 0; i < count; i++) {
-		const double u1 = y[i * QCAR_SIG_COUNT + QCAR_SIG_BODY_ACC];
-		if (k0 + i > 0) {
-			double n[N];
-			for (int a = 0; a < N; a++)
-				n[a] = (((pt[0][a] * s[0] + pt[1][a] * s[1]) + (pt[2][a] * s[2] + pt[3][a] * s[3])) +
-				        ((pt[4][a] * s[4] + pt[5][a] * s[5]) + (pt[6][a] * s[6] + pt[7][a] * s[7]))) +
-				       (g0[a] * u0 + g1[a] * u1);
-			memcpy(s, n, sizeof s);
-		}
-		u0 = u1;
-		out[i] = ((c[0] * s[0] + c[1] * s[1]) + (c[2] * s[2] + c[3] * s[3])) +
-		         ((c[4] * s[4] + c[5] * s[5]) + (c[6] * s[6] + c[7] * s[7]));
-	}
-	memcpy(x, s, sizeof s);
-	*u_prev = u0;
-}
-
 static qcar_status sink(void *ctx, size_t k0, size_t count, const double *q, const double *y)
 {
 	run *r = ctx;
 	double wk[QCAR_SIM_BLOCK], sum[ROAD_NOUT];
-	wk_block(r->wk, r->x, &r->u_prev, k0, count, y, wk);
+	road_wk_step_run(r->wk, r->x, &r->u_prev, k0 == 0, count, y + QCAR_SIG_BODY_ACC,
+	                 QCAR_SIG_COUNT, wk);
 	memcpy(sum, r->sum, sizeof sum);
 	for (size_t i = 0; i < count; i++) {
 		if (k0 + i < r->skip)
@@ -456,7 +381,7 @@ qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
 		                                                    : "FFTW could not make a plan", 0.0);
 	}
 
-	wk_foh wk;
+	road_wk_step wk;
 	run r;
 	memset(&r, 0, sizeof r);
 	r.wk = &wk;
@@ -474,7 +399,7 @@ qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
 		fail(err, st, "simulation", "out of memory", 0.0);
 		goto done;
 	}
-	if ((st = wk_discretise(dt, &wk)) != QCAR_OK) {
+	if ((st = road_wk_step_init(dt, &wk)) != QCAR_OK) {
 		fail(err, st, "Wk", "the discretisation of Wk failed", 0.0);
 		goto done;
 	}

@@ -1,0 +1,174 @@
+/* wk_step.c - Wk stepped exactly in time, for an input linear between
+ * samples, in the real modal form of its state matrix (doc/theory-road.md,
+ * "Wk in the time domain"). */
+#include "road/road_private.h"
+
+#include <math.h>
+#include <string.h>
+
+enum { N = QCAR_WK_NSTATE, NA = QCAR_WK_NSTATE + 2 };
+
+/* The exact first-order-hold step of the realisation x' = A x + b u,
+ * y = c x: x <- phi x + g0 u_prev + g1 u, from one matrix exponential,
+ * expm([[A, b, 0], [0, 0, 1/dt], [0, 0, 0]] dt) = [[phi, G0 + g1, g1], ...]
+ * (row-major, phi[i][j]). */
+static qcar_status foh(double dt, const qcar_wk *wk, double phi[N][N], double g0[N], double g1[N])
+{
+	double m[NA * NA] = { 0 }, e[NA * NA];
+	for (int i = 0; i < N; i++) {
+		for (int j = 0; j < N; j++)
+			m[i * NA + j] = wk->a[i][j] * dt;
+		m[i * NA + N] = wk->b[i] * dt;
+	}
+	m[N * NA + N + 1] = 1.0;
+	qcar_expm_workspace *ws = qcar_expm_workspace_alloc(NA);
+	if (!ws)
+		return QCAR_ENOMEM;
+	qcar_status st = qcar_expm_compute(NA, m, e, NULL, ws);
+	qcar_expm_workspace_free(ws);
+	if (st != QCAR_OK)
+		return st;
+	for (int i = 0; i < N; i++) {
+		for (int j = 0; j < N; j++)
+			phi[i][j] = e[i * NA + j];
+		g1[i] = e[i * NA + N + 1];
+		g0[i] = e[i * NA + N] - g1[i];
+	}
+	return QCAR_OK;
+}
+
+qcar_status road_wk_step_init(double dt, road_wk_step *f)
+{
+	if (!f || !isfinite(dt) || !(dt > 0.0))
+		return QCAR_EINVAL;
+	memset(f, 0, sizeof *f);
+	qcar_wk wk;
+	qcar_wk_state_space(&wk);
+	double phi[N][N], g0[N], g1[N];
+	qcar_status st = foh(dt, &wk, phi, g0, g1);
+	if (st != QCAR_OK)
+		return st;
+
+	/* A's eigenvectors: for a pair sigma +- j omega with vector vr + j vi,
+	 * A vr = sigma vr - omega vi and A vi = omega vr + sigma vi, so in the
+	 * basis T = [vr vi ...] every pair is the block [[sigma, omega],
+	 * [-omega, sigma]], and so is phi's (e^(sigma dt) times a rotation). */
+	double a[N * N], wr[N], wi[N], t[N * N], work[64 * N];   /* column-major */
+	for (int i = 0; i < N; i++)
+		for (int j = 0; j < N; j++)
+			a[j * N + i] = wk.a[i][j];
+	/* dgeev takes any workspace of 4 N or more, and blocks with more */
+	int lwork;
+	if ((st = core_lapack_dgeev_lwork(N, &lwork)) != QCAR_OK)
+		return st;
+	if (lwork > 64 * N)
+		lwork = 64 * N;
+	if ((st = core_lapack_dgeev(N, a, wr, wi, t, work, lwork)) != QCAR_OK)
+		return st;
+	for (int k = 0; k < N; k += 2)
+		if (!(wi[k] > 0.0) || wi[k + 1] != -wi[k])
+			return QCAR_ELAPACK;   /* every section of Wk has complex poles */
+	/* T^-1 from T, by one solve with the identity. */
+	double lu[N * N], tinv[N * N] = { 0 };
+	int ipiv[N];
+	memcpy(lu, t, sizeof lu);
+	for (int i = 0; i < N; i++)
+		tinv[i * N + i] = 1.0;
+	if ((st = core_lapack_dgesv(N, N, lu, ipiv, tinv)) != QCAR_OK)
+		return st;
+	/* phi in the modal basis, T^-1 phi T: its blocks; what lies outside
+	 * them is rounding, measured into f->off. */
+	double pt[N][N];   /* phi T */
+	for (int i = 0; i < N; i++)
+		for (int j = 0; j < N; j++) {
+			long double s = 0.0L;
+			for (int k = 0; k < N; k++)
+				s += (long double)phi[i][k] * t[j * N + k];
+			pt[i][j] = (double)s;
+		}
+	double largest = 0.0, off = 0.0;
+	for (int i = 0; i < N; i++) {
+		long double s0 = 0.0L, s1 = 0.0L, c = 0.0L;
+		for (int k = 0; k < N; k++) {
+			s0 += (long double)tinv[k * N + i] * g0[k];
+			s1 += (long double)tinv[k * N + i] * g1[k];
+			c += (long double)wk.c[k] * t[i * N + k];
+		}
+		f->g0[i] = (double)s0;
+		f->g1[i] = (double)s1;
+		f->c[i] = (double)c;
+		for (int j = 0; j < N; j++) {
+			long double s = 0.0L;
+			for (int k = 0; k < N; k++)
+				s += (long double)tinv[k * N + i] * pt[k][j];
+			const double v = (double)s;
+			largest = fmax(largest, fabs(v));
+			if (j == i)
+				f->p0[i] = v;
+			else if (j == (i ^ 1))
+				f->p1[i] = v;
+			else
+				off = fmax(off, fabs(v));
+		}
+	}
+	f->off = largest > 0.0 ? off / largest : 0.0;
+	return f->off <= ROAD_WK_STEP_OFF_MAX ? QCAR_OK : QCAR_ELAPACK;
+}
+
+/* out[i] = c x at row i, x advanced from the row before (none before the
+ * first row of a run).  The state is kept twice, as x and swapped (sw =
+ * swap(x)), in vectors of four: x <- p0 x + p1 sw + (g0 u_prev + g1 u)
+ * and sw <- p0s sw + p1s x + (g0s u_prev + g1s u), the s-coefficients
+ * being the swapped ones.  That is the same arithmetic per state as the
+ * pairs (each product and sum in the same order), with no shuffle, and
+ * the chain from one sample to the next is one product and two sums. */
+typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
+
+/* a vector from four doubles (a macro: a function returning a vector
+ * would have an ABI of its own in the default clone) */
+#define LOAD4(v, p) memcpy(&(v), (p), sizeof(v4d))
+
+static inline void swap_pairs(const double *in, double *out)
+{
+	for (int a = 0; a < N; a++)
+		out[a] = in[a ^ 1];
+}
+
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+void road_wk_step_run(const road_wk_step *f, double x[QCAR_WK_NSTATE], double *u_prev, int first,
+                      size_t count, const double *u, size_t stride, double *restrict out)
+{
+	double sw[N], p0s[N], p1s[N], g0s[N], g1s[N];
+	swap_pairs(x, sw);
+	swap_pairs(f->p0, p0s);
+	swap_pairs(f->p1, p1s);
+	swap_pairs(f->g0, g0s);
+	swap_pairs(f->g1, g1s);
+	v4d p0a, p0b, p1a, p1b, q0a, q0b, q1a, q1b, g0a, g0b, g1a, g1b, h0a, h0b, h1a, h1b, ca, cb;
+	v4d xa, xb, ya, yb;
+	LOAD4(p0a, f->p0), LOAD4(p0b, f->p0 + 4), LOAD4(p1a, f->p1), LOAD4(p1b, f->p1 + 4);
+	LOAD4(q0a, p0s), LOAD4(q0b, p0s + 4), LOAD4(q1a, p1s), LOAD4(q1b, p1s + 4);
+	LOAD4(g0a, f->g0), LOAD4(g0b, f->g0 + 4), LOAD4(g1a, f->g1), LOAD4(g1b, f->g1 + 4);
+	LOAD4(h0a, g0s), LOAD4(h0b, g0s + 4), LOAD4(h1a, g1s), LOAD4(h1b, g1s + 4);
+	LOAD4(ca, f->c), LOAD4(cb, f->c + 4);
+	LOAD4(xa, x), LOAD4(xb, x + 4), LOAD4(ya, sw), LOAD4(yb, sw + 4);
+	double u0 = *u_prev;
+	for (size_t i = 0; i < count; i++) {
+		const double u1 = u[i * stride];
+		if (!first || i > 0) {
+			const v4d na = p0a * xa + (p1a * ya + (g0a * u0 + g1a * u1));
+			const v4d nb = p0b * xb + (p1b * yb + (g0b * u0 + g1b * u1));
+			const v4d ma = q0a * ya + (q1a * xa + (h0a * u0 + h1a * u1));
+			const v4d mb = q0b * yb + (q1b * xb + (h0b * u0 + h1b * u1));
+			xa = na, xb = nb, ya = ma, yb = mb;
+		}
+		u0 = u1;
+		const v4d y = ca * xa + cb * xb;
+		out[i] = (y[0] + y[1]) + (y[2] + y[3]);
+	}
+	memcpy(x, &xa, sizeof xa);
+	memcpy(x + 4, &xb, sizeof xb);
+	*u_prev = u0;
+}

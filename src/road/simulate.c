@@ -183,42 +183,64 @@ typedef struct run {
 	size_t n_stretch;
 } run;
 
+/* Rows i0 .. i1 - 1 of a block into the sums and, from buffer position
+ * at on, into the Welch buffers: a stretch that stays within one half of
+ * the segment, so that the position only counts up. */
+static void take_rows(run *r, const double *y, const double *wk, size_t i0, size_t i1,
+                      double sum[ROAD_NOUT], size_t at)
+{
+	double s0 = sum[0], s1 = sum[1], s2 = sum[2], s3 = sum[3];
+	double *b0 = r->welch ? r->buf[0] + at : NULL, *b1 = r->welch ? r->buf[1] + at : NULL;
+	double *b2 = r->welch ? r->buf[2] + at : NULL, *b3 = r->welch ? r->buf[3] + at : NULL;
+	for (size_t i = i0; i < i1; i++) {
+		const double *row = y + i * QCAR_SIG_COUNT;
+		const double v0 = row[QCAR_SIG_BODY_ACC], v1 = wk[i], v2 = row[QCAR_SIG_TRAVEL],
+		             v3 = row[QCAR_SIG_TIRE];
+		s0 += v0 * v0, s1 += v1 * v1, s2 += v2 * v2, s3 += v3 * v3;
+		if (b0) {
+			const size_t k = i - i0;
+			b0[k] = v0, b1[k] = v1, b2[k] = v2, b3[k] = v3;
+		}
+	}
+	sum[0] = s0, sum[1] = s1, sum[2] = s2, sum[3] = s3;
+}
+
 static qcar_status sink(void *ctx, size_t k0, size_t count, const double *q, const double *y)
 {
+	_Static_assert(ROAD_NOUT == 4, "take_rows sums four signals");
 	run *r = ctx;
-	double wk[QCAR_SIM_BLOCK], sum[ROAD_NOUT];
+	double wk[QCAR_SIM_BLOCK];
 	road_wk_step_run(r->wk, r->x, &r->u_prev, k0 == 0, count, y + QCAR_SIG_BODY_ACC,
 	                 QCAR_SIG_COUNT, wk);
-	memcpy(sum, r->sum, sizeof sum);
-	for (size_t i = 0; i < count; i++) {
-		if (k0 + i < r->skip)
-			continue;
-		const double *row = y + i * QCAR_SIG_COUNT;
-		const double v[ROAD_NOUT] = { row[QCAR_SIG_BODY_ACC], wk[i], row[QCAR_SIG_TRAVEL],
-			                          row[QCAR_SIG_TIRE] };
-		for (int m = 0; m < ROAD_NOUT; m++)
-			sum[m] += v[m] * v[m];
-		if (r->welch) {
-			const size_t half = r->welch->segment / 2;
-			const size_t at = (r->fill < half ? r->older : 1 - r->older) * half + r->fill % half;
-			for (int m = 0; m < ROAD_NOUT; m++)
-				r->buf[m][at] = v[m];
-			if (++r->fill == r->welch->segment) {
-				for (int m = 0; m < ROAD_NOUT; m++)
-					road_welch_add(r->welch, r->buf[m] + r->older * half,
-					               r->buf[m] + (1 - r->older) * half, r->psd[m]);
-				r->older = 1 - r->older;
-				r->fill = half;
-				r->segments++;
-			}
-		}
-		if (r->kept < r->n_stretch) {
-			r->stretch_q[r->kept] = q[i];
-			r->stretch_body[r->kept] = row[QCAR_SIG_BODY];
-		}
-		r->kept++;
+	size_t i = k0 >= r->skip ? 0 : r->skip - k0 < count ? r->skip - k0 : count;
+	/* the stretch of the record kept for the plot */
+	for (size_t j = i; j < count && r->kept + (j - i) < r->n_stretch; j++) {
+		r->stretch_q[r->kept + (j - i)] = q[j];
+		r->stretch_body[r->kept + (j - i)] = y[j * QCAR_SIG_COUNT + QCAR_SIG_BODY];
 	}
-	memcpy(r->sum, sum, sizeof sum);
+	r->kept += count - i;
+	if (!r->welch) {
+		take_rows(r, y, wk, i, count, r->sum, 0);
+		return QCAR_OK;
+	}
+	const size_t half = r->welch->segment / 2;
+	while (i < count) {
+		/* the rest of the half being filled, or of the block */
+		const size_t in_half = r->fill < half ? r->fill : r->fill - half;
+		const size_t m = half - in_half < count - i ? half - in_half : count - i;
+		const size_t at = (r->fill < half ? r->older : 1 - r->older) * half + in_half;
+		take_rows(r, y, wk, i, i + m, r->sum, at);
+		i += m;
+		r->fill += m;
+		if (r->fill == r->welch->segment) {
+			for (int s = 0; s < ROAD_NOUT; s++)
+				road_welch_add(r->welch, r->buf[s] + r->older * half,
+				               r->buf[s] + (1 - r->older) * half, r->psd[s]);
+			r->older = 1 - r->older;
+			r->fill = half;
+			r->segments++;
+		}
+	}
 	return QCAR_OK;
 }
 

@@ -182,6 +182,61 @@ Test(road_simulate, the_synthesised_band_misses_only_the_ends)
 	qcar_road_sim_free(&s);
 }
 
+/* The synthesised road is the random-phase sum doc/theory-road.md
+ * describes, computed here from that description alone in long double:
+ * q_k = sum_j A_j cos(2 pi j k / N + 2 pi u_j), A_j = sqrt(2 G(f_j) df), u_j
+ * the j-th draw of SplitMix64 from the seed (53 bits, times 2^-53), j = 1 ..
+ * N/2 - 1, A_j = 0 outside the band.  White velocity (the vectorised
+ * path, with a band) and w = 2.5 (the scalar one). */
+Test(road_simulate, the_road_is_the_documented_random_phase_sum)
+{
+	const qcar_road roads[] = { { 256e-6, 2.0, 20.0, 0.02, 3.0 }, { 64e-6, 2.5, 12.0, 0.0, INFINITY } };
+	for (size_t c = 0; c < sizeof roads / sizeof roads[0]; c++) {
+		const qcar_road *r = &roads[c];
+		const double dt = 0.01;
+		qcar_road_sim sim;
+		simulate(r, 100.0, dt, 77, 0, &sim);
+		const size_t n = sim.n_fft, k0 = (size_t)llround(sim.stretch_t0_s / dt);
+		const double df = 1.0 / ((double)n * dt);
+		long double *amp = malloc(n / 2 * sizeof *amp), *phase = malloc(n / 2 * sizeof *phase);
+		cr_assert(amp && phase);
+		uint64_t state = 77;
+		for (size_t j = 1; j < n / 2; j++) {
+			uint64_t z = (state += 0x9E3779B97F4A7C15u);
+			z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
+			z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
+			z ^= z >> 31;
+			phase[j] = 2.0L * 3.14159265358979323846264338327950288L *
+			           (long double)(z >> 11) * 0x1p-53L;
+			const double f = (double)j * df, nu = f / r->speed_m_s;
+			const long double g = (long double)r->gd0_m3 *
+			                      powl((long double)nu / QCAR_ROAD_N0_CYC_M, -r->waviness) /
+			                      r->speed_m_s;
+			amp[j] = nu < r->band_lo_cyc_m || nu > r->band_hi_cyc_m ? 0.0L : sqrtl(2.0L * g * df);
+		}
+		long double var = 0.0L;
+		for (size_t j = 1; j < n / 2; j++)
+			var += amp[j] * amp[j] / 2.0L;
+		const double rms = (double)sqrtl(var);
+		double worst = 0.0;
+		const size_t count = sim.n_stretch < 60 ? sim.n_stretch : 60;
+		for (size_t i = 0; i < count; i++) {
+			const size_t k = k0 + i * (sim.n_stretch / count);
+			long double q = 0.0L;
+			for (size_t j = 1; j < n / 2; j++) {
+				/* the angle reduced exactly: j k mod N */
+				const long double turn = (long double)((j * k) % n) / (long double)n;
+				q += amp[j] * cosl(2.0L * 3.14159265358979323846264338327950288L * turn + phase[j]);
+			}
+			worst = fmax(worst, fabs(sim.stretch_q[k - k0] - (double)q) / rms);
+		}
+		cr_assert(worst < 1e-13, "road %zu: %g of the road's rms", c, worst);
+		free(amp);
+		free(phase);
+		qcar_road_sim_free(&sim);
+	}
+}
+
 Test(road_simulate, same_seed_same_bits_other_seed_other_road)
 {
 	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_B, 25.0);

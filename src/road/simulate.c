@@ -133,6 +133,99 @@ static void synth_block(const qcar_road *road, double df, double amp0, size_t j0
 	}
 }
 
+/* synth_block for a white velocity, four bins at a time in vectors (GCC's
+ * and clang's vector extensions), the draws included: every lane does
+ * what splitmix64, the conversion to u and sincos_turn do, operation for
+ * operation, so the bits are those of the scalar code (test_road_sim
+ * compares them).  u = m 2^-53 with m = z >> 11 an integer below 2^53:
+ * the quarter turn is q = floor(4 u + 1/2) = (m + 2^50) >> 51 and r = u -
+ * q / 4 = (m - q 2^51) 2^-53 exactly, an integer below 2^51 in magnitude,
+ * converted by the 2^52 + 2^51 bias (there is no vector conversion of
+ * 64-bit integers before AVX-512). */
+typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
+typedef uint64_t v4u __attribute__((vector_size(4 * sizeof(uint64_t))));
+typedef int64_t v4i __attribute__((vector_size(4 * sizeof(int64_t))));
+
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+static void synth_white(double df, double amp0, double lo, double hi, double v, size_t j0,
+                        size_t count, uint64_t *state, double complex *restrict spec)
+{
+	const double S1 = -1.0 / 6.0, S2 = 1.0 / 120.0, S3 = -1.0 / 5040.0, S4 = 1.0 / 362880.0,
+	             S5 = -1.0 / 39916800.0, S6 = 1.0 / 6227020800.0, S7 = -1.0 / 1307674368000.0,
+	             S8 = 1.0 / 355687428096000.0;
+	const double C2 = 1.0 / 24.0, C3 = -1.0 / 720.0, C4 = 1.0 / 40320.0,
+	             C5 = -1.0 / 3628800.0, C6 = 1.0 / 479001600.0, C7 = -1.0 / 87178291200.0,
+	             C8 = 1.0 / 20922789888000.0, C9 = -1.0 / 6402373705728000.0;
+	const uint64_t gold = 0x9E3779B97F4A7C15u;
+	const v4u bias_bits = { 0x4338000000000000u, 0x4338000000000000u, 0x4338000000000000u,
+	                        0x4338000000000000u };
+	const double bias = 6755399441055744.0;   /* 2^52 + 2^51 */
+	double *restrict re = (double *)(spec + j0);
+	uint64_t st = *state;
+	size_t i = 0;
+	for (; i + 4 <= count; i += 4) {
+		v4u z = { st + gold, st + 2 * gold, st + 3 * gold, st + 4 * gold };
+		st += 4 * gold;
+		z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
+		z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
+		z = z ^ (z >> 31);
+		const v4u m = z >> 11;
+		const v4u q = (m + ((uint64_t)1 << 50)) >> 51;
+		const v4i ri = (v4i)m - (v4i)(q << 51);
+		v4d r;
+		const v4u rb = (v4u)ri + bias_bits;
+		memcpy(&r, &rb, sizeof r);
+		r = (r - bias) * 0x1p-53;
+		const v4d x = CORE_TWO_PI * r, zz = x * x, w = zz * zz;
+		const v4d sr = S2 + zz * (S3 + zz * S4) + w * zz * (S5 + zz * S6) +
+		               w * w * zz * (S7 + zz * S8);
+		const v4d sx = x + zz * x * (S1 + zz * sr);
+		const v4d cr = C2 + zz * (C3 + zz * C4) + w * zz * (C5 + zz * C6) +
+		               w * w * zz * (C7 + zz * (C8 + zz * C9));
+		const v4d hz = 0.5 * zz, cw = 1.0 - hz;
+		const v4d cx = cw + (((1.0 - cw) - hz) + w * cr);
+		v4u cb, sb;
+		memcpy(&cb, &cx, sizeof cb);
+		memcpy(&sb, &sx, sizeof sb);
+		const v4u swap = (cb ^ sb) & (0 - (q & 1));
+		cb ^= swap;
+		sb ^= swap;
+		cb ^= (((q + 1) >> 1) & 1) << 63;
+		sb ^= ((q >> 1) & 1) << 63;
+		v4d c, s;
+		memcpy(&c, &cb, sizeof c);
+		memcpy(&s, &sb, sizeof s);
+		const double jb = (double)(j0 + i);
+		const v4d j = { jb, jb + 1.0, jb + 2.0, jb + 3.0 };
+		const v4d n = j * df / v;
+		const v4i out = (n < lo) | (n > hi);
+		v4d a = amp0 / j;
+		v4u ab;
+		memcpy(&ab, &a, sizeof ab);
+		ab &= ~(v4u)out;
+		memcpy(&a, &ab, sizeof a);
+		const v4d rc = a * c, rs = a * s;
+		for (size_t k = 0; k < 4; k++) {
+			re[2 * (i + k)] = rc[k];
+			re[2 * (i + k) + 1] = rs[k];
+		}
+	}
+	for (; i < count; i++) {
+		const double u = (double)(splitmix64(&st) >> 11) * 0x1p-53;
+		const double j = (double)(j0 + i), n = j * df / v;
+		double a = amp0 / j;
+		if (n < lo || n > hi)
+			a = 0.0;
+		double c, s;
+		sincos_turn(u, &c, &s);
+		re[2 * i] = a * c;
+		re[2 * i + 1] = a * s;
+	}
+	*state = st;
+}
+
 /* q[0 .. n_fft-1] = sum_j A_j cos(2 pi j k / n_fft + phi_j),
  * A_j = sqrt(2 G(f_j) df) = sqrt(2 Gd(n0) df / v) (f_j / (v n0))^(-w/2). */
 static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
@@ -154,6 +247,11 @@ static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
 	for (size_t j0 = 1; j0 < half; j0 += SYNTH_BLOCK) {
 		const size_t count = half - j0 < SYNTH_BLOCK ? half - j0 : SYNTH_BLOCK;
 		/* a phase for every bin, so that a band leaves the others' alone */
+		if (road->waviness == 2.0) {
+			synth_white(df, amp0, road->band_lo_cyc_m, road->band_hi_cyc_m, road->speed_m_s,
+			            j0, count, &state, spec);
+			continue;
+		}
 		for (size_t i = 0; i < count; i++)
 			u[i] = (double)(splitmix64(&state) >> 11) * 0x1p-53;
 		synth_block(road, df, amp0, j0, count, u, spec);

@@ -64,7 +64,7 @@ STATIC      := $(BUILD)/libqcar.a
 SHARED      := $(BUILD)/libqcar.so.$(VERSION)
 QCAR        := $(BUILD)/qcar
 
-.PHONY: all run test bench bench-peers examples install uninstall deps clean help check-tests \
+.PHONY: all run test bench bench-peers fftw-measured examples install uninstall deps clean help check-tests \
         check-layers test-layers test-san test-valgrind test-O0 fuzz fuzz-build
 .DELETE_ON_ERROR:
 
@@ -123,7 +123,7 @@ $(BUILD)/tests/qcar-dynamic: $(CLI_OBJ) $(STATIC) | $(BUILD)/tests
 # FFTW the program links (tools/fftw_wisdom.c, doc/performance.md): the
 # plan FFTW_ESTIMATE finds, without the search.  If the tool cannot run
 # (cross-compiling), the wisdom is empty and FFTW plans as it would anyway.
-$(BUILD)/gen/fftw_wisdom: tools/fftw_wisdom.c src/core/fftw.c src/core/core_private.h
+$(BUILD)/gen/fftw_wisdom: tools/fftw_wisdom.c src/core/fftw.c src/core/core_private.h src/core/fftw_measured.h
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) -Isrc -std=c11 -O2 -o $@ tools/fftw_wisdom.c -Wl,-Bstatic -lfftw3 \
 	  -Wl,-Bdynamic -lm
@@ -131,6 +131,15 @@ $(BUILD)/gen/fftw_wisdom.h: $(BUILD)/gen/fftw_wisdom
 	$< > $@.tmp || printf 'static const char core_fftw_wisdom[] = "";\n' > $@.tmp
 	mv $@.tmp $@
 $(BUILD)/obj/core/fftw.o: $(BUILD)/gen/fftw_wisdom.h
+
+# The measured wisdom of the default road's transforms (FFTW_PATIENT,
+# seconds of timing): made by hand, kept in the source, so that every
+# build makes the same plan.  Run after a change of FFTW or of the road's
+# default transforms (the Welch segment, the synthesis length: the test
+# road_simulate/default_transforms_are_the_measured_ones names them).
+fftw-measured: $(BUILD)/gen/fftw_wisdom
+	$< --measured 16384 600250 > src/core/fftw_measured.h.tmp
+	mv src/core/fftw_measured.h.tmp src/core/fftw_measured.h
 $(BUILD)/obj/core/fftw.o: CPPFLAGS += -I$(BUILD)/gen
 
 # The powers of ten of the shortest number format (src/core/format.c),

@@ -15,6 +15,7 @@
 #include "testutil.h"
 #include "qcar.h"
 #include "road/road_private.h"   /* Wk's time step */
+#include "core/fftw_measured.h"    /* the transforms the measured wisdom is for */
 
 /* A fixed, portable normal sequence (xorshift64* and Box-Muller), owing
  * nothing to the library's generator. */
@@ -235,6 +236,23 @@ Test(road_simulate, the_road_is_the_documented_random_phase_sum)
 		free(phase);
 		qcar_road_sim_free(&sim);
 	}
+}
+
+/* The measured FFTW wisdom kept in the source (`make fftw-measured`) is
+ * for the default road's transforms: if a default changes, it must be
+ * made again (or it is merely unused, and the road slower). */
+Test(road_simulate, default_transforms_are_the_measured_ones)
+{
+	(void)core_fftw_measured;
+	const qcar_model m = table1();
+	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	qcar_road_sim_options o = qcar_road_sim_options_default();
+	o.welch = 1;
+	qcar_road_sim sim;
+	cr_assert_eq(qcar_road_simulate(&m, &r, &o, &sim, NULL), QCAR_OK);
+	cr_assert_eq(sim.n_fft, CORE_FFTW_MEASURED_SPLIT);
+	cr_assert_eq(sim.segment, CORE_FFTW_MEASURED_R2C);
+	qcar_road_sim_free(&sim);
 }
 
 Test(road_simulate, same_seed_same_bits_other_seed_other_road)

@@ -10,12 +10,38 @@
 #include <fftw3.h>
 
 /* The wisdom of the default record's plan, made at build time by
- * tools/fftw_wisdom.c (which compiles this file without it). */
+ * tools/fftw_wisdom.c (which compiles this file without it), and the
+ * measured wisdom of the default road's transforms, made once with
+ * FFTW_PATIENT by the same tool and kept in the source
+ * (src/core/fftw_measured.h, `make fftw-measured`): fixed text, so the
+ * same plan in every build (doc/performance.md, "FFT set-up"). */
 #ifdef CORE_FFTW_NO_WISDOM
 static const char core_fftw_wisdom[] = "";
+static const char core_fftw_measured[] = "";
 #else
 #include "fftw_wisdom.h"
+#include "core/fftw_measured.h"
 #endif
+
+/* The planner of the library's transforms: FFTW_ESTIMATE, picked without
+ * timing anything; tools/fftw_wisdom.c sets FFTW_PATIENT to make the
+ * measured wisdom. */
+static unsigned rigor = FFTW_ESTIMATE;
+
+/* Before the first plan of any kind.  FFTW takes a wisdom text whole or
+ * not at all (another FFTW, a machine without its codelets); where it is
+ * refused, planning searches as it would without it. */
+static void import_wisdom(void)
+{
+	static int tried;
+	if (tried)
+		return;
+	tried = 1;
+	if (core_fftw_measured[0])
+		fftw_import_wisdom_from_string(core_fftw_measured);
+	if (core_fftw_wisdom[0])
+		fftw_import_wisdom_from_string(core_fftw_wisdom);
+}
 
 /* fftw_complex is double _Complex because <complex.h> comes first. */
 
@@ -95,21 +121,15 @@ qcar_status core_fftw_r2c_plan(size_t n, double *in, double complex *out, int me
 	}
 	/* FFTW_ESTIMATE searches its algorithms for each new length, and for
 	 * the paper's record that search is most of the first plan's cost;
-	 * the wisdom names the plan it finds.  FFTW takes it whole or not at
-	 * all (another FFTW, a machine without its codelets), and never for
-	 * FFTW_MEASURE, which wants measured wisdom. */
-	static int wisdom_tried;
-	if (!wisdom_tried) {
-		wisdom_tried = 1;
-		if (core_fftw_wisdom[0])
-			fftw_import_wisdom_from_string(core_fftw_wisdom);
-	}
+	 * the wisdom names the plan it finds (never used for FFTW_MEASURE,
+	 * which wants measured wisdom). */
+	import_wisdom();
 	core_fftw_plan *p = malloc(sizeof *p);
 	if (!p)
 		return QCAR_ENOMEM;
 	/* FFTW_MEASURE overwrites in and out while planning; callers plan
 	 * before filling them.  r2c preserves its input by default. */
-	unsigned flags = (measure ? FFTW_MEASURE : FFTW_ESTIMATE) | FFTW_PRESERVE_INPUT;
+	unsigned flags = (measure ? FFTW_MEASURE : rigor) | FFTW_PRESERVE_INPUT;
 	p->plan = fftw_plan_dft_r2c_1d((int)n, in, out, flags);
 	if (!p->plan) {
 		free(p);
@@ -159,6 +179,7 @@ qcar_status core_fftw_c2r_plan(size_t n, double _Complex *in, double *out, core_
 	core_fftw_plan *p = malloc(sizeof *p);
 	if (!p)
 		return QCAR_ENOMEM;
+	import_wisdom();
 	p->plan = fftw_plan_dft_c2r_1d((int)n, in, out, FFTW_ESTIMATE);
 	if (!p->plan) {
 		free(p);
@@ -230,10 +251,11 @@ qcar_status core_fftw_c2r_split(size_t n, double complex *in, double *out)
 	const size_t m2 = m / m1;
 	double complex *y = (double complex *)out;   /* m complex = n doubles */
 	const int n1 = (int)m1, n2 = (int)m2;
+	import_wisdom();
 	fftw_plan cols = fftw_plan_many_dft(1, &n2, n1, in, NULL, n1, 1, y, NULL, 1, n2,
-	                                    FFTW_BACKWARD, FFTW_ESTIMATE);
+	                                    FFTW_BACKWARD, rigor);
 	fftw_plan rows = fftw_plan_many_dft(1, &n1, n2, y, NULL, n2, 1, y, NULL, n2, 1,
-	                                    FFTW_BACKWARD, FFTW_ESTIMATE);
+	                                    FFTW_BACKWARD, rigor);
 	split_tw tw;
 	tw.hi = NULL;
 	qcar_status st = !cols || !rows ? QCAR_EFFTW : split_tw_init(&tw, n) ? QCAR_OK : QCAR_ENOMEM;

@@ -112,13 +112,14 @@ int cli_param_value(const char *opt, qcar_param param, const char *value, double
  * bytes), NUL-terminated; returns the length. */
 size_t cli_csv_format(char *buf, double x);
 
-/* CSV text gathered in memory and written with fwrite in large pieces:
- * begin, put numbers and characters, end (which writes what is left; the
+/* CSV text gathered in memory and written with fwrite in pieces of up to
+ * 64 KB (pieces of 4 KB took 60 writes for a five-output Bode): begin,
+ * put numbers and characters, end (which writes what is left; the
  * stream's error flag tells whether writing failed). */
 typedef struct cli_csv_line {
 	FILE *f;
 	size_t n;
-	char buf[4096];
+	char buf[65536];
 } cli_csv_line;
 void cli_csv_begin(cli_csv_line *l, FILE *f);
 void cli_csv_put(cli_csv_line *l, double x);    /* cli_csv_format of x */

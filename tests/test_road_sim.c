@@ -11,6 +11,8 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "testutil.h"
 #include "qcar.h"
@@ -253,6 +255,56 @@ Test(road_simulate, default_transforms_are_the_measured_ones)
 	cr_assert_eq(sim.n_fft, CORE_FFTW_MEASURED_SPLIT);
 	cr_assert_eq(sim.segment, CORE_FFTW_MEASURED_R2C);
 	qcar_road_sim_free(&sim);
+}
+
+/* FFTW's wisdom and the solutions its planner keeps are per process: the
+ * road's plans must not depend on what was planned before them.  A child
+ * simulates the default road in a fresh process; the parent first runs the
+ * paper's spectrum study (its own wisdom, other lengths), then the road:
+ * the same bits. */
+static void road_bits(double out[QCAR_ROAD_METRIC_COUNT + 1])
+{
+	const qcar_model m = table1();
+	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	qcar_road_sim_options o = qcar_road_sim_options_default();
+	o.welch = 1;
+	qcar_road_sim sim;
+	cr_assert_eq(qcar_road_simulate(&m, &r, &o, &sim, NULL), QCAR_OK);
+	memcpy(out, sim.rms, QCAR_ROAD_METRIC_COUNT * sizeof *out);
+	double acc = 0.0;
+	for (size_t i = 0; i < sim.n_psd; i++)
+		for (int k = 0; k < QCAR_ROAD_METRIC_COUNT; k++)
+			acc += sim.psd[k][i] * (double)(i + 1 + (size_t)k);
+	out[QCAR_ROAD_METRIC_COUNT] = acc;
+	qcar_road_sim_free(&sim);
+}
+
+Test(road_simulate, plans_made_before_do_not_move_the_road)
+{
+	int fd[2];
+	cr_assert_eq(pipe(fd), 0);
+	const pid_t pid = fork();
+	cr_assert(pid >= 0);
+	if (pid == 0) {
+		double b[QCAR_ROAD_METRIC_COUNT + 1];
+		road_bits(b);
+		_exit(write(fd[1], b, sizeof b) == (ssize_t)sizeof b ? 0 : 1);
+	}
+	close(fd[1]);
+	double fresh[QCAR_ROAD_METRIC_COUNT + 1], after[QCAR_ROAD_METRIC_COUNT + 1];
+	cr_assert_eq(read(fd[0], fresh, sizeof fresh), (ssize_t)sizeof fresh);
+	close(fd[0]);
+	int status;
+	cr_assert_eq(waitpid(pid, &status, 0), pid);
+	cr_assert(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+	const qcar_vehicle v = qcar_vehicle_table1();
+	qcar_fft_options fo = qcar_fft_options_default();
+	qcar_fft_result fr;
+	cr_assert_eq(qcar_fft_study(&v, &fo, &fr, NULL), QCAR_OK);
+	qcar_fft_result_free(&fr);
+	road_bits(after);
+	cr_assert_eq(memcmp(fresh, after, sizeof fresh), 0, "body_acc %.17g against %.17g", after[0],
+	             fresh[0]);
 }
 
 Test(road_simulate, same_seed_same_bits_other_seed_other_road)

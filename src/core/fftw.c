@@ -18,6 +18,8 @@
 #ifdef CORE_FFTW_NO_WISDOM
 static const char core_fftw_wisdom[] = "";
 static const char core_fftw_measured[] = "";
+#define CORE_FFTW_MEASURED_R2C 0
+#define CORE_FFTW_MEASURED_SPLIT 0
 #else
 #include "fftw_wisdom.h"
 #include "core/fftw_measured.h"
@@ -28,19 +30,25 @@ static const char core_fftw_measured[] = "";
  * measured wisdom. */
 static unsigned rigor = FFTW_ESTIMATE;
 
-/* Before the first plan of any kind.  FFTW takes a wisdom text whole or
- * not at all (another FFTW, a machine without its codelets); where it is
- * refused, planning searches as it would without it. */
-static void import_wisdom(void)
+/* Before a plan of n points: the build's wisdom before the first plan of
+ * any kind, the measured wisdom before the first of the lengths it is for
+ * (parsing it costs 0.2 ms, which qcar paper need not pay).  FFTW takes a
+ * wisdom text whole or not at all (another FFTW, a machine without its
+ * codelets); where it is refused, planning searches as it would without
+ * it. */
+static void import_wisdom(size_t n)
 {
-	static int tried;
-	if (tried)
-		return;
-	tried = 1;
-	if (core_fftw_measured[0])
-		fftw_import_wisdom_from_string(core_fftw_measured);
-	if (core_fftw_wisdom[0])
-		fftw_import_wisdom_from_string(core_fftw_wisdom);
+	static int tried, tried_measured;
+	if (!tried) {
+		tried = 1;
+		if (core_fftw_wisdom[0])
+			fftw_import_wisdom_from_string(core_fftw_wisdom);
+	}
+	if (!tried_measured && (n == CORE_FFTW_MEASURED_R2C || n == CORE_FFTW_MEASURED_SPLIT)) {
+		tried_measured = 1;
+		if (core_fftw_measured[0])
+			fftw_import_wisdom_from_string(core_fftw_measured);
+	}
 }
 
 /* fftw_complex is double _Complex because <complex.h> comes first. */
@@ -123,7 +131,7 @@ qcar_status core_fftw_r2c_plan(size_t n, double *in, double complex *out, int me
 	 * the paper's record that search is most of the first plan's cost;
 	 * the wisdom names the plan it finds (never used for FFTW_MEASURE,
 	 * which wants measured wisdom). */
-	import_wisdom();
+	import_wisdom(n);
 	core_fftw_plan *p = malloc(sizeof *p);
 	if (!p)
 		return QCAR_ENOMEM;
@@ -179,7 +187,7 @@ qcar_status core_fftw_c2r_plan(size_t n, double _Complex *in, double *out, core_
 	core_fftw_plan *p = malloc(sizeof *p);
 	if (!p)
 		return QCAR_ENOMEM;
-	import_wisdom();
+	import_wisdom(n);
 	p->plan = fftw_plan_dft_c2r_1d((int)n, in, out, FFTW_ESTIMATE);
 	if (!p->plan) {
 		free(p);
@@ -251,7 +259,7 @@ qcar_status core_fftw_c2r_split(size_t n, double complex *in, double *out)
 	const size_t m2 = m / m1;
 	double complex *y = (double complex *)out;   /* m complex = n doubles */
 	const int n1 = (int)m1, n2 = (int)m2;
-	import_wisdom();
+	import_wisdom(n);
 	fftw_plan cols = fftw_plan_many_dft(1, &n2, n1, in, NULL, n1, 1, y, NULL, 1, n2,
 	                                    FFTW_BACKWARD, rigor);
 	fftw_plan rows = fftw_plan_many_dft(1, &n1, n2, y, NULL, n2, 1, y, NULL, n2, 1,

@@ -243,15 +243,21 @@ Test(road_simulate, the_road_is_the_documented_random_phase_sum)
 /* The measured FFTW wisdom kept in the source (`make fftw-measured`) is
  * for the default road's transforms: if a default changes, it must be
  * made again (or it is merely unused, and the road slower). */
-Test(road_simulate, default_transforms_are_the_measured_ones)
+/* The default road (class C, 20 m/s, 600 s at 1 ms) on Table 1, with Welch. */
+static void default_road(qcar_road_sim *sim)
 {
-	(void)core_fftw_measured;
 	const qcar_model m = table1();
 	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
 	qcar_road_sim_options o = qcar_road_sim_options_default();
 	o.welch = 1;
+	cr_assert_eq(qcar_road_simulate(&m, &r, &o, sim, NULL), QCAR_OK);
+}
+
+Test(road_simulate, default_transforms_are_the_measured_ones)
+{
+	(void)core_fftw_measured;
 	qcar_road_sim sim;
-	cr_assert_eq(qcar_road_simulate(&m, &r, &o, &sim, NULL), QCAR_OK);
+	default_road(&sim);
 	cr_assert_eq(sim.n_fft, CORE_FFTW_MEASURED_SPLIT);
 	cr_assert_eq(sim.segment, CORE_FFTW_MEASURED_R2C);
 	qcar_road_sim_free(&sim);
@@ -264,12 +270,8 @@ Test(road_simulate, default_transforms_are_the_measured_ones)
  * the same bits. */
 static void road_bits(double out[QCAR_ROAD_METRIC_COUNT + 1])
 {
-	const qcar_model m = table1();
-	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
-	qcar_road_sim_options o = qcar_road_sim_options_default();
-	o.welch = 1;
 	qcar_road_sim sim;
-	cr_assert_eq(qcar_road_simulate(&m, &r, &o, &sim, NULL), QCAR_OK);
+	default_road(&sim);
 	memcpy(out, sim.rms, QCAR_ROAD_METRIC_COUNT * sizeof *out);
 	double acc = 0.0;
 	for (size_t i = 0; i < sim.n_psd; i++)

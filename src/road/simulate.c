@@ -41,14 +41,6 @@ static qcar_status fail(qcar_error *err, qcar_status st, const char *field, cons
 }
 
 /* SplitMix64 (Steele, Lea and Flood 2014): a fixed, portable sequence. */
-static uint64_t splitmix64(uint64_t *state)
-{
-	uint64_t z = (*state += 0x9E3779B97F4A7C15u);
-	z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
-	z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
-	return z ^ (z >> 31);
-}
-
 /* The smallest 2^a 3^b 5^c 7^d >= n that is even: sizes FFTW is fast at. */
 static size_t fft_size(size_t n)
 {
@@ -63,18 +55,29 @@ static size_t fft_size(size_t n)
 	}
 }
 
-/* Bins drawn and weighted a block at a time. */
-enum { SYNTH_BLOCK = 512 };
+/* The synthesis, four bins at a time in vectors (GCC's and clang's vector
+ * extensions).  Per bin j (from 1): the j-th SplitMix64 draw z of the
+ * seed, u = (z >> 11) 2^-53 its fraction of a turn, and cos and sin of
+ * 2 pi u: u = m 2^-53 with m an integer below 2^53 is reduced exactly to
+ * r = u - q / 4 in [-1/8, 1/8], q = floor(4 u + 1/2) = (m + 2^50) >> 51
+ * the nearest quarter turn, r = (m - q 2^51) 2^-53 an integer below 2^51
+ * times 2^-53 (converted through the 2^52 + 2^51 bias: there is no vector
+ * conversion of 64-bit integers before AVX-512), so the only rounding of
+ * the angle is that of x = 2 pi r in [-pi/4, pi/4]; there sine and cosine
+ * are their Taylor series, sin to x^17 and cos to x^18: the first terms
+ * left out, (pi/4)^19 / 19! and (pi/4)^20 / 20!, are below 1e-19, far
+ * under an ulp, so what remains is the rounding of the sums (measured
+ * within 1.5 ulp, doc/theory-road.md).  The quarter turns q pi / 2 are
+ * exact swaps and signs, by masks on the bits (the quadrant is random: a
+ * branch on it would be mispredicted half the time). */
+typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
+typedef uint64_t v4u __attribute__((vector_size(4 * sizeof(uint64_t))));
+typedef int64_t v4i __attribute__((vector_size(4 * sizeof(int64_t))));
 
-/* cos and sin of 2 pi u for u in [0, 1) (u = m 2^-53, m an integer).  u
- * is reduced exactly to r = u - q / 4 in [-1/8, 1/8] (both multiples of
- * 2^-53), so the only rounding of the angle is that of x = 2 pi r in
- * [-pi/4, pi/4]; there sine and cosine are their Taylor series, sin to
- * x^17 and cos to x^18: the first terms left out, (pi/4)^19 / 19! and
- * (pi/4)^20 / 20!, are below 1e-19, far under an ulp, so what remains is
- * the rounding of the sums (measured within 1.5 ulp, doc/theory-road.md).
- * The quarter turns q pi / 2 are exact swaps and signs. */
-static inline void sincos_turn(double u, double *c, double *s)
+#define SPLITMIX_GAMMA 0x9E3779B97F4A7C15u
+
+/* cos and sin of the phases of the four bins after *state, which moves on. */
+static inline void phases4(uint64_t *state, v4d *cos_out, v4d *sin_out)
 {
 	/* (-1)^k / (2k+1)! and (-1)^k / (2k)!, correctly rounded at compile time */
 	const double S1 = -1.0 / 6.0, S2 = 1.0 / 120.0, S3 = -1.0 / 5040.0, S4 = 1.0 / 362880.0,
@@ -83,147 +86,84 @@ static inline void sincos_turn(double u, double *c, double *s)
 	const double C2 = 1.0 / 24.0, C3 = -1.0 / 720.0, C4 = 1.0 / 40320.0,
 	             C5 = -1.0 / 3628800.0, C6 = 1.0 / 479001600.0, C7 = -1.0 / 87178291200.0,
 	             C8 = 1.0 / 20922789888000.0, C9 = -1.0 / 6402373705728000.0;
-	/* 4 u + 1/2 > 0: truncation is the floor */
-	const unsigned q = (unsigned)(4.0 * u + 0.5);
-	const double r = u - 0.25 * (double)q, x = CORE_TWO_PI * r;
-	const double z = x * x, w = z * z;
+	const uint64_t st = *state;
+	v4u z = { st + SPLITMIX_GAMMA, st + 2 * SPLITMIX_GAMMA, st + 3 * SPLITMIX_GAMMA,
+	          st + 4 * SPLITMIX_GAMMA };
+	*state = st + 4 * SPLITMIX_GAMMA;
+	z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
+	z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
+	z = z ^ (z >> 31);
+	const v4u m = z >> 11;
+	const v4u q = (m + ((uint64_t)1 << 50)) >> 51;
+	const v4u rb = (v4u)((v4i)m - (v4i)(q << 51)) + 0x4338000000000000u;
+	v4d r;
+	memcpy(&r, &rb, sizeof r);
+	r = (r - 6755399441055744.0) * 0x1p-53;   /* 2^52 + 2^51 */
+	const v4d x = CORE_TWO_PI * r, zz = x * x, w = zz * zz;
 	/* sin x = x + x z (S1 + z (S2 + ...)), the small part summed first */
-	const double sr = S2 + z * (S3 + z * S4) + w * z * (S5 + z * S6) + w * w * z * (S7 + z * S8);
-	const double sx = x + z * x * (S1 + z * sr);
+	const v4d sr = S2 + zz * (S3 + zz * S4) + w * zz * (S5 + zz * S6) +
+	               w * w * zz * (S7 + zz * S8);
+	const v4d sx = x + zz * x * (S1 + zz * sr);
 	/* cos x = 1 - z/2 + z^2 (C2 + z C3 + ...): 1 - z/2 with its rounding
 	 * error recovered, then the rest */
-	const double cr = C2 + z * (C3 + z * C4) + w * z * (C5 + z * C6) +
-	                  w * w * z * (C7 + z * (C8 + z * C9));
-	const double hz = 0.5 * z, cw = 1.0 - hz;
-	const double cx = cw + (((1.0 - cw) - hz) + w * cr);
+	const v4d cr = C2 + zz * (C3 + zz * C4) + w * zz * (C5 + zz * C6) +
+	               w * w * zz * (C7 + zz * (C8 + zz * C9));
+	const v4d hz = 0.5 * zz, cw = 1.0 - hz;
+	const v4d cx = cw + (((1.0 - cw) - hz) + w * cr);
 	/* (cos, sin) of q pi / 2 + x: q = 0 (c, s), 1 (-s, c), 2 (-c, -s), 3
-	 * (s, -c); by masks on the bits, as the quadrant is random and a
-	 * branch on it mispredicted half the time */
-	uint64_t cb, sb;
+	 * (s, -c) */
+	v4u cb, sb;
 	memcpy(&cb, &cx, sizeof cb);
 	memcpy(&sb, &sx, sizeof sb);
-	const uint64_t swap = (cb ^ sb) & (0 - (uint64_t)(q & 1));
+	const v4u swap = (cb ^ sb) & (0 - (q & 1));
 	cb ^= swap;
 	sb ^= swap;
-	cb ^= (uint64_t)(((q + 1) >> 1) & 1) << 63;
-	sb ^= (uint64_t)((q >> 1) & 1) << 63;
-	memcpy(c, &cb, sizeof cb);
-	memcpy(s, &sb, sizeof sb);
+	cb ^= (((q + 1) >> 1) & 1) << 63;
+	sb ^= ((q >> 1) & 1) << 63;
+	memcpy(cos_out, &cb, sizeof cb);
+	memcpy(sin_out, &sb, sizeof sb);
 }
 
-/* X_j = A_j e^(i phi_j) / 2 for j = j0 .. j0 + count - 1, from the
- * phases' fractions of a turn u; amp0 and the exponent as in synthesise. */
-static void synth_block(const qcar_road *road, double df, double amp0, size_t j0, size_t count,
-                        const double *u, double complex *restrict spec)
+/* X_j = A_j e^(i phi_j) / 2 for j = 1 .. half - 1; amp0 as in synthesise:
+ * for w = 2 A_j is amp0 / j (the division of the white velocity),
+ * otherwise amp0 (f_j / (v n0))^(-w/2); 0 outside the band.  A phase is
+ * drawn for every bin, so that a band leaves the others' alone. */
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+static void synth_bins(const qcar_road *road, double df, double amp0, size_t half,
+                       uint64_t seed, double complex *restrict spec)
 {
 	const double v = road->speed_m_s, lo = road->band_lo_cyc_m, hi = road->band_hi_cyc_m;
 	const int white = road->waviness == 2.0;
 	const double half_w = -0.5 * road->waviness, scale = 1.0 / (v * QCAR_ROAD_N0_CYC_M);
-	double *restrict re = (double *)(spec + j0);
-	for (size_t i = 0; i < count; i++) {
-		const double j = (double)(j0 + i), n = j * df / v;
-		/* (n / n0)^(-w/2): for w = 2 the division of the white velocity */
-		double a = white ? amp0 / j : amp0 * pow(j * df * scale, half_w);
-		if (n < lo || n > hi)
-			a = 0.0;
-		double c, s;
-		sincos_turn(u[i], &c, &s);
-		re[2 * i] = a * c;
-		re[2 * i + 1] = a * s;
-	}
-}
-
-/* synth_block for a white velocity, four bins at a time in vectors (GCC's
- * and clang's vector extensions), the draws included: every lane does
- * what splitmix64, the conversion to u and sincos_turn do, operation for
- * operation, so the bits are those of the scalar code (test_road_sim
- * compares them).  u = m 2^-53 with m = z >> 11 an integer below 2^53:
- * the quarter turn is q = floor(4 u + 1/2) = (m + 2^50) >> 51 and r = u -
- * q / 4 = (m - q 2^51) 2^-53 exactly, an integer below 2^51 in magnitude,
- * converted by the 2^52 + 2^51 bias (there is no vector conversion of
- * 64-bit integers before AVX-512). */
-typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
-typedef uint64_t v4u __attribute__((vector_size(4 * sizeof(uint64_t))));
-typedef int64_t v4i __attribute__((vector_size(4 * sizeof(int64_t))));
-
-#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__clang__)
-__attribute__((target_clones("arch=x86-64-v3", "default")))
-#endif
-static void synth_white(double df, double amp0, double lo, double hi, double v, size_t j0,
-                        size_t count, uint64_t *state, double complex *restrict spec)
-{
-	const double S1 = -1.0 / 6.0, S2 = 1.0 / 120.0, S3 = -1.0 / 5040.0, S4 = 1.0 / 362880.0,
-	             S5 = -1.0 / 39916800.0, S6 = 1.0 / 6227020800.0, S7 = -1.0 / 1307674368000.0,
-	             S8 = 1.0 / 355687428096000.0;
-	const double C2 = 1.0 / 24.0, C3 = -1.0 / 720.0, C4 = 1.0 / 40320.0,
-	             C5 = -1.0 / 3628800.0, C6 = 1.0 / 479001600.0, C7 = -1.0 / 87178291200.0,
-	             C8 = 1.0 / 20922789888000.0, C9 = -1.0 / 6402373705728000.0;
-	const uint64_t gold = 0x9E3779B97F4A7C15u;
-	const v4u bias_bits = { 0x4338000000000000u, 0x4338000000000000u, 0x4338000000000000u,
-	                        0x4338000000000000u };
-	const double bias = 6755399441055744.0;   /* 2^52 + 2^51 */
-	double *restrict re = (double *)(spec + j0);
-	uint64_t st = *state;
-	size_t i = 0;
-	for (; i + 4 <= count; i += 4) {
-		v4u z = { st + gold, st + 2 * gold, st + 3 * gold, st + 4 * gold };
-		st += 4 * gold;
-		z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
-		z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
-		z = z ^ (z >> 31);
-		const v4u m = z >> 11;
-		const v4u q = (m + ((uint64_t)1 << 50)) >> 51;
-		const v4i ri = (v4i)m - (v4i)(q << 51);
-		v4d r;
-		const v4u rb = (v4u)ri + bias_bits;
-		memcpy(&r, &rb, sizeof r);
-		r = (r - bias) * 0x1p-53;
-		const v4d x = CORE_TWO_PI * r, zz = x * x, w = zz * zz;
-		const v4d sr = S2 + zz * (S3 + zz * S4) + w * zz * (S5 + zz * S6) +
-		               w * w * zz * (S7 + zz * S8);
-		const v4d sx = x + zz * x * (S1 + zz * sr);
-		const v4d cr = C2 + zz * (C3 + zz * C4) + w * zz * (C5 + zz * C6) +
-		               w * w * zz * (C7 + zz * (C8 + zz * C9));
-		const v4d hz = 0.5 * zz, cw = 1.0 - hz;
-		const v4d cx = cw + (((1.0 - cw) - hz) + w * cr);
-		v4u cb, sb;
-		memcpy(&cb, &cx, sizeof cb);
-		memcpy(&sb, &sx, sizeof sb);
-		const v4u swap = (cb ^ sb) & (0 - (q & 1));
-		cb ^= swap;
-		sb ^= swap;
-		cb ^= (((q + 1) >> 1) & 1) << 63;
-		sb ^= ((q >> 1) & 1) << 63;
+	double *restrict re = (double *)spec;
+	uint64_t state = seed;
+	for (size_t j0 = 1; j0 < half; j0 += 4) {
 		v4d c, s;
-		memcpy(&c, &cb, sizeof c);
-		memcpy(&s, &sb, sizeof s);
-		const double jb = (double)(j0 + i);
+		phases4(&state, &c, &s);
+		const double jb = (double)j0;
 		const v4d j = { jb, jb + 1.0, jb + 2.0, jb + 3.0 };
+		v4d a;
+		if (white) {
+			a = amp0 / j;
+		} else {
+			for (int k = 0; k < 4; k++)
+				a[k] = amp0 * pow(j[k] * df * scale, half_w);
+		}
 		const v4d n = j * df / v;
-		const v4i out = (n < lo) | (n > hi);
-		v4d a = amp0 / j;
 		v4u ab;
 		memcpy(&ab, &a, sizeof ab);
-		ab &= ~(v4u)out;
+		ab &= ~(v4u)((n < lo) | (n > hi));
 		memcpy(&a, &ab, sizeof a);
 		const v4d rc = a * c, rs = a * s;
-		for (size_t k = 0; k < 4; k++) {
-			re[2 * (i + k)] = rc[k];
-			re[2 * (i + k) + 1] = rs[k];
+		/* the last four may run past half - 1: those bins are not stored */
+		const size_t m = half - j0 < 4 ? half - j0 : 4;
+		for (size_t k = 0; k < m; k++) {
+			re[2 * (j0 + k)] = rc[k];
+			re[2 * (j0 + k) + 1] = rs[k];
 		}
 	}
-	for (; i < count; i++) {
-		const double u = (double)(splitmix64(&st) >> 11) * 0x1p-53;
-		const double j = (double)(j0 + i), n = j * df / v;
-		double a = amp0 / j;
-		if (n < lo || n > hi)
-			a = 0.0;
-		double c, s;
-		sincos_turn(u, &c, &s);
-		re[2 * i] = a * c;
-		re[2 * i + 1] = a * s;
-	}
-	*state = st;
 }
 
 /* q[0 .. n_fft-1] = sum_j A_j cos(2 pi j k / n_fft + phi_j),
@@ -241,21 +181,8 @@ static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
 	const double v = road->speed_m_s, gd0 = road->gd0_m3;
 	const double amp0 = road->waviness == 2.0 ? 0.5 * QCAR_ROAD_N0_CYC_M * sqrt(2.0 * gd0 * v / df)
 	                                          : 0.5 * sqrt(2.0 * gd0 * df / v);
-	uint64_t state = seed;
 	spec[0] = spec[half] = 0.0;
-	double u[SYNTH_BLOCK];
-	for (size_t j0 = 1; j0 < half; j0 += SYNTH_BLOCK) {
-		const size_t count = half - j0 < SYNTH_BLOCK ? half - j0 : SYNTH_BLOCK;
-		/* a phase for every bin, so that a band leaves the others' alone */
-		if (road->waviness == 2.0) {
-			synth_white(df, amp0, road->band_lo_cyc_m, road->band_hi_cyc_m, road->speed_m_s,
-			            j0, count, &state, spec);
-			continue;
-		}
-		for (size_t i = 0; i < count; i++)
-			u[i] = (double)(splitmix64(&state) >> 11) * 0x1p-53;
-		synth_block(road, df, amp0, j0, count, u, spec);
-	}
+	synth_bins(road, df, amp0, half, seed, spec);
 	qcar_status st = core_fftw_c2r_split(n_fft, spec, q);
 	core_fftw_free_huge(spec, bytes);
 	return st;

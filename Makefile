@@ -76,6 +76,7 @@ help:
 	@echo 'make test     set up dependencies, build, run the whole test suite'
 	@echo 'make bench    build and run the benchmarks (figures, no pass/fail)'
 	@echo 'make bench-peers   the paper, road and sweep studies in SciPy/NumPy and Octave, timed beside qcar'
+	@echo 'make fftw-measured remake src/core/fftw_measured.h, the FFTW_PATIENT wisdom of the default road (by hand)'
 	@echo 'make install  PREFIX=$(PREFIX) DESTDIR=... install binary, libraries, headers, qcar.pc, man page, plot scripts'
 	@echo 'make check-layers   no file cycle, no edge up the pipeline $(LAYERS) (nm)'
 	@echo 'make test-san       the suite under ASan+UBSan: gcc into $(SAN_DIR)/, clang into $(SANC_DIR)/'

@@ -124,7 +124,7 @@ $(BUILD)/tests/qcar-dynamic: $(CLI_OBJ) $(STATIC) | $(BUILD)/tests
 # FFTW the program links (tools/fftw_wisdom.c, doc/performance.md): the
 # plan FFTW_ESTIMATE finds, without the search.  If the tool cannot run
 # (cross-compiling), the wisdom is empty and FFTW plans as it would anyway.
-$(BUILD)/gen/fftw_wisdom: tools/fftw_wisdom.c src/core/fftw.c src/core/core_private.h src/core/fftw_measured.h
+$(BUILD)/gen/fftw_wisdom: tools/fftw_wisdom.c src/core/fftw.c src/core/core_private.h
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) -Isrc -std=c11 -O2 -o $@ tools/fftw_wisdom.c -Wl,-Bstatic -lfftw3 \
 	  -Wl,-Bdynamic -lm

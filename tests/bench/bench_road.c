@@ -141,5 +141,7 @@ int main(void)
 	       1e3 * bench_median(c2r[0], RUNS));
 	printf("  c2r of 600,250, split           %8.1f ms CPU (%.2fx FFTW's plan, paired median)\n",
 	       1e3 * bench_median(c2r[1], RUNS), bench_median(c2r_ratio, RUNS));
+	printf("targets: lyapunov <= 5 us, quadrature <= 200 us, simulation with Welch <= 30 ms;\n"
+	       "         a whole qcar road <= 50 ms (bench_startup)\n");
 	return 0;
 }

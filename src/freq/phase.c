@@ -43,6 +43,14 @@ static int small_roots(const double *c, int degree, double *re, double *im)
 	return 2;
 }
 
+/* The real part of jw - r for a root r = re + j im in the closed left
+ * half plane: -re, and 0 for a root on the axis (C = 0, or a rounding
+ * error of that size), taken as the limit from the left. */
+static double root_x(double re)
+{
+	return re < 0.0 ? -re : 0.0;
+}
+
 void freq_trend_init(freq_trend *t, const qcar_vehicle *vehicle, const qcar_modes *modes,
                      qcar_signal sig)
 {
@@ -64,9 +72,9 @@ void freq_trend_init(freq_trend *t, const qcar_vehicle *vehicle, const qcar_mode
 		t->pole_im[i] = modes->pole[i].im;
 	}
 	for (int i = 0; i < t->n_zero; i++)
-		t->zero_base[i] = freq_atan2_rough(-t->zero_im[i], t->zero_re[i] < 0.0 ? -t->zero_re[i] : 0.0);
+		t->zero_base[i] = freq_atan2_rough(-t->zero_im[i], root_x(t->zero_re[i]));
 	for (int i = 0; i < t->n_pole; i++)
-		t->pole_base[i] = freq_atan2_rough(-t->pole_im[i], t->pole_re[i] < 0.0 ? -t->pole_re[i] : 0.0);
+		t->pole_base[i] = freq_atan2_rough(-t->pole_im[i], root_x(t->pole_re[i]));
 }
 
 /* atan(t) / t as a polynomial in t^2 on [0, 1], least squares on
@@ -91,49 +99,40 @@ double freq_atan2_rough(double y, double x)
 	return copysign(a, y);
 }
 
-/* arg(jw - r) - arg(-r) for a root r = re + j im in the closed left half
- * plane: jw - r has a real part >= 0, so the argument stays in
- * [-90, 90] degrees and never wraps.  A root on the axis (C = 0, or a
- * rounding error of that size) is taken as the limit from the left. */
-static double root_turn(double re, double im, double w)
+/* arg(jw - r) - arg(-r) for a root r: jw - r has a real part >= 0, so
+ * the argument stays in [-90, 90] degrees and never wraps.  By libm's
+ * atan2, or by freq_atan2_rough less the root's turn at w = 0 (base). */
+static double root_turn(double re, double im, double base, double w, int rough)
 {
-	const double x = re < 0.0 ? -re : 0.0;
-	return atan2(w - im, x) - atan2(-im, x);
+	const double x = root_x(re);
+	return rough ? freq_atan2_rough(w - im, x) - base : atan2(w - im, x) - atan2(-im, x);
+}
+
+/* The trend in degrees: the roots' turns summed, by either arctangent;
+ * rough, within (n_zero + n_pole) 2 FREQ_ATAN2_ROUGH_ERR radians of the
+ * libm sum. */
+static double trend_sum_deg(const freq_trend *t, double w, int rough)
+{
+	const double aw = fabs(w);
+	double sum = 0.0;
+	for (int i = 0; i < t->n_zero; i++)
+		sum += root_turn(t->zero_re[i], t->zero_im[i], t->zero_base[i], aw, rough);
+	for (int i = 0; i < t->n_pole; i++)
+		sum -= root_turn(t->pole_re[i], t->pole_im[i], t->pole_base[i], aw, rough);
+	const double deg = t->phi0_deg + sum * DEG;
+	return w < 0.0 ? -deg : deg;
 }
 
 double freq_trend_deg(const freq_trend *t, double w)
 {
-	const double aw = fabs(w);
-	double sum = 0.0;
-	for (int i = 0; i < t->n_zero; i++)
-		sum += root_turn(t->zero_re[i], t->zero_im[i], aw);
-	for (int i = 0; i < t->n_pole; i++)
-		sum -= root_turn(t->pole_re[i], t->pole_im[i], aw);
-	const double deg = t->phi0_deg + sum * DEG;
-	return w < 0.0 ? -deg : deg;
-}
-
-/* freq_trend_deg from freq_atan2_rough: within (n_zero + n_pole) 2
- * FREQ_ATAN2_ROUGH_ERR radians of it. */
-static double trend_rough_deg(const freq_trend *t, double w)
-{
-	const double aw = fabs(w);
-	double sum = 0.0;
-	for (int i = 0; i < t->n_zero; i++)
-		sum += freq_atan2_rough(aw - t->zero_im[i], t->zero_re[i] < 0.0 ? -t->zero_re[i] : 0.0) -
-		       t->zero_base[i];
-	for (int i = 0; i < t->n_pole; i++)
-		sum -= freq_atan2_rough(aw - t->pole_im[i], t->pole_re[i] < 0.0 ? -t->pole_re[i] : 0.0) -
-		       t->pole_base[i];
-	const double deg = t->phi0_deg + sum * DEG;
-	return w < 0.0 ? -deg : deg;
+	return trend_sum_deg(t, w, 0);
 }
 
 double freq_phase_deg(const freq_trend *t, double complex h, double w)
 {
 	if (creal(h) == 0.0 && cimag(h) == 0.0)
 		return freq_trend_deg(t, w);
-	return freq_snap_deg(h, trend_rough_deg(t, w));
+	return freq_snap_deg(h, trend_sum_deg(t, w, 1));
 }
 
 double freq_snap_deg(double complex h, double trend_deg)

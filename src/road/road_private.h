@@ -7,6 +7,15 @@
 
 #include "core/core_private.h"
 
+#include <stdint.h>
+
+/* Vectors of four (GCC's and clang's vector extensions), for the loops of
+ * the simulation (wk_step.c, simulate.c): element-wise arithmetic, each
+ * element rounded as the scalar operation would be. */
+typedef double road_v4d __attribute__((vector_size(4 * sizeof(double))));
+typedef uint64_t road_v4u __attribute__((vector_size(4 * sizeof(uint64_t))));
+typedef int64_t road_v4i __attribute__((vector_size(4 * sizeof(int64_t))));
+
 /* States of the car on the road (doc/theory-road.md):
  *   x' = A x + b q',   q' the road velocity. */
 enum {

@@ -40,7 +40,6 @@ static qcar_status fail(qcar_error *err, qcar_status st, const char *field, cons
 	return st;
 }
 
-/* SplitMix64 (Steele, Lea and Flood 2014): a fixed, portable sequence. */
 /* The smallest 2^a 3^b 5^c 7^d >= n that is even: sizes FFTW is fast at. */
 static size_t fft_size(size_t n)
 {
@@ -70,14 +69,12 @@ static size_t fft_size(size_t n)
  * within 1.5 ulp, doc/theory-road.md).  The quarter turns q pi / 2 are
  * exact swaps and signs, by masks on the bits (the quadrant is random: a
  * branch on it would be mispredicted half the time). */
-typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
-typedef uint64_t v4u __attribute__((vector_size(4 * sizeof(uint64_t))));
-typedef int64_t v4i __attribute__((vector_size(4 * sizeof(int64_t))));
-
+/* SplitMix64 (Steele, Lea and Flood 2014), a fixed, portable sequence:
+ * its state advances by this constant per draw. */
 #define SPLITMIX_GAMMA 0x9E3779B97F4A7C15u
 
 /* cos and sin of the phases of the four bins after *state, which moves on. */
-static inline void phases4(uint64_t *state, v4d *cos_out, v4d *sin_out)
+static inline void phases4(uint64_t *state, road_v4d *cos_out, road_v4d *sin_out)
 {
 	/* (-1)^k / (2k+1)! and (-1)^k / (2k)!, correctly rounded at compile time */
 	const double S1 = -1.0 / 6.0, S2 = 1.0 / 120.0, S3 = -1.0 / 5040.0, S4 = 1.0 / 362880.0,
@@ -87,35 +84,35 @@ static inline void phases4(uint64_t *state, v4d *cos_out, v4d *sin_out)
 	             C5 = -1.0 / 3628800.0, C6 = 1.0 / 479001600.0, C7 = -1.0 / 87178291200.0,
 	             C8 = 1.0 / 20922789888000.0, C9 = -1.0 / 6402373705728000.0;
 	const uint64_t st = *state;
-	v4u z = { st + SPLITMIX_GAMMA, st + 2 * SPLITMIX_GAMMA, st + 3 * SPLITMIX_GAMMA,
-	          st + 4 * SPLITMIX_GAMMA };
+	road_v4u z = { st + SPLITMIX_GAMMA, st + 2 * SPLITMIX_GAMMA, st + 3 * SPLITMIX_GAMMA,
+	               st + 4 * SPLITMIX_GAMMA };
 	*state = st + 4 * SPLITMIX_GAMMA;
 	z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
 	z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
 	z = z ^ (z >> 31);
-	const v4u m = z >> 11;
-	const v4u q = (m + ((uint64_t)1 << 50)) >> 51;
-	const v4u rb = (v4u)((v4i)m - (v4i)(q << 51)) + 0x4338000000000000u;
-	v4d r;
+	const road_v4u m = z >> 11;
+	const road_v4u q = (m + ((uint64_t)1 << 50)) >> 51;
+	const road_v4u rb = (road_v4u)((road_v4i)m - (road_v4i)(q << 51)) + 0x4338000000000000u;
+	road_v4d r;
 	memcpy(&r, &rb, sizeof r);
 	r = (r - 6755399441055744.0) * 0x1p-53;   /* 2^52 + 2^51 */
-	const v4d x = CORE_TWO_PI * r, zz = x * x, w = zz * zz;
+	const road_v4d x = CORE_TWO_PI * r, zz = x * x, w = zz * zz;
 	/* sin x = x + x z (S1 + z (S2 + ...)), the small part summed first */
-	const v4d sr = S2 + zz * (S3 + zz * S4) + w * zz * (S5 + zz * S6) +
+	const road_v4d sr = S2 + zz * (S3 + zz * S4) + w * zz * (S5 + zz * S6) +
 	               w * w * zz * (S7 + zz * S8);
-	const v4d sx = x + zz * x * (S1 + zz * sr);
+	const road_v4d sx = x + zz * x * (S1 + zz * sr);
 	/* cos x = 1 - z/2 + z^2 (C2 + z C3 + ...): 1 - z/2 with its rounding
 	 * error recovered, then the rest */
-	const v4d cr = C2 + zz * (C3 + zz * C4) + w * zz * (C5 + zz * C6) +
+	const road_v4d cr = C2 + zz * (C3 + zz * C4) + w * zz * (C5 + zz * C6) +
 	               w * w * zz * (C7 + zz * (C8 + zz * C9));
-	const v4d hz = 0.5 * zz, cw = 1.0 - hz;
-	const v4d cx = cw + (((1.0 - cw) - hz) + w * cr);
+	const road_v4d hz = 0.5 * zz, cw = 1.0 - hz;
+	const road_v4d cx = cw + (((1.0 - cw) - hz) + w * cr);
 	/* (cos, sin) of q pi / 2 + x: q = 0 (c, s), 1 (-s, c), 2 (-c, -s), 3
 	 * (s, -c) */
-	v4u cb, sb;
+	road_v4u cb, sb;
 	memcpy(&cb, &cx, sizeof cb);
 	memcpy(&sb, &sx, sizeof sb);
-	const v4u swap = (cb ^ sb) & (0 - (q & 1));
+	const road_v4u swap = (cb ^ sb) & (0 - (q & 1));
 	cb ^= swap;
 	sb ^= swap;
 	cb ^= (((q + 1) >> 1) & 1) << 63;
@@ -140,23 +137,23 @@ static void synth_bins(const qcar_road *road, double df, double amp0, size_t hal
 	double *restrict re = (double *)spec;
 	uint64_t state = seed;
 	for (size_t j0 = 1; j0 < half; j0 += 4) {
-		v4d c, s;
+		road_v4d c, s;
 		phases4(&state, &c, &s);
 		const double jb = (double)j0;
-		const v4d j = { jb, jb + 1.0, jb + 2.0, jb + 3.0 };
-		v4d a;
+		const road_v4d j = { jb, jb + 1.0, jb + 2.0, jb + 3.0 };
+		road_v4d a;
 		if (white) {
 			a = amp0 / j;
 		} else {
 			for (int k = 0; k < 4; k++)
 				a[k] = amp0 * pow(j[k] * df * scale, half_w);
 		}
-		const v4d n = j * df / v;
-		v4u ab;
+		const road_v4d n = j * df / v;
+		road_v4u ab;
 		memcpy(&ab, &a, sizeof ab);
-		ab &= ~(v4u)((n < lo) | (n > hi));
+		ab &= ~(road_v4u)((n < lo) | (n > hi));
 		memcpy(&a, &ab, sizeof a);
-		const v4d rc = a * c, rs = a * s;
+		const road_v4d rc = a * c, rs = a * s;
 		/* the last four may run past half - 1: those bins are not stored */
 		const size_t m = half - j0 < 4 ? half - j0 : 4;
 		for (size_t k = 0; k < m; k++) {
@@ -208,13 +205,13 @@ typedef struct run {
 	size_t n_stretch;
 } run;
 
-/* Rows i0 .. i1 - 1 of a block into the sums and, from buffer position
+/* Rows i0 .. i1 - 1 of a block into r's sums and, from buffer position
  * at on, into the Welch buffers: a stretch that stays within one half of
  * the segment, so that the position only counts up. */
 static void take_rows(run *r, const double *y, const double *wk, size_t i0, size_t i1,
-                      double sum[ROAD_NOUT], size_t at)
+                      size_t at)
 {
-	double s0 = sum[0], s1 = sum[1], s2 = sum[2], s3 = sum[3];
+	double *sum = r->sum, s0 = sum[0], s1 = sum[1], s2 = sum[2], s3 = sum[3];
 	double *b0 = r->welch ? r->buf[0] + at : NULL, *b1 = r->welch ? r->buf[1] + at : NULL;
 	double *b2 = r->welch ? r->buf[2] + at : NULL, *b3 = r->welch ? r->buf[3] + at : NULL;
 	for (size_t i = i0; i < i1; i++) {
@@ -245,7 +242,7 @@ static qcar_status sink(void *ctx, size_t k0, size_t count, const double *q, con
 	}
 	r->kept += count - i;
 	if (!r->welch) {
-		take_rows(r, y, wk, i, count, r->sum, 0);
+		take_rows(r, y, wk, i, count, 0);
 		return QCAR_OK;
 	}
 	const size_t half = r->welch->segment / 2;
@@ -254,7 +251,7 @@ static qcar_status sink(void *ctx, size_t k0, size_t count, const double *q, con
 		const size_t in_half = r->fill < half ? r->fill : r->fill - half;
 		const size_t m = half - in_half < count - i ? half - in_half : count - i;
 		const size_t at = (r->fill < half ? r->older : 1 - r->older) * half + in_half;
-		take_rows(r, y, wk, i, i + m, r->sum, at);
+		take_rows(r, y, wk, i, i + m, at);
 		i += m;
 		r->fill += m;
 		if (r->fill == r->welch->segment) {

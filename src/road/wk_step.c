@@ -122,11 +122,10 @@ qcar_status road_wk_step_init(double dt, road_wk_step *f)
  * being the swapped ones.  That is the same arithmetic per state as the
  * pairs (each product and sum in the same order), with no shuffle, and
  * the chain from one sample to the next is one product and two sums. */
-typedef double v4d __attribute__((vector_size(4 * sizeof(double))));
 
 /* a vector from four doubles (a macro: a function returning a vector
  * would have an ABI of its own in the default clone) */
-#define LOAD4(v, p) memcpy(&(v), (p), sizeof(v4d))
+#define LOAD4(v, p) memcpy(&(v), (p), sizeof(road_v4d))
 
 static inline void swap_pairs(const double *in, double *out)
 {
@@ -146,8 +145,9 @@ void road_wk_step_run(const road_wk_step *f, double x[QCAR_WK_NSTATE], double *u
 	swap_pairs(f->p1, p1s);
 	swap_pairs(f->g0, g0s);
 	swap_pairs(f->g1, g1s);
-	v4d p0a, p0b, p1a, p1b, q0a, q0b, q1a, q1b, g0a, g0b, g1a, g1b, h0a, h0b, h1a, h1b, ca, cb;
-	v4d xa, xb, ya, yb;
+	road_v4d p0a, p0b, p1a, p1b, q0a, q0b, q1a, q1b;
+	road_v4d g0a, g0b, g1a, g1b, h0a, h0b, h1a, h1b, ca, cb;
+	road_v4d xa, xb, ya, yb;
 	LOAD4(p0a, f->p0), LOAD4(p0b, f->p0 + 4), LOAD4(p1a, f->p1), LOAD4(p1b, f->p1 + 4);
 	LOAD4(q0a, p0s), LOAD4(q0b, p0s + 4), LOAD4(q1a, p1s), LOAD4(q1b, p1s + 4);
 	LOAD4(g0a, f->g0), LOAD4(g0b, f->g0 + 4), LOAD4(g1a, f->g1), LOAD4(g1b, f->g1 + 4);
@@ -158,14 +158,14 @@ void road_wk_step_run(const road_wk_step *f, double x[QCAR_WK_NSTATE], double *u
 	for (size_t i = 0; i < count; i++) {
 		const double u1 = u[i * stride];
 		if (!first || i > 0) {
-			const v4d na = p0a * xa + (p1a * ya + (g0a * u0 + g1a * u1));
-			const v4d nb = p0b * xb + (p1b * yb + (g0b * u0 + g1b * u1));
-			const v4d ma = q0a * ya + (q1a * xa + (h0a * u0 + h1a * u1));
-			const v4d mb = q0b * yb + (q1b * xb + (h0b * u0 + h1b * u1));
+			const road_v4d na = p0a * xa + (p1a * ya + (g0a * u0 + g1a * u1));
+			const road_v4d nb = p0b * xb + (p1b * yb + (g0b * u0 + g1b * u1));
+			const road_v4d ma = q0a * ya + (q1a * xa + (h0a * u0 + h1a * u1));
+			const road_v4d mb = q0b * yb + (q1b * xb + (h0b * u0 + h1b * u1));
 			xa = na, xb = nb, ya = ma, yb = mb;
 		}
 		u0 = u1;
-		const v4d y = ca * xa + cb * xb;
+		const road_v4d y = ca * xa + cb * xb;
 		out[i] = (y[0] + y[1]) + (y[2] + y[3]);
 	}
 	memcpy(x, &xa, sizeof xa);

@@ -531,41 +531,37 @@ Test(road_lyapunov, direct_and_schur_routes_agree)
 	}
 }
 
-Test(road_lyapunov, schur_route_refusals)
+/* What both Lyapunov routes refuse, each with rms left untouched. */
+typedef qcar_status (*lyapunov_route)(const qcar_model *, const qcar_road *, double *, double *);
+
+static void lyapunov_refusals(lyapunov_route route)
 {
 	const qcar_model m = model_of(qcar_vehicle_table1());
 	qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
 	double rms[QCAR_ROAD_METRIC_COUNT] = { 7.0 };
-	cr_assert_eq(qcar_road_lyapunov_schur(NULL, &r, rms, NULL), QCAR_EINVAL);
-	cr_assert_eq(qcar_road_lyapunov_schur(&m, &r, NULL, NULL), QCAR_EINVAL);
+	cr_assert_eq(route(NULL, &r, rms, NULL), QCAR_EINVAL);
+	cr_assert_eq(route(&m, NULL, rms, NULL), QCAR_EINVAL);
+	cr_assert_eq(route(&m, &r, NULL, NULL), QCAR_EINVAL);
 	r.waviness = 2.5;
-	cr_assert_eq(qcar_road_lyapunov_schur(&m, &r, rms, NULL), QCAR_EINVAL);
+	cr_assert_eq(route(&m, &r, rms, NULL), QCAR_EINVAL);
+	r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0), r.band_hi_cyc_m = 2.83;
+	cr_assert_eq(route(&m, &r, rms, NULL), QCAR_EINVAL);
 	r = qcar_road_iso(QCAR_ROAD_CLASS_C, -1.0);
-	cr_assert_eq(qcar_road_lyapunov_schur(&m, &r, rms, NULL), QCAR_ERANGE);
+	cr_assert_eq(route(&m, &r, rms, NULL), QCAR_ERANGE);
 	const qcar_model undamped = model_of(vehicle(45.4, 317.5, 22000.0, 0.0, 192000.0));
 	r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
-	cr_assert_eq(qcar_road_lyapunov_schur(&undamped, &r, rms, NULL), QCAR_ENONFINITE);
+	cr_assert_eq(route(&undamped, &r, rms, NULL), QCAR_ENONFINITE);
 	cr_assert_eq(rms[0], 7.0, "rms untouched on failure");
+}
+
+Test(road_lyapunov, schur_route_refusals)
+{
+	lyapunov_refusals(qcar_road_lyapunov_schur);
 }
 
 Test(road_lyapunov, refusals)
 {
-	const qcar_model m = model_of(qcar_vehicle_table1());
-	qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
-	double rms[QCAR_ROAD_METRIC_COUNT] = { 7.0 };
-	cr_assert_eq(qcar_road_lyapunov(NULL, &r, rms, NULL), QCAR_EINVAL);
-	cr_assert_eq(qcar_road_lyapunov(&m, NULL, rms, NULL), QCAR_EINVAL);
-	cr_assert_eq(qcar_road_lyapunov(&m, &r, NULL, NULL), QCAR_EINVAL);
-	r.waviness = 2.5;
-	cr_assert_eq(qcar_road_lyapunov(&m, &r, rms, NULL), QCAR_EINVAL);
-	r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0), r.band_hi_cyc_m = 2.83;
-	cr_assert_eq(qcar_road_lyapunov(&m, &r, rms, NULL), QCAR_EINVAL);
-	r = qcar_road_iso(QCAR_ROAD_CLASS_C, -1.0);
-	cr_assert_eq(qcar_road_lyapunov(&m, &r, rms, NULL), QCAR_ERANGE);
-	const qcar_model undamped = model_of(vehicle(45.4, 317.5, 22000.0, 0.0, 192000.0));
-	r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
-	cr_assert_eq(qcar_road_lyapunov(&undamped, &r, rms, NULL), QCAR_ENONFINITE);
-	cr_assert_eq(rms[0], 7.0, "rms untouched on failure");
+	lyapunov_refusals(qcar_road_lyapunov);
 }
 
 /* ---- quadrature ---- */

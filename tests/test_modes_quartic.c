@@ -301,10 +301,7 @@ static void check_identities(qcar_vehicle v, const qcar_modes_brief *b)
 
 static double uniform01(uint64_t *s)
 {
-	*s ^= *s >> 12;
-	*s ^= *s << 25;
-	*s ^= *s >> 27;
-	return (double)((*s * 2685821657736338717ULL) >> 11) * 0x1.0p-53;
+	return (double)(tu_xorshift64s(s) >> 11) * 0x1.0p-53;
 }
 
 static double log_uniform(uint64_t *s, double lo, double hi)

@@ -10,14 +10,12 @@
 #include <math.h>
 
 #include "format_oracle.h"
+#include "testutil.h"   /* tu_xorshift64s */
 
 /* xorshift64*, fixed seeds: the same numbers on every run. */
 static uint64_t next(uint64_t *s)
 {
-	*s ^= *s >> 12;
-	*s ^= *s << 25;
-	*s ^= *s >> 27;
-	return *s * 2685821657736338717ull;
+	return tu_xorshift64s(s);
 }
 
 static double from_bits(uint64_t b)

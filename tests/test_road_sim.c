@@ -25,8 +25,7 @@ static double gauss(uint64_t *s)
 {
 	double u[2];
 	for (int i = 0; i < 2; i++) {
-		*s ^= *s >> 12, *s ^= *s << 25, *s ^= *s >> 27;
-		u[i] = ((double)((*s * 2685821657736338717u) >> 11) + 0.5) * 0x1p-53;
+		u[i] = ((double)(tu_xorshift64s(s) >> 11) + 0.5) * 0x1p-53;
 	}
 	return sqrt(-2.0 * log(u[0])) * cos(2.0 * M_PI * u[1]);
 }

@@ -17,11 +17,7 @@
 /* Fixed-seed xorshift64*: uniform in [-1, 1). */
 static double uniform(uint64_t *s)
 {
-	*s ^= *s >> 12;
-	*s ^= *s << 25;
-	*s ^= *s >> 27;
-	uint64_t r = *s * 2685821657736338717ULL;
-	return (double)(r >> 11) * 0x1.0p-52 - 1.0;
+	return (double)(tu_xorshift64s(s) >> 11) * 0x1.0p-52 - 1.0;
 }
 
 static qcar_spectrum *make(size_t n, size_t nfft, double dt, qcar_window w, unsigned flags)

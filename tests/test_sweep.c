@@ -20,10 +20,7 @@
 static uint64_t rng_state = 88172645463325252u;
 static uint64_t rng_next(void)
 {
-	rng_state ^= rng_state >> 12;
-	rng_state ^= rng_state << 25;
-	rng_state ^= rng_state >> 27;
-	return rng_state * 2685821657736338717u;
+	return tu_xorshift64s(&rng_state);
 }
 static double rng_unit(void)
 {

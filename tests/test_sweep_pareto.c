@@ -9,14 +9,12 @@
 #include <string.h>
 
 #include "qcar.h"
+#include "testutil.h"   /* tu_xorshift64s */
 
 static uint64_t rng_state = 0x2545f4914f6cdd1du;
 static uint64_t rng_next(void)
 {
-	rng_state ^= rng_state >> 12;
-	rng_state ^= rng_state << 25;
-	rng_state ^= rng_state >> 27;
-	return rng_state * 2685821657736338717u;
+	return tu_xorshift64s(&rng_state);
 }
 
 static const qcar_sweep_value objectives[3] = {

@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "reliability.h"
+#include "testutil.h"   /* tu_xorshift64s */
 
 static char dir[64], target[128], target_svg[128];
 
@@ -54,13 +55,10 @@ Test(whole_or_nothing, full_device_as_stdout)
 }
 
 /* Deterministic pseudo-random numbers (xorshift64*), fixed seed. */
-static unsigned long long rng_state = 0x9E3779B97F4A7C15ULL;
+static uint64_t rng_state = 0x9E3779B97F4A7C15ULL;
 static double rng_uniform(void)
 {
-	rng_state ^= rng_state >> 12;
-	rng_state ^= rng_state << 25;
-	rng_state ^= rng_state >> 27;
-	return (double)((rng_state * 2685821657736338717ULL) >> 11) / 9007199254740992.0;
+	return (double)(tu_xorshift64s(&rng_state) >> 11) / 9007199254740992.0;
 }
 
 static double now_s(void)

@@ -11,6 +11,7 @@
 #include "core/core_private.h"
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,6 +28,16 @@
 #define M_PI 3.14159265358979323846
 #endif
 
+
+/* The tests' own random numbers, owing nothing to the library's
+ * generators: xorshift64* (Vigna 2016), the state advanced in *s. */
+static inline uint64_t tu_xorshift64s(uint64_t *s)
+{
+	*s ^= *s >> 12;
+	*s ^= *s << 25;
+	*s ^= *s >> 27;
+	return *s * 2685821657736338717u;
+}
 
 typedef struct run_result {
 	int status;          /* exit status, or 128 + signal */

@@ -39,9 +39,20 @@ PROGLIBS    := -static-libgcc -Wl,-Bstatic -llapacke $(REF_LAPACK) $(REF_BLAS) -
 # The program is linked at a fixed address: as a position-independent
 # executable its loader would first rewrite FFTW's tables of solvers (3,600
 # pointers, 17 pages) in every run, --version included: 18 of the 45 page
-# faults it took beyond /bin/true's (doc/performance.md).  The libraries it
-# loads keep their randomised addresses.  PROG_PIE= builds a PIE again.
+# faults it took beyond /bin/true's (doc/performance.md).  PROG_PIE= builds
+# a PIE again.
 PROG_PIE    ?= -no-pie
+# And it is linked statically as a whole, libc and libm included: with no
+# shared object to load, map and relocate it starts in less time than the
+# dynamically linked /bin/true (doc/performance.md, "Start-up").  qcar
+# uses nothing of libc that needs dlopen (no NSS, iconv or locales).  The
+# sanitizers need the dynamic libc, so a build with SAN links libc and libm
+# dynamically, as does PROG_STATIC= .
+comma       := ,
+ifeq ($(strip $(SAN)),)
+PROG_STATIC ?= -static
+endif
+PROGLINK    := $(if $(strip $(PROG_STATIC)),$(PROG_STATIC) $(filter-out -Wl$(comma)-B%,$(PROGLIBS)),$(PROGLIBS))
 # qcar sweep evaluates in threads (the library itself starts none).
 THREADS     := -pthread
 TESTLIBS    := -lcriterion
@@ -112,13 +123,19 @@ $(BUILD)/libqcar.so: $(SHARED)
 	ln -sf libqcar.so.$(VERSION) $@
 
 $(QCAR): $(CLI_OBJ) $(STATIC)
-	$(CC) $(LDFLAGS) $(THREADS) $(PROG_PIE) -o $@ $(CLI_OBJ) $(STATIC) $(PROGLIBS)
+	$(CC) $(LDFLAGS) $(THREADS) $(PROG_PIE) -o $@ $(CLI_OBJ) $(STATIC) $(PROGLINK)
 
 # The same program linked against the shared LAPACKE and FFTW, for the tests
 # that preload the failure-injection shim in front of them (a call inside
 # the executable cannot be interposed).
 $(BUILD)/tests/qcar-dynamic: $(CLI_OBJ) $(STATIC) | $(BUILD)/tests
 	$(CC) $(LDFLAGS) $(THREADS) -o $@ $(CLI_OBJ) $(STATIC) $(DEPLIBS)
+
+# The program with libc and libm linked dynamically, as PROG_STATIC=
+# builds it, for valgrind: memcheck can replace malloc only in a program
+# that loads libc.
+$(BUILD)/tests/qcar-libc: $(CLI_OBJ) $(STATIC) | $(BUILD)/tests
+	$(CC) $(LDFLAGS) $(THREADS) $(PROG_PIE) -o $@ $(CLI_OBJ) $(STATIC) $(PROGLIBS)
 
 # FFTW wisdom for the default record's plan, made on this machine by the
 # FFTW the program links (tools/fftw_wisdom.c, doc/performance.md): the
@@ -226,8 +243,8 @@ test-san: deps
 
 # valgrind (memcheck) on the program's main commands; any error fails.
 VALGRIND := valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite
-test-valgrind: all
-	@sh tests/valgrind.sh $(QCAR) '$(VALGRIND)'
+test-valgrind: all $(BUILD)/tests/qcar-libc
+	@sh tests/valgrind.sh $(BUILD)/tests/qcar-libc '$(VALGRIND)'
 
 # Determinism across optimisation levels: an -O0 build prints the same
 # digits as the -O2 build (tests/optlevels.sh).

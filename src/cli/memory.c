@@ -27,6 +27,8 @@
 #define HUGE_PAGE ((uintptr_t)2 << 20)
 #define SMALL ((uintptr_t)64 << 10)
 #define RESERVE (4 * HUGE_PAGE)
+#define PROBE ((size_t)(SMALL - 4096))
+#define PROBES 16
 
 /* Priority 101, the first of the program's constructors: before those of
  * the libraries linked into it. */
@@ -43,8 +45,18 @@ __attribute__((constructor(101))) static void heap_on_huge_pages(void)
 	 * block up to half of it (not a mapping of its own, in small pages). */
 	mallopt(M_TOP_PAD, (int)RESERVE);
 	mallopt(M_MMAP_THRESHOLD, (int)(RESERVE / 2));
-	void *volatile first = malloc(1);   /* grows the heap by RESERVE */
-	free(first);
+	/* Small blocks until one comes from the moved break, which grows the
+	 * heap by RESERVE: malloc writes its headers only within the first
+	 * SMALL bytes there, so no page of the aligned part is touched before
+	 * the advice.  Where the C library allocated before this constructor
+	 * (a static program), the first blocks use up what is left of its
+	 * heap. */
+	void *volatile blocks[PROBES];
+	int n = 0;
+	while (n < PROBES && (uintptr_t)sbrk(0) <= huge && (blocks[n] = malloc(PROBE)))
+		n++;
+	while (n > 0)
+		free(blocks[--n]);
 	uintptr_t top = (uintptr_t)sbrk(0) & ~(HUGE_PAGE - 1);
 	if (top > huge)
 		(void)madvise((void *)huge, top - huge, MADV_HUGEPAGE);

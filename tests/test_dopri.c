@@ -170,3 +170,83 @@ Test(dopri, errors)
 	cr_expect(st == QCAR_ENOCONVERGE, "status %d", st);
 	qcar_dopri_free(d);
 }
+
+/* The dense output on one step of a chosen length: a tolerance so loose
+ * that the first step is the whole span (the starting step is capped by
+ * it) and is accepted.  Returns the interpolant's largest error against
+ * e^(lambda t) at seven interior points. */
+static double dense_error_one_step(double h)
+{
+	qcar_dopri *d;
+	cr_assert_eq(qcar_dopri_alloc(1, decay, NULL, 1e3, 1e3, &d), QCAR_OK);
+	double t = 0.0, x = 1.0;
+	cr_assert_eq(qcar_dopri_step(d, &t, h, &x), QCAR_OK);
+	cr_assert_eq(t, h, "the one step covers the span");
+	cr_assert_eq(qcar_dopri_get_stats(d).steps, 1);
+	double worst = 0.0;
+	for (int j = 1; j < 8; j++) {
+		double tj = h * j / 8.0, xj;
+		cr_assert_eq(qcar_dopri_dense(d, tj, &xj), QCAR_OK);
+		worst = fmax(worst, fabs(xj - exp(-tj)));
+	}
+	qcar_dopri_free(d);
+	return worst;
+}
+
+Test(dopri, dense_output_is_fourth_order)
+{
+	/* A fourth-order interpolant errs by C h^5 inside the step: halving h
+	 * divides the error by 32 (between 24 and 40 allowed, for the h^6
+	 * term).  A wrong coefficient of the continuous extension leaves an
+	 * O(h) or O(h^2) term, a ratio of 2 or 4. */
+	double e1 = dense_error_one_step(0.2), e2 = dense_error_one_step(0.1),
+	       e3 = dense_error_one_step(0.05);
+	cr_expect(e1 / e2 > 24.0 && e1 / e2 < 40.0, "ratio %g (%g, %g)", e1 / e2, e1, e2);
+	cr_expect(e2 / e3 > 24.0 && e2 / e3 < 40.0, "ratio %g (%g, %g)", e2 / e3, e2, e3);
+	/* And it is small in absolute terms: h^5 / 120 is the Taylor term. */
+	cr_expect(e2 < 1e-5 / 120.0, "error %g at h = 0.1", e2);
+}
+
+Test(dopri, dense_output_follows_the_oscillator_between_steps)
+{
+	double w = 2.0 * CORE_PI * 3.0;   /* 3 Hz */
+	const double rtol = 1e-10, atol = 1e-12, t_end = 10.0 / 3.0;
+	qcar_dopri *d;
+	cr_assert_eq(qcar_dopri_alloc(2, oscillator, &w, rtol, atol, &d), QCAR_OK);
+	double t = 0.0, x[2] = { 1.0, 0.0 }, worst = 0.0;
+	long steps = 0;
+	while (t < t_end) {
+		double t0 = t, x0[2] = { x[0], x[1] }, y[2];
+		cr_assert_eq(qcar_dopri_step(d, &t, t_end, x), QCAR_OK);
+		cr_assert(t > t0 && t <= t_end);
+		steps++;
+		/* The ends are the step's own points, exactly. */
+		cr_assert_eq(qcar_dopri_dense(d, t0, y), QCAR_OK);
+		cr_expect(y[0] == x0[0] && y[1] == x0[1]);
+		cr_assert_eq(qcar_dopri_dense(d, t, y), QCAR_OK);
+		cr_expect(y[0] == x[0] && y[1] == x[1]);
+		for (int j = 1; j < 4; j++) {
+			double tj = t0 + (t - t0) * j / 4.0;
+			cr_assert_eq(qcar_dopri_dense(d, tj, y), QCAR_OK);
+			worst = fmax(worst, fabs(y[0] - cos(w * tj)));
+			worst = fmax(worst, fabs(y[1] + w * sin(w * tj)) / w);
+		}
+	}
+	cr_expect_eq(t, t_end, "the last step lands on t_end");
+	cr_expect_eq(qcar_dopri_get_stats(d).steps, steps);
+	/* As the steps themselves over ten periods: 1000 rtol. */
+	cr_expect(worst <= 1000 * rtol, "worst %g", worst);
+	/* Outside the last step, or before any step: refused. */
+	double y[2];
+	cr_expect_eq(qcar_dopri_dense(d, t + 1e-3, y), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_dense(d, 0.0, y), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_dense(d, NAN, y), QCAR_EINVAL);
+	cr_expect_eq(qcar_dopri_step(d, &t, t_end, x), QCAR_OK, "t == t_end: a no-op");
+	cr_expect_eq(qcar_dopri_get_stats(d).steps, steps);
+	cr_expect_eq(qcar_dopri_step(d, &t, t_end - 1.0, x), QCAR_EINVAL);
+	qcar_dopri_free(d);
+	cr_assert_eq(qcar_dopri_alloc(2, oscillator, &w, rtol, atol, &d), QCAR_OK);
+	cr_expect_eq(qcar_dopri_dense(d, 0.0, y), QCAR_EINVAL, "no step taken yet");
+	cr_expect_eq(qcar_dopri_dense(NULL, 0.0, y), QCAR_EINVAL);
+	qcar_dopri_free(d);
+}

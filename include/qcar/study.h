@@ -529,10 +529,11 @@ QCAR_API void qcar_fft_result_free(qcar_fft_result *result);
  * record in a mode that does not damp them: the bound used is this times
  * 1 + max over the poles of min(wn T, 1/zeta) (radians over which a mode
  * carries its errors; min(|lambda| T, 1) for a real pole).  Table 1:
- * 2.6e-11 against 5.1e-7; m1 1000, m2 1, K 1e6, C 1, Kt 1000: 5.5e-8
- * against 2e-4 (unscaled, 2.6e-5 of the travel's peak); 150 random
- * vehicles (masses 1 to 1e4 kg, K 1e3 to 1e7, C 1e-3 to 1e5, Kt 1e3 to
- * 1e10): at most 6.8e-10 (1 + growth), a 150th of the bound. */
+ * 3.9e-11 against 5.1e-7; m1 1000, m2 1, K 1e6, C 1, Kt 1000: 5.4e-8
+ * against 2e-4; 150 random vehicles (masses 1 to 1e4 kg, K 1e3 to 1e7,
+ * C 1e-3 to 1e5, Kt 1e3 to 1e10, log-uniform): at most 1.9e-9 (1 +
+ * growth), a 53rd of the bound, the same worst case as when the
+ * integrator stopped at every sample. */
 #define QCAR_PAPER_BOUND_DOPRI (1000 * QCAR_SIM_DOPRI_RTOL)
 /* The FFT of the 5 s record against H(j2pif) Q(f), body and wheel up to
  * the band: the bound used is this beyond what sampling, the record's end

@@ -60,8 +60,9 @@ typedef qcar_status (*qcar_ode_rhs)(void *ctx, double t, const double *x, double
 
 /* An integrator for one system of n equations: opaque, made by
  * qcar_dopri_alloc, released by qcar_dopri_free.  It owns its work space
- * (9 n doubles) and keeps the step size and the last derivative from one
- * qcar_dopri_advance to the next.  One integrator per thread. */
+ * (15 n doubles) and keeps the step size and the last derivative from one
+ * qcar_dopri_advance or qcar_dopri_step to the next.  One integrator per
+ * thread. */
 typedef struct qcar_dopri qcar_dopri;
 
 /* What an integrator has done so far. */
@@ -101,6 +102,21 @@ QCAR_API void qcar_dopri_reset(qcar_dopri *d);
  * not finite), QCAR_ENOCONVERGE (step size underflow or more than
  * QCAR_DOPRI_MAX_STEPS steps), or the status of rhs. */
 QCAR_API qcar_status qcar_dopri_advance(qcar_dopri *d, double *t, double t_end, double *x);
+
+/* One accepted step of the integrator's own size from *t towards t_end,
+ * never past it (the step that reaches t_end ends on it exactly), x and *t
+ * moved on; rejected tries are repeated inside.  The step's continuous
+ * extension is kept for qcar_dopri_dense: Dormand and Prince's fourth-
+ * order interpolant (Hairer et al., II.6), from the step's stages with no
+ * evaluation more.  *t == t_end is a no-op.  Does not allocate.  Errors
+ * as qcar_dopri_advance. */
+QCAR_API qcar_status qcar_dopri_step(qcar_dopri *d, double *t, double t_end, double *x);
+
+/* x(t) (n doubles) from the interpolant of the last qcar_dopri_step, for t
+ * in that step, both ends included: its end gives the step's x exactly,
+ * its start the x it started from.  QCAR_EINVAL for NULL, t outside the
+ * step, or no step taken. */
+QCAR_API qcar_status qcar_dopri_dense(const qcar_dopri *d, double t, double *x);
 
 /* ---- simulation ---- */
 
@@ -348,9 +364,10 @@ QCAR_API qcar_status qcar_sim_modal_run(const qcar_sim_plan *plan, double *y,
 
 /* The same instants from Dormand-Prince 5(4) on x' = A x + B q(t) with the
  * continuous q(t) of the input, tolerances rtol and atol (as in
- * qcar_dopri_alloc), stopping at every sample and at every input edge or
- * kink so that no step straddles a discontinuity.  Allocates the
- * integrator for the call.  Statuses of qcar_dopri_alloc and
+ * qcar_dopri_alloc), in steps of its own size read off at the instants
+ * through its dense output (qcar_dopri_dense), stopping at every input
+ * edge or kink so that no step straddles one (for a profile, at every
+ * instant).  Allocates the integrator for the call.  Statuses of qcar_dopri_alloc and
  * qcar_dopri_advance; QCAR_EINVAL for NULL plan or out. */
 QCAR_API qcar_status qcar_sim_check_dopri(const qcar_sim_plan *plan, double rtol,
                                           double atol, qcar_sim_check *out);

@@ -22,6 +22,13 @@ static const double a71 = 35.0 / 384, a73 = 500.0 / 1113, a74 = 125.0 / 192,
 static const double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
                     e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
 
+/* The continuous extension of Dormand and Prince (Hairer et al., II.6,
+ * the dense output of their DOPRI5): a fourth-order interpolant of each
+ * accepted step from its stages, with no evaluation more. */
+static const double dc1 = -12715105075.0 / 11282082432.0, dc3 = 87487479700.0 / 32700410799.0,
+                    dc4 = -10690763975.0 / 1880347072.0, dc5 = 701980252875.0 / 199316789632.0,
+                    dc6 = -1453857185.0 / 822651844.0, dc7 = 69997945.0 / 29380423.0;
+
 /* Step-size control (Hairer et al., II.4): safety factor and the bounds of
  * the change of h per step. */
 static const double safety = 0.9, grow_max = 5.0, shrink_min = 0.2;
@@ -34,8 +41,12 @@ struct qcar_dopri {
 	double h;            /* step to try next, s; 0 = choose one */
 	int fsal_valid;      /* k1 holds f(t, x) of the current point */
 	qcar_dopri_stats stats;
-	double *work;        /* 9 n doubles: k1 .. k7, y, ynew */
+	double *work;        /* 9 n doubles: k1 .. k7, y, ynew; then 6 n: the dense output */
+	int dense_valid;     /* the last qcar_dopri_step's interpolant is kept */
+	double t_old, t_new, h_dense;
 };
+
+enum { WORK = 9, DENSE = 6 };   /* n doubles each */
 
 qcar_status qcar_dopri_alloc(int n, qcar_ode_rhs rhs, void *ctx, double rtol, double atol,
                              qcar_dopri **out)
@@ -48,7 +59,7 @@ qcar_status qcar_dopri_alloc(int n, qcar_ode_rhs rhs, void *ctx, double rtol, do
 	qcar_dopri *d = calloc(1, sizeof *d);
 	if (!d)
 		return QCAR_ENOMEM;
-	d->work = malloc(9 * (size_t)n * sizeof *d->work);
+	d->work = malloc((WORK + DENSE) * (size_t)n * sizeof *d->work);
 	if (!d->work) {
 		free(d);
 		return QCAR_ENOMEM;
@@ -129,95 +140,173 @@ static qcar_status initial_step(qcar_dopri *d, double t, const double *x, const 
 	return QCAR_OK;
 }
 
-qcar_status qcar_dopri_advance(qcar_dopri *d, double *t_io, double t_end, double *x)
+/* The interpolant of the step from x (at t) to ynew of length h, before
+ * k1 is overwritten: Hairer's five coefficients per component, evaluated
+ * by qcar_dopri_dense. */
+static void keep_dense(qcar_dopri *d, double t, double h, const double *x)
 {
-	if (!d || !t_io || !x || !isfinite(*t_io) || !isfinite(t_end) ||
-	    t_end < *t_io)
-		return QCAR_EINVAL;
+	const size_t n = (size_t)d->n;
+	const double *k1 = d->work, *k3 = k1 + 2 * n, *k4 = k3 + n, *k5 = k4 + n, *k6 = k5 + n,
+	             *k7 = k6 + n, *ynew = k7 + 2 * n;
+	double *c = d->work + WORK * n;
+	for (size_t i = 0; i < n; i++) {
+		double ydiff = ynew[i] - x[i], bspl = h * k1[i] - ydiff;
+		c[i] = x[i];
+		c[n + i] = ydiff;
+		c[2 * n + i] = bspl;
+		c[3 * n + i] = ydiff - h * k7[i] - bspl;
+		c[4 * n + i] = h * (dc1 * k1[i] + dc3 * k3[i] + dc4 * k4[i] + dc5 * k5[i] +
+		                    dc6 * k6[i] + dc7 * k7[i]);
+		c[5 * n + i] = ynew[i];
+	}
+	d->t_old = t;
+	d->t_new = t + h;
+	d->h_dense = h;
+	d->dense_valid = 1;
+}
+
+/* One try of a step from *t_io towards t_end, the last one landing on it:
+ * *accepted is 1 when the step is within the tolerance (x and *t_io moved
+ * on, its interpolant kept if dense), else 0 (d->h shrunk). */
+static qcar_status try_step(qcar_dopri *d, double *t_io, double t_end, double *x, long *tries,
+                            int dense, int *accepted)
+{
 	const size_t n = (size_t)d->n;
 	double *k1 = d->work, *k2 = k1 + n, *k3 = k2 + n, *k4 = k3 + n, *k5 = k4 + n;
 	double *k6 = k5 + n, *k7 = k6 + n, *y = k7 + n, *ynew = y + n;
 	double t = *t_io;
 	qcar_status st;
-	long tries = 0;
+	*accepted = 0;
+	if (!d->fsal_valid) {
+		if ((st = eval(d, t, x, k1)) != QCAR_OK)
+			return st;
+		d->fsal_valid = 1;
+	}
+	double span = t_end - t;
+	if (!(d->h > 0.0)) {
+		if ((st = initial_step(d, t, x, k1, span, &d->h)) != QCAR_OK)
+			return st;
+	}
+	/* Stretch a step by up to 1 % to avoid a sliver before t_end. */
+	int last = d->h * 1.01 >= span;
+	double h = last ? span : d->h;
+	double t_new = last ? t_end : t + h;
+	if (h <= 16.0 * DBL_EPSILON * fmax(fabs(t), fabs(t_end)) && !last)
+		return QCAR_ENOCONVERGE;
+	if (++*tries > QCAR_DOPRI_MAX_STEPS)
+		return QCAR_ENOCONVERGE;
 
-	while (t < t_end) {
-		if (!d->fsal_valid) {
-			if ((st = eval(d, t, x, k1)) != QCAR_OK)
-				return st;
-			d->fsal_valid = 1;
-		}
-		double span = t_end - t;
-		if (!(d->h > 0.0)) {
-			if ((st = initial_step(d, t, x, k1, span, &d->h)) != QCAR_OK)
-				return st;
-		}
-		/* Stretch a step by up to 1 % to avoid a sliver before t_end. */
-		int last = d->h * 1.01 >= span;
-		double h = last ? span : d->h;
-		double t_new = last ? t_end : t + h;
-		if (h <= 16.0 * DBL_EPSILON * fmax(fabs(t), fabs(t_end)) && !last)
-			return QCAR_ENOCONVERGE;
-		if (++tries > QCAR_DOPRI_MAX_STEPS)
-			return QCAR_ENOCONVERGE;
+	for (size_t i = 0; i < n; i++)
+		y[i] = x[i] + h * a21 * k1[i];
+	if ((st = eval(d, t + c2 * h, y, k2)) != QCAR_OK)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		y[i] = x[i] + h * (a31 * k1[i] + a32 * k2[i]);
+	if ((st = eval(d, t + c3 * h, y, k3)) != QCAR_OK)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		y[i] = x[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
+	if ((st = eval(d, t + c4 * h, y, k4)) != QCAR_OK)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		y[i] = x[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
+	if ((st = eval(d, t + c5 * h, y, k5)) != QCAR_OK)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		y[i] = x[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] +
+		                   a65 * k5[i]);
+	/* c6 = c7 = 1: both at the end of the step, never beyond t_end. */
+	if ((st = eval(d, t_new, y, k6)) != QCAR_OK)
+		return st;
+	for (size_t i = 0; i < n; i++)
+		ynew[i] = x[i] + h * (a71 * k1[i] + a73 * k3[i] + a74 * k4[i] + a75 * k5[i] +
+		                      a76 * k6[i]);
+	if ((st = eval(d, t_new, ynew, k7)) != QCAR_OK)
+		return st;
 
+	double err = 0.0;
+	for (size_t i = 0; i < n; i++) {
+		double e = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] +
+		                e6 * k6[i] + e7 * k7[i]);
+		double sc = d->atol + d->rtol * fmax(fabs(x[i]), fabs(ynew[i]));
+		double r = sc > 0.0 ? fabs(e) / sc : (e == 0.0 ? 0.0 : INFINITY);
+		if (r > err)
+			err = r;
+	}
+	if (!isfinite(err))
+		err = 1e10;   /* shrink hard; a finite solution is checked below */
+	double fac = err > 0.0 ? safety * pow(err, -0.2) : grow_max;
+	if (err <= 1.0) {
 		for (size_t i = 0; i < n; i++)
-			y[i] = x[i] + h * a21 * k1[i];
-		if ((st = eval(d, t + c2 * h, y, k2)) != QCAR_OK)
-			return st;
-		for (size_t i = 0; i < n; i++)
-			y[i] = x[i] + h * (a31 * k1[i] + a32 * k2[i]);
-		if ((st = eval(d, t + c3 * h, y, k3)) != QCAR_OK)
-			return st;
-		for (size_t i = 0; i < n; i++)
-			y[i] = x[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
-		if ((st = eval(d, t + c4 * h, y, k4)) != QCAR_OK)
-			return st;
-		for (size_t i = 0; i < n; i++)
-			y[i] = x[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
-		if ((st = eval(d, t + c5 * h, y, k5)) != QCAR_OK)
-			return st;
-		for (size_t i = 0; i < n; i++)
-			y[i] = x[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] +
-			                   a65 * k5[i]);
-		/* c6 = c7 = 1: both at the end of the step, never beyond t_end. */
-		if ((st = eval(d, t_new, y, k6)) != QCAR_OK)
-			return st;
-		for (size_t i = 0; i < n; i++)
-			ynew[i] = x[i] + h * (a71 * k1[i] + a73 * k3[i] + a74 * k4[i] + a75 * k5[i] +
-			                      a76 * k6[i]);
-		if ((st = eval(d, t_new, ynew, k7)) != QCAR_OK)
-			return st;
-
-		double err = 0.0;
+			if (!isfinite(ynew[i]))
+				return QCAR_ENONFINITE;
+		if (dense)
+			keep_dense(d, t, h, x);
 		for (size_t i = 0; i < n; i++) {
-			double e = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] +
-			                e6 * k6[i] + e7 * k7[i]);
-			double sc = d->atol + d->rtol * fmax(fabs(x[i]), fabs(ynew[i]));
-			double r = sc > 0.0 ? fabs(e) / sc : (e == 0.0 ? 0.0 : INFINITY);
-			if (r > err)
-				err = r;
+			x[i] = ynew[i];
+			k1[i] = k7[i];
 		}
-		if (!isfinite(err))
-			err = 1e10;   /* shrink hard; a finite solution is checked below */
-		double fac = err > 0.0 ? safety * pow(err, -0.2) : grow_max;
-		if (err <= 1.0) {
-			for (size_t i = 0; i < n; i++) {
-				if (!isfinite(ynew[i]))
-					return QCAR_ENONFINITE;
-				x[i] = ynew[i];
-				k1[i] = k7[i];
-			}
-			t = t_new;
-			d->stats.steps++;
-			double h_next = h * fmin(grow_max, fmax(shrink_min, fac));
-			/* A step cut short to land on t_end says nothing against d->h. */
-			d->h = last ? fmax(d->h, h_next) : h_next;
-		} else {
-			d->stats.rejected++;
-			d->h = h * fmax(shrink_min, fac);
-		}
+		*t_io = t_new;
+		*accepted = 1;
+		d->stats.steps++;
+		double h_next = h * fmin(grow_max, fmax(shrink_min, fac));
+		/* A step cut short to land on t_end says nothing against d->h. */
+		d->h = last ? fmax(d->h, h_next) : h_next;
+	} else {
+		d->stats.rejected++;
+		d->h = h * fmax(shrink_min, fac);
+	}
+	return QCAR_OK;
+}
+
+static int bad_span(const qcar_dopri *d, const double *t_io, double t_end, const double *x)
+{
+	return !d || !t_io || !x || !isfinite(*t_io) || !isfinite(t_end) || t_end < *t_io;
+}
+
+qcar_status qcar_dopri_advance(qcar_dopri *d, double *t_io, double t_end, double *x)
+{
+	if (bad_span(d, t_io, t_end, x))
+		return QCAR_EINVAL;
+	double t = *t_io;
+	long tries = 0;
+	int accepted;
+	while (t < t_end) {
+		qcar_status st = try_step(d, &t, t_end, x, &tries, 0, &accepted);
+		if (st != QCAR_OK)
+			return st;
 	}
 	*t_io = t_end;
+	return QCAR_OK;
+}
+
+qcar_status qcar_dopri_step(qcar_dopri *d, double *t_io, double t_end, double *x)
+{
+	if (bad_span(d, t_io, t_end, x))
+		return QCAR_EINVAL;
+	long tries = 0;
+	int accepted = *t_io == t_end;
+	while (!accepted) {
+		qcar_status st = try_step(d, t_io, t_end, x, &tries, 1, &accepted);
+		if (st != QCAR_OK)
+			return st;
+	}
+	return QCAR_OK;
+}
+
+qcar_status qcar_dopri_dense(const qcar_dopri *d, double t, double *x)
+{
+	if (!d || !x || !d->dense_valid || !(t >= d->t_old && t <= d->t_new))
+		return QCAR_EINVAL;
+	const size_t n = (size_t)d->n;
+	const double *c = d->work + WORK * n;
+	if (t == d->t_new) {
+		memcpy(x, c + 5 * n, n * sizeof *x);
+		return QCAR_OK;
+	}
+	double s = (t - d->t_old) / d->h_dense, s1 = 1.0 - s;
+	for (size_t i = 0; i < n; i++)
+		x[i] = c[i] + s * (c[n + i] + s1 * (c[2 * n + i] + s * (c[3 * n + i] +
+		                                                         s1 * c[4 * n + i])));
 	return QCAR_OK;
 }

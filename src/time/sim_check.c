@@ -48,6 +48,7 @@ typedef struct dp_ctx {
 	double q_seg;
 	qcar_dopri *dp;
 	double t, x[QCAR_NSTATE];
+	double t_last;     /* the last sample's time: no step goes beyond it */
 	qcar_sim_check *check;
 	double *y_out;
 } dp_ctx;
@@ -100,23 +101,34 @@ static qcar_status dp_sink(void *vctx, size_t k0, size_t count, const double *q,
 	for (size_t i = 0; i < count; i++) {
 		size_t k = k0 + i;
 		double tk = (double)k * p->dt_s;
-		/* Integrate up to t_k, stopping at each break on the way. */
+		/* Steps of the integrator's own size until one covers t_k, each
+		 * ending at the next break if it reaches one; the sample is read
+		 * off the covering step's interpolant.  Samples of a road profile
+		 * are linear between the instants, with a kink at every one: there
+		 * every instant is a break. */
 		while (c->t < tk) {
 			double tb = next_break(p, c->t);
-			double t_to = tb < tk ? tb : tk;
-			qcar_status st = qcar_dopri_advance(c->dp, &c->t, t_to, c->x);
+			double t_to = tb < c->t_last ? tb : c->t_last;
+			if (p->input.kind == QCAR_INPUT_SAMPLES)
+				t_to = tk;
+			qcar_status st = qcar_dopri_step(c->dp, &c->t, t_to, c->x);
 			if (st != QCAR_OK)
 				return st;
-			if (t_to == tb) {
+			if (c->t == tb) {
 				c->q_seg = segment_q(p, tb);
 				qcar_dopri_reset(c->dp);
 			}
 		}
+		double xk[QCAR_NSTATE];
+		if (tk == c->t)
+			memcpy(xk, c->x, sizeof xk);
+		else if (qcar_dopri_dense(c->dp, tk, xk) != QCAR_OK)
+			return QCAR_EINVAL;   /* t_k lies in the last step: cannot happen */
 		double other[QCAR_SIG_COUNT];
 		for (int s = 0; s < QCAR_SIG_COUNT; s++) {
 			double v = m->d[s] * q[i];
 			for (int j = 0; j < QCAR_NSTATE; j++)
-				v += m->c[s][j] * c->x[j];
+				v += m->c[s][j] * xk[j];
 			other[s] = v;
 		}
 		time_sim_check_add(c->check, k, y + i * QCAR_SIG_COUNT, other);
@@ -138,6 +150,7 @@ static qcar_status dopri(const qcar_sim_plan *plan, double rtol, double atol, do
 	time_sim_check_begin(&chk);
 	c.check = &chk;
 	c.y_out = y_out;
+	c.t_last = (double)plan->steps * plan->dt_s;
 	qcar_status st = qcar_dopri_alloc(QCAR_NSTATE, dp_rhs, &c, rtol, atol, &c.dp);
 	if (st != QCAR_OK)
 		return st;

@@ -30,6 +30,10 @@
 #define PROBE ((size_t)(SMALL - 4096))
 #define PROBES 16
 
+/* What is left of the C library's first heap, kept (a static program's:
+ * see below). */
+static void *volatile below[PROBES];
+
 /* Priority 101, the first of the program's constructors: before those of
  * the libraries linked into it. */
 __attribute__((constructor(101))) static void heap_on_huge_pages(void)
@@ -45,18 +49,18 @@ __attribute__((constructor(101))) static void heap_on_huge_pages(void)
 	 * block up to half of it (not a mapping of its own, in small pages). */
 	mallopt(M_TOP_PAD, (int)RESERVE);
 	mallopt(M_MMAP_THRESHOLD, (int)(RESERVE / 2));
-	/* Small blocks until one comes from the moved break, which grows the
-	 * heap by RESERVE: malloc writes its headers only within the first
-	 * SMALL bytes there, so no page of the aligned part is touched before
-	 * the advice.  Where the C library allocated before this constructor
-	 * (a static program), the first blocks use up what is left of its
-	 * heap. */
-	void *volatile blocks[PROBES];
+	/* Blocks until one comes from the moved break, which grows the heap by
+	 * RESERVE: malloc writes its headers only within the first SMALL
+	 * bytes there, so no page of the aligned part is touched before the
+	 * advice.  Where the C library allocated before this constructor (a
+	 * static program), the first blocks use up what is left of its heap
+	 * below the break, and stay allocated: freed, they would take the
+	 * program's first arrays there, in small pages. */
 	int n = 0;
-	while (n < PROBES && (uintptr_t)sbrk(0) <= huge && (blocks[n] = malloc(PROBE)))
+	while (n < PROBES && (uintptr_t)sbrk(0) <= huge && (below[n] = malloc(PROBE)))
 		n++;
-	while (n > 0)
-		free(blocks[--n]);
+	while (n > 0 && (uintptr_t)below[n - 1] >= huge - SMALL)
+		free(below[--n]);
 	uintptr_t top = (uintptr_t)sbrk(0) & ~(HUGE_PAGE - 1);
 	if (top > huge)
 		(void)madvise((void *)huge, top - huge, MADV_HUGEPAGE);

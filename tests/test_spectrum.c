@@ -7,6 +7,7 @@
 #include <complex.h>
 #include <float.h>
 #include <math.h>
+#include <string.h>
 #include <stdint.h>
 #include <stdlib.h>
 
@@ -731,6 +732,69 @@ Test(spectrum, split_refuses_bad_arguments)
 	cr_expect_eq(qcar_spectrum_tail(&dz, QCAR_SIG_BODY, NULL, 10, f, 1, h), QCAR_EINVAL);
 	cr_expect_eq(qcar_spectrum_tail(&df, QCAR_SIG_BODY, x, 10, f, 1, h), QCAR_EINVAL);
 	cr_expect_eq(qcar_spectrum_tail(&dz, QCAR_SIG_BODY, x, 10, f, 2, h), QCAR_EINVAL);
+}
+
+/* Both signals' H_d and T from one solve per frequency are the separate
+ * functions' values bit for bit (each column of a zgesv is solved on its
+ * own), for a decayed and an undecayed record, and where z is an
+ * eigenvalue of Phi (Phi = I at f = 0, made by hand) it fails as they do. */
+Test(spectrum, split_of_two_signals_is_the_separate_functions_bit_for_bit)
+{
+	const double damping[] = { 1520.0, 100.0 };
+	for (int c = 0; c < 2; c++) {
+		qcar_vehicle v = qcar_vehicle_table1();
+		v.damping_ns_m = damping[c];
+		record r;
+		simulate(&r, &v, 0.001, 5.0);
+		const size_t nb = 300;
+		double f[300];
+		for (size_t k = 0; k < nb; k++)
+			f[k] = 0.05 * (double)k + 0.01;
+		const qcar_signal sig[2] = { QCAR_SIG_WHEEL, QCAR_SIG_BODY };
+		double complex h[2][300], t[2][300], h1[300], t1[300];
+		double complex *hp[2] = { h[0], h[1] }, *tp[2] = { t[0], t[1] };
+		const double *x_last = r.y + (r.n - 1) * QCAR_SIG_COUNT;
+		cr_assert_eq(qcar_spectrum_discrete_split(&r.plan.disc, x_last, r.n - 1, f, nb, sig, 2,
+		                                          hp, tp), QCAR_OK);
+		for (int s = 0; s < 2; s++) {
+			cr_assert_eq(qcar_spectrum_discrete_frf(&r.plan.disc, sig[s], f, nb, h1), QCAR_OK);
+			cr_assert_eq(qcar_spectrum_tail(&r.plan.disc, sig[s], x_last, r.n - 1, f, nb, t1),
+			             QCAR_OK);
+			cr_expect(memcmp(h[s], h1, sizeof h1) == 0, "C %g signal %d: H_d", damping[c], s);
+			cr_expect(memcmp(t[s], t1, sizeof t1) == 0, "C %g signal %d: T", damping[c], s);
+		}
+		record_free(&r);
+	}
+	qcar_vehicle v = qcar_vehicle_table1();
+	qcar_model model;
+	qcar_model_init(&model, &v);
+	qcar_discrete dz, df;
+	cr_assert_eq(qcar_discrete_init(&dz, &model, 0.001, QCAR_HOLD_ZERO), QCAR_OK);
+	cr_assert_eq(qcar_discrete_init(&df, &model, 0.001, QCAR_HOLD_FIRST), QCAR_OK);
+	double f0 = 0.0, bad = NAN, x[QCAR_NSTATE] = { 0 };
+	double complex h, t, *hp = &h, *tp = &t;
+	qcar_signal body = QCAR_SIG_BODY, none = QCAR_SIG_COUNT;
+	qcar_discrete di = dz;
+	for (int i = 0; i < QCAR_NSTATE; i++)
+		for (int j = 0; j < QCAR_NSTATE; j++)
+			di.phi[i][j] = i == j;
+	cr_expect_eq(qcar_spectrum_discrete_frf(&di, body, &f0, 1, &h), QCAR_ELAPACK);
+	cr_expect_eq(qcar_spectrum_discrete_split(&di, x, 10, &f0, 1, &body, 1, &hp, &tp),
+	             QCAR_ELAPACK);
+	cr_expect_eq(qcar_spectrum_discrete_split(&df, x, 10, &f0, 1, &body, 1, &hp, &tp),
+	             QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_split(&dz, x, 10, &bad, 1, &body, 1, &hp, &tp),
+	             QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_split(&dz, x, 10, &f0, 1, &none, 1, &hp, &tp),
+	             QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_split(&dz, NULL, 10, &f0, 1, &body, 1, &hp, &tp),
+	             QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_split(&dz, x, 10, &f0, 1, &body, 1, NULL, &tp),
+	             QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_split(NULL, x, 10, &f0, 1, &body, 1, &hp, &tp),
+	             QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_split(&dz, x, 10, &f0, 1, &body, 0, NULL, NULL),
+	             QCAR_OK, "no signal: nothing to do");
 }
 
 /* The split c2r against a direct sum in long double (small lengths, m

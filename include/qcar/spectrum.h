@@ -183,7 +183,8 @@ QCAR_API qcar_status qcar_spectrum_decay(const double *y, size_t n, double dt_s,
 /* h[i] = H_d(exp(j 2 pi f_hz[i] dt)) for signal sig of dm (hold must be
  * QCAR_HOLD_ZERO).  QCAR_EINVAL for NULL pointers, a bad signal, a
  * first-order hold or an f not finite; QCAR_ELAPACK when z is an
- * eigenvalue of Phi (a pole on the unit circle, e.g. C = 0 at f = 0). */
+ * eigenvalue of Phi (a pole on the unit circle: an undamped mode at its
+ * own frequency, met exactly). */
 QCAR_API qcar_status qcar_spectrum_discrete_frf(const qcar_discrete *dm, qcar_signal sig,
                                                 const double *f_hz, size_t n,
                                                 double complex *h);
@@ -196,6 +197,19 @@ QCAR_API qcar_status qcar_spectrum_discrete_frf(const qcar_discrete *dm, qcar_si
 QCAR_API qcar_status qcar_spectrum_tail(const qcar_discrete *dm, qcar_signal sig,
                                         const double x_last[QCAR_NSTATE], size_t last_index,
                                         const double *f_hz, size_t n, double complex *tail);
+
+/* Both of the above for the n_sig signals sig[0 .. n_sig-1] at once:
+ * h[j][i] and tail[j][i] as qcar_spectrum_discrete_frf and
+ * qcar_spectrum_tail give them for sig[j], bit for bit, from one solve per
+ * frequency with both right-hand sides (a quarter of the solves for two
+ * signals).  Errors as there; QCAR_EINVAL also for NULL arrays with
+ * n_sig > 0. */
+QCAR_API qcar_status qcar_spectrum_discrete_split(const qcar_discrete *dm,
+                                                  const double x_last[QCAR_NSTATE],
+                                                  size_t last_index, const double *f_hz,
+                                                  size_t n, const qcar_signal *sig, size_t n_sig,
+                                                  double complex *const *h,
+                                                  double complex *const *tail);
 
 /* A resonance peak of a transmissibility magnitude.  The maximum is found
  * on the bins and refined by the vertex of the parabola through the

@@ -4,6 +4,7 @@
 
 #include <complex.h>
 #include <math.h>
+#include <string.h>
 
 /* v = (z I - Phi)^-1 b for z = exp(j 2 pi f dt). */
 static qcar_status resolvent(const qcar_discrete *dm, double f_hz,
@@ -78,6 +79,58 @@ qcar_status qcar_spectrum_tail(const qcar_discrete *dm, qcar_signal sig,
 		double cycles = f_hz[k] * dm->dt_s * (double)last_index;
 		double ph = -CORE_TWO_PI * (cycles - floor(cycles));
 		tail[k] = dm->dt_s * CMPLX(cos(ph), sin(ph)) * sum;
+	}
+	return QCAR_OK;
+}
+
+qcar_status qcar_spectrum_discrete_split(const qcar_discrete *dm,
+                                         const double x_last[QCAR_NSTATE], size_t last_index,
+                                         const double *f_hz, size_t n, const qcar_signal *sig,
+                                         size_t n_sig, double complex *const *h,
+                                         double complex *const *tail)
+{
+	enum { N = QCAR_NSTATE };
+	if (!x_last || (n_sig > 0 && (!sig || !h || !tail)))
+		return QCAR_EINVAL;
+	for (size_t j = 0; j < n_sig; j++)
+		if (bad_args(dm, sig[j], f_hz, n, h[j]) || !tail[j])
+			return QCAR_EINVAL;
+	if (n_sig == 0)
+		return QCAR_OK;
+	/* The two right-hand sides, gamma0 and phi x_last, as in the two
+	 * functions above: each column of a zgesv is solved on its own, so
+	 * the solutions are theirs bit for bit. */
+	double complex b[2 * N];
+	for (int i = 0; i < N; i++) {
+		b[i] = dm->gamma0[i];
+		b[N + i] = 0.0;
+		for (int j = 0; j < N; j++)
+			b[N + i] += dm->phi[i][j] * x_last[j];
+	}
+	for (size_t k = 0; k < n; k++) {
+		double th = CORE_TWO_PI * f_hz[k] * dm->dt_s;
+		double complex z = CMPLX(cos(th), sin(th));
+		double complex a[N * N], v[2 * N];
+		int ipiv[N];
+		for (int i = 0; i < N; i++)
+			for (int j = 0; j < N; j++)
+				a[i + j * N] = (i == j ? z : 0.0) - dm->phi[i][j];   /* column-major */
+		memcpy(v, b, sizeof v);
+		qcar_status st = core_lapack_zgesv(N, 2, a, ipiv, v);
+		if (st != QCAR_OK)
+			return st;
+		double cycles = f_hz[k] * dm->dt_s * (double)last_index;
+		double ph = -CORE_TWO_PI * (cycles - floor(cycles));
+		for (size_t s = 0; s < n_sig; s++) {
+			const double *c = dm->c[sig[s]];
+			double complex sum = dm->d[sig[s]], sum_tail = 0.0;
+			for (int i = 0; i < N; i++) {
+				sum += c[i] * v[i];
+				sum_tail += c[i] * v[N + i];
+			}
+			h[s][k] = sum;
+			tail[s][k] = dm->dt_s * CMPLX(cos(ph), sin(ph)) * sum_tail;
+		}
 	}
 	return QCAR_OK;
 }

@@ -97,7 +97,8 @@ static qcar_fft_limit limit_of(double sampling, double truncation, double window
 typedef struct scratch {
 	double *q, *y;                 /* the run: n_samples, n_samples x QCAR_SIG_COUNT */
 	double *body, *wheel;          /* the records of y */
-	double complex *hd, *tail, *an, *raw_q, *unwindowed;   /* n_bins each */
+	double complex *hd[2], *tail[2];   /* body, wheel: n_bins each */
+	double complex *an, *raw_q, *unwindowed;   /* n_bins each */
 	unsigned char *mask_an;
 	qcar_spectrum *sp, *plain;     /* the windowed and, with a window, the plain transform */
 } scratch;
@@ -108,8 +109,10 @@ static void scratch_free(scratch *w)
 	free(w->y);
 	free(w->body);
 	free(w->wheel);
-	free(w->hd);
-	free(w->tail);
+	for (int s = 0; s < 2; s++) {
+		free(w->hd[s]);
+		free(w->tail[s]);
+	}
 	free(w->an);
 	free(w->raw_q);
 	free(w->unwindowed);
@@ -131,7 +134,8 @@ static qcar_status alloc_arrays(qcar_fft_result *r, scratch *w)
 	int ok = w->q && w->y && w->body && w->wheel && w->mask_an && r->f_hz && r->masked;
 	double complex **arrays[] = { &r->q_fft, &r->body_fft, &r->wheel_fft, &r->q_analytic,
 	                              &r->h_body, &r->h_wheel, &r->body_frf, &r->wheel_frf,
-	                              &w->hd, &w->tail, &w->an, &w->raw_q, &w->unwindowed };
+	                              &w->hd[0], &w->hd[1], &w->tail[0], &w->tail[1], &w->an,
+	                              &w->raw_q, &w->unwindowed };
 	for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++)
 		ok &= (*arrays[i] = malloc(nb * sizeof **arrays[i])) != NULL;
 	return ok ? QCAR_OK : QCAR_ENOMEM;
@@ -205,7 +209,13 @@ static qcar_status agreement(qcar_fft_result *r, const qcar_sim_plan *plan, scra
 	const double complex *fft[QCAR_FFT_RECORDS] = { r->q_fft, r->body_fft, r->wheel_fft };
 	const double complex *h[QCAR_FFT_RECORDS] = { NULL, r->h_body, r->h_wheel };
 	const double *rec[QCAR_FFT_RECORDS] = { w->q, w->body, w->wheel };
-	const qcar_signal sig[QCAR_FFT_RECORDS] = { QCAR_SIG_COUNT, QCAR_SIG_BODY, QCAR_SIG_WHEEL };
+	/* The discrete-time transfer functions and the tails of body and
+	 * wheel, from one solve per frequency. */
+	const qcar_signal sig[2] = { QCAR_SIG_BODY, QCAR_SIG_WHEEL };
+	const double *x_last = w->y + (n - 1) * QCAR_SIG_COUNT;
+	if ((st = qcar_spectrum_discrete_split(&plan->disc, x_last, n - 1, r->f_hz, nband, sig, 2,
+	                                       w->hd, w->tail)))
+		return st;
 	for (int s = 0; s < QCAR_FFT_RECORDS; s++) {
 		/* The analytic spectrum of the signal. */
 		for (size_t k = 0; k < nband; k++)
@@ -213,13 +223,8 @@ static qcar_status agreement(qcar_fft_result *r, const qcar_sim_plan *plan, scra
 		if ((st = qcar_spectrum_compare(fft[s], w->an, r->f_hz, r->masked, nband, o->band_hz,
 		                                &r->agreement[s])))
 			return st;
-		if (s > 0) {
-			const double *x_last = w->y + (n - 1) * QCAR_SIG_COUNT;
-			if ((st = qcar_spectrum_discrete_frf(&plan->disc, sig[s], r->f_hz, nband, w->hd)) ||
-			    (st = qcar_spectrum_tail(&plan->disc, sig[s], x_last, n - 1, r->f_hz, nband,
-			                             w->tail)))
-				return st;
-		}
+		const double complex *hd = s > 0 ? w->hd[s - 1] : NULL;
+		const double complex *tail = s > 0 ? w->tail[s - 1] : NULL;
 		if (w->plain)
 			qcar_spectrum_execute(w->plain, rec[s], w->unwindowed);
 		/* Each stage's effect on the magnitude, over |H Q|: sampling from
@@ -230,8 +235,8 @@ static qcar_status agreement(qcar_fft_result *r, const qcar_sim_plan *plan, scra
 			double ref = cabs(w->an[k]);
 			if (r->masked[k] || ref == 0.0)
 				continue;
-			double sampled = cabs(s > 0 ? w->hd[k] * w->raw_q[k] : w->raw_q[k]);
-			double record = s > 0 ? cabs(w->hd[k] * w->raw_q[k] - w->tail[k]) : sampled;
+			double sampled = cabs(s > 0 ? hd[k] * w->raw_q[k] : w->raw_q[k]);
+			double record = s > 0 ? cabs(hd[k] * w->raw_q[k] - tail[k]) : sampled;
 			smax = fmax(smax, fabs(sampled - ref) / ref);
 			tmax = fmax(tmax, fabs(record - sampled) / ref);
 			if (w->plain)

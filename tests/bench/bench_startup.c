@@ -118,10 +118,17 @@ int main(int argc, char **argv)
 			fprintf(stderr, "usage: bench_startup --rounds N -- CMD ARGS... [-- CMD...]\n");
 			return 2;
 		}
-		for (int i = 4; i < argc && ncmds < MAX_CMDS; i++) {
+		for (int i = 4; i < argc; i++) {
 			int j = i;
 			while (j < argc && strcmp(argv[j], "--") != 0)
 				j++;
+			/* Refused, not dropped: a figure silently missing would be
+			 * read as the one beside it. */
+			if (ncmds == MAX_CMDS || j - i > MAX_ARGS || j == i) {
+				fprintf(stderr, "bench_startup: at most %d commands of 1 to %d words each\n",
+				        MAX_CMDS, MAX_ARGS);
+				return 2;
+			}
 			argv[j < argc ? j : argc] = NULL;   /* ends this command's argv */
 			add(NULL, argv + i);
 			i = j;

@@ -732,12 +732,38 @@ Test(spectrum, split_refuses_bad_arguments)
 	cr_expect_eq(qcar_spectrum_tail(&dz, QCAR_SIG_BODY, NULL, 10, f, 1, h), QCAR_EINVAL);
 	cr_expect_eq(qcar_spectrum_tail(&df, QCAR_SIG_BODY, x, 10, f, 1, h), QCAR_EINVAL);
 	cr_expect_eq(qcar_spectrum_tail(&dz, QCAR_SIG_BODY, x, 10, f, 2, h), QCAR_EINVAL);
+	/* The two signals' split at once: the same refusals, and the same
+	 * failure where z is an eigenvalue of Phi (Phi = I at f = 0). */
+	double f0 = 0.0, bad = NAN;
+	double complex t1, *hp = h, *tp = &t1;
+	qcar_signal body = QCAR_SIG_BODY, none = QCAR_SIG_COUNT;
+	qcar_discrete di = dz;
+	for (int i = 0; i < QCAR_NSTATE; i++)
+		for (int j = 0; j < QCAR_NSTATE; j++)
+			di.phi[i][j] = i == j;
+	cr_expect_eq(qcar_spectrum_discrete_frf(&di, body, &f0, 1, h), QCAR_ELAPACK);
+	cr_expect_eq(qcar_spectrum_discrete_split(&di, x, 10, &f0, 1, &body, 1, &hp, &tp),
+	             QCAR_ELAPACK);
+	cr_expect_eq(qcar_spectrum_discrete_split(&df, x, 10, &f0, 1, &body, 1, &hp, &tp),
+	             QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_split(&dz, x, 10, &bad, 1, &body, 1, &hp, &tp),
+	             QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_split(&dz, x, 10, &f0, 1, &none, 1, &hp, &tp),
+	             QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_split(&dz, NULL, 10, &f0, 1, &body, 1, &hp, &tp),
+	             QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_split(&dz, x, 10, &f0, 1, &body, 1, NULL, &tp),
+	             QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_split(NULL, x, 10, &f0, 1, &body, 1, &hp, &tp),
+	             QCAR_EINVAL);
+	cr_expect_eq(qcar_spectrum_discrete_split(&dz, x, 10, &f0, 1, &body, 0, NULL, NULL),
+	             QCAR_OK, "no signal: nothing to do");
 }
 
 /* Both signals' H_d and T from one solve per frequency are the separate
  * functions' values bit for bit (each column of a zgesv is solved on its
- * own), for a decayed and an undecayed record, and where z is an
- * eigenvalue of Phi (Phi = I at f = 0, made by hand) it fails as they do. */
+ * own), for a decayed and an undecayed record.  Its refusals are tested
+ * with theirs below. */
 Test(spectrum, split_of_two_signals_is_the_separate_functions_bit_for_bit)
 {
 	const double damping[] = { 1520.0, 100.0 };
@@ -765,36 +791,6 @@ Test(spectrum, split_of_two_signals_is_the_separate_functions_bit_for_bit)
 		}
 		record_free(&r);
 	}
-	qcar_vehicle v = qcar_vehicle_table1();
-	qcar_model model;
-	qcar_model_init(&model, &v);
-	qcar_discrete dz, df;
-	cr_assert_eq(qcar_discrete_init(&dz, &model, 0.001, QCAR_HOLD_ZERO), QCAR_OK);
-	cr_assert_eq(qcar_discrete_init(&df, &model, 0.001, QCAR_HOLD_FIRST), QCAR_OK);
-	double f0 = 0.0, bad = NAN, x[QCAR_NSTATE] = { 0 };
-	double complex h, t, *hp = &h, *tp = &t;
-	qcar_signal body = QCAR_SIG_BODY, none = QCAR_SIG_COUNT;
-	qcar_discrete di = dz;
-	for (int i = 0; i < QCAR_NSTATE; i++)
-		for (int j = 0; j < QCAR_NSTATE; j++)
-			di.phi[i][j] = i == j;
-	cr_expect_eq(qcar_spectrum_discrete_frf(&di, body, &f0, 1, &h), QCAR_ELAPACK);
-	cr_expect_eq(qcar_spectrum_discrete_split(&di, x, 10, &f0, 1, &body, 1, &hp, &tp),
-	             QCAR_ELAPACK);
-	cr_expect_eq(qcar_spectrum_discrete_split(&df, x, 10, &f0, 1, &body, 1, &hp, &tp),
-	             QCAR_EINVAL);
-	cr_expect_eq(qcar_spectrum_discrete_split(&dz, x, 10, &bad, 1, &body, 1, &hp, &tp),
-	             QCAR_EINVAL);
-	cr_expect_eq(qcar_spectrum_discrete_split(&dz, x, 10, &f0, 1, &none, 1, &hp, &tp),
-	             QCAR_EINVAL);
-	cr_expect_eq(qcar_spectrum_discrete_split(&dz, NULL, 10, &f0, 1, &body, 1, &hp, &tp),
-	             QCAR_EINVAL);
-	cr_expect_eq(qcar_spectrum_discrete_split(&dz, x, 10, &f0, 1, &body, 1, NULL, &tp),
-	             QCAR_EINVAL);
-	cr_expect_eq(qcar_spectrum_discrete_split(NULL, x, 10, &f0, 1, &body, 1, &hp, &tp),
-	             QCAR_EINVAL);
-	cr_expect_eq(qcar_spectrum_discrete_split(&dz, x, 10, &f0, 1, &body, 0, NULL, NULL),
-	             QCAR_OK, "no signal: nothing to do");
 }
 
 /* The split c2r against a direct sum in long double (small lengths, m

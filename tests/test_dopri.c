@@ -250,3 +250,22 @@ Test(dopri, dense_output_follows_the_oscillator_between_steps)
 	cr_expect_eq(qcar_dopri_dense(NULL, 0.0, y), QCAR_EINVAL);
 	qcar_dopri_free(d);
 }
+
+/* The step's end is where it landed, t_end for the last one, though
+ * t + (t_end - t) falls one ulp short of t_end here: the interpolant is
+ * defined there all the same, and gives the step's x exactly. */
+Test(dopri, dense_output_ends_where_the_step_landed)
+{
+	const double t0 = 0.0038724881763701063, t_end = 0.2059287289166902;
+	cr_assert(t0 + (t_end - t0) != t_end, "the case needs t + h off t_end");
+	qcar_dopri *d;
+	cr_assert_eq(qcar_dopri_alloc(1, decay, NULL, 1e3, 1e3, &d), QCAR_OK);
+	double t = t0, x = 1.0, y = 0.0;
+	cr_assert_eq(qcar_dopri_step(d, &t, t_end, &x), QCAR_OK);
+	cr_assert_eq(t, t_end, "one step covers the span and lands on t_end");
+	cr_expect_eq(qcar_dopri_dense(d, t_end, &y), QCAR_OK);
+	cr_expect(y == x, "%.17g against %.17g", y, x);
+	cr_expect_eq(qcar_dopri_dense(d, t0, &y), QCAR_OK);
+	cr_expect(y == 1.0);
+	qcar_dopri_free(d);
+}

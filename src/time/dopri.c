@@ -140,10 +140,11 @@ static qcar_status initial_step(qcar_dopri *d, double t, const double *x, const 
 	return QCAR_OK;
 }
 
-/* The interpolant of the step from x (at t) to ynew of length h, before
- * k1 is overwritten: Hairer's five coefficients per component, evaluated
- * by qcar_dopri_dense. */
-static void keep_dense(qcar_dopri *d, double t, double h, const double *x)
+/* The interpolant of the step of length h from x (at t) to ynew (at
+ * t_new, which is t_end for the last step, not always t + h in floating
+ * point), before k1 is overwritten: Hairer's five coefficients per
+ * component, evaluated by qcar_dopri_dense. */
+static void keep_dense(qcar_dopri *d, double t, double t_new, double h, const double *x)
 {
 	const size_t n = (size_t)d->n;
 	const double *k1 = d->work, *k3 = k1 + 2 * n, *k4 = k3 + n, *k5 = k4 + n, *k6 = k5 + n,
@@ -160,7 +161,7 @@ static void keep_dense(qcar_dopri *d, double t, double h, const double *x)
 		c[5 * n + i] = ynew[i];
 	}
 	d->t_old = t;
-	d->t_new = t + h;
+	d->t_new = t_new;
 	d->h_dense = h;
 	d->dense_valid = 1;
 }
@@ -241,7 +242,7 @@ static qcar_status try_step(qcar_dopri *d, double *t_io, double t_end, double *x
 			if (!isfinite(ynew[i]))
 				return QCAR_ENONFINITE;
 		if (dense)
-			keep_dense(d, t, h, x);
+			keep_dense(d, t, t_new, h, x);
 		for (size_t i = 0; i < n; i++) {
 			x[i] = ynew[i];
 			k1[i] = k7[i];

@@ -233,18 +233,17 @@ static int split_tw_init(split_tw *t, size_t n)
 	return 1;
 }
 
-static inline double complex split_tw_at(const split_tw *t, size_t a)
-{
-	const double complex l = t->lo[a & (SPLIT_LO - 1)], h = t->hi[a >> SPLIT_LO_BITS];
-	/* the plain product: both finite, no special values to mind */
-	return CMPLX(creal(l) * creal(h) - cimag(l) * cimag(h),
-	             creal(l) * cimag(h) + cimag(l) * creal(h));
-}
-
+/* The plain product: every factor here is finite, no special values to
+ * mind (C's complex * would check for them). */
 static inline double complex cmul(double complex a, double complex b)
 {
 	return CMPLX(creal(a) * creal(b) - cimag(a) * cimag(b),
 	             creal(a) * cimag(b) + cimag(a) * creal(b));
+}
+
+static inline double complex split_tw_at(const split_tw *t, size_t a)
+{
+	return cmul(t->lo[a & (SPLIT_LO - 1)], t->hi[a >> SPLIT_LO_BITS]);
 }
 
 qcar_status core_fftw_c2r_split(size_t n, double complex *in, double *out)

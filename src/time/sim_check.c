@@ -108,9 +108,8 @@ static qcar_status dp_sink(void *vctx, size_t k0, size_t count, const double *q,
 		 * every instant is a break. */
 		while (c->t < tk) {
 			double tb = next_break(p, c->t);
-			double t_to = tb < c->t_last ? tb : c->t_last;
-			if (p->input.kind == QCAR_INPUT_SAMPLES)
-				t_to = tk;
+			double t_to = p->input.kind == QCAR_INPUT_SAMPLES ? tk
+			            : tb < c->t_last ? tb : c->t_last;
 			qcar_status st = qcar_dopri_step(c->dp, &c->t, t_to, c->x);
 			if (st != QCAR_OK)
 				return st;

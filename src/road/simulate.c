@@ -54,6 +54,10 @@ static size_t fft_size(size_t n)
 	}
 }
 
+/* SplitMix64 (Steele, Lea and Flood 2014), a fixed, portable sequence:
+ * its state advances by this constant per draw. */
+#define SPLITMIX_GAMMA 0x9E3779B97F4A7C15u
+
 /* The synthesis, four bins at a time in vectors (GCC's and clang's vector
  * extensions).  Per bin j (from 1): the j-th SplitMix64 draw z of the
  * seed, u = (z >> 11) 2^-53 its fraction of a turn, and cos and sin of
@@ -68,12 +72,10 @@ static size_t fft_size(size_t n)
  * under an ulp, so what remains is the rounding of the sums (measured
  * within 1.5 ulp, doc/theory-road.md).  The quarter turns q pi / 2 are
  * exact swaps and signs, by masks on the bits (the quadrant is random: a
- * branch on it would be mispredicted half the time). */
-/* SplitMix64 (Steele, Lea and Flood 2014), a fixed, portable sequence:
- * its state advances by this constant per draw. */
-#define SPLITMIX_GAMMA 0x9E3779B97F4A7C15u
-
-/* cos and sin of the phases of the four bins after *state, which moves on. */
+ * branch on it would be mispredicted half the time).
+ *
+ * phases4: cos and sin of the phases of the four bins after *state, which
+ * moves on. */
 static inline void phases4(uint64_t *state, road_v4d *cos_out, road_v4d *sin_out)
 {
 	/* (-1)^k / (2k+1)! and (-1)^k / (2k)!, correctly rounded at compile time */

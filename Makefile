@@ -179,8 +179,12 @@ $(BUILD)/tests/%: tests/%.c $(STATIC) | $(BUILD)/tests
 	$(CC) $(CPPFLAGS) -Isrc -DQCAR_BUILD_DIR='"$(BUILD)"' $(CFLAGS) -MMD -MP -MF $@.d -MT $@ \
 	  $(LDFLAGS) $(THREADS) -o $@ $< $(STATIC) $(TESTLIBS) $(PROGLIBS) -lutil
 
-$(BUILD)/bench/%: tests/bench/%.c $(STATIC) | $(BUILD)/bench
-	$(CC) $(CPPFLAGS) -Isrc $(CFLAGS) -MMD -MP -MF $@.d -MT $@ $(LDFLAGS) -o $@ $< $(STATIC) $(PROGLIBS)
+# Benchmarks are linked as the program is (statically, at a fixed address,
+# with its heap set-up from src/cli/memory.c), so that a first call in
+# one of them costs what it costs in qcar.
+$(BUILD)/bench/%: tests/bench/%.c $(STATIC) $(BUILD)/obj/cli/memory.o | $(BUILD)/bench
+	$(CC) $(CPPFLAGS) -Isrc $(CFLAGS) -MMD -MP -MF $@.d -MT $@ $(LDFLAGS) $(PROG_PIE) -o $@ $< \
+	  $(BUILD)/obj/cli/memory.o $(STATIC) $(PROGLINK)
 
 -include $(TEST_BIN:=.d) $(BENCH_BIN:=.d)
 

@@ -1,35 +1,77 @@
-/* bench_paper.c - the studies in this process (no start-up, no printing):
- * qcar fft's study as the first thing the process does, as the command
- * runs it (FFTW's first plan included), in wall and CPU time; then the
- * paper study and its parts (bode, pulse with its two cross-checks, fft),
- * medians of later calls.  Whole processes against /bin/true:
+/* bench_paper.c - the studies without start-up or printing: qcar fft's
+ * study and the paper study each as the first thing a process does, as the
+ * commands run them (FFTW's first plan, a fresh heap), in wall and CPU
+ * time, medians of processes of their own; then the paper study and its
+ * parts (bode, pulse with its two cross-checks, fft), medians of later
+ * calls in this process.  Whole processes against /bin/true:
  * bench_startup.  Figures only. */
 #include "bench.h"
+#include "cli/cli.h"
 #include "qcar.h"
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
-enum { RUNS = 21 };
+enum { RUNS = 21, FIRST_RUNS = 15 };
 
-static double cpu_s(void)
+/* In a process of its own: `self --first fft|paper` runs that study once,
+ * as qcar does after its start-up, and prints its wall and CPU time in
+ * ms. */
+static int first_call(const char *which)
 {
-	struct timespec ts;
-	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+	cli_map_code();   /* as qcar's main does before a command */
+	const qcar_vehicle vehicle = qcar_vehicle_table1();
+	qcar_status st;
+	double w0 = bench_now_s(), c0 = bench_cpu_s();
+	if (strcmp(which, "fft") == 0) {
+		qcar_fft_options fo = qcar_fft_options_default();
+		qcar_fft_result f;
+		st = qcar_fft_study(&vehicle, &fo, &f, NULL);
+		w0 = bench_now_s() - w0;
+		c0 = bench_cpu_s() - c0;
+		qcar_fft_result_free(&f);
+	} else {
+		qcar_paper_result r;
+		st = qcar_paper_study(&vehicle, &r, NULL);
+		w0 = bench_now_s() - w0;
+		c0 = bench_cpu_s() - c0;
+		qcar_paper_result_free(&r);
+	}
+	if (st != QCAR_OK)
+		return 1;
+	printf("%.4f %.4f\n", 1e3 * w0, 1e3 * c0);
+	return 0;
 }
 
-int main(void)
+/* Medians of FIRST_RUNS processes, fft and paper in turn. */
+static int first_calls(const char *self, double wall[2], double cpu[2])
 {
-	const qcar_vehicle vehicle = qcar_vehicle_table1();
-	qcar_fft_options fo0 = qcar_fft_options_default();
-	qcar_fft_result f0;
-	double w0 = bench_now_s(), c0 = cpu_s();
-	qcar_status s0 = qcar_fft_study(&vehicle, &fo0, &f0, NULL);
-	double fft_wall = bench_now_s() - w0, fft_cpu = cpu_s() - c0;
-	qcar_fft_result_free(&f0);
-	if (s0 != QCAR_OK)
+	double w[2][FIRST_RUNS], c[2][FIRST_RUNS];
+	static const char *const which[2] = { "fft", "paper" };
+	for (int r = 0; r < FIRST_RUNS; r++)
+		for (int k = 0; k < 2; k++) {
+			char *argv[] = { (char *)self, "--first", (char *)which[k], NULL };
+			if (bench_spawn_two(argv, &w[k][r], &c[k][r]) != 0) {
+				fprintf(stderr, "bench_paper: cannot run %s --first %s\n", self, which[k]);
+				return 1;
+			}
+		}
+	for (int k = 0; k < 2; k++) {
+		wall[k] = bench_median(w[k], FIRST_RUNS);
+		cpu[k] = bench_median(c[k], FIRST_RUNS);
+	}
+	return 0;
+}
+
+int main(int argc, char **argv)
+{
+	if (argc == 3 && strcmp(argv[1], "--first") == 0)
+		return first_call(argv[2]);
+	double wall[2], cpu[2];
+	if (first_calls(argv[0], wall, cpu) != 0)
 		return 1;
-	double first = 0.0, ts[RUNS], tb[RUNS], tp[RUNS], tf[RUNS];
+	const qcar_vehicle vehicle = qcar_vehicle_table1();
+	double ts[RUNS], tb[RUNS], tp[RUNS], tf[RUNS];
 	for (int i = 0; i <= RUNS; i++) {
 		qcar_paper_result r;
 		double t0 = bench_now_s();
@@ -40,9 +82,7 @@ int main(void)
 			fprintf(stderr, "bench_paper: qcar_paper_study: %s\n", qcar_strerror(st));
 			return 1;
 		}
-		if (i == 0)
-			first = t;
-		else
+		if (i > 0)   /* the first call warms this process */
 			ts[i - 1] = t;
 	}
 	for (int i = 0; i < RUNS; i++) {
@@ -68,11 +108,12 @@ int main(void)
 		tp[i] = t2 - t1;
 		tf[i] = t3 - t2;
 	}
-	printf("qcar_fft_study with its defaults as the first thing in this process (FFTW's first\n"
-	       "plan included): %.2f ms wall, %.2f ms CPU; target qcar fft <= 2 ms of compute\n",
-	       1e3 * fft_wall, 1e3 * fft_cpu);
-	printf("qcar_paper_study in this process (the study alone, no start-up, no output):\n");
-	printf("  first call %.2f ms; later calls median %.2f ms of %d\n", 1e3 * first,
+	printf("first call in a fresh process (FFTW's first plan included), medians of %d:\n",
+	       FIRST_RUNS);
+	printf("  qcar_fft_study   %.2f ms wall, %.2f ms CPU; target qcar fft <= 2 ms of compute\n",
+	       wall[0], cpu[0]);
+	printf("  qcar_paper_study %.2f ms wall, %.2f ms CPU\n", wall[1], cpu[1]);
+	printf("qcar_paper_study, later calls in one process: median %.2f ms of %d\n",
 	       1e3 * bench_median(ts, RUNS), RUNS);
 	printf("  its parts with their own defaults, later calls, median ms: bode %.2f, "
 	       "pulse %.2f, fft %.2f\n", 1e3 * bench_median(tb, RUNS), 1e3 * bench_median(tp, RUNS),

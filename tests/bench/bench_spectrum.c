@@ -15,19 +15,15 @@
 #include <complex.h>
 #include <fftw3.h>
 #include <math.h>
-#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 #include <time.h>
-#include <unistd.h>
 
 #include <qcar.h>
 
 #include "bench.h"
-
-extern char **environ;
+#include "cli/cli.h"
 
 enum { RUNS = 21, FIRST_RUNS = 31, STUDY_RECORDS = 3 };
 
@@ -56,6 +52,7 @@ static double cpu_s(void)
  * two CPU times in microseconds. */
 static int first_plan(const char *how, size_t n)
 {
+	cli_map_code();   /* as qcar's main does before a command */
 	double *x = fftw_alloc_real(n);
 	fftw_complex *X = fftw_alloc_complex(n / 2 + 1);
 	if (!x || !X)
@@ -92,26 +89,7 @@ static int spawn_first(const char *self, const char *how, size_t n, double *plan
 	char nbuf[32];
 	snprintf(nbuf, sizeof nbuf, "%zu", n);
 	char *argv[] = { (char *)self, "--first", (char *)how, nbuf, NULL };
-	int fd[2];
-	if (pipe(fd) != 0)
-		return -1;
-	posix_spawn_file_actions_t fa;
-	posix_spawn_file_actions_init(&fa);
-	posix_spawn_file_actions_adddup2(&fa, fd[1], 1);
-	posix_spawn_file_actions_addclose(&fa, fd[0]);
-	pid_t pid;
-	int ok = posix_spawn(&pid, self, &fa, NULL, argv, environ) == 0;
-	posix_spawn_file_actions_destroy(&fa);
-	close(fd[1]);
-	FILE *in = fdopen(fd[0], "r");
-	double x;
-	ok = ok && in && fscanf(in, "%lf %lf %lf", plan_us, exec_us, &x) == 3;
-	if (in)
-		fclose(in);
-	int ws;
-	if (ok)
-		ok = waitpid(pid, &ws, 0) == pid && WIFEXITED(ws) && WEXITSTATUS(ws) == 0;
-	return ok ? 0 : -1;
+	return bench_spawn_two(argv, plan_us, exec_us);
 }
 
 static void first_plans(const char *self)

@@ -81,6 +81,10 @@ Test(profile, header_comments_blank_lines_and_crlf)
 	/* ... but only the first line of the file. */
 	REFUSED("# comment first\nt,q\n0,0\n1,1\n", QCAR_EPARSE, 2,
 	        "expected two numbers t,q, got 't,q'");
+	/* Only a CR that ends a line is a line end: one inside a line (CR
+	 * line ends, or a stray one) is refused, not cut off with what follows. */
+	REFUSED("0,0\n0.5,1\r1,2\n1.5,3\n", QCAR_EPARSE, 2, "expected two numbers t,q");
+	REFUSED("0,0\r0.5,1\r1,2\r", QCAR_EPARSE, 0, "needs at least two rows");
 	/* A last line without its newline is read. */
 	cr_assert_eq(read_text("0,0\n1,5", &p, &err), QCAR_OK);
 	cr_expect_eq(p.q[1], 5.0);

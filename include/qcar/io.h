@@ -125,7 +125,8 @@ typedef struct qcar_profile {
  * qcar_number_parse takes them, with blanks (spaces, tabs) allowed
  * around each.  A first line that is not such a pair is a header; blank
  * lines and lines starting with '#' are skipped; CRLF line ends are
- * accepted.  The times must be 0, then k dt for k = 1, 2, ... to
+ * accepted (a CR anywhere else belongs to its line, which is then
+ * refused).  The times must be 0, then k dt for k = 1, 2, ... to
  * QCAR_PROFILE_SPACING_TOL of dt, dt > 0 the second time.  path is a
  * regular file, a pipe or socket (/dev/stdin, /dev/fd/N, a FIFO: opened
  * without blocking, so that a FIFO without a writer reads as empty), or

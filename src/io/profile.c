@@ -92,7 +92,12 @@ static qcar_status read_rows(FILE *f, size_t max_rows, double **t, double **q, s
 			return core_error_line(err, QCAR_EPARSE, lineno, "NUL byte in the line");
 		if (longer)
 			return core_error_line(err, QCAR_EPARSE, lineno, "line longer than 4096 bytes");
-		line[strcspn(line, "\r\n")] = '\0';
+		/* The CR of a CRLF line end; a CR anywhere else is the line's, and
+		 * refused with it (a file with CR line ends would otherwise lose
+		 * every row after the first CR of a line). */
+		size_t len = strlen(line);
+		if (len > 0 && line[len - 1] == '\r')
+			line[len - 1] = '\0';
 		if (!line[0] || line[0] == '#')
 			continue;
 		/* Blanks around either number are allowed ("0.002, 0.1"). */

@@ -22,9 +22,11 @@ int cli_error(int code, const char *where, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(last_error.line + n, sizeof last_error.line - (size_t)n, fmt, ap);
 	va_end(ap);
-	/* One line, whatever the value contained. */
+	/* One line of text, whatever the value contained: no line end, and no
+	 * control character for a terminal to act on (an escape sequence
+	 * among a file's bytes); UTF-8 passes. */
 	for (char *p = last_error.line; *p; p++)
-		if (*p == '\n' || *p == '\r')
+		if ((unsigned char)*p < 0x20 || *p == 0x7f)
 			*p = ' ';
 	return code;
 }

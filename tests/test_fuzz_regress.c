@@ -3,6 +3,7 @@
  * seed corpora tests/fuzz/corpus-* (for the arguments, only the seeds
  * named by hand, since each runs the program), with the properties the harnesses
  * check: the vehicle reader returns a status and a valid vehicle, the
+ * profile reader a status and a profile whole or empty, the
  * program given the arguments (after `qcar modes`) exits 0, 1 or 2 without
  * a signal, with exactly one error line when it fails. */
 #include <criterion/criterion.h>
@@ -10,6 +11,8 @@
 
 #include "reliability.h"
 #include "io/io_private.h"
+
+#include <math.h>
 
 typedef void (*replay_fn)(const char *path, const char *data, size_t len);
 
@@ -63,6 +66,30 @@ static void vehicle_one(const char *path, const char *data, size_t len)
 	}
 }
 
+static void profile_one(const char *path, const char *data, size_t len)
+{
+	FILE *f = fmemopen(len ? (void *)data : (void *)"", len, "r");
+	cr_assert_not_null(f);
+	qcar_profile p;
+	qcar_error err;
+	qcar_status st = io_profile_parse(f, 1000, &p, &err);
+	fclose(f);
+	if (st == QCAR_OK) {
+		int finite = 1;
+		for (size_t i = 0; i < p.n; i++)
+			finite = finite && isfinite(p.q[i]);
+		cr_expect(p.n >= 2 && p.n <= 1000 && finite && p.dt_s > 0.0 && isfinite(p.dt_s) &&
+		          p.span_s == (double)(p.n - 1) * p.dt_s, "%s: accepted a bad profile", path);
+		qcar_profile_free(&p);
+	} else {
+		cr_expect(st == QCAR_EPARSE || st == QCAR_ENOMEM, "%s: status %d", path, (int)st);
+		cr_expect(p.q == NULL && p.n == 0, "%s: profile not left empty", path);
+		size_t n = strnlen(err.message, sizeof err.message);
+		cr_expect(n > 0 && n < sizeof err.message && !memchr(err.message, '\n', n) &&
+		          err.line >= 0, "%s: message", path);
+	}
+}
+
 static void args_one(const char *path, const char *data, size_t len)
 {
 	const char *argv[80];
@@ -98,6 +125,13 @@ Test(fuzz_regress, vehicle_inputs)
 {
 	int n = replay_dir("tests/fuzz/regress/vehicle", vehicle_one, 0);
 	n += replay_dir("tests/fuzz/corpus-vehicle", vehicle_one, 0);
+	cr_expect_gt(n, 0, "nothing replayed");
+}
+
+Test(fuzz_regress, profile_inputs)
+{
+	int n = replay_dir("tests/fuzz/regress/profile", profile_one, 0);
+	n += replay_dir("tests/fuzz/corpus-profile", profile_one, 0);
 	cr_expect_gt(n, 0, "nothing replayed");
 }
 

@@ -4,8 +4,9 @@
  * named by hand, since each runs the program), with the properties the harnesses
  * check: the vehicle reader returns a status and a valid vehicle, the
  * profile reader a status and a profile whole or empty, the
- * program given the arguments (after `qcar modes`) exits 0, 1 or 2 without
- * a signal, with exactly one error line when it fails. */
+ * program given the arguments (after `qcar modes`) or a shard file (to
+ * `qcar merge`) exits 0, 1 or 2 without a signal, with exactly one error
+ * line when it fails. */
 #include <criterion/criterion.h>
 #include <criterion/logging.h>
 
@@ -132,6 +133,37 @@ Test(fuzz_regress, profile_inputs)
 {
 	int n = replay_dir("tests/fuzz/regress/profile", profile_one, 0);
 	n += replay_dir("tests/fuzz/corpus-profile", profile_one, 0);
+	cr_expect_gt(n, 0, "nothing replayed");
+}
+
+/* A shard file merged by the program, alone, with --pareto and beside
+ * itself: exit 0, 1 or 2, one error line when it fails. */
+static void merge_one(const char *path, const char *data, size_t len)
+{
+	(void)data;
+	(void)len;
+	char cwd[1024], abs[1600];
+	cr_assert_not_null(getcwd(cwd, sizeof cwd));
+	snprintf(abs, sizeof abs, "%s/%s", cwd, path);
+	const char *runs[3][5] = {
+		{ "qcar", "merge", abs, NULL },
+		{ "qcar", "merge", "--pareto", abs, NULL },
+		{ "qcar", "merge", abs, abs, NULL },
+	};
+	for (int i = 0; i < 3; i++) {
+		run_result r = rl_run(runs[i], NULL);
+		cr_expect(r.status >= 0 && r.status <= 2, "%s (run %d): status %d (128+N is signal N)",
+		          path, i, r.status);
+		if (r.status != 0)
+			cr_expect_eq(tu_lines(r.err), 1, "%s (run %d): stderr: %s", path, i, r.err);
+		tu_free(&r);
+	}
+}
+
+Test(fuzz_regress, shard_inputs)
+{
+	int n = replay_dir("tests/fuzz/regress/merge", merge_one, 0);
+	n += replay_dir("tests/fuzz/corpus-merge", merge_one, 1);
 	cr_expect_gt(n, 0, "nothing replayed");
 }
 

@@ -52,7 +52,18 @@ comma       := ,
 ifeq ($(strip $(SAN)),)
 PROG_STATIC ?= -static
 endif
-PROGLINK    := $(if $(strip $(PROG_STATIC)),$(PROG_STATIC) $(filter-out -Wl$(comma)-B%,$(PROGLIBS)),$(PROGLIBS))
+# A static libgfortran calls the POSIX thread functions through weak
+# references, once the program has threads at all (pthread_key_create is
+# linked); any of them that nothing else pulls into a static link stays
+# address 0, and the Fortran run-time called it while closing its units
+# at exit (tests/static_threads.c).  So the static link takes them all.
+GTHREAD_SYMS := pthread_cond_broadcast pthread_cond_destroy pthread_cond_init pthread_cond_wait \
+                pthread_create pthread_getspecific pthread_join pthread_key_create \
+                pthread_key_delete pthread_mutex_destroy pthread_mutex_init pthread_mutex_lock \
+                pthread_mutex_trylock pthread_mutex_unlock pthread_once pthread_self \
+                pthread_setspecific __pthread_key_create
+PROGLINK    := $(if $(strip $(PROG_STATIC)),$(PROG_STATIC) $(filter-out -Wl$(comma)-B%,$(PROGLIBS)) \
+                 $(addprefix -Wl$(comma)-u$(comma),$(GTHREAD_SYMS)),$(PROGLIBS))
 # qcar sweep evaluates in threads (the library itself starts none).
 THREADS     := -pthread
 TESTLIBS    := -lcriterion
@@ -137,6 +148,11 @@ $(BUILD)/tests/qcar-dynamic: $(CLI_OBJ) $(STATIC) | $(BUILD)/tests
 $(BUILD)/tests/qcar-libc: $(CLI_OBJ) $(STATIC) | $(BUILD)/tests
 	$(CC) $(LDFLAGS) $(THREADS) $(PROG_PIE) -o $@ $(CLI_OBJ) $(STATIC) $(PROGLIBS)
 
+# A program linked as qcar is, with one thread and LAPACK: it must exit
+# cleanly (the weak thread references of a static libgfortran, above).
+$(BUILD)/tests/static_threads: tests/static_threads.c $(STATIC) | $(BUILD)/tests
+	$(CC) $(CPPFLAGS) $(CFLAGS) $(LDFLAGS) $(THREADS) $(PROG_PIE) -o $@ $< $(STATIC) $(PROGLINK)
+
 # FFTW wisdom for the default record's plan, made on this machine by the
 # FFTW the program links (tools/fftw_wisdom.c, doc/performance.md): the
 # plan FFTW_ESTIMATE finds, without the search.  If the tool cannot run
@@ -183,7 +199,7 @@ $(BUILD)/tests/%: tests/%.c $(STATIC) | $(BUILD)/tests
 # with its heap set-up from src/cli/memory.c), so that a first call in
 # one of them costs what it costs in qcar.
 $(BUILD)/bench/%: tests/bench/%.c $(STATIC) $(BUILD)/obj/cli/memory.o | $(BUILD)/bench
-	$(CC) $(CPPFLAGS) -Isrc $(CFLAGS) -MMD -MP -MF $@.d -MT $@ $(LDFLAGS) $(PROG_PIE) -o $@ $< \
+	$(CC) $(CPPFLAGS) -Isrc $(CFLAGS) -MMD -MP -MF $@.d -MT $@ $(LDFLAGS) $(THREADS) $(PROG_PIE) -o $@ $< \
 	  $(BUILD)/obj/cli/memory.o $(STATIC) $(PROGLINK)
 
 -include $(TEST_BIN:=.d) $(BENCH_BIN:=.d)
@@ -208,7 +224,9 @@ run: deps
 test: deps
 	@$(MAKE) --no-print-directory -j2 check-tests
 
-check-tests: all examples $(TEST_BIN) $(BUILD)/tests/libfailshim.so $(BUILD)/tests/qcar-dynamic
+check-tests: all examples $(TEST_BIN) $(BUILD)/tests/libfailshim.so $(BUILD)/tests/qcar-dynamic \
+             $(BUILD)/tests/static_threads
+	@$(BUILD)/tests/static_threads || { echo "static_threads: exit status $$?" >&2; exit 1; }
 	@sh tests/run.sh $(BUILD) $(TEST_BIN)
 	@sh tests/golden/run.sh $(QCAR)
 	@sh tests/test_install.sh '$(MAKE)' $(BUILD) '$(CC) $(SAN)'

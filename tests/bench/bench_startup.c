@@ -26,7 +26,7 @@
 
 extern char **environ;
 
-enum { MAX_CMDS = 8, MAX_ROUNDS = 1001, MAX_ARGS = 16 };
+enum { MAX_CMDS = 8, MAX_ROUNDS = 1001, MAX_ARGS = 32 };
 
 typedef struct command {
 	char *argv[MAX_ARGS + 1];

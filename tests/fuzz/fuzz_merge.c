@@ -17,6 +17,11 @@ int LLVMFuzzerInitialize(int *argc, char ***argv);
 
 static char path[] = "/tmp/qcar-fuzz-merge-XXXXXX";
 
+static void remove_path(void)
+{
+	unlink(path);
+}
+
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {
 	(void)argc; (void)argv;
@@ -24,6 +29,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
 	if (fd < 0)
 		abort();
 	close(fd);
+	atexit(remove_path);
 	/* The merged CSV goes to stdout: keep the fuzzer's own output readable. */
 	if (!freopen("/dev/null", "w", stdout))
 		abort();

@@ -6,7 +6,6 @@
  * two rows and at most the limit, finite samples, a finite dt > 0 and a
  * span of (n - 1) dt; a refused one is all zero, with one non-empty line
  * of message. */
-#define _POSIX_C_SOURCE 200809L   /* fmemopen */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>

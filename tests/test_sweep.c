@@ -130,6 +130,9 @@ static const bad_range bad[] = {
 	{ "1,2:3", QCAR_PARAM_K, 0, QCAR_ESYNTAX, "'1,2:3'" },
 	{ "1,,2", QCAR_PARAM_K, 0, QCAR_ESYNTAX, "got '' in '1,,2'" },
 	{ "1,2,", QCAR_PARAM_K, 0, QCAR_ESYNTAX, "in '1,2,'" },
+	/* A control character quoted is a blank: the message stays one line. */
+	{ "1:\n2:3", QCAR_PARAM_K, 0, QCAR_ESYNTAX, "got ' 2' in '1: 2:3'" },
+	{ "\x1b[2J", QCAR_PARAM_K, 0, QCAR_ESYNTAX, "got ' [2J'" },
 	{ "1,x", QCAR_PARAM_K, 0, QCAR_ESYNTAX, "got 'x' in '1,x'" },
 	{ " 1", QCAR_PARAM_K, 0, QCAR_ESYNTAX, "' 1'" },
 	{ "1:2:2.5", QCAR_PARAM_K, 0, QCAR_ESYNTAX, "whole number, got '2.5' in '1:2:2.5'" },

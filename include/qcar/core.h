@@ -40,7 +40,8 @@ QCAR_API const char *qcar_strerror(qcar_status status);
  * studies (include/qcar/study.h) when they fail.  line is the 1-based line
  * of an input file, 0 when the failure concerns the whole file or no file;
  * field is a static name of the option or stage at fault ("dt", "modes",
- * "state space", ...), NULL when none applies; message is one line, empty
+ * "state space", ...), NULL when none applies; message is one line of
+ * text (a control character in a quoted value shown as a blank), empty
  * when the status says it all. */
 typedef struct qcar_error {
 	int line;

@@ -23,9 +23,15 @@ qcar_status core_error_at(qcar_error *err, qcar_status st, const char *field)
 	return st;
 }
 
+/* The message as one line of text, whatever a quoted value held: a
+ * newline or another control character (an escape sequence among a
+ * file's bytes) becomes a blank; UTF-8 passes. */
 static void vformat(qcar_error *err, const char *fmt, va_list ap)
 {
 	vsnprintf(err->message, sizeof err->message, fmt, ap);
+	for (char *p = err->message; *p; p++)
+		if ((unsigned char)*p < 0x20 || *p == 0x7f)
+			*p = ' ';
 }
 
 qcar_status core_error_set(qcar_error *err, qcar_status st, const char *field, const char *fmt,

@@ -3,7 +3,8 @@
  * seed corpora tests/fuzz/corpus-* (for the arguments, only the seeds
  * named by hand, since each runs the program), with the properties the harnesses
  * check: the vehicle reader returns a status and a valid vehicle, the
- * profile reader a status and a profile whole or empty, the
+ * profile reader a status and a profile whole or empty, the range parser
+ * a status and one line of message, the
  * program given the arguments (after `qcar modes`) or a shard file (to
  * `qcar merge`) exits 0, 1 or 2 without a signal, with exactly one error
  * line when it fails. */
@@ -133,6 +134,42 @@ Test(fuzz_regress, profile_inputs)
 {
 	int n = replay_dir("tests/fuzz/regress/profile", profile_one, 0);
 	n += replay_dir("tests/fuzz/corpus-profile", profile_one, 0);
+	cr_expect_gt(n, 0, "nothing replayed");
+}
+
+/* A sweep range: the first byte picks the parameter and the form, the rest
+ * is the text (fuzz_range.c). */
+static void range_one(const char *path, const char *data, size_t len)
+{
+	if (len == 0)
+		return;
+	const qcar_param param = (qcar_param)((unsigned char)data[0] % QCAR_PARAM_COUNT);
+	const int random = (data[0] & 8) != 0;
+	char text[4096];
+	size_t n = len - 1 < sizeof text - 1 ? len - 1 : sizeof text - 1;
+	memcpy(text, data + 1, n);
+	text[n] = '\0';
+	qcar_range r, before;
+	memset(&r, 0xa5, sizeof r);
+	before = r;
+	qcar_error err;
+	qcar_status st = qcar_range_parse(text, param, random, &r, &err);
+	if (st == QCAR_OK) {
+		cr_expect(r.n >= 1 && r.lo <= r.hi, "%s: accepted a bad range", path);
+		return;
+	}
+	cr_expect(st == QCAR_ESYNTAX || st == QCAR_ERANGE || st == QCAR_ENOMEM ||
+	          st == qcar_param_describe(param)->invalid, "%s: status %d", path, (int)st);
+	cr_expect(memcmp(&r, &before, sizeof r) == 0, "%s: range touched", path);
+	size_t m = strnlen(err.message, sizeof err.message);
+	cr_expect(m > 0 && m < sizeof err.message && !memchr(err.message, '\n', m) && err.field,
+	          "%s: message '%s'", path, err.message);
+}
+
+Test(fuzz_regress, range_inputs)
+{
+	int n = replay_dir("tests/fuzz/regress/range", range_one, 0);
+	n += replay_dir("tests/fuzz/corpus-range", range_one, 0);
 	cr_expect_gt(n, 0, "nothing replayed");
 }
 

@@ -97,11 +97,11 @@ static qcar_status read_rows(FILE *f, size_t max_rows, double **t, double **q, s
 		 * every row after the first CR of a line). */
 		size_t len = strlen(line);
 		if (len > 0 && line[len - 1] == '\r')
-			line[len - 1] = '\0';
+			line[--len] = '\0';
 		if (!line[0] || line[0] == '#')
 			continue;
 		/* Blanks around either number are allowed ("0.002, 0.1"). */
-		memcpy(copy, line, strlen(line) + 1);
+		memcpy(copy, line, len + 1);
 		char *comma = strchr(copy, ',');
 		double tv, qv;
 		int ok = comma && !strchr(comma + 1, ',');

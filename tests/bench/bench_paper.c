@@ -21,25 +21,20 @@ static int first_call(const char *which)
 {
 	cli_map_code();   /* as qcar's main does before a command */
 	const qcar_vehicle vehicle = qcar_vehicle_table1();
-	qcar_status st;
-	double w0 = bench_now_s(), c0 = bench_cpu_s();
-	if (strcmp(which, "fft") == 0) {
-		qcar_fft_options fo = qcar_fft_options_default();
-		qcar_fft_result f;
-		st = qcar_fft_study(&vehicle, &fo, &f, NULL);
-		w0 = bench_now_s() - w0;
-		c0 = bench_cpu_s() - c0;
-		qcar_fft_result_free(&f);
-	} else {
-		qcar_paper_result r;
-		st = qcar_paper_study(&vehicle, &r, NULL);
-		w0 = bench_now_s() - w0;
-		c0 = bench_cpu_s() - c0;
-		qcar_paper_result_free(&r);
-	}
+	const qcar_fft_options fo = qcar_fft_options_default();
+	qcar_fft_result f;
+	qcar_paper_result r;
+	memset(&f, 0, sizeof f);   /* the study not run leaves its result empty */
+	memset(&r, 0, sizeof r);
+	const double w0 = bench_now_s(), c0 = bench_cpu_s();
+	qcar_status st = strcmp(which, "fft") == 0 ? qcar_fft_study(&vehicle, &fo, &f, NULL)
+	                                           : qcar_paper_study(&vehicle, &r, NULL);
+	const double wall = bench_now_s() - w0, cpu = bench_cpu_s() - c0;
+	qcar_fft_result_free(&f);
+	qcar_paper_result_free(&r);
 	if (st != QCAR_OK)
 		return 1;
-	printf("%.4f %.4f\n", 1e3 * w0, 1e3 * c0);
+	printf("%.4f %.4f\n", 1e3 * wall, 1e3 * cpu);
 	return 0;
 }
 

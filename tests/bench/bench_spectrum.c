@@ -38,15 +38,6 @@ static void fill(double *x, size_t n, double dt)
 
 static double sink;   /* keeps the results alive */
 
-/* CPU time of this process, seconds: what the machine's other jobs do
- * to a wall clock matters less to it. */
-static double cpu_s(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* In the child: the first plan of this process and the study's three
  * transforms, through the library (qcar) or bare FFTW (bare); prints the
  * two CPU times in microseconds. */
@@ -58,24 +49,24 @@ static int first_plan(const char *how, size_t n)
 	if (!x || !X)
 		return 1;
 	fill(x, n, 1e-3);
-	double t0 = cpu_s(), t1, t2;
+	double t0 = bench_cpu_s(), t1, t2;
 	if (strcmp(how, "qcar") == 0) {
 		qcar_spectrum *sp = NULL;
 		if (qcar_spectrum_alloc(n, n, 1e-3, QCAR_WINDOW_NONE, 0, &sp) != QCAR_OK)
 			return 1;
-		t1 = cpu_s();
+		t1 = bench_cpu_s();
 		for (int r = 0; r < STUDY_RECORDS; r++)
 			qcar_spectrum_execute(sp, x, X);
-		t2 = cpu_s();
+		t2 = bench_cpu_s();
 		qcar_spectrum_free(sp);
 	} else {
 		fftw_plan p = fftw_plan_dft_r2c_1d((int)n, x, X, FFTW_ESTIMATE | FFTW_PRESERVE_INPUT);
 		if (!p)
 			return 1;
-		t1 = cpu_s();
+		t1 = bench_cpu_s();
 		for (int r = 0; r < STUDY_RECORDS; r++)
 			fftw_execute(p);
-		t2 = cpu_s();
+		t2 = bench_cpu_s();
 		fftw_destroy_plan(p);
 	}
 	printf("%.1f %.1f %g\n", 1e6 * (t1 - t0), 1e6 * (t2 - t1), creal(X[1]));

@@ -66,6 +66,10 @@ PROGLINK    := $(if $(strip $(PROG_STATIC)),$(PROG_STATIC) $(filter-out -Wl$(com
                  $(addprefix -Wl$(comma)-u$(comma),$(GTHREAD_SYMS)),$(PROGLIBS))
 # qcar sweep evaluates in threads (the library itself starts none).
 THREADS     := -pthread
+# The link of the program, and of what must be linked as it is (its libc
+# build, the benchmarks, tests/static_threads): one definition, so that
+# none of them drifts from it.
+PROG_LD      = $(CC) $(LDFLAGS) $(THREADS) $(PROG_PIE)
 TESTLIBS    := -lcriterion
 
 # One folder per stage of the pipeline under src/ (doc/architecture.md);
@@ -134,7 +138,7 @@ $(BUILD)/libqcar.so: $(SHARED)
 	ln -sf libqcar.so.$(VERSION) $@
 
 $(QCAR): $(CLI_OBJ) $(STATIC)
-	$(CC) $(LDFLAGS) $(THREADS) $(PROG_PIE) -o $@ $(CLI_OBJ) $(STATIC) $(PROGLINK)
+	$(PROG_LD) -o $@ $(CLI_OBJ) $(STATIC) $(PROGLINK)
 
 # The same program linked against the shared LAPACKE and FFTW, for the tests
 # that preload the failure-injection shim in front of them (a call inside
@@ -146,12 +150,12 @@ $(BUILD)/tests/qcar-dynamic: $(CLI_OBJ) $(STATIC) | $(BUILD)/tests
 # builds it, for valgrind: memcheck can replace malloc only in a program
 # that loads libc.
 $(BUILD)/tests/qcar-libc: $(CLI_OBJ) $(STATIC) | $(BUILD)/tests
-	$(CC) $(LDFLAGS) $(THREADS) $(PROG_PIE) -o $@ $(CLI_OBJ) $(STATIC) $(PROGLIBS)
+	$(PROG_LD) -o $@ $(CLI_OBJ) $(STATIC) $(PROGLIBS)
 
 # A program linked as qcar is, with one thread and LAPACK: it must exit
 # cleanly (the weak thread references of a static libgfortran, above).
 $(BUILD)/tests/static_threads: tests/static_threads.c $(STATIC) | $(BUILD)/tests
-	$(CC) $(CPPFLAGS) $(CFLAGS) $(LDFLAGS) $(THREADS) $(PROG_PIE) -o $@ $< $(STATIC) $(PROGLINK)
+	$(PROG_LD) $(CPPFLAGS) $(CFLAGS) -o $@ $< $(STATIC) $(PROGLINK)
 
 # FFTW wisdom for the default record's plan, made on this machine by the
 # FFTW the program links (tools/fftw_wisdom.c, doc/performance.md): the
@@ -199,7 +203,7 @@ $(BUILD)/tests/%: tests/%.c $(STATIC) | $(BUILD)/tests
 # with its heap set-up from src/cli/memory.c), so that a first call in
 # one of them costs what it costs in qcar.
 $(BUILD)/bench/%: tests/bench/%.c $(STATIC) $(BUILD)/obj/cli/memory.o | $(BUILD)/bench
-	$(CC) $(CPPFLAGS) -Isrc $(CFLAGS) -MMD -MP -MF $@.d -MT $@ $(LDFLAGS) $(THREADS) $(PROG_PIE) -o $@ $< \
+	$(PROG_LD) $(CPPFLAGS) -Isrc $(CFLAGS) -MMD -MP -MF $@.d -MT $@ -o $@ $< \
 	  $(BUILD)/obj/cli/memory.o $(STATIC) $(PROGLINK)
 
 -include $(TEST_BIN:=.d) $(BENCH_BIN:=.d)

@@ -549,4 +549,154 @@ QCAR_API qcar_status qcar_coherence_from_name(const char *name, qcar_coherence *
 QCAR_API qcar_status qcar_ride_road_lyapunov(const qcar_ride *model, const qcar_road *road,
                                              qcar_coherence coherence, double *rms);
 
+
+/* ---- the rows of `qcar road` on a ride model ----
+ * In model order, each output o, then for a weighted output its weighted
+ * RMS "NAME_wk" ("_wd", "_we", "_wc", "_wf"), then one row per [comfort]
+ * group: the vibration total value a_v = sqrt(sum (factor a_w)^2) over
+ * its outputs' weighted rows (qcar_comfort_total). */
+#define QCAR_RIDE_ROAD_MAX_ROWS (2 * QCAR_RIDE_MAX_OUTPUT + QCAR_RIDE_MAX_COMFORT)
+
+typedef enum qcar_ride_row_kind {
+	QCAR_RIDE_ROW_OUTPUT = 0,   /* the output itself */
+	QCAR_RIDE_ROW_WEIGHTED,     /* the output weighted by its weighting */
+	QCAR_RIDE_ROW_COMFORT       /* a [comfort] group's a_v */
+} qcar_ride_row_kind;
+
+typedef struct qcar_ride_row {
+	char name[QCAR_RIDE_NAME_MAX + 4];
+	const char *unit;            /* a static string: the output's, "m/s^2" for comfort */
+	qcar_ride_row_kind kind;
+	int output;                  /* OUTPUT, WEIGHTED: the output; -1 for COMFORT */
+	qcar_weighting weight;       /* WEIGHTED: the output's weighting; NONE otherwise */
+	int comfort;                 /* COMFORT: the group; -1 otherwise */
+} qcar_ride_row;
+
+/* Fills rows[0 .. n-1] (QCAR_RIDE_ROAD_MAX_ROWS always suffice) and
+ * returns n; -1 for NULL arguments or an unassembled model. */
+QCAR_API int qcar_ride_road_rows(const qcar_ride *model, qcar_ride_row *rows);
+
+/* The comfort rows of rms[] (indexed as rows) from its WEIGHTED rows:
+ * NaN when one of them is NaN, INFINITY when one is infinite. */
+QCAR_API void qcar_ride_road_comfort(const qcar_ride *model, const qcar_ride_row *rows, int nrows,
+                                     double *rms);
+
+/* Why a row's variance is infinite. */
+typedef enum qcar_ride_infinite {
+	QCAR_RIDE_FINITE = 0,
+	/* A pole of the model on the imaginary axis inside the road's band
+	 * (no damping on some mode: C = 0). */
+	QCAR_RIDE_INF_UNDAMPED,
+	/* The road velocity r' reaches the output directly (a damper to the
+	 * road) and the band is open above: |H|^2 G ~ f^(2 - w) is not
+	 * integrable at high frequency. */
+	QCAR_RIDE_INF_FEEDTHROUGH,
+	/* The output follows the road's height, or the difference of two
+	 * tracks that are not coherent (the static warp of a four-wheeled car
+	 * on independent tracks), as f -> 0, where G ~ f^-w is not integrable
+	 * and the band is open below. */
+	QCAR_RIDE_INF_STATIC
+} qcar_ride_infinite;
+
+/* A phrase for the table: "no damping on a mode", "the road velocity
+ * reaches it directly", "it follows the road's height at low frequency";
+ * "" for QCAR_RIDE_FINITE, NULL out of range. */
+QCAR_API const char *qcar_ride_infinite_reason(qcar_ride_infinite why);
+
+/* why[r] for each row of qcar_ride_road_rows (COMFORT rows: the first
+ * infinite reason among their outputs' weighted rows).  Any road that
+ * qcar_road_check accepts.  QCAR_EINVAL for bad arguments, QCAR_ELAPACK
+ * (the model's poles). */
+QCAR_API qcar_status qcar_ride_road_classify(const qcar_ride *model, const qcar_road *road,
+                                             qcar_coherence coherence, qcar_ride_infinite *why);
+
+/* The coherence rho of the road heights at two contacts on different
+ * tracks, |y_i - y_j| = dy_m apart, at spatial frequency n_cyc_m > 0:
+ * 1 for identical tracks, 0 for independent ones, and for the isotropic
+ * surface of waviness w (Dodds and Robson)
+ *     rho = 2^(1 - nu) a^nu K_nu(a) / Gamma(nu),  nu = w / 2,  a = 2 pi n dy,
+ * (a K_1(a) for w = 2); 1 for dy = 0.  NaN for bad arguments. */
+QCAR_API double qcar_road_coherence(qcar_coherence coherence, double waviness, double n_cyc_m,
+                                    double dy_m);
+
+/* The exact route extended to the weighted rows: rms[r] for each row of
+ * qcar_ride_road_rows (the unweighted ones as qcar_ride_road_lyapunov
+ * gives them; a weighted one by the poles of the weighting appended to
+ * the model's, W(s) H(s) / s in partial fractions; the comfort rows by
+ * qcar_ride_road_comfort).  NaN where the route cannot be exact.  Errors
+ * as qcar_ride_road_lyapunov. */
+QCAR_API qcar_status qcar_ride_road_lyapunov_rows(const qcar_ride *model, const qcar_road *road,
+                                                  qcar_coherence coherence, double *rms);
+
+/* ---- quadrature on a ride model, any road qcar_road_check accepts ----
+ * variance = integral over f of sum_ij H_i S_ij H_j^*, S_ij(f) = G(f)
+ * rho_ij(f / v) e^{+j 2 pi f (tau_j - tau_i)} for the contacts' delays,
+ * rho_ij = 1 on one track, qcar_road_coherence across tracks; a weighted
+ * row multiplies H by W(j 2 pi f).  rms_err bounds |rms - exact| as for
+ * the quarter car (doc/theory-road.md): the adaptive rule's estimates,
+ * the cross terms' oscillation of period 1 / |tau_j - tau_i| resolved,
+ * the tails as power laws, the isotropic warp term near n = 0. */
+typedef struct qcar_ride_road_quad {
+	int nrows;
+	double rms[QCAR_RIDE_ROAD_MAX_ROWS];      /* INFINITY for an infinite row */
+	double rms_err[QCAR_RIDE_ROAD_MAX_ROWS];
+	qcar_ride_infinite why[QCAR_RIDE_ROAD_MAX_ROWS];
+	int intervals, evaluations;
+} qcar_ride_road_quad;
+
+/* QCAR_EINVAL, QCAR_ERANGE (qcar_road_check), QCAR_ENOMEM, QCAR_ELAPACK,
+ * QCAR_ENOCONVERGE (the estimates reached stay in *out). */
+QCAR_API qcar_status qcar_ride_road_quadrature(const qcar_ride *model, const qcar_road *road,
+                                               qcar_coherence coherence,
+                                               qcar_ride_road_quad *out);
+
+/* The one-sided PSD of every OUTPUT and WEIGHTED row at f_hz[k], k < n:
+ * psd[r * n + k], unit^2/Hz (NaN for COMFORT rows); and the road's own
+ * at the foremost contact into q_psd[k] (may be NULL). */
+QCAR_API qcar_status qcar_ride_road_psd(const qcar_ride *model, const qcar_road *road,
+                                        qcar_coherence coherence, const double *f_hz, size_t n,
+                                        double *psd, double *q_psd);
+
+/* ---- simulation on a ride model ----
+ * One synthesised surface: for a model with two tracks, two profiles with
+ * the coherence asked for (each the random-phase synthesis of the quarter
+ * car, the second mixed from the first and an independent one), sampled
+ * at every contact at its delay; the model's state by its exact ZOH/FOH
+ * discretisation, each weighted row through its weighting's.  rms, rms_sd,
+ * rms_band and z as for the quarter car (qcar_road_sim), per row. */
+typedef struct qcar_ride_road_sim {
+	int nrows;
+	double rms[QCAR_RIDE_ROAD_MAX_ROWS];
+	double rms_sd[QCAR_RIDE_ROAD_MAX_ROWS];
+	double rms_band[QCAR_RIDE_ROAD_MAX_ROWS];
+	double z[QCAR_RIDE_ROAD_MAX_ROWS];
+	double f_lo_hz, f_hi_hz, settle_s, record_s;
+	size_t samples, n_fft;
+	/* Welch (options.welch): psd[r][i] for the OUTPUT and WEIGHTED rows
+	 * (NULL for COMFORT), unit^2/Hz at f_hz[i]; q_psd[i] the road at the
+	 * foremost contact; owned. */
+	size_t n_psd, segment, segments;
+	double *f_hz, *q_psd;
+	double *psd[QCAR_RIDE_ROAD_MAX_ROWS];
+	/* QCAR_ROAD_SIM_STRETCH samples after the transient: the road at
+	 * each contact and each DOF's displacement; owned. */
+	size_t n_stretch;
+	double stretch_t0_s, dt_s;
+	double *stretch_road[QCAR_RIDE_MAX_CONTACT];
+	double *stretch_dof[QCAR_RIDE_MAX_DOF];
+} qcar_ride_road_sim;
+
+/* Refusals before anything is computed, as qcar_road_sim_check ("dt"
+ * names the largest step allowed by the fastest mode). */
+QCAR_API qcar_status qcar_ride_road_sim_check(const qcar_ride *model, const qcar_road *road,
+                                              const qcar_road_sim_options *options,
+                                              qcar_error *err);
+/* Simulates into *out, released with qcar_ride_road_sim_free (on failure
+ * too); err as qcar_road_simulate. */
+QCAR_API qcar_status qcar_ride_road_simulate(const qcar_ride *model, const qcar_road *road,
+                                             qcar_coherence coherence,
+                                             const qcar_road_sim_options *options,
+                                             qcar_ride_road_sim *out, qcar_error *err);
+QCAR_API void qcar_ride_road_sim_free(qcar_ride_road_sim *sim);
+
 #endif

@@ -1,0 +1,97 @@
+/* ride_rows.c - the rows of `qcar road` on a ride model: each output,
+ * its weighted RMS when it has a weighting, then each [comfort] group's
+ * vibration total value; and why a row may have no finite variance. */
+#include "road/road_private.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+int qcar_ride_road_rows(const qcar_ride *m, qcar_ride_row *rows)
+{
+	if (!m || !rows || !m->assembled)
+		return -1;
+	int n = 0;
+	for (int o = 0; o < m->noutput; o++) {
+		const qcar_ride_output *out = &m->output[o];
+		qcar_ride_row *r = &rows[n++];
+		snprintf(r->name, sizeof r->name, "%s", out->name);
+		r->unit = qcar_ride_output_unit(m, o);
+		r->kind = QCAR_RIDE_ROW_OUTPUT;
+		r->output = o;
+		r->weight = QCAR_WEIGHT_NONE;
+		r->comfort = -1;
+		if (out->weight == QCAR_WEIGHT_NONE)
+			continue;
+		/* NAME_wk: the weighting's name in lower case */
+		char w[8];
+		const char *wn = qcar_weighting_name(out->weight);
+		size_t i = 0;
+		for (; wn[i] && i + 1 < sizeof w; i++)
+			w[i] = (char)tolower((unsigned char)wn[i]);
+		w[i] = '\0';
+		r = &rows[n++];
+		snprintf(r->name, sizeof r->name, "%s_%s", out->name, w);
+		r->unit = qcar_ride_output_unit(m, o);
+		r->kind = QCAR_RIDE_ROW_WEIGHTED;
+		r->output = o;
+		r->weight = out->weight;
+		r->comfort = -1;
+	}
+	for (int g = 0; g < m->ncomfort; g++) {
+		qcar_ride_row *r = &rows[n++];
+		snprintf(r->name, sizeof r->name, "%s", m->comfort[g].name);
+		r->unit = "m/s^2";
+		r->kind = QCAR_RIDE_ROW_COMFORT;
+		r->output = -1;
+		r->weight = QCAR_WEIGHT_NONE;
+		r->comfort = g;
+	}
+	return n;
+}
+
+/* The row a comfort group takes of output o: its weighted row, or the
+ * output itself when it has no weighting. */
+static int comfort_source(const qcar_ride_row *rows, int nrows, int o)
+{
+	int plain = -1;
+	for (int r = 0; r < nrows; r++)
+		if (rows[r].output == o) {
+			if (rows[r].kind == QCAR_RIDE_ROW_WEIGHTED)
+				return r;
+			plain = r;
+		}
+	return plain;
+}
+
+void qcar_ride_road_comfort(const qcar_ride *m, const qcar_ride_row *rows, int nrows, double *rms)
+{
+	if (!m || !rows || !rms)
+		return;
+	for (int r = 0; r < nrows; r++) {
+		if (rows[r].kind != QCAR_RIDE_ROW_COMFORT)
+			continue;
+		const qcar_ride_comfort *g = &m->comfort[rows[r].comfort];
+		double aw[QCAR_RIDE_MAX_OUTPUT], k[QCAR_RIDE_MAX_OUTPUT];
+		int nan = 0;
+		for (int i = 0; i < g->n; i++) {
+			const int s = comfort_source(rows, nrows, g->output[i]);
+			aw[i] = s >= 0 ? rms[s] : NAN;
+			k[i] = m->output[g->output[i]].factor.value;
+			nan |= isnan(aw[i]);
+		}
+		if (nan || qcar_comfort_total(aw, k, (size_t)g->n, &rms[r]) != QCAR_OK)
+			rms[r] = NAN;
+	}
+}
+
+static const char *const infinite_reasons[] = {
+	"", "no damping on a mode", "the road velocity reaches it directly",
+	"it follows the road's height at low frequency"
+};
+
+const char *qcar_ride_infinite_reason(qcar_ride_infinite why)
+{
+	return (int)why >= 0 && why <= QCAR_RIDE_INF_STATIC ? infinite_reasons[why] : NULL;
+}

@@ -10,19 +10,19 @@
 
 /* Gauss-Kronrod 7-15 on [-1, 1] (Piessens et al., QUADPACK qk15): the
  * abscissae of K15, the odd ones (1, 3, 5, 7) are G7's. */
-static const double xgk[8] = {
+const double road_gk15_x[8] = {
 	0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
 	0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
 	0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
 	0.207784955007898467600689403773245, 0.0
 };
-static const double wgk[8] = {
+const double road_gk15_wk[8] = {
 	0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
 	0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
 	0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
 	0.204432940075298892414161999234649, 0.209482141084727828012999174891714
 };
-static const double wg[4] = {
+const double road_gk15_wg[4] = {
 	0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
 	0.381830050505118944950369775488975, 0.417959183673469387755102040816327
 };
@@ -106,16 +106,16 @@ static qcar_status gk15(const integrand *g, span *s, int *evaluations)
 	/* node j = 7 is the centre, taken once; the others in pairs */
 	for (int j = 0; j < 8; j++)
 		for (int side = j == 7 ? 1 : 0; side < 2; side++) {
-			const double u = c + (side ? h : -h) * xgk[j], f = exp(u);
+			const double u = c + (side ? h : -h) * road_gk15_x[j], f = exp(u);
 			qcar_status st = psd_at(g, f, y);
 			if (st != QCAR_OK)
 				return st;
 			++*evaluations;
 			for (int m = 0; m < ROAD_NOUT; m++) {
 				const double w = y[m] * f;
-				kr[m] += wgk[j] * w;
+				kr[m] += road_gk15_wk[j] * w;
 				if (j % 2 == 1)
-					ga[m] += wg[j / 2] * w;
+					ga[m] += road_gk15_wg[j / 2] * w;
 			}
 		}
 	for (int m = 0; m < ROAD_NOUT; m++) {
@@ -165,21 +165,13 @@ static void factor_bounds(const qcar_vehicle *v, double *r, double *R)
 	}
 }
 
-/* Cuts on each side of a lightly damped resonance, per mode and side. */
-enum { MODE_CUTS = 26 };
-
-/* Cuts at w (1 -+ s) for s = zeta, 4 zeta, 16 zeta, ... below 1/2 (s at
- * least 4 eps) around a lightly damped resonance at w (rad/s) of damping
- * ratio zeta.  The peak of a mode with zeta = 1e-9 is 1e-9 wide on the
- * log scale the spans bisect; cut there, the bisection starts at its
- * width.  Returns the cuts written to out (at most 2 MODE_CUTS). */
-static int resonance_cuts(double w, double zeta, double *out, double *zeta_min)
+int road_resonance_cuts(double w, double zeta, double *out, double *zeta_min)
 {
 	int n = 0;
 	if (!isfinite(zeta) || !(zeta > 0.0) || !isfinite(w) || !(w > 0.0))
 		return 0;
 	*zeta_min = fmin(*zeta_min, zeta);
-	for (double s = fmax(zeta, 4.0 * DBL_EPSILON); s < 0.5 && n < 2 * MODE_CUTS; s *= 4.0) {
+	for (double s = fmax(zeta, 4.0 * DBL_EPSILON); s < 0.5 && n < 2 * ROAD_MODE_CUTS; s *= 4.0) {
 		out[n++] = w * (1.0 - s);
 		out[n++] = w * (1.0 + s);
 	}
@@ -308,7 +300,7 @@ qcar_status qcar_road_quadrature(const qcar_model *model, const qcar_road *road,
 		const double c = v->damping_ns_m, kt = v->tire_n_m;
 		const double pb = (m1 * k + m2 * k + m2 * kt) / (m1 * m2), pc = k * kt / (m1 * m2);
 		const double disc = sqrt(fmax(pb * pb - 4.0 * pc, 0.0));
-		double cut[11 + 6 * MODE_CUTS] = {
+		double cut[11 + 6 * ROAD_MODE_CUTS] = {
 			sqrt(pc / (0.5 * (pb + disc))),   /* the product of the roots: no cancellation */
 			sqrt(0.5 * (pb + disc)), sqrt(kt / (m1 + m2)), sqrt(k / m2), sqrt((k + kt) / m1),
 			k / c, CORE_TWO_PI * QCAR_WK_F1_HZ, CORE_TWO_PI * QCAR_WK_F2_HZ,
@@ -317,8 +309,8 @@ qcar_status qcar_road_quadrature(const qcar_model *model, const qcar_road *road,
 		};
 		int ncut = 11;
 		for (int i = 0; i < 2; i++)
-			ncut += resonance_cuts(cut[i], undamped_zeta(v, cut[i]), cut + ncut, &zeta_min);
-		ncut += resonance_cuts(cut[2], locked_zeta(v, cut[2]), cut + ncut, &zeta_min);
+			ncut += road_resonance_cuts(cut[i], undamped_zeta(v, cut[i]), cut + ncut, &zeta_min);
+		ncut += road_resonance_cuts(cut[2], locked_zeta(v, cut[2]), cut + ncut, &zeta_min);
 		for (int i = 0; i < ncut; i++)
 			cut[i] /= CORE_TWO_PI;
 		qsort(cut, (size_t)ncut, sizeof cut[0], cmp_double);

@@ -124,4 +124,34 @@ void road_welch_free(road_welch *w);
 double road_psd_beta(int out, double waviness);
 double road_psd_gamma(int out, double waviness);
 
+/* quadrature.c: Gauss-Kronrod 7-15 on [-1, 1] (QUADPACK qk15), the
+ * abscissae of K15 (the odd ones, 1, 3, 5, 7, are G7's), K15's weights
+ * and G7's; shared by both quadratures. */
+extern const double road_gk15_x[8], road_gk15_wk[8], road_gk15_wg[4];
+
+/* Cuts on each side of a lightly damped resonance, per mode and side. */
+enum { ROAD_MODE_CUTS = 26 };
+
+/* Cuts at w (1 -+ s) for s = zeta, 4 zeta, 16 zeta, ... below 1/2 (s at
+ * least 4 eps) around a lightly damped resonance at w (rad/s) of damping
+ * ratio zeta, into out (at most 2 ROAD_MODE_CUTS); *zeta_min takes the
+ * smaller of itself and zeta.  The peak of a mode with zeta = 1e-9 is
+ * 1e-9 wide on the log scale the spans bisect; cut there, the bisection
+ * starts at its width.  Returns the count; 0 for a zeta or w not finite
+ * and > 0. */
+int road_resonance_cuts(double w, double zeta, double *out, double *zeta_min);
+
+/* W(s) of weighting w at a complex s (the sections of weight.c); 1 for
+ * QCAR_WEIGHT_NONE, NaN for w out of range. */
+double complex road_weight_eval_s(qcar_weighting w, double complex s);
+
+/* ride_coherence.c: e^a K_nu(a), the modified Bessel function of the
+ * second kind of real order nu scaled, for a > 0 finite (NaN otherwise),
+ * by the trapezoid rule on int_0^inf exp(-a (cosh t - 1)) cosh(nu t) dt. */
+double road_bessel_k_scaled(double nu, double a);
+/* The isotropic coherence at a = 2 pi n dy >= 0, order nu = w / 2 in
+ * (0, 5/2): *rho and *one_minus = 1 - rho, each to about 1e-19 absolute
+ * (1 - rho without the cancellation of the subtraction as a -> 0). */
+void road_coherence_iso(double nu, double a, double *rho, double *one_minus);
+
 #endif

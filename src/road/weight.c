@@ -85,6 +85,20 @@ double complex qcar_weight_eval(qcar_weighting w, double f_hz)
 	return h;
 }
 
+double complex road_weight_eval_s(qcar_weighting w, double complex s)
+{
+	if (w == QCAR_WEIGHT_NONE)
+		return 1.0;
+	if (!known(w))
+		return CMPLX(NAN, NAN);
+	section sec[MAX_SECTION];
+	const int n = sections(w, sec);
+	double complex h = 1.0;
+	for (int i = 0; i < n; i++)
+		h *= ((sec[i].n2 * s + sec[i].n1) * s + sec[i].n0) / ((s + sec[i].a1) * s + sec[i].a0);
+	return h;
+}
+
 double complex qcar_wk_eval(double f_hz)
 {
 	return qcar_weight_eval(QCAR_WEIGHT_WK, f_hz);

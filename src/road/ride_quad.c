@@ -1,0 +1,1149 @@
+/* ride_quad.c - the random road on any ride model by quadrature: each
+ * row's variance as the integral of its PSD, every contact at its delay
+ * and the tracks as coherent as asked; why a row's variance is infinite;
+ * the PSDs themselves (doc/theory-road.md, section 10). */
+#include "road/road_private.h"
+
+#include <complex.h>
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum {
+	MAXC = QCAR_RIDE_MAX_CONTACT, MAXS = QCAR_RIDE_MAX_STATE, MAXO = QCAR_RIDE_MAX_OUTPUT,
+	MAXR = QCAR_RIDE_ROAD_MAX_ROWS, MAXPAIR = MAXC * (MAXC - 1) / 2
+};
+
+/* A static gain, a residue or a sum of direct terms below this many eps
+ * of its own scale is the zero the model's statics make it (as
+ * qcar_ride_road_lyapunov judges the static gains: a car lifted whole
+ * deflects nothing, which rounding leaves at 1e-16). */
+#define RIDE_ZERO_EPS 1e4
+/* A pole whose real part is below this many eps of the largest entry of
+ * A, times the state count, is undamped: what dgeev leaves of a real part
+ * that is 0 (C = 0). */
+#define RIDE_UNDAMPED_EPS 1e4
+/* The low tail starts at RIDE_QUAD_LOW_DELTA of the slowest scale of the
+ * PSDs (poles, weighting corners, the coherence's v / (2 pi dy), 1 / (2
+ * pi tau)), the high one at the fastest over RIDE_QUAD_HIGH_DELTA.  The
+ * high end is nearer: the modal sum of an output that falls as f^-d
+ * rounds to eps (f / |p|)^(d - 1) of itself. */
+#define RIDE_QUAD_LOW_DELTA 1e-8
+#define RIDE_QUAD_HIGH_DELTA 1e-5
+/* The rays of the delayed cross terms start where every pole lies at
+ * least RIDE_QUAD_RAY_DIST / (2 pi dtau) Hz and a third of the start to
+ * the left (doc/theory-road.md): Gauss-Laguerre of 20 nodes is then
+ * exact to rounding. */
+#define RIDE_QUAD_RAY_DIST 12.0
+#define RIDE_QUAD_RAY_FACTOR 1.5
+/* Above a = 2 pi n dy = this, the isotropic coherence is below 1e-18. */
+#define RIDE_QUAD_ISO_A_MAX 46.0
+/* A row whose variance is below this fraction of its incoherent sum (the
+ * variance each contact alone would give, summed) is judged against that
+ * fraction: a roll on identical tracks is zero to rounding. */
+#define RIDE_QUAD_SCALE_FLOOR 1e-3
+/* The most intervals the adaptive rule may hold. */
+#define RIDE_QUAD_MAX_INTERVALS 16384
+
+/* Gauss-Laguerre nodes and weights, 10 and 20 points (int_0^inf e^-s
+ * f(s) ds; computed with mpmath from the roots of L_n). */
+static const double lag10_x[10] = {
+	0.13779347054049243083, 0.72945454950317049816, 1.8083429017403160482,
+	3.4014336978548995145,  5.5524961400638036324,  8.3301527467644967002,
+	11.843785837900065565,  16.2792578313781021,    21.996585811980761951,
+	29.92069701227389156
+};
+static const double lag10_w[10] = {
+	0.30844111576502014155,  0.40111992915527355152,  0.21806828761180942159,
+	0.062087456098677747393, 0.0095015169751811005538, 0.00075300838858753877546,
+	0.000028259233495995655674, 4.2493139849626863726e-7, 1.8395648239796307809e-9,
+	9.9118272196090085584e-13
+};
+static const double lag20_x[20] = {
+	0.070539889691988753367, 0.37212681800161144379, 0.91658210248327356467,
+	1.7073065310283438807,   2.7491992553094321296,  4.0489253138508869224,
+	5.6151749708616165141,   7.4590174536710633098,  9.5943928695810967725,
+	12.03880254696431631,    14.814293442630739979,  17.948895520519376017,
+	21.478788240285010976,   25.451702793186905504,  29.932554631700612007,
+	35.013434240479000006,   40.833057056728571062,  47.61999404734650214,
+	55.810795750063898891,   66.524416525615753819
+};
+static const double lag20_w[20] = {
+	0.16874680185111386215,   0.29125436200606828172,   0.26668610286700128855,
+	0.16600245326950684003,   0.07482606466879237054,   0.024964417309283221073,
+	0.0062025508445722368474, 0.001144962386476908242,  0.00015574177302781197478,
+	0.000015401440865224915689, 1.0864863665179823515e-6, 5.3301209095567147509e-8,
+	1.7579811790505820036e-9, 3.7255024025123208726e-11, 4.7675292515781905245e-13,
+	3.3728442433624384124e-15, 1.155014339500398831e-17, 1.5395221405823435535e-20,
+	5.2864427255691578288e-24, 1.6564566124990232959e-28
+};
+
+/* ---- the contacts: profiles, clusters, pairs ---- */
+
+/* What the contacts share, for one coherence.  A profile is a set of
+ * contacts that see one road profile (one track; every track when they
+ * are identical; tracks at the same y on an isotropic surface); a cluster
+ * the contacts of one profile at one delay.  Pairs across profiles are
+ * coherent only on an isotropic surface, by qcar_road_coherence. */
+typedef struct contacts {
+	int nc;
+	double tau[MAXC];
+	int profile[MAXC], nprofile;
+	int cluster[MAXC], ncluster;
+	int iso_i[MAXPAIR], iso_j[MAXPAIR], iso_dy[MAXPAIR], niso;
+	double dy[MAXPAIR];
+	int ndy;
+} contacts;
+
+static int find(int *parent, int i)
+{
+	while (parent[i] != i)
+		i = parent[i] = parent[parent[i]];
+	return i;
+}
+
+static qcar_status contacts_of(const qcar_ride *m, double speed, qcar_coherence coh,
+                               contacts *k)
+{
+	const int nc = m->ncontact;
+	k->nc = nc;
+	qcar_status st = qcar_ride_delays(m, speed, k->tau);
+	if (st != QCAR_OK)
+		return st;
+	int parent[MAXC];
+	for (int c = 0; c < nc; c++)
+		parent[c] = c;
+	for (int i = 0; i < nc; i++)
+		for (int j = i + 1; j < nc; j++) {
+			const double dy = fabs(m->contact[i].y.value - m->contact[j].y.value);
+			if (coh == QCAR_COHERENCE_IDENTICAL || m->contact[i].track == m->contact[j].track ||
+			    (coh == QCAR_COHERENCE_ISOTROPIC && dy == 0.0))
+				parent[find(parent, j)] = find(parent, i);
+		}
+	int id[MAXC];
+	k->nprofile = 0;
+	for (int c = 0; c < nc; c++)
+		id[c] = -1;
+	for (int c = 0; c < nc; c++) {
+		const int r = find(parent, c);
+		if (id[r] < 0)
+			id[r] = k->nprofile++;
+		k->profile[c] = id[r];
+	}
+	/* clusters: one profile, one delay */
+	k->ncluster = 0;
+	for (int c = 0; c < nc; c++) {
+		k->cluster[c] = -1;
+		for (int d = 0; d < c; d++)
+			if (k->profile[d] == k->profile[c] && k->tau[d] == k->tau[c]) {
+				k->cluster[c] = k->cluster[d];
+				break;
+			}
+		if (k->cluster[c] < 0)
+			k->cluster[c] = k->ncluster++;
+	}
+	k->niso = k->ndy = 0;
+	if (coh == QCAR_COHERENCE_ISOTROPIC)
+		for (int i = 0; i < nc; i++)
+			for (int j = i + 1; j < nc; j++) {
+				if (k->profile[i] == k->profile[j])
+					continue;
+				const double dy = fabs(m->contact[i].y.value - m->contact[j].y.value);
+				int d = 0;
+				while (d < k->ndy && k->dy[d] != dy)
+					d++;
+				if (d == k->ndy)
+					k->dy[k->ndy++] = dy;
+				k->iso_i[k->niso] = i, k->iso_j[k->niso] = j, k->iso_dy[k->niso++] = d;
+			}
+	return QCAR_OK;
+}
+
+/* ---- why a variance is infinite ---- */
+
+/* The poles that are undamped: |Re lambda| at rounding level. */
+static void undamped_poles(const qcar_ride *m, const double complex *lambda, int *undamped)
+{
+	const int ns = m->nstate;
+	double amax = 0.0;
+	for (int i = 0; i < ns * ns; i++)
+		amax = fmax(amax, fabs(m->a[i]));
+	const double zero = RIDE_UNDAMPED_EPS * DBL_EPSILON * amax * ns;
+	for (int k = 0; k < ns; k++)
+		undamped[k] = fabs(creal(lambda[k])) <= zero;
+}
+
+/* why[r] for rows[0 .. nrows-1] (doc/theory-road.md, section 10). */
+static void classify_rows(const qcar_ride *m, const qcar_road *road, qcar_coherence coh,
+                          const qcar_ride_freq *fr, const contacts *k, const qcar_ride_row *rows,
+                          int nrows, qcar_ride_infinite *why)
+{
+	const int ns = m->nstate, nc = m->ncontact;
+	const double complex *lambda, *cv, *wb;
+	qcar_ride_freq_modal(fr, &lambda, &cv, &wb);
+	int undamped[MAXS];
+	undamped_poles(m, lambda, undamped);
+	const double v = road->speed_m_s, w = road->waviness;
+	const double f_lo = v * road->band_lo_cyc_m, f_hi = v * road->band_hi_cyc_m;
+	qcar_ride_infinite out_why[MAXO];
+	for (int o = 0; o < m->noutput; o++) {
+		const qcar_ride_output *out = &m->output[o];
+		qcar_ride_infinite y = QCAR_RIDE_FINITE;
+		/* an undamped pole in the band that the output sees */
+		double rmax = 0.0;
+		for (int j = 0; j < ns; j++)
+			for (int c = 0; c < nc; c++)
+				rmax = fmax(rmax, cabs(core_cmul(cv[o * ns + j], wb[j + c * ns])));
+		for (int j = 0; j < ns && y == QCAR_RIDE_FINITE; j++) {
+			const double fj = fabs(cimag(lambda[j])) / CORE_TWO_PI;
+			if (!undamped[j] || fj < f_lo || fj > f_hi)
+				continue;
+			for (int c = 0; c < nc; c++)
+				if (cabs(core_cmul(cv[o * ns + j], wb[j + c * ns])) >
+				    RIDE_ZERO_EPS * DBL_EPSILON * rmax)
+					y = QCAR_RIDE_INF_UNDAMPED;
+		}
+		/* r' itself in the output, not cancelled within a cluster: the
+		 * PSD goes as f^(2 - w) at high frequency */
+		if (y == QCAR_RIDE_FINITE && isinf(f_hi) && w <= 3.0)
+			for (int cl = 0; cl < k->ncluster; cl++) {
+				double sum = 0.0, mag = 0.0;
+				for (int c = 0; c < nc; c++)
+					if (k->cluster[c] == cl)
+						sum += out->se[c], mag += fabs(out->se[c]);
+				if (fabs(sum) > RIDE_ZERO_EPS * DBL_EPSILON * mag)
+					y = QCAR_RIDE_INF_FEEDTHROUGH;
+			}
+		/* the low-frequency power law: with y0, y1 the first two Taylor
+		 * coefficients of each contact's H, each group's Z0 = sum y0 and
+		 * Z1 = sum (y1 - tau y0) (its response to one profile is Z0 + s Z1
+		 * + ...), and on an isotropic surface the warp between profiles,
+		 * whose PSD goes as f^min(w, 2) G (doc/theory-road.md) */
+		if (y == QCAR_RIDE_FINITE && f_lo == 0.0) {
+			double y0[MAXC], y1[MAXC], s0 = 0.0, s1 = 0.0;
+			for (int c = 0; c < nc; c++) {
+				double complex a0 = 0.0, a1 = 0.0;
+				double m0 = fabs(out->sd[c]), m1 = fabs(out->se[c]);
+				for (int j = 0; j < ns; j++) {
+					const double complex r = core_cmul(cv[o * ns + j], wb[j + c * ns]);
+					const double complex t0 = core_cmul(r, core_cinv(lambda[j]));
+					const double complex t1 = core_cmul(t0, core_cinv(lambda[j]));
+					a0 += t0, a1 += t1;
+					m0 += cabs(t0), m1 += cabs(t1);
+				}
+				y0[c] = out->sd[c] - creal(a0);
+				y1[c] = out->se[c] - creal(a1);
+				s0 = fmax(s0, m0);
+				s1 = fmax(s1, m1 + k->tau[c] * m0);
+			}
+			int p0 = 0, p2 = 0;
+			const int ngroup = coh == QCAR_COHERENCE_INDEPENDENT ? k->nprofile : 1;
+			for (int g = 0; g < ngroup; g++) {
+				double z0 = 0.0, z1 = 0.0;
+				for (int c = 0; c < nc; c++)
+					if (ngroup == 1 || k->profile[c] == g)
+						z0 += y0[c], z1 += y1[c] - k->tau[c] * y0[c];
+				p0 |= fabs(z0) > RIDE_ZERO_EPS * DBL_EPSILON * s0;
+				p2 |= fabs(z1) > RIDE_ZERO_EPS * DBL_EPSILON * s1;
+			}
+			double warp = 0.0, wmag = 0.0;
+			for (int p = 0; p < k->niso; p++) {
+				const double dy = k->dy[k->iso_dy[p]];
+				warp -= dy * dy * y0[k->iso_i[p]] * y0[k->iso_j[p]];
+				wmag += dy * dy * fabs(y0[k->iso_i[p]] * y0[k->iso_j[p]]);
+			}
+			p2 |= fabs(warp) > RIDE_ZERO_EPS * DBL_EPSILON * wmag;
+			/* PSD ~ f^(p - w): infinite for p + 1 <= w */
+			if ((p0 && w >= 1.0) || (p2 && w >= 3.0))
+				y = QCAR_RIDE_INF_STATIC;
+		}
+		out_why[o] = y;
+	}
+	for (int r = 0; r < nrows; r++) {
+		const qcar_ride_row *row = &rows[r];
+		why[r] = QCAR_RIDE_FINITE;
+		if (row->kind == QCAR_RIDE_ROW_OUTPUT)
+			why[r] = out_why[row->output];
+		else if (row->kind == QCAR_RIDE_ROW_WEIGHTED)
+			/* W(0) = 0 to second order and W ~ f^-3 at high frequency:
+			 * only an undamped pole is left */
+			why[r] = out_why[row->output] == QCAR_RIDE_INF_UNDAMPED ? QCAR_RIDE_INF_UNDAMPED
+			                                                         : QCAR_RIDE_FINITE;
+	}
+	for (int r = 0; r < nrows; r++) {
+		if (rows[r].kind != QCAR_RIDE_ROW_COMFORT)
+			continue;
+		const qcar_ride_comfort *g = &m->comfort[rows[r].comfort];
+		for (int i = 0; i < g->n && why[r] == QCAR_RIDE_FINITE; i++) {
+			/* its source: the weighted row of the output, else the output */
+			int src = -1;
+			for (int s = 0; s < nrows; s++)
+				if (rows[s].output == g->output[i] &&
+				    (src < 0 || rows[s].kind == QCAR_RIDE_ROW_WEIGHTED))
+					src = s;
+			if (src >= 0)
+				why[r] = why[src];
+		}
+	}
+}
+
+static int bad_args(const qcar_ride *m, const qcar_road *road, qcar_coherence coh)
+{
+	return !m || !road || !m->assembled || m->ncontact < 1 || (int)coh < 0 ||
+	       coh > QCAR_COHERENCE_IDENTICAL;
+}
+
+qcar_status qcar_ride_road_classify(const qcar_ride *m, const qcar_road *road,
+                                    qcar_coherence coh, qcar_ride_infinite *why)
+{
+	if (bad_args(m, road, coh) || !why || qcar_road_check(road, NULL) != QCAR_OK)
+		return QCAR_EINVAL;
+	contacts k;
+	qcar_status st = contacts_of(m, road->speed_m_s, coh, &k);
+	if (st != QCAR_OK)
+		return st;
+	qcar_ride_row rows[MAXR];
+	const int nrows = qcar_ride_road_rows(m, rows);
+	qcar_ride_freq *fr;
+	if ((st = qcar_ride_freq_alloc(m, &fr)) != QCAR_OK)
+		return st;
+	classify_rows(m, road, coh, fr, &k, rows, nrows, why);
+	qcar_ride_freq_free(fr);
+	return QCAR_OK;
+}
+
+/* ---- the integrand ---- */
+
+/* One quadrature (or PSD) call: the model's modal form, the road, the
+ * rows integrated ("live") and the outputs they read. */
+typedef struct rq {
+	const qcar_ride *m;
+	qcar_ride_freq *fr;
+	const double complex *lambda;
+	double complex *res;      /* [(o nc + c) ns + j]: residue of pole j, output o */
+	int ns, nc;
+	qcar_road road;
+	qcar_coherence coh;
+	contacts k;
+	double nu;                /* w / 2 */
+	double g0;                /* G at f = v n0: gd0 / v */
+	int nlive, live[MAXR], lslot[MAXR];
+	qcar_weighting lw[MAXR];
+	int nused, used[MAXO];    /* outputs read, each once */
+	int evaluations;
+} rq;
+
+static void rq_free(rq *q)
+{
+	free(q->res);
+	qcar_ride_freq_free(q->fr);
+}
+
+/* The modal form and the residues of every output. */
+static qcar_status rq_init(rq *q, const qcar_ride *m, const qcar_road *road, qcar_coherence coh)
+{
+	memset(q, 0, sizeof *q);
+	q->m = m, q->road = *road, q->coh = coh;
+	q->ns = m->nstate, q->nc = m->ncontact;
+	q->nu = 0.5 * road->waviness;
+	q->g0 = road->gd0_m3 / road->speed_m_s;
+	qcar_status st = contacts_of(m, road->speed_m_s, coh, &q->k);
+	if (st != QCAR_OK)
+		return st;
+	if ((st = qcar_ride_freq_alloc(m, &q->fr)) != QCAR_OK)
+		return st;
+	const double complex *cv, *wb;
+	qcar_ride_freq_modal(q->fr, &q->lambda, &cv, &wb);
+	const int no = m->noutput;
+	q->res = malloc(sizeof(double complex) * (size_t)(no > 0 ? no : 1) * (size_t)(q->nc * q->ns));
+	if (!q->res)
+		return QCAR_ENOMEM;
+	for (int o = 0; o < no; o++)
+		for (int c = 0; c < q->nc; c++)
+			for (int j = 0; j < q->ns; j++)
+				q->res[(o * q->nc + c) * q->ns + j] =
+				    core_cmul(cv[o * q->ns + j], wb[j + c * q->ns]);
+	return QCAR_OK;
+}
+
+/* The rows to evaluate: live[r] nonzero. */
+static void rq_select(rq *q, const qcar_ride_row *rows, int nrows, const int *live)
+{
+	int slot[MAXO];
+	for (int o = 0; o < MAXO; o++)
+		slot[o] = -1;
+	q->nlive = q->nused = 0;
+	for (int r = 0; r < nrows; r++) {
+		if (!live[r])
+			continue;
+		const int o = rows[r].output;
+		if (slot[o] < 0) {
+			slot[o] = q->nused;
+			q->used[q->nused++] = o;
+		}
+		q->live[q->nlive] = r;
+		q->lslot[q->nlive] = slot[o];
+		q->lw[q->nlive++] = rows[r].weight;
+	}
+}
+
+/* G(f) of the road's power law (inside its band), m^2/Hz. */
+static double road_g(const rq *q, double f)
+{
+	const double x = f / (q->road.speed_m_s * QCAR_ROAD_N0_CYC_M);
+	return q->road.waviness == 2.0 ? q->g0 / (x * x) : q->g0 * exp(-q->road.waviness * log(x));
+}
+
+enum { PSD_FULL = 0, PSD_UPPER };
+
+/* The PSD of each live row at f into y[l], and its incoherent sum (each
+ * contact alone, summed) into sc[l] (may be NULL).  PSD_FULL: every pair,
+ *     Q = sum over groups |sum_c Y_c|^2 - 2 sum over isotropic pairs (1 - rho) Re(Y_i conj Y_j),
+ * Y_c = H_c e^(-j w tau_c), the groups the profiles (independent) or
+ * all contacts (identical, isotropic); PSD_UPPER: the clusters alone
+ * (no delayed cross term, no coherence across profiles).  nz (may be
+ * NULL): a bound on the rounding of y, from eps times the magnitudes of
+ * the terms of each modal sum (a response that vanishes at f = 0 or
+ * infinity is their small difference there). */
+static void psd_at(rq *q, double f, int mode, double g, double *y, double *sc, double *nz)
+{
+	const qcar_ride *m = q->m;
+	const int nc = q->nc;
+	double complex h[MAXO * MAXC];
+	qcar_ride_freq_eval(q->fr, f, h);
+	q->evaluations++;
+	const double om = CORE_TWO_PI * f;
+	double er[MAXC], ei[MAXC];
+	for (int c = 0; c < nc; c++) {
+		er[c] = cos(om * q->k.tau[c]);
+		ei[c] = -sin(om * q->k.tau[c]);
+	}
+	double one_minus[MAXPAIR];
+	if (mode == PSD_FULL)
+		for (int d = 0; d < q->k.ndy; d++) {
+			const double a = om * q->k.dy[d] / q->road.speed_m_s;
+			double rho;
+			if (a < RIDE_QUAD_ISO_A_MAX)
+				road_coherence_iso(q->nu, a, &rho, &one_minus[d]);
+			else
+				one_minus[d] = 1.0;
+		}
+	const int ngroup = mode == PSD_UPPER ? q->k.ncluster
+	                   : q->coh == QCAR_COHERENCE_INDEPENDENT ? q->k.nprofile : 1;
+	const int *gid = mode == PSD_UPPER ? q->k.cluster : q->k.profile;
+	double mag[MAXS];
+	if (nz)
+		for (int j = 0; j < q->ns; j++)
+			mag[j] = 1.0 / cabs(CMPLX(-creal(q->lambda[j]), om - cimag(q->lambda[j])));
+	double qo[MAXO], so[MAXO], no[MAXO];
+	for (int u = 0; u < q->nused; u++) {
+		const int o = q->used[u];
+		double yr[MAXC], yi[MAXC], gr[MAXC] = { 0 }, gi[MAXC] = { 0 }, s = 0.0;
+		double ec[MAXC], ge[MAXC] = { 0 };
+		for (int c = 0; c < nc; c++) {
+			const double hr = creal(h[o * nc + c]), hi = cimag(h[o * nc + c]);
+			yr[c] = hr * er[c] - hi * ei[c];
+			yi[c] = hr * ei[c] + hi * er[c];
+			s += yr[c] * yr[c] + yi[c] * yi[c];
+			const int gg = ngroup == 1 ? 0 : gid[c];
+			gr[gg] += yr[c], gi[gg] += yi[c];
+			if (nz) {
+				const double complex *rs = q->res + (o * nc + c) * q->ns;
+				double e = fabs(m->output[o].sd[c]) + om * fabs(m->output[o].se[c]);
+				for (int j = 0; j < q->ns; j++)
+					e += cabs(rs[j]) * mag[j];
+				ec[c] = 4.0 * q->ns * DBL_EPSILON * e;
+				ge[gg] += ec[c];
+			}
+		}
+		double sum = 0.0, noise = 0.0;
+		for (int gg = 0; gg < ngroup; gg++) {
+			const double a2 = gr[gg] * gr[gg] + gi[gg] * gi[gg];
+			sum += a2;
+			noise += 2.0 * sqrt(a2) * ge[gg] + ge[gg] * ge[gg];
+		}
+		if (mode == PSD_FULL)
+			for (int p = 0; p < q->k.niso; p++) {
+				const int i = q->k.iso_i[p], j = q->k.iso_j[p];
+				const double om1 = one_minus[q->k.iso_dy[p]];
+				sum -= 2.0 * om1 * (yr[i] * yr[j] + yi[i] * yi[j]);
+				if (nz)
+					noise += 2.0 * om1 * (hypot(yr[i], yi[i]) * ec[j] + ec[i] * hypot(yr[j], yi[j]));
+			}
+		qo[u] = g * sum;
+		so[u] = g * s;
+		no[u] = g * noise;
+	}
+	for (int l = 0; l < q->nlive; l++) {
+		const double w2 = road_weight_gain2(q->lw[l], om);
+		y[l] = qo[q->lslot[l]] * w2;
+		if (sc)
+			sc[l] = so[q->lslot[l]] * w2;
+		if (nz)
+			nz[l] = no[q->lslot[l]] * w2;
+	}
+}
+
+/* ---- quadrature ---- */
+
+/* An interval [a, b] of u = ln f of one region, its Kronrod integrals
+ * k[l], |K15 - G7| e[l] and the incoherent sums' Kronrod integrals sc[l]
+ * at off * nlive in the arrays of the rule. */
+typedef struct span {
+	double a, b;
+	int mode;
+} span;
+
+typedef struct rule {
+	rq *q;
+	double u_lo[MAXR], u_hi[MAXR];   /* row l counts the spans inside */
+	int n, cap;
+	span *s;
+	double *k, *e, *sc, *nz;   /* nz: the rounding of the span's integral */
+} rule;
+
+static qcar_status rule_grow(rule *r)
+{
+	if (r->n < r->cap)
+		return QCAR_OK;
+	if (r->cap >= RIDE_QUAD_MAX_INTERVALS)
+		return QCAR_ENOCONVERGE;
+	int cap = r->cap ? 2 * r->cap : 256;
+	if (cap > RIDE_QUAD_MAX_INTERVALS)
+		cap = RIDE_QUAD_MAX_INTERVALS;
+	const size_t nl = (size_t)(r->q->nlive > 0 ? r->q->nlive : 1);
+	span *s = realloc(r->s, sizeof *s * (size_t)cap);
+	if (!s)
+		return QCAR_ENOMEM;
+	r->s = s;
+	double *arr[4] = { r->k, r->e, r->sc, r->nz };
+	for (int i = 0; i < 4; i++) {
+		double *p = realloc(arr[i], sizeof(double) * nl * (size_t)cap);
+		if (!p)
+			return QCAR_ENOMEM;
+		arr[i] = p;
+		if (i == 0)
+			r->k = p;
+		else if (i == 1)
+			r->e = p;
+		else if (i == 2)
+			r->sc = p;
+		else
+			r->nz = p;
+	}
+	r->cap = cap;
+	return QCAR_OK;
+}
+
+static void rule_free(rule *r)
+{
+	free(r->s);
+	free(r->k);
+	free(r->e);
+	free(r->sc);
+	free(r->nz);
+}
+
+/* K15 and |K15 - G7| of span i (dF = F f du), and the rounding of the
+ * integrand at the centre times the span, twice. */
+static void gk15(rule *r, int i)
+{
+	rq *q = r->q;
+	const int nl = q->nlive;
+	const span *s = &r->s[i];
+	const double c = 0.5 * (s->a + s->b), h = 0.5 * (s->b - s->a);
+	double kr[MAXR] = { 0 }, ga[MAXR] = { 0 }, ks[MAXR] = { 0 }, y[MAXR], sc[MAXR], nz[MAXR];
+	for (int j = 0; j < 8; j++)
+		for (int side = j == 7 ? 1 : 0; side < 2; side++) {
+			const double u = c + (side ? h : -h) * road_gk15_x[j], f = exp(u);
+			psd_at(q, f, s->mode, road_g(q, f), y, sc, j == 7 ? nz : NULL);
+			if (j == 7)
+				for (int l = 0; l < nl; l++)
+					nz[l] *= 4.0 * h * f;
+			for (int l = 0; l < nl; l++) {
+				const double w = y[l] * f;
+				kr[l] += road_gk15_wk[j] * w;
+				ks[l] += road_gk15_wk[j] * sc[l] * f;
+				if (j % 2 == 1)
+					ga[l] += road_gk15_wg[j / 2] * w;
+			}
+		}
+	for (int l = 0; l < nl; l++) {
+		/* outside the row's window its tails hold the span */
+		const int in = s->a >= r->u_lo[l] && s->b <= r->u_hi[l];
+		r->k[(size_t)i * (size_t)nl + (size_t)l] = in ? h * kr[l] : 0.0;
+		r->e[(size_t)i * (size_t)nl + (size_t)l] = in ? fabs(h * (kr[l] - ga[l])) : 0.0;
+		r->sc[(size_t)i * (size_t)nl + (size_t)l] = in ? h * ks[l] : 0.0;
+		r->nz[(size_t)i * (size_t)nl + (size_t)l] = in ? nz[l] : 0.0;
+	}
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+	const double x = *(const double *)a, y = *(const double *)b;
+	return (x > y) - (x < y);
+}
+
+typedef struct badness {
+	double v;
+	int i;
+} badness;
+
+static int cmp_badness(const void *a, const void *b)
+{
+	const double x = ((const badness *)a)->v, y = ((const badness *)b)->v;
+	return (x < y) - (x > y);
+}
+
+/* Spans of mode between lo and hi (Hz), cut at cuts[0 .. ncut-1] (sorted)
+ * and every decade. */
+static qcar_status add_region(rule *r, double lo, double hi, int mode, const double *cuts,
+                              int ncut)
+{
+	if (!(lo < hi))
+		return QCAR_OK;
+	double prev = log(lo);
+	const double end = log(hi);
+	int i = 0;
+	for (;;) {
+		/* the next cut: the next listed one, or a decade on */
+		while (i < ncut && !(log(cuts[i]) > prev))
+			i++;
+		double next = prev + log(10.0);
+		if (i < ncut && log(cuts[i]) < next)
+			next = log(cuts[i]);
+		if (next > end)
+			next = end;
+		qcar_status st = rule_grow(r);
+		if (st != QCAR_OK)
+			return st;
+		r->s[r->n] = (span){ prev, next, mode };
+		gk15(r, r->n);
+		r->n++;
+		prev = next;
+		if (!(prev < end))
+			break;
+	}
+	return QCAR_OK;
+}
+
+/* The weighting's poles: the largest |Im p| / (2 pi) and the corners. */
+static void weight_features(qcar_weighting w, double *fd_max, double *corners, int *ncorner)
+{
+	qcar_weight_constants k;
+	if (qcar_weight_constants_of(w, &k) != QCAR_OK)
+		return;
+	const double sqrt_half = 0.70710678118654752440;
+	const double fq[4][2] = { { k.f1_hz, sqrt_half }, { k.f2_hz, sqrt_half }, { k.f4_hz, k.q4 },
+		                      { k.f6_hz, k.q6 } };
+	for (int i = 0; i < 4; i++)
+		if (isfinite(fq[i][0]))
+			*fd_max = fmax(*fd_max, fq[i][0] * sqrt(1.0 - 0.25 / (fq[i][1] * fq[i][1])));
+	const double f[6] = { k.f1_hz, k.f2_hz, k.f3_hz, k.f4_hz, k.f5_hz, k.f6_hz };
+	for (int i = 0; i < 6; i++)
+		if (isfinite(f[i]))
+			corners[(*ncorner)++] = f[i];
+}
+
+/* H of every used output and contact at the complex s into h[u nc + c]. */
+static void modal_at(rq *q, double complex s, double complex *h)
+{
+	double complex inv[MAXS];
+	for (int j = 0; j < q->ns; j++)
+		inv[j] = core_cinv(s - q->lambda[j]);
+	for (int u = 0; u < q->nused; u++) {
+		const qcar_ride_output *out = &q->m->output[q->used[u]];
+		for (int c = 0; c < q->nc; c++) {
+			const double complex *rs = q->res + (q->used[u] * q->nc + c) * q->ns;
+			double complex y = out->sd[c] + core_cmul(s, out->se[c]);
+			for (int j = 0; j < q->ns; j++)
+				y += core_cmul(rs[j], inv[j]);
+			h[u * q->nc + c] = y;
+		}
+	}
+	q->evaluations++;
+}
+
+/* The delayed cross terms above b Hz, 2 Re of
+ *     int_b^inf G |W|^2 Yhat_A conj(Yhat_B) e^(j 2 pi f dtau) df
+ * for every cluster pair (A, B) of one profile with tau_B - tau_A = dtau,
+ * along the ray f = b + j t (the integrand is analytic right of every
+ * pole and decays as e^(-2 pi dtau t)): Gauss-Laguerre in s = 2 pi dtau t,
+ * 20 nodes, |L20 - L10| its error; into val[l], err[l] (added). */
+static void ray(rq *q, double b, double dtau, double *val, double *err)
+{
+	const int nc = q->nc, nl = q->nlive;
+	const double kappa = CORE_TWO_PI * dtau;
+	const double vn0 = q->road.speed_m_s * QCAR_ROAD_N0_CYC_M;
+	double complex sum10[MAXR] = { 0 }, sum20[MAXR] = { 0 };
+	for (int rule_n = 0; rule_n < 2; rule_n++) {
+		const int n = rule_n ? 20 : 10;
+		const double *xs = rule_n ? lag20_x : lag10_x, *ws = rule_n ? lag20_w : lag10_w;
+		double complex *sum = rule_n ? sum20 : sum10;
+		for (int i = 0; i < n; i++) {
+			const double complex z = CMPLX(b, xs[i] / kappa);
+			const double complex s1 = CMPLX(-CORE_TWO_PI * cimag(z), CORE_TWO_PI * b);
+			const double complex s2 = -s1;
+			double complex h1[MAXO * MAXC], h2[MAXO * MAXC];
+			modal_at(q, s1, h1);
+			modal_at(q, s2, h2);
+			const double complex g = q->g0 * cexp(-q->road.waviness * clog(z / vn0));
+			for (int l = 0; l < nl; l++) {
+				const int u = q->lslot[l];
+				double complex f = 0.0;
+				for (int a = 0; a < nc; a++)
+					for (int bb = 0; bb < nc; bb++) {
+						if (q->k.profile[a] != q->k.profile[bb] ||
+						    q->k.tau[bb] - q->k.tau[a] != dtau)
+							continue;
+						f += core_cmul(h1[u * nc + a], h2[u * nc + bb]);
+					}
+				if (q->lw[l] != QCAR_WEIGHT_NONE)
+					f = core_cmul(f, core_cmul(road_weight_eval_s(q->lw[l], s1),
+					                           road_weight_eval_s(q->lw[l], s2)));
+				sum[l] += ws[i] * core_cmul(g, f);
+			}
+		}
+	}
+	/* int_b^inf F e^(j kappa f) df = j e^(j kappa b) / kappa int_0^inf F(b + j s / kappa) e^-s ds */
+	const double complex pre = CMPLX(-sin(kappa * b), cos(kappa * b)) / kappa;
+	for (int l = 0; l < nl; l++) {
+		const double v20 = 2.0 * creal(core_cmul(pre, sum20[l]));
+		const double v10 = 2.0 * creal(core_cmul(pre, sum10[l]));
+		val[l] += v20;
+		err[l] += fabs(v20 - v10);
+	}
+}
+
+/* The power-law tails.  Row l's tail starts at the first probe end0
+ * 2^(-dir i) (dir -1 below, +1 above, inward up to limit) where its PSD
+ * and that at the next two probes stand RIDE_QUAD_NOISE_RATIO above
+ * their rounding (the first probe if none does): there the PSD is P
+ * (f / f_end)^s to within the change of the local log-slope s, and the
+ * tail is P f_end / |1 + s|, with the error s' / (1 + s)^2 of it (s' =
+ * ds / d ln f, from the next octave) times 4 (doc/theory-road.md).
+ * *f_end[l] is where the row's tail starts (the quadrature covers the
+ * rest). */
+enum { MAX_PROBE = 64 };
+
+static void tails(rq *q, double end0, double limit, int dir, int mode, double *val, double *err,
+                  double *f_end)
+{
+	const int nl = q->nlive;
+	double p[MAX_PROBE][MAXR], nz[MAX_PROBE][MAXR], f[MAX_PROBE];
+	int np = 0;
+	for (; np < MAX_PROBE; np++) {
+		f[np] = end0 * pow(2.0, -dir * np);
+		if (np >= 3 && (dir < 0 ? f[np] > limit : f[np] < limit))
+			break;
+		psd_at(q, f[np], mode, road_g(q, f[np]), p[np], NULL, nz[np]);
+	}
+	const double ln2 = log(2.0);
+	for (int l = 0; l < nl; l++) {
+		/* the probe whose tail has the smallest error */
+		double best_t = 0.0, best_e = INFINITY, bound = 0.0;
+		f_end[l] = f[0];
+		for (int i = 0; i + 2 < np; i++) {
+			const double p0 = p[i][l], p1 = p[i + 1][l], p2 = p[i + 2][l];
+			bound += fabs(p0) * f[i];
+			if (!(p0 > 0.0 && p1 > 0.0 && p2 > 0.0))
+				continue;
+			/* slopes d ln P / d ln f over the two octaves next to the end */
+			const double s1 = dir * log(p0 / p1) / ln2, s2 = dir * log(p1 / p2) / ln2;
+			const double ds = dir * (s1 - s2) / ln2;
+			const double q1 = dir < 0 ? 1.0 + s1 : -1.0 - s1;
+			if (!(q1 > 0.0))
+				continue;
+			const double rel = nz[i][l] / p0 + nz[i + 1][l] / p1 + nz[i + 2][l] / p2;
+			const double t = p0 * f[i] / q1;
+			const double e = t * (4.0 * fabs(ds) / (q1 * q1) + 2.0 * fabs(ds) * ln2 / q1 +
+			                      rel * (1.0 + 2.0 / (ln2 * q1)) + 64.0 * DBL_EPSILON);
+			if (e < best_e)
+				best_t = t, best_e = e, f_end[l] = f[i];
+		}
+		if (!isfinite(best_e)) {
+			/* zero to rounding at every probe: a bound, not a law */
+			best_t = 0.0;
+			best_e = bound;
+		}
+		val[l] += best_t;
+		err[l] += best_e;
+	}
+}
+
+/* The row's bound on the isotropic terms dropped above f (Hz): each pair
+ * 2 rho |Y_i| |Y_j| G |W|^2, falling at least as e^-a, times 4 v / (2 pi dy). */
+static void iso_dropped(rq *q, double f, double *err)
+{
+	if (q->k.niso == 0)
+		return;
+	const int nc = q->nc;
+	double complex h[MAXO * MAXC];
+	qcar_ride_freq_eval(q->fr, f, h);
+	q->evaluations++;
+	const double om = CORE_TWO_PI * f, g = road_g(q, f);
+	for (int l = 0; l < q->nlive; l++) {
+		const int o = q->used[q->lslot[l]];
+		const double w2 = road_weight_gain2(q->lw[l], om);
+		for (int p = 0; p < q->k.niso; p++) {
+			const double dy = q->k.dy[q->k.iso_dy[p]];
+			double rho, om1;
+			road_coherence_iso(q->nu, om * dy / q->road.speed_m_s, &rho, &om1);
+			err[l] += 4.0 * rho * cabs(h[o * nc + q->k.iso_i[p]]) * cabs(h[o * nc + q->k.iso_j[p]]) *
+			          g * w2 * q->road.speed_m_s / (CORE_TWO_PI * dy);
+		}
+	}
+}
+
+/* sqrt(V) and the bound on |sqrt(V) - sqrt(V_true)| for |V - V_true| <= E. */
+static void rms_of(double var, double e, double *rms, double *rms_err)
+{
+	if (!(var > 0.0)) {
+		*rms = 0.0;
+		*rms_err = sqrt(fmax(e, 0.0));
+		return;
+	}
+	*rms = sqrt(var);
+	if (isinf(var) || isinf(e))
+		*rms_err = INFINITY;
+	else if (e < 0.5 * var)
+		*rms_err = e / (2.0 * sqrt(var - e));   /* >= sqrt(V) - sqrt(V - E) */
+	else
+		*rms_err = fmax(sqrt(var) - sqrt(fmax(var - e, 0.0)), sqrt(var + e) - sqrt(var));
+}
+
+qcar_status qcar_ride_road_quadrature(const qcar_ride *m, const qcar_road *road,
+                                      qcar_coherence coh, qcar_ride_road_quad *out)
+{
+	if (bad_args(m, road, coh) || !out)
+		return QCAR_EINVAL;
+	if (qcar_road_check(road, NULL) != QCAR_OK)
+		return QCAR_ERANGE;
+	qcar_ride_row rows[MAXR];
+	const int nrows = qcar_ride_road_rows(m, rows);
+	if (nrows < 0)
+		return QCAR_EINVAL;
+	qcar_ride_road_quad res;
+	memset(&res, 0, sizeof res);
+	res.nrows = nrows;
+
+	/* the model's modal form once, for the reasons and the integrand */
+	rq q;
+	qcar_status st = rq_init(&q, m, road, coh);
+	if (st != QCAR_OK) {
+		rq_free(&q);
+		return st;
+	}
+	classify_rows(m, road, coh, q.fr, &q.k, rows, nrows, res.why);
+	int live[MAXR];
+	for (int r = 0; r < nrows; r++)
+		live[r] = rows[r].kind != QCAR_RIDE_ROW_COMFORT && res.why[r] == QCAR_RIDE_FINITE;
+	rq_select(&q, rows, nrows, live);
+	const int nl = q.nlive, ns = q.ns;
+	const double v = road->speed_m_s;
+	const double f_lo = v * road->band_lo_cyc_m, f_hi = v * road->band_hi_cyc_m;
+
+	/* The scales: the poles the rows see, the weightings' corners, the
+	 * coherence's v / (2 pi dy), the delays. */
+	int undamped[MAXS];
+	undamped_poles(m, q.lambda, undamped);
+	double r_hz = INFINITY, big_hz = 0.0, fd_max = 0.0, zeta_min = INFINITY;
+	int ncorner = 0;
+	double corner[6 * MAXR + MAXPAIR];
+	for (int j = 0; j < ns; j++) {
+		if (undamped[j])
+			continue;
+		const double fn = cabs(q.lambda[j]) / CORE_TWO_PI;
+		r_hz = fmin(r_hz, fn), big_hz = fmax(big_hz, fn);
+		fd_max = fmax(fd_max, fabs(cimag(q.lambda[j])) / CORE_TWO_PI);
+	}
+	int wseen[QCAR_WEIGHT_WF + 1] = { 0 };
+	for (int l = 0; l < nl; l++)
+		if (q.lw[l] != QCAR_WEIGHT_NONE && !wseen[q.lw[l]]) {
+			wseen[q.lw[l]] = 1;
+			weight_features(q.lw[l], &fd_max, corner, &ncorner);
+		}
+	for (int i = 0; i < ncorner; i++)
+		r_hz = fmin(r_hz, corner[i]), big_hz = fmax(big_hz, corner[i]);
+	for (int d = 0; d < q.k.ndy; d++) {
+		corner[ncorner++] = v / (CORE_TWO_PI * q.k.dy[d]);
+		r_hz = fmin(r_hz, corner[ncorner - 1]);
+	}
+	/* the delayed pairs: the largest delay sets the oscillation's period,
+	 * the smallest (of the pairs the rays take) how far right they start */
+	double dtau_max = 0.0, dtau_min = INFINITY;
+	for (int i = 0; i < q.nc; i++)
+		for (int j = 0; j < q.nc; j++) {
+			const double dt = q.k.tau[j] - q.k.tau[i];
+			if (!(dt > 0.0))
+				continue;
+			const int same = q.k.profile[i] == q.k.profile[j];
+			if (same || coh == QCAR_COHERENCE_ISOTROPIC)
+				dtau_max = fmax(dtau_max, dt);
+			if (same)
+				dtau_min = fmin(dtau_min, dt);
+		}
+	if (dtau_max > 0.0)
+		r_hz = fmin(r_hz, 1.0 / (CORE_TWO_PI * dtau_max));
+	/* where the rays start and the isotropic terms are dropped */
+	double f_c = INFINITY;
+	if (isfinite(dtau_min))
+		f_c = fmax(RIDE_QUAD_RAY_FACTOR * fd_max,
+		           fd_max + RIDE_QUAD_RAY_DIST / (CORE_TWO_PI * dtau_min));
+	if (q.k.ndy > 0) {
+		double dy_min = INFINITY;
+		for (int d = 0; d < q.k.ndy; d++)
+			dy_min = fmin(dy_min, q.k.dy[d]);
+		f_c = fmax(isfinite(f_c) ? f_c : 0.0, RIDE_QUAD_ISO_A_MAX * v / (CORE_TWO_PI * dy_min));
+	}
+	if (!isfinite(r_hz))
+		r_hz = 1.0;
+	big_hz = fmax(big_hz, 1.0);
+	const double f_a = RIDE_QUAD_LOW_DELTA * r_hz;
+	double f_b = big_hz / RIDE_QUAD_HIGH_DELTA;
+	if (isfinite(f_c))
+		f_b = fmax(f_b, 4.0 * f_c);
+
+	/* the cuts: each pole the rows see (and around a lightly damped one),
+	 * the corners, the oscillation every half period below f_c */
+	const double main_lo = fmax(f_lo, f_a), main_hi = fmin(f_hi, isfinite(f_c) ? f_c : f_b);
+	const double up_lo = fmax(f_lo, f_c), up_hi = fmin(f_hi, f_b);
+	size_t nlin = 0;
+	if (dtau_max > 0.0 && main_hi > 0.5 / dtau_max)
+		nlin = (size_t)(main_hi * 2.0 * dtau_max) + 1;
+	if (nlin > RIDE_QUAD_MAX_INTERVALS) {
+		rq_free(&q);
+		return QCAR_ENOCONVERGE;
+	}
+	/* the tails first: where each row's starts is a cut */
+	rule r = { .q = &q };
+	double tail[MAXR] = { 0 }, tail_err[MAXR] = { 0 }, t_lo[MAXR], t_hi[MAXR];
+	for (int l = 0; l < nl; l++) {
+		r.u_lo[l] = -INFINITY, r.u_hi[l] = INFINITY;
+		t_lo[l] = t_hi[l] = NAN;
+	}
+	const int upper_mode = isfinite(f_c) ? PSD_UPPER : PSD_FULL;
+	if (f_lo < f_a && main_lo < main_hi)
+		tails(&q, f_a, main_hi / 8.0, -1, PSD_FULL, tail, tail_err, t_lo);
+	if (f_hi > f_b)
+		tails(&q, f_b, 8.0 * (isfinite(f_c) ? up_lo : main_lo), +1, upper_mode, tail, tail_err,
+		      t_hi);
+	const size_t maxcut = (size_t)ns * (1 + 2 * ROAD_MODE_CUTS) + (size_t)ncorner + nlin +
+	                      2 * (size_t)nl + 1;
+	double *cut = malloc(sizeof(double) * maxcut);
+	if (!cut) {
+		rq_free(&q);
+		return QCAR_ENOMEM;
+	}
+	int ncut = 0;
+	for (int l = 0; l < nl; l++) {
+		if (!isnan(t_lo[l]))
+			r.u_lo[l] = log(cut[ncut++] = t_lo[l]);
+		if (!isnan(t_hi[l]))
+			r.u_hi[l] = log(cut[ncut++] = t_hi[l]);
+	}
+	for (int j = 0; j < ns; j++) {
+		if (undamped[j] || cimag(q.lambda[j]) < 0.0)
+			continue;
+		const double wn = cabs(q.lambda[j]);
+		cut[ncut++] = wn / CORE_TWO_PI;
+		if (cimag(q.lambda[j]) > 0.0) {
+			const int n0 = ncut;
+			ncut += road_resonance_cuts(wn, -creal(q.lambda[j]) / wn, cut + ncut, &zeta_min);
+			for (int i = n0; i < ncut; i++)
+				cut[i] /= CORE_TWO_PI;
+		}
+	}
+	for (int i = 0; i < ncorner; i++)
+		cut[ncut++] = corner[i];
+	for (size_t i = 1; i <= nlin; i++)
+		cut[ncut++] = 0.5 * (double)i / dtau_max;
+	qsort(cut, (size_t)ncut, sizeof cut[0], cmp_double);
+
+	if ((st = add_region(&r, main_lo, main_hi, PSD_FULL, cut, ncut)) == QCAR_OK &&
+	    isfinite(f_c))
+		st = add_region(&r, up_lo, up_hi, PSD_UPPER, cut, ncut);
+	free(cut);
+	if (st == QCAR_OK) {
+		/* the delayed cross terms above f_c, and the isotropic ones dropped */
+		if (isfinite(f_c) && up_lo < f_hi) {
+			double done[MAXC * MAXC];
+			int ndone = 0;
+			for (int i = 0; i < q.nc; i++)
+				for (int j = 0; j < q.nc; j++) {
+					const double dt = q.k.tau[j] - q.k.tau[i];
+					if (!(dt > 0.0) || q.k.profile[i] != q.k.profile[j])
+						continue;
+					int seen = 0;
+					for (int d = 0; d < ndone; d++)
+						seen |= done[d] == dt;
+					if (seen)
+						continue;
+					done[ndone++] = dt;
+					ray(&q, up_lo, dt, tail, tail_err);
+					if (isfinite(f_hi)) {
+						double neg[MAXR] = { 0 };
+						ray(&q, f_hi, dt, neg, tail_err);
+						for (int l = 0; l < nl; l++)
+							tail[l] -= neg[l];
+					}
+				}
+			iso_dropped(&q, up_lo, tail_err);
+		}
+	}
+
+	/* Bisect the worst spans until each row's Kronrod estimates meet the
+	 * tolerance. */
+	const double rounding = QCAR_ROAD_QUAD_ROUNDING * DBL_EPSILON / zeta_min;
+	const double tol = fmax(QCAR_ROAD_QUAD_REL_TOL, rounding);
+	double kt[MAXR], et[MAXR], st_[MAXR], nt[MAXR], target[MAXR];
+	badness *bad = NULL;
+	int converged = 0;
+	while (st == QCAR_OK) {
+		for (int l = 0; l < nl; l++)
+			kt[l] = et[l] = st_[l] = nt[l] = 0.0;
+		for (int i = 0; i < r.n; i++)
+			for (int l = 0; l < nl; l++) {
+				const size_t at = (size_t)i * (size_t)nl + (size_t)l;
+				kt[l] += r.k[at], et[l] += r.e[at], st_[l] += r.sc[at], nt[l] += r.nz[at];
+			}
+		/* the rounding of the integrand sets a floor no bisection lowers */
+		int over = 0;
+		for (int l = 0; l < nl; l++) {
+			target[l] = tol * fmax(fabs(kt[l] + tail[l]), RIDE_QUAD_SCALE_FLOOR * st_[l]) + nt[l];
+			over |= et[l] > target[l];
+		}
+		if (!over || r.n == 0) {
+			converged = 1;
+			break;
+		}
+		badness *nb = realloc(bad, sizeof *bad * (size_t)r.n);
+		if (!nb) {
+			st = QCAR_ENOMEM;
+			break;
+		}
+		bad = nb;
+		const int n = r.n;
+		for (int i = 0; i < n; i++) {
+			bad[i] = (badness){ 0.0, i };
+			for (int l = 0; l < nl; l++) {
+				const size_t at = (size_t)i * (size_t)nl + (size_t)l;
+				if (target[l] > 0.0 && r.e[at] > r.nz[at])
+					bad[i].v = fmax(bad[i].v, (r.e[at] - r.nz[at]) / target[l]);
+			}
+		}
+		qsort(bad, (size_t)n, sizeof *bad, cmp_badness);
+		/* the fewest worst spans whose removal brings every row to half
+		 * its target */
+		double left[MAXR];
+		for (int l = 0; l < nl; l++)
+			left[l] = et[l];
+		int split = 0;
+		for (int b = 0; b < n; b++) {
+			int need = 0;
+			for (int l = 0; l < nl; l++)
+				need |= left[l] > 0.5 * target[l];
+			if (!need)
+				break;
+			const int i = bad[b].i;
+			if (!(bad[b].v > 0.0))
+				break;
+			for (int l = 0; l < nl; l++)
+				left[l] -= r.e[(size_t)i * (size_t)nl + (size_t)l];
+			if ((st = rule_grow(&r)) != QCAR_OK)
+				break;
+			span *s = &r.s[i];
+			const double mid = 0.5 * (s->a + s->b);
+			r.s[r.n] = (span){ mid, s->b, s->mode };
+			s->b = mid;
+			gk15(&r, i);
+			gk15(&r, r.n);
+			r.n++;
+			split++;
+		}
+		if (st == QCAR_OK && split == 0) {
+			/* what is left is the integrand's rounding, in the bound */
+			converged = 1;
+			break;
+		}
+	}
+	free(bad);
+	if (st == QCAR_OK || st == QCAR_ENOCONVERGE) {
+		for (int l = 0; l < nl; l++) {
+			kt[l] = et[l] = 0.0;
+			for (int i = 0; i < r.n; i++) {
+				const size_t at = (size_t)i * (size_t)nl + (size_t)l;
+				kt[l] += r.k[at];
+				et[l] += fmax(r.e[at], r.nz[at]);
+			}
+			const double var = kt[l] + tail[l];
+			double e = et[l] + tail_err[l];
+			if (rounding > QCAR_ROAD_QUAD_REL_TOL)
+				e += rounding * fabs(var);
+			const int row = q.live[l];
+			rms_of(var, e, &res.rms[row], &res.rms_err[row]);
+		}
+		for (int row = 0; row < nrows; row++)
+			if (rows[row].kind != QCAR_RIDE_ROW_COMFORT && res.why[row] != QCAR_RIDE_FINITE)
+				res.rms[row] = INFINITY, res.rms_err[row] = 0.0;
+		qcar_ride_road_comfort(m, rows, nrows, res.rms);
+		/* a comfort row's bound: a_v of the sources moved by their bounds */
+		double hi[MAXR], lo[MAXR];
+		for (int row = 0; row < nrows; row++) {
+			hi[row] = res.rms[row] + res.rms_err[row];
+			lo[row] = fmax(res.rms[row] - res.rms_err[row], 0.0);
+		}
+		qcar_ride_road_comfort(m, rows, nrows, hi);
+		qcar_ride_road_comfort(m, rows, nrows, lo);
+		for (int row = 0; row < nrows; row++)
+			if (rows[row].kind == QCAR_RIDE_ROW_COMFORT)
+				res.rms_err[row] = isinf(res.rms[row]) ? 0.0
+				                   : fmax(hi[row] - res.rms[row], res.rms[row] - lo[row]);
+		res.intervals = r.n;
+		res.evaluations = q.evaluations;
+		*out = res;
+		if (st == QCAR_OK && !converged)
+			st = QCAR_ENOCONVERGE;
+	}
+	rule_free(&r);
+	rq_free(&q);
+	return st;
+}
+
+qcar_status qcar_ride_road_psd(const qcar_ride *m, const qcar_road *road, qcar_coherence coh,
+                               const double *f_hz, size_t n, double *psd, double *q_psd)
+{
+	if (bad_args(m, road, coh) || (n > 0 && (!f_hz || !psd)))
+		return QCAR_EINVAL;
+	if (qcar_road_check(road, NULL) != QCAR_OK)
+		return QCAR_ERANGE;
+	for (size_t i = 0; i < n; i++)
+		if (!isfinite(f_hz[i]) || !(f_hz[i] > 0.0))
+			return QCAR_EINVAL;
+	qcar_ride_row rows[MAXR];
+	const int nrows = qcar_ride_road_rows(m, rows);
+	int live[MAXR] = { 0 };
+	for (int r = 0; r < nrows; r++)
+		live[r] = rows[r].kind != QCAR_RIDE_ROW_COMFORT;
+	rq q;
+	qcar_status st = rq_init(&q, m, road, coh);
+	if (st == QCAR_OK) {
+		rq_select(&q, rows, nrows, live);
+		for (int r = 0; r < nrows; r++)
+			if (!live[r])
+				for (size_t i = 0; i < n; i++)
+					psd[(size_t)r * n + i] = NAN;
+		double y[MAXR];
+		for (size_t i = 0; i < n; i++) {
+			const double g = qcar_road_psd_temporal(road, f_hz[i]);
+			psd_at(&q, f_hz[i], PSD_FULL, g, y, NULL, NULL);
+			for (int l = 0; l < q.nlive; l++)
+				psd[(size_t)q.live[l] * n + i] = y[l];
+			if (q_psd)
+				q_psd[i] = g;
+		}
+	}
+	rq_free(&q);
+	return st;
+}

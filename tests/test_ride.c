@@ -479,8 +479,8 @@ Test(ride_model, copy_is_the_model)
  * df, 8-point Gauss-Legendre on panels log-spaced below 1 Hz and narrower
  * than an eighth of the cross terms' period 1/(tau_j - tau_i) above it,
  * to fmax_hz. */
-static double quad_variance(const qcar_ride *m, const qcar_road *road, int o, int tracks_apart,
-                            double fmax_hz)
+static double quad_variance_w(const qcar_ride *m, const qcar_road *road, int o, int tracks_apart,
+                              double fmax_hz, qcar_weighting weight)
 {
 	static const double x8[8] = { -0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
 	                              -0.1834346424956498, 0.1834346424956498, 0.5255324099163290,
@@ -523,10 +523,18 @@ static double quad_variance(const qcar_ride *m, const qcar_road *road, int o, in
 				if (!tracks_apart)
 					break;
 			}
-			var += 0.5 * (b - a) * w8[q] * qcar_road_psd_temporal(road, f) * s;
+			const double complex wk = qcar_weight_eval(weight, f);
+			var += 0.5 * (b - a) * w8[q] * qcar_road_psd_temporal(road, f) * s *
+			       creal(wk * conj(wk));
 		}
 	}
 	return var;
+}
+
+static double quad_variance(const qcar_ride *m, const qcar_road *road, int o, int tracks_apart,
+                            double fmax_hz)
+{
+	return quad_variance_w(m, road, o, tracks_apart, fmax_hz, QCAR_WEIGHT_NONE);
 }
 
 /* The half car at 20, 5 and 2 m/s (at 2 m/s the cross term of the two
@@ -550,6 +558,75 @@ Test(ride_road, half_car_lyapunov_with_delay_against_quadrature)
 		/* Weighted outputs are not this route's. */
 		cr_expect(isnan(rms[qcar_ride_output_index(m, "heave_acc")]));
 	}
+	qcar_ride_free(m);
+}
+
+/* The weighted rows: the weighting's poles appended to the model's in
+ * partial fractions, against the quadrature of |W H|^2 G with the delay
+ * (W evaluated as the product of its sections, another route), at 20, 5
+ * and 2 m/s; the weighted accelerations fall as f^-3 or faster above
+ * 100 Hz, so 3 kHz leaves nothing.  The comfort row is the ISO total
+ * of the weighted rows, recomputed here. */
+Test(ride_road, weighted_rows_against_quadrature)
+{
+	qcar_ride *m = builtin("half");
+	qcar_ride_row rows[QCAR_RIDE_ROAD_MAX_ROWS];
+	const int n = qcar_ride_road_rows(m, rows);
+	cr_assert_gt(n, 0);
+	for (int s = 0; s < 3; s++) {
+		const double speed[] = { 20.0, 5.0, 2.0 };
+		qcar_road road = qcar_road_iso(QCAR_ROAD_CLASS_C, speed[s]);
+		double rms[QCAR_RIDE_ROAD_MAX_ROWS];
+		cr_assert_eq(qcar_ride_road_lyapunov_rows(m, &road, QCAR_COHERENCE_IDENTICAL, rms),
+		             QCAR_OK);
+		double total = 0.0;
+		int weighted = 0;
+		for (int r = 0; r < n; r++) {
+			if (rows[r].kind != QCAR_RIDE_ROW_WEIGHTED)
+				continue;
+			weighted++;
+			double ref = sqrt(quad_variance_w(m, &road, rows[r].output, 0, 3000.0,
+			                                  rows[r].weight));
+			cr_expect(fabs(rms[r] - ref) <= 1e-9 * ref, "%s at %g m/s: %.17g against %.17g",
+			          rows[r].name, speed[s], rms[r], ref);
+			const char *o = m->output[rows[r].output].name;
+			if (strcmp(o, "seat_acc") == 0 || strcmp(o, "pitch_acc") == 0) {
+				double k = m->output[rows[r].output].factor.value;
+				total += k * k * rms[r] * rms[r];
+			}
+		}
+		cr_expect_eq(weighted, 3);
+		cr_expect_eq(rows[n - 1].kind, QCAR_RIDE_ROW_COMFORT);
+		cr_expect(fabs(rms[n - 1] - sqrt(total)) <= 1e-14 * sqrt(total), "a_v %.17g, %.17g",
+		          rms[n - 1], sqrt(total));
+	}
+	qcar_ride_free(m);
+}
+
+/* The built-in quarter model's Wk row against the quarter car's own
+ * Lyapunov route (Wk's states appended to the car's, solved block by
+ * block: another algorithm). */
+Test(ride_road, quarter_wk_row_against_the_quarter_car)
+{
+	qcar_ride *m = builtin("quarter");
+	qcar_ride_row rows[QCAR_RIDE_ROAD_MAX_ROWS];
+	const int n = qcar_ride_road_rows(m, rows);
+	qcar_road road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	double rms[QCAR_RIDE_ROAD_MAX_ROWS], ref[QCAR_ROAD_METRIC_COUNT];
+	cr_assert_eq(qcar_ride_road_lyapunov_rows(m, &road, QCAR_COHERENCE_IDENTICAL, rms), QCAR_OK);
+	qcar_model q;
+	const qcar_vehicle t1 = qcar_vehicle_table1();
+	cr_assert_eq(qcar_model_init(&q, &t1), QCAR_OK);
+	cr_assert_eq(qcar_road_lyapunov(&q, &road, ref, NULL), QCAR_OK);
+	int found = 0;
+	for (int r = 0; r < n; r++)
+		if (strcmp(rows[r].name, "body_acc_wk") == 0) {
+			found = 1;
+			cr_expect(fabs(rms[r] - ref[QCAR_ROAD_BODY_ACC_WK]) <=
+			          1e-12 * ref[QCAR_ROAD_BODY_ACC_WK], "%.17g against %.17g", rms[r],
+			          ref[QCAR_ROAD_BODY_ACC_WK]);
+		}
+	cr_expect(found);
 	qcar_ride_free(m);
 }
 

@@ -60,6 +60,11 @@ qcar_status road_car_tf(const road_car *car, double omega_rad_s, double complex 
  * QCAR_WEIGHT_NONE, NaN for w out of range or omega not finite.
  * road_wk_gain2 is Wk's. */
 double road_weight_gain2(qcar_weighting w, double omega_rad_s);
+/* The poles of weighting w (Wk ... Wf) and W's residues there: W(s) =
+ * sum residue[i] / (s - pole[i]), the weightings being strictly proper
+ * with simple poles.  Returns their count, qcar_weight_nstate(w); -1 for
+ * QCAR_WEIGHT_NONE or w out of range. */
+int road_weight_poles(qcar_weighting w, double complex *pole, double complex *residue);
 double road_wk_gain2(double omega_rad_s);
 
 /* wk_step.c: Wk stepped exactly for an input linear between samples, in

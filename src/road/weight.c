@@ -122,6 +122,31 @@ double road_wk_gain2(double omega_rad_s)
 	return gain2(s, n, omega_rad_s);
 }
 
+int road_weight_poles(qcar_weighting w, double complex *pole, double complex *residue)
+{
+	if (!known(w) || !pole || !residue)
+		return -1;
+	section s[MAX_SECTION];
+	const int ns = sections(w, s);
+	for (int k = 0; k < ns; k++) {
+		const double sigma = -0.5 * s[k].a1;
+		const double omega = sqrt(s[k].a0 - sigma * sigma);   /* complex poles, Q > 1/2 */
+		for (int half = 0; half < 2; half++) {
+			const double complex p = CMPLX(sigma, half ? -omega : omega);
+			/* this section's residue, (n2 p^2 + n1 p + n0) / (p - conj p),
+			 * times the other sections' values at p */
+			double complex r = (s[k].n2 * p * p + s[k].n1 * p + s[k].n0) / (p - conj(p));
+			for (int j = 0; j < ns; j++)
+				if (j != k)
+					r *= (s[j].n2 * p * p + s[j].n1 * p + s[j].n0) /
+					     (p * p + s[j].a1 * p + s[j].a0);
+			pole[2 * k + half] = p;
+			residue[2 * k + half] = r;
+		}
+	}
+	return 2 * ns;
+}
+
 qcar_status qcar_weight_state_space(qcar_weighting w, qcar_weight_ss *ss)
 {
 	if (!ss || !(w == QCAR_WEIGHT_NONE || known(w)))

@@ -12,13 +12,35 @@
  * as exp(-pi^2 / h) times |Gamma(nu + 2 pi i / h)| / Gamma(nu), below
  * 1e-19 of the normaliser at this step for every nu <= 5/2. */
 #define COH_STEP 0.2
+/* For large a the integrand of K_nu is about exp(-a t^2 / 2), on which
+ * the rule errs by 2 exp(-2 pi^2 / (a h^2)): e^-54 for h = 0.6 / sqrt(a). */
+#define COH_STEP_A 0.6
 /* A term below exp(-COH_CUT) of the largest is left out. */
 #define COH_CUT 46.0
 /* Below this a the difference rule gives 1 - rho; above it rho is at
  * most 0.86 (nu = 5/2) and 1 - rho loses at most one digit to the subtraction. */
 #define COH_SMALL_A 1.0
+/* From here on the asymptotic series of K_nu. */
+#define COH_LARGE_A 20.0
 
 static const double LN2 = 0.693147180559945309417232121458176568;
+
+/* e^a K_nu(a) for a >= COH_LARGE_A by its asymptotic series (Abramowitz
+ * and Stegun 9.7.2), sqrt(pi / (2 a)) sum_k prod_{i <= k} (4 nu^2 - (2 i -
+ * 1)^2) / (8 i a): at a = 20 the terms fall below 1e-17 of the sum within
+ * 27 of them, long before they grow again (near k = 2 a). */
+static double bessel_k_large(double nu, double a)
+{
+	const double mu = 4.0 * nu * nu;
+	double t = 1.0, sum = 1.0;
+	for (int k = 1; k < 60; k++) {
+		t *= (mu - (2.0 * k - 1.0) * (2.0 * k - 1.0)) / (8.0 * k * a);
+		sum += t;
+		if (fabs(t) < 1e-17 * fabs(sum))
+			break;
+	}
+	return sqrt(CORE_PI / (2.0 * a)) * sum;
+}
 
 double road_bessel_k_scaled(double nu, double a)
 {
@@ -26,22 +48,44 @@ double road_bessel_k_scaled(double nu, double a)
 		return NAN;
 	/* e^a K_nu(a) = int_0^inf exp(-a (cosh t - 1)) cosh(nu t) dt, the
 	 * integrand even in t: h (f(0) / 2 + sum_k f(k h)).  cosh t - 1 =
-	 * 2 sinh^2(t / 2) without cancellation. */
+	 * 2 sinh^2(t / 2) without cancellation; e^(+-nu t) by products. */
 	nu = fabs(nu);
-	const double h = COH_STEP;
-	double sum = 0.5, peak = 1.0;
+	if (a >= COH_LARGE_A)
+		return bessel_k_large(nu, a);
+	/* the integrand's peak at t = 0 narrows as a^-1/2: the step with it */
+	const double h = fmin(COH_STEP, COH_STEP_A / sqrt(a)), up = exp(nu * h), cut = exp(-COH_CUT);
+	double sum = 0.5, peak = 1.0, ep = 1.0, em = 1.0;
 	for (int k = 1;; k++) {
 		const double t = k * h, sh = sinh(0.5 * t);
-		const double e = -2.0 * a * sh * sh + nu * t;
-		/* cosh(nu t) = (e^(nu t) + e^(-nu t)) / 2, the second part folded in */
-		const double term = 0.5 * (exp(e) + exp(e - 2.0 * nu * t));
+		ep *= up, em /= up;
+		const double term = 0.5 * exp(-2.0 * a * sh * sh) * (ep + em);
 		sum += term;
 		peak = fmax(peak, term);
 		/* past the maximum of the exponent (a sinh t > nu) and negligible */
-		if (a * sinh(t) > nu && term < exp(-COH_CUT) * peak)
+		if (term < cut * peak && a * 2.0 * sh * sqrt(1.0 + sh * sh) > nu)
 			break;
 	}
 	return h * sum;
+}
+
+/* 1 - a K_1(a) for a < COH_SMALL_A (nu = 1, w = 2), from A&S 9.6.11:
+ *     1 - a K_1(a) = z sum_k (psi(k + 1) + psi(k + 2) - ln z) z^k / (k! (k + 1)!),
+ * z = a^2 / 4; every term is positive for z < e^(1 - 2 gamma) = 0.86. */
+static double one_minus_k1(double a)
+{
+	const double z = 0.25 * a * a, lz = log(z);
+	const double euler = 0.577215664901532860606512090082402431;
+	double c = 1.0, psi = 1.0 - 2.0 * euler, sum = 0.0, zk = 1.0;   /* psi(1) + psi(2) */
+	for (int k = 0; k < 30; k++) {
+		const double term = c * zk * (psi - lz);
+		sum += term;
+		if (term < 1e-18 * sum)
+			break;
+		zk *= z;
+		c /= (k + 1.0) * (k + 2.0);
+		psi += 1.0 / (k + 1.0) + 1.0 / (k + 2.0);
+	}
+	return z * sum;
 }
 
 /* rho and 1 - rho for a < COH_SMALL_A by the difference rule.  With
@@ -64,9 +108,9 @@ static void small_a(double nu, double a, double *rho, double *one_minus)
 	double s_rho = 0.0, s_one = 0.0;
 	for (int k = k0 + 1;; k++) {
 		const double t = k * h, x = exp(t);
-		const double base = exp(nu * t - x);
-		s_one += base * -expm1(-z / x);
-		s_rho += base * exp(-z / x);
+		const double base = exp(nu * t - x), em = expm1(-z / x);
+		s_one -= base * em;
+		s_rho += base + base * em;
 		if (x - nu * t > COH_CUT + 2.0 && x > nu)
 			break;
 	}
@@ -103,7 +147,12 @@ void road_coherence_iso(double nu, double a, double *rho, double *one_minus)
 		return;
 	}
 	if (a < COH_SMALL_A) {
-		small_a(nu, a, rho, one_minus);
+		if (nu == 1.0) {
+			*one_minus = one_minus_k1(a);
+			*rho = 1.0 - *one_minus;
+		} else {
+			small_a(nu, a, rho, one_minus);
+		}
 		return;
 	}
 	/* rho = 2^(1 - nu) a^nu e^-a (e^a K_nu(a)) / Gamma(nu) */

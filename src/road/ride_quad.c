@@ -322,6 +322,7 @@ typedef struct rq {
 	qcar_ride_freq *fr;
 	const double complex *lambda;
 	double complex *res;      /* [(o nc + c) ns + j]: residue of pole j, output o */
+	double *res_abs;          /* |res|, same layout */
 	int ns, nc;
 	qcar_road road;
 	qcar_coherence coh;
@@ -337,6 +338,7 @@ typedef struct rq {
 static void rq_free(rq *q)
 {
 	free(q->res);
+	free(q->res_abs);
 	qcar_ride_freq_free(q->fr);
 }
 
@@ -356,14 +358,18 @@ static qcar_status rq_init(rq *q, const qcar_ride *m, const qcar_road *road, qca
 	const double complex *cv, *wb;
 	qcar_ride_freq_modal(q->fr, &q->lambda, &cv, &wb);
 	const int no = m->noutput;
-	q->res = malloc(sizeof(double complex) * (size_t)(no > 0 ? no : 1) * (size_t)(q->nc * q->ns));
-	if (!q->res)
+	const size_t nres = (size_t)(no > 0 ? no : 1) * (size_t)(q->nc * q->ns);
+	q->res = malloc(sizeof(double complex) * nres);
+	q->res_abs = malloc(sizeof(double) * nres);
+	if (!q->res || !q->res_abs)
 		return QCAR_ENOMEM;
 	for (int o = 0; o < no; o++)
 		for (int c = 0; c < q->nc; c++)
-			for (int j = 0; j < q->ns; j++)
-				q->res[(o * q->nc + c) * q->ns + j] =
-				    core_cmul(cv[o * q->ns + j], wb[j + c * q->ns]);
+			for (int j = 0; j < q->ns; j++) {
+				const int at = (o * q->nc + c) * q->ns + j;
+				q->res[at] = core_cmul(cv[o * q->ns + j], wb[j + c * q->ns]);
+				q->res_abs[at] = cabs(q->res[at]);
+			}
 	return QCAR_OK;
 }
 
@@ -439,8 +445,9 @@ static void psd_at(rq *q, double f, int mode, double g, double *y, double *sc, d
 	double qo[MAXO], so[MAXO], no[MAXO];
 	for (int u = 0; u < q->nused; u++) {
 		const int o = q->used[u];
-		double yr[MAXC], yi[MAXC], gr[MAXC] = { 0 }, gi[MAXC] = { 0 }, s = 0.0;
-		double ec[MAXC], ge[MAXC] = { 0 };
+		double yr[MAXC], yi[MAXC], gr[MAXC], gi[MAXC], ec[MAXC], ge[MAXC], s = 0.0;
+		for (int gg = 0; gg < ngroup; gg++)
+			gr[gg] = gi[gg] = ge[gg] = 0.0;
 		for (int c = 0; c < nc; c++) {
 			const double hr = creal(h[o * nc + c]), hi = cimag(h[o * nc + c]);
 			yr[c] = hr * er[c] - hi * ei[c];
@@ -449,10 +456,10 @@ static void psd_at(rq *q, double f, int mode, double g, double *y, double *sc, d
 			const int gg = ngroup == 1 ? 0 : gid[c];
 			gr[gg] += yr[c], gi[gg] += yi[c];
 			if (nz) {
-				const double complex *rs = q->res + (o * nc + c) * q->ns;
+				const double *rs = q->res_abs + (o * nc + c) * q->ns;
 				double e = fabs(m->output[o].sd[c]) + om * fabs(m->output[o].se[c]);
 				for (int j = 0; j < q->ns; j++)
-					e += cabs(rs[j]) * mag[j];
+					e += rs[j] * mag[j];
 				ec[c] = 4.0 * q->ns * DBL_EPSILON * e;
 				ge[gg] += ec[c];
 			}

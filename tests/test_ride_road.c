@@ -499,6 +499,64 @@ Test(ride_quadrature, isotropic_lies_between)
 	qcar_ride_free(m);
 }
 
+/* Two bands that split the road add up to the whole, which the Lyapunov
+ * route gives: a split at 10 Hz (inside the part the rule resolves) and
+ * at 57 Hz (where the delayed cross terms are taken along a ray, from the
+ * band's edge), the full car on identical tracks. */
+Test(ride_quadrature, bands_add_up)
+{
+	qcar_ride *m = builtin("full");
+	qcar_ride_row rows[QCAR_RIDE_ROAD_MAX_ROWS];
+	const int n = qcar_ride_road_rows(m, rows);
+	qcar_road road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	double all[QCAR_RIDE_ROAD_MAX_ROWS];
+	cr_assert_eq(qcar_ride_road_lyapunov_rows(m, &road, QCAR_COHERENCE_IDENTICAL, all), QCAR_OK);
+	const double split[] = { 0.5, 2.83 };
+	for (int k = 0; k < 2; k++) {
+		qcar_road lo = road, hi = road;
+		lo.band_hi_cyc_m = hi.band_lo_cyc_m = split[k];
+		qcar_ride_road_quad a, b;
+		cr_assert_eq(qcar_ride_road_quadrature(m, &lo, QCAR_COHERENCE_IDENTICAL, &a), QCAR_OK);
+		cr_assert_eq(qcar_ride_road_quadrature(m, &hi, QCAR_COHERENCE_IDENTICAL, &b), QCAR_OK);
+		for (int r = 0; r < n; r++) {
+			if (rows[r].kind == QCAR_RIDE_ROW_COMFORT || !(all[r] > 1e-6))
+				continue;
+			const double sum = sqrt(a.rms[r] * a.rms[r] + b.rms[r] * b.rms[r]);
+			cr_expect(fabs(sum - all[r]) <= 1e-9 * all[r], "split %g %s: %.17g against %.17g",
+			          split[k], rows[r].name, sum, all[r]);
+		}
+	}
+	qcar_ride_free(m);
+}
+
+/* As the tracks close up, the isotropic surface tends to identical
+ * tracks, the difference in variance going as a^2 ln(1/a) (1 - rho of w
+ * = 2): a tenth of the track, about 1/70 of the difference (1/100 for a
+ * law in a^2 alone, 1/10 for one in a). */
+Test(ride_quadrature, isotropic_tends_to_identical_as_the_tracks_close)
+{
+	qcar_ride *m = builtin("full");
+	qcar_error err;
+	const int heave = 0;   /* heave_acc, the first row */
+	double diff[2];
+	for (int k = 0; k < 2; k++) {
+		const double t = k ? 1e-3 : 1e-2;
+		cr_assert_eq(qcar_ride_set(m, "tf", t, &err), QCAR_OK);
+		cr_assert_eq(qcar_ride_set(m, "tr", t, &err), QCAR_OK);
+		cr_assert_eq(qcar_ride_set(m, "ys", 0.3 * t, &err), QCAR_OK);
+		cr_assert_eq(qcar_ride_assemble(m, &err), QCAR_OK, "%s", err.message);
+		qcar_road road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+		qcar_ride_road_quad iso, ide;
+		cr_assert_eq(qcar_ride_road_quadrature(m, &road, QCAR_COHERENCE_ISOTROPIC, &iso), QCAR_OK);
+		cr_assert_eq(qcar_ride_road_quadrature(m, &road, QCAR_COHERENCE_IDENTICAL, &ide), QCAR_OK);
+		diff[k] = ide.rms[heave] * ide.rms[heave] - iso.rms[heave] * iso.rms[heave];
+		cr_expect(diff[k] > 0.0 && diff[k] < 1e-3 * ide.rms[heave] * ide.rms[heave], "%g: %g", t,
+		          diff[k]);
+	}
+	cr_expect(diff[0] / diff[1] > 40.0 && diff[0] / diff[1] < 100.0, "%g", diff[0] / diff[1]);
+	qcar_ride_free(m);
+}
+
 /* The PSD of the quarter model's rows against the quarter car's
  * qcar_road_psd_response (its closed forms), and the road's own. */
 Test(ride_quadrature, psd_against_the_quarter_car)

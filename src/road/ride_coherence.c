@@ -5,6 +5,7 @@
 #include "road/road_private.h"
 
 #include <float.h>
+#include <complex.h>
 #include <math.h>
 
 /* Both rules below are trapezoid rules on the whole line for integrands
@@ -159,6 +160,29 @@ void road_coherence_iso(double nu, double a, double *rho, double *one_minus)
 	const double k = road_bessel_k_scaled(nu, a);
 	*rho = exp((1.0 - nu) * LN2 + nu * log(a) - a - lgamma(nu)) * k;
 	*one_minus = 1.0 - *rho;
+}
+
+double complex road_coherence_iso_large(double nu, double complex a)
+{
+	/* 2^(1 - nu) a^nu K_nu(a) / Gamma(nu), K_nu(a) = sqrt(pi / (2 a)) e^-a
+	 * sum_k prod_{i <= k} (4 nu^2 - (2 i - 1)^2) / (8 i a), the terms
+	 * taken while they fall (their smallest is about e^(-2 |a|)) */
+	const double mu = 4.0 * nu * nu;
+	double complex t = 1.0, sum = 1.0;
+	const double complex inv = 1.0 / (8.0 * a);
+	double prev = 1.0;
+	for (int k = 1; k < 80; k++) {
+		t *= (mu - (2.0 * k - 1.0) * (2.0 * k - 1.0)) / k * inv;
+		const double m = cabs(t);
+		if (m > prev)
+			break;
+		sum += t;
+		prev = m;
+		if (m < 1e-17 * cabs(sum))
+			break;
+	}
+	const double c = (1.0 - nu) * LN2 + 0.5 * log(0.5 * CORE_PI) - lgamma(nu);
+	return cexp(c + (nu - 0.5) * clog(a) - a) * sum;
 }
 
 double qcar_road_coherence(qcar_coherence coherence, double waviness, double n_cyc_m,

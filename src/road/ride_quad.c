@@ -32,12 +32,13 @@ enum {
 #define RIDE_QUAD_LOW_DELTA 1e-8
 #define RIDE_QUAD_HIGH_DELTA 1e-5
 /* The rays of the delayed cross terms start where every pole lies at
- * least RIDE_QUAD_RAY_DIST / (2 pi dtau) Hz and a third of the start to
- * the left (doc/theory-road.md): Gauss-Laguerre of 20 nodes is then
- * exact to rounding. */
+ * least RIDE_QUAD_RAY_DIST / (2 pi dtau) Hz away (doc/theory-road.md):
+ * Gauss-Laguerre of 20 nodes is then exact to rounding. */
 #define RIDE_QUAD_RAY_DIST 12.0
-#define RIDE_QUAD_RAY_FACTOR 1.5
-/* Above a = 2 pi n dy = this, the isotropic coherence is below 1e-18. */
+/* The rays start where a = 2 pi n dy of the isotropic pairs is at least
+ * this (road_coherence_iso_large holds there). */
+#define RIDE_QUAD_ISO_RAY_A 14.0
+/* Above a = this, the isotropic coherence is below 1e-18: 0. */
 #define RIDE_QUAD_ISO_A_MAX 46.0
 /* A row whose variance is below this fraction of its incoherent sum (the
  * variance each contact alone would give, summed) is judged against that
@@ -407,8 +408,8 @@ enum { PSD_FULL = 0, PSD_UPPER };
  * contact alone, summed) into sc[l] (may be NULL).  PSD_FULL: every pair,
  *     Q = sum over groups |sum_c Y_c|^2 - 2 sum over isotropic pairs (1 - rho) Re(Y_i conj Y_j),
  * Y_c = H_c e^(-j w tau_c), the groups the profiles (independent) or
- * all contacts (identical, isotropic); PSD_UPPER: the clusters alone
- * (no delayed cross term, no coherence across profiles).  nz (may be
+ * all contacts (identical, isotropic); PSD_UPPER: the clusters and the
+ * isotropic pairs at one delay (no delayed cross term: the rays').  nz (may be
  * NULL): a bound on the rounding of y, from eps times the magnitudes of
  * the terms of each modal sum (a response that vanishes at f = 0 or
  * infinity is their small difference there). */
@@ -425,16 +426,16 @@ static void psd_at(rq *q, double f, int mode, double g, double *y, double *sc, d
 		er[c] = cos(om * q->k.tau[c]);
 		ei[c] = -sin(om * q->k.tau[c]);
 	}
-	double one_minus[MAXPAIR];
-	if (mode == PSD_FULL)
-		for (int d = 0; d < q->k.ndy; d++) {
-			const double a = om * q->k.dy[d] / q->road.speed_m_s;
-			double rho;
-			if (a < RIDE_QUAD_ISO_A_MAX)
-				road_coherence_iso(q->nu, a, &rho, &one_minus[d]);
-			else
-				one_minus[d] = 1.0;
+	double one_minus[MAXPAIR], rho[MAXPAIR];
+	for (int d = 0; d < q->k.ndy; d++) {
+		const double a = om * q->k.dy[d] / q->road.speed_m_s;
+		if (a < RIDE_QUAD_ISO_A_MAX) {
+			road_coherence_iso(q->nu, a, &rho[d], &one_minus[d]);
+		} else {
+			rho[d] = 0.0;
+			one_minus[d] = 1.0;
 		}
+	}
 	const int ngroup = mode == PSD_UPPER ? q->k.ncluster
 	                   : q->coh == QCAR_COHERENCE_INDEPENDENT ? q->k.nprofile : 1;
 	const int *gid = mode == PSD_UPPER ? q->k.cluster : q->k.profile;
@@ -470,14 +471,21 @@ static void psd_at(rq *q, double f, int mode, double g, double *y, double *sc, d
 			sum += a2;
 			noise += 2.0 * sqrt(a2) * ge[gg] + ge[gg] * ge[gg];
 		}
-		if (mode == PSD_FULL)
-			for (int p = 0; p < q->k.niso; p++) {
-				const int i = q->k.iso_i[p], j = q->k.iso_j[p];
-				const double om1 = one_minus[q->k.iso_dy[p]];
-				sum -= 2.0 * om1 * (yr[i] * yr[j] + yi[i] * yi[j]);
-				if (nz)
-					noise += 2.0 * om1 * (hypot(yr[i], yi[i]) * ec[j] + ec[i] * hypot(yr[j], yi[j]));
-			}
+		for (int p = 0; p < q->k.niso; p++) {
+			const int i = q->k.iso_i[p], j = q->k.iso_j[p];
+			/* PSD_FULL: 1 - rho off the sum over all; PSD_UPPER: rho of
+			 * the pairs at one delay (the rays take the others) */
+			double c;
+			if (mode == PSD_FULL)
+				c = -one_minus[q->k.iso_dy[p]];
+			else if (q->k.tau[i] == q->k.tau[j])
+				c = rho[q->k.iso_dy[p]];
+			else
+				continue;
+			sum += 2.0 * c * (yr[i] * yr[j] + yi[i] * yi[j]);
+			if (nz)
+				noise += 2.0 * fabs(c) * (hypot(yr[i], yi[i]) * ec[j] + ec[i] * hypot(yr[j], yi[j]));
+		}
 		qo[u] = g * sum;
 		so[u] = g * s;
 		no[u] = g * noise;
@@ -672,18 +680,74 @@ static void modal_at(rq *q, double complex s, double complex *h)
 	q->evaluations++;
 }
 
+/* A delayed pair of contacts: i meets the road dtau before j; dyi the
+ * isotropic coherence's separation (-1: one profile, rho = 1). */
+typedef struct dpair {
+	int i, j, dyi;
+} dpair;
+
+static int delayed_pairs(const rq *q, double dtau, dpair *p)
+{
+	int n = 0;
+	for (int i = 0; i < q->nc; i++)
+		for (int j = 0; j < q->nc; j++) {
+			if (q->k.tau[j] - q->k.tau[i] != dtau)
+				continue;
+			int dyi = -1;
+			if (q->k.profile[i] != q->k.profile[j]) {
+				for (int k = 0; k < q->k.niso; k++)
+					if ((q->k.iso_i[k] == i && q->k.iso_j[k] == j) ||
+					    (q->k.iso_i[k] == j && q->k.iso_j[k] == i))
+						dyi = q->k.iso_dy[k];
+				if (dyi < 0)
+					continue;   /* independent profiles */
+			}
+			p[n++] = (dpair){ i, j, dyi };
+		}
+	return n;
+}
+
+/* sum over the pairs of rho_ij(z) A_i B_j for output u (A, B indexed u nc + c). */
+static double complex pair_sum(const rq *q, const dpair *p, int np, int u, double complex z,
+                               const double complex *a, const double complex *b)
+{
+	double complex rho[MAXPAIR];
+	for (int d = 0; d < q->k.ndy; d++)
+		rho[d] = -1.0;
+	double complex sum = 0.0;
+	for (int k = 0; k < np; k++) {
+		double complex t = core_cmul(a[u * q->nc + p[k].i], b[u * q->nc + p[k].j]);
+		if (p[k].dyi >= 0) {
+			const int d = p[k].dyi;
+			if (creal(rho[d]) < 0.0)
+				rho[d] = road_coherence_iso_large(
+				    q->nu, CORE_TWO_PI * z * q->k.dy[d] / q->road.speed_m_s);
+			t = core_cmul(t, rho[d]);
+		}
+		sum += t;
+	}
+	return sum;
+}
+
 /* The delayed cross terms above b Hz, 2 Re of
- *     int_b^inf G |W|^2 Yhat_A conj(Yhat_B) e^(j 2 pi f dtau) df
- * for every cluster pair (A, B) of one profile with tau_B - tau_A = dtau,
- * along the ray f = b + j t (the integrand is analytic right of every
- * pole and decays as e^(-2 pi dtau t)): Gauss-Laguerre in s = 2 pi dtau t,
- * 20 nodes, |L20 - L10| its error; into val[l], err[l] (added). */
+ *     int_b^inf G |W|^2 rho_ij H_i conj(H_j) e^(j 2 pi f dtau) df
+ * for every pair (i, j) with tau_j - tau_i = dtau, as the integral
+ * along the ray f = b + j t, where the integrand decays as e^(-2 pi
+ * dtau t) (Gauss-Laguerre in s = 2 pi dtau t, 20 nodes, |L20 - L10| its
+ * error), plus 2 pi j times its residues at the poles it encloses, those
+ * of H_i(j 2 pi f) and of W(j 2 pi f) right of b (doc/theory-road.md);
+ * into val[l], err[l] (added). */
 static void ray(rq *q, double b, double dtau, double *val, double *err)
 {
-	const int nc = q->nc, nl = q->nlive;
+	const int nc = q->nc, nl = q->nlive, ns = q->ns;
 	const double kappa = CORE_TWO_PI * dtau;
 	const double vn0 = q->road.speed_m_s * QCAR_ROAD_N0_CYC_M;
+	dpair pairs[MAXC * MAXC];
+	const int np = delayed_pairs(q, dtau, pairs);
+	if (np == 0)
+		return;
 	double complex sum10[MAXR] = { 0 }, sum20[MAXR] = { 0 };
+	double complex h1[MAXO * MAXC], h2[MAXO * MAXC];
 	for (int rule_n = 0; rule_n < 2; rule_n++) {
 		const int n = rule_n ? 20 : 10;
 		const double *xs = rule_n ? lag20_x : lag10_x, *ws = rule_n ? lag20_w : lag10_w;
@@ -692,20 +756,11 @@ static void ray(rq *q, double b, double dtau, double *val, double *err)
 			const double complex z = CMPLX(b, xs[i] / kappa);
 			const double complex s1 = CMPLX(-CORE_TWO_PI * cimag(z), CORE_TWO_PI * b);
 			const double complex s2 = -s1;
-			double complex h1[MAXO * MAXC], h2[MAXO * MAXC];
 			modal_at(q, s1, h1);
 			modal_at(q, s2, h2);
 			const double complex g = q->g0 * cexp(-q->road.waviness * clog(z / vn0));
 			for (int l = 0; l < nl; l++) {
-				const int u = q->lslot[l];
-				double complex f = 0.0;
-				for (int a = 0; a < nc; a++)
-					for (int bb = 0; bb < nc; bb++) {
-						if (q->k.profile[a] != q->k.profile[bb] ||
-						    q->k.tau[bb] - q->k.tau[a] != dtau)
-							continue;
-						f += core_cmul(h1[u * nc + a], h2[u * nc + bb]);
-					}
+				double complex f = pair_sum(q, pairs, np, q->lslot[l], z, h1, h2);
 				if (q->lw[l] != QCAR_WEIGHT_NONE)
 					f = core_cmul(f, core_cmul(road_weight_eval_s(q->lw[l], s1),
 					                           road_weight_eval_s(q->lw[l], s2)));
@@ -713,24 +768,68 @@ static void ray(rq *q, double b, double dtau, double *val, double *err)
 			}
 		}
 	}
-	/* int_b^inf F e^(j kappa f) df = j e^(j kappa b) / kappa int_0^inf F(b + j s / kappa) e^-s ds */
+	/* int_ray = j e^(j kappa b) / kappa int_0^inf F(b + j s / kappa) e^-s ds */
 	const double complex pre = CMPLX(-sin(kappa * b), cos(kappa * b)) / kappa;
+	double complex res[MAXR] = { 0 };
+	/* the poles of H_i(j 2 pi z) at z = lambda / (j 2 pi), right of b:
+	 * 2 pi j Res = G W(lambda) W(-lambda) sum_pairs rho r_i H_j(-lambda) e^(j kappa z) */
+	for (int k = 0; k < ns; k++) {
+		const double complex lam = q->lambda[k];
+		if (!(cimag(lam) / CORE_TWO_PI > b))
+			continue;
+		const double complex z = CMPLX(cimag(lam), -creal(lam)) / CORE_TWO_PI;
+		modal_at(q, -lam, h2);
+		double complex r1[MAXO * MAXC];
+		for (int u = 0; u < q->nused; u++)
+			for (int c = 0; c < nc; c++)
+				r1[u * nc + c] = q->res[(q->used[u] * nc + c) * ns + k];
+		const double complex e = cexp(CMPLX(0.0, kappa) * z);
+		const double complex g = q->g0 * cexp(-q->road.waviness * clog(z / vn0));
+		for (int l = 0; l < nl; l++) {
+			double complex f = pair_sum(q, pairs, np, q->lslot[l], z, r1, h2);
+			if (q->lw[l] != QCAR_WEIGHT_NONE)
+				f = core_cmul(f, core_cmul(road_weight_eval_s(q->lw[l], lam),
+				                           road_weight_eval_s(q->lw[l], -lam)));
+			res[l] += core_cmul(core_cmul(g, e), f);
+		}
+	}
+	/* the poles p of W(j 2 pi z), right of b: 2 pi j Res = G R_p W(-p)
+	 * sum_pairs rho H_i(p) H_j(-p) e^(j kappa z) */
 	for (int l = 0; l < nl; l++) {
-		const double v20 = 2.0 * creal(core_cmul(pre, sum20[l]));
-		const double v10 = 2.0 * creal(core_cmul(pre, sum10[l]));
+		if (q->lw[l] == QCAR_WEIGHT_NONE)
+			continue;
+		double complex pole[QCAR_WEIGHT_MAX_NSTATE], rw[QCAR_WEIGHT_MAX_NSTATE];
+		const int npole = road_weight_poles(q->lw[l], pole, rw);
+		for (int k = 0; k < npole; k++) {
+			const double complex p = pole[k];
+			if (!(cimag(p) / CORE_TWO_PI > b))
+				continue;
+			const double complex z = CMPLX(cimag(p), -creal(p)) / CORE_TWO_PI;
+			modal_at(q, p, h1);
+			modal_at(q, -p, h2);
+			const double complex e = cexp(CMPLX(0.0, kappa) * z);
+			const double complex g = q->g0 * cexp(-q->road.waviness * clog(z / vn0));
+			const double complex f = pair_sum(q, pairs, np, q->lslot[l], z, h1, h2);
+			res[l] += core_cmul(core_cmul(core_cmul(g, e), core_cmul(rw[k],
+			                    road_weight_eval_s(q->lw[l], -p))), f);
+		}
+	}
+	for (int l = 0; l < nl; l++) {
+		const double complex tail = core_cmul(pre, sum20[l]) + res[l];
+		const double v20 = 2.0 * creal(tail);
+		const double v10 = 2.0 * creal(core_cmul(pre, sum10[l]) + res[l]);
 		val[l] += v20;
 		err[l] += fabs(v20 - v10);
 	}
 }
 
-/* The power-law tails.  Row l's tail starts at the first probe end0
- * 2^(-dir i) (dir -1 below, +1 above, inward up to limit) where its PSD
- * and that at the next two probes stand RIDE_QUAD_NOISE_RATIO above
- * their rounding (the first probe if none does): there the PSD is P
- * (f / f_end)^s to within the change of the local log-slope s, and the
- * tail is P f_end / |1 + s|, with the error s' / (1 + s)^2 of it (s' =
- * ds / d ln f, from the next octave) times 4 (doc/theory-road.md).
- * *f_end[l] is where the row's tail starts (the quadrature covers the
+/* The power-law tails.  Beyond a probe f_end = end0 2^(-dir i) (dir -1
+ * below, +1 above, inward up to limit) the PSD is P (f / f_end)^s to
+ * within the change of its local log-slope s, and the tail is P f_end /
+ * |1 + s|, with the error s' / (1 + s)^2 of it (s' = ds / d ln f, from
+ * the next octave) times 4, and the rounding of the three PSDs
+ * (doc/theory-road.md).  Row l's tail starts at the probe where that
+ * error is smallest; *f_end[l] is that probe (the quadrature covers the
  * rest). */
 enum { MAX_PROBE = 64 };
 
@@ -776,30 +875,6 @@ static void tails(rq *q, double end0, double limit, int dir, int mode, double *v
 		}
 		val[l] += best_t;
 		err[l] += best_e;
-	}
-}
-
-/* The row's bound on the isotropic terms dropped above f (Hz): each pair
- * 2 rho |Y_i| |Y_j| G |W|^2, falling at least as e^-a, times 4 v / (2 pi dy). */
-static void iso_dropped(rq *q, double f, double *err)
-{
-	if (q->k.niso == 0)
-		return;
-	const int nc = q->nc;
-	double complex h[MAXO * MAXC];
-	qcar_ride_freq_eval(q->fr, f, h);
-	q->evaluations++;
-	const double om = CORE_TWO_PI * f, g = road_g(q, f);
-	for (int l = 0; l < q->nlive; l++) {
-		const int o = q->used[q->lslot[l]];
-		const double w2 = road_weight_gain2(q->lw[l], om);
-		for (int p = 0; p < q->k.niso; p++) {
-			const double dy = q->k.dy[q->k.iso_dy[p]];
-			double rho, om1;
-			road_coherence_iso(q->nu, om * dy / q->road.speed_m_s, &rho, &om1);
-			err[l] += 4.0 * rho * cabs(h[o * nc + q->k.iso_i[p]]) * cabs(h[o * nc + q->k.iso_j[p]]) *
-			          g * w2 * q->road.speed_m_s / (CORE_TWO_PI * dy);
-		}
 	}
 }
 
@@ -878,31 +953,51 @@ qcar_status qcar_ride_road_quadrature(const qcar_ride *m, const qcar_road *road,
 		r_hz = fmin(r_hz, corner[ncorner - 1]);
 	}
 	/* the delayed pairs: the largest delay sets the oscillation's period,
-	 * the smallest (of the pairs the rays take) how far right they start */
-	double dtau_max = 0.0, dtau_min = INFINITY;
+	 * the smallest how far from every pole the rays must pass */
+	double dtau_max = 0.0, dtau_min = INFINITY, dy_min = INFINITY;
 	for (int i = 0; i < q.nc; i++)
 		for (int j = 0; j < q.nc; j++) {
 			const double dt = q.k.tau[j] - q.k.tau[i];
 			if (!(dt > 0.0))
 				continue;
 			const int same = q.k.profile[i] == q.k.profile[j];
-			if (same || coh == QCAR_COHERENCE_ISOTROPIC)
+			if (same || coh == QCAR_COHERENCE_ISOTROPIC) {
 				dtau_max = fmax(dtau_max, dt);
-			if (same)
 				dtau_min = fmin(dtau_min, dt);
+			}
+			if (!same && coh == QCAR_COHERENCE_ISOTROPIC)
+				dy_min = fmin(dy_min, fabs(m->contact[i].y.value - m->contact[j].y.value));
 		}
 	if (dtau_max > 0.0)
 		r_hz = fmin(r_hz, 1.0 / (CORE_TWO_PI * dtau_max));
-	/* where the rays start and the isotropic terms are dropped */
+	/* Where the rays start: RIDE_QUAD_RAY_DIST / (2 pi dtau) from 0 and
+	 * from every pole's frequency (the model's, the weightings'), those
+	 * right of it enclosed (their residues); where the isotropic
+	 * coherence's asymptotic series holds. */
 	double f_c = INFINITY;
-	if (isfinite(dtau_min))
-		f_c = fmax(RIDE_QUAD_RAY_FACTOR * fd_max,
-		           fd_max + RIDE_QUAD_RAY_DIST / (CORE_TWO_PI * dtau_min));
-	if (q.k.ndy > 0) {
-		double dy_min = INFINITY;
-		for (int d = 0; d < q.k.ndy; d++)
-			dy_min = fmin(dy_min, q.k.dy[d]);
-		f_c = fmax(isfinite(f_c) ? f_c : 0.0, RIDE_QUAD_ISO_A_MAX * v / (CORE_TWO_PI * dy_min));
+	if (isfinite(dtau_min)) {
+		const double dmin = RIDE_QUAD_RAY_DIST / (CORE_TWO_PI * dtau_min);
+		double fz[MAXS + 5 * QCAR_WEIGHT_MAX_NSTATE];
+		int nz = 0;
+		for (int j = 0; j < ns; j++)
+			if (cimag(q.lambda[j]) > 0.0)
+				fz[nz++] = cimag(q.lambda[j]) / CORE_TWO_PI;
+		for (int w = QCAR_WEIGHT_WK; w <= QCAR_WEIGHT_WF; w++) {
+			if (!wseen[w])
+				continue;
+			double complex pole[QCAR_WEIGHT_MAX_NSTATE], rw[QCAR_WEIGHT_MAX_NSTATE];
+			const int npole = road_weight_poles((qcar_weighting)w, pole, rw);
+			for (int k = 0; k < npole; k++)
+				if (cimag(pole[k]) > 0.0)
+					fz[nz++] = cimag(pole[k]) / CORE_TWO_PI;
+		}
+		qsort(fz, (size_t)nz, sizeof fz[0], cmp_double);
+		f_c = dmin;
+		if (isfinite(dy_min))
+			f_c = fmax(f_c, RIDE_QUAD_ISO_RAY_A * v / (CORE_TWO_PI * dy_min));
+		for (int k = 0; k < nz; k++)
+			if (fabs(fz[k] - f_c) < dmin)
+				f_c = fz[k] + dmin;
 	}
 	if (!isfinite(r_hz))
 		r_hz = 1.0;
@@ -980,7 +1075,8 @@ qcar_status qcar_ride_road_quadrature(const qcar_ride *m, const qcar_road *road,
 			for (int i = 0; i < q.nc; i++)
 				for (int j = 0; j < q.nc; j++) {
 					const double dt = q.k.tau[j] - q.k.tau[i];
-					if (!(dt > 0.0) || q.k.profile[i] != q.k.profile[j])
+					if (!(dt > 0.0) ||
+					    (q.k.profile[i] != q.k.profile[j] && coh != QCAR_COHERENCE_ISOTROPIC))
 						continue;
 					int seen = 0;
 					for (int d = 0; d < ndone; d++)
@@ -996,7 +1092,6 @@ qcar_status qcar_ride_road_quadrature(const qcar_ride *m, const qcar_road *road,
 							tail[l] -= neg[l];
 					}
 				}
-			iso_dropped(&q, up_lo, tail_err);
 		}
 	}
 

@@ -158,5 +158,9 @@ double road_bessel_k_scaled(double nu, double a);
  * (0, 5/2): *rho and *one_minus = 1 - rho, each to about 1e-19 absolute
  * (1 - rho without the cancellation of the subtraction as a -> 0). */
 void road_coherence_iso(double nu, double a, double *rho, double *one_minus);
+/* The same rho continued to a complex a with Re a >= 14 (where the ray of
+ * the quadrature meets it), by the asymptotic series of K_nu: within
+ * about e^(-2 |a|) of itself, 1e-12 at a = 14. */
+double complex road_coherence_iso_large(double nu, double complex a);
 
 #endif

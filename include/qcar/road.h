@@ -615,7 +615,9 @@ QCAR_API qcar_status qcar_ride_road_classify(const qcar_ride *model, const qcar_
  * 1 for identical tracks, 0 for independent ones, and for the isotropic
  * surface of waviness w (Dodds and Robson)
  *     rho = 2^(1 - nu) a^nu K_nu(a) / Gamma(nu),  nu = w / 2,  a = 2 pi n dy,
- * (a K_1(a) for w = 2); 1 for dy = 0.  NaN for bad arguments. */
+ * (a K_1(a) for w = 2; 1 for dy = 0), w in (0, QCAR_ROAD_WAVINESS_MAX).
+ * NaN for bad arguments (n not finite and > 0, dy not finite and >= 0,
+ * coherence out of range, a waviness out of range for the isotropic). */
 QCAR_API double qcar_road_coherence(qcar_coherence coherence, double waviness, double n_cyc_m,
                                     double dy_m);
 
@@ -639,20 +641,29 @@ QCAR_API qcar_status qcar_ride_road_lyapunov_rows(const qcar_ride *model, const 
 typedef struct qcar_ride_road_quad {
 	int nrows;
 	double rms[QCAR_RIDE_ROAD_MAX_ROWS];      /* INFINITY for an infinite row */
-	double rms_err[QCAR_RIDE_ROAD_MAX_ROWS];
-	qcar_ride_infinite why[QCAR_RIDE_ROAD_MAX_ROWS];
-	int intervals, evaluations;
+	double rms_err[QCAR_RIDE_ROAD_MAX_ROWS];  /* 0 for an infinite row */
+	qcar_ride_infinite why[QCAR_RIDE_ROAD_MAX_ROWS];   /* qcar_ride_road_classify */
+	int intervals;                            /* of the adaptive rule */
+	int evaluations;                          /* of the PSDs, real and complex f */
 } qcar_ride_road_quad;
 
-/* QCAR_EINVAL, QCAR_ERANGE (qcar_road_check), QCAR_ENOMEM, QCAR_ELAPACK,
- * QCAR_ENOCONVERGE (the estimates reached stay in *out). */
+/* Integrates every row (comfort rows by qcar_ride_road_comfort, their
+ * bound from their sources') into *out.  QCAR_EINVAL for NULL arguments,
+ * an unassembled model or a coherence out of range; QCAR_ERANGE
+ * (qcar_road_check); QCAR_ENOMEM; QCAR_ELAPACK; QCAR_ENOCONVERGE when the
+ * rule ran out of intervals before every row met its tolerance (the
+ * estimates reached, with their bounds, stay in *out).  Allocates its
+ * intervals for the call; reentrant. */
 QCAR_API qcar_status qcar_ride_road_quadrature(const qcar_ride *model, const qcar_road *road,
                                                qcar_coherence coherence,
                                                qcar_ride_road_quad *out);
 
 /* The one-sided PSD of every OUTPUT and WEIGHTED row at f_hz[k], k < n:
- * psd[r * n + k], unit^2/Hz (NaN for COMFORT rows); and the road's own
- * at the foremost contact into q_psd[k] (may be NULL). */
+ * psd[r * n + k], unit^2/Hz (NaN for COMFORT rows; an infinite row has a
+ * finite PSD at each f but an undamped pole's); and the road's own at the
+ * foremost contact, qcar_road_psd_temporal, into q_psd[k] (may be NULL);
+ * 0 outside the band.  QCAR_EINVAL for bad arguments or an f not finite
+ * and > 0, QCAR_ERANGE (qcar_road_check), QCAR_ENOMEM, QCAR_ELAPACK. */
 QCAR_API qcar_status qcar_ride_road_psd(const qcar_ride *model, const qcar_road *road,
                                         qcar_coherence coherence, const double *f_hz, size_t n,
                                         double *psd, double *q_psd);

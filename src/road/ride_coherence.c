@@ -173,12 +173,12 @@ double complex road_coherence_iso_large(double nu, double complex a)
 	double prev = 1.0;
 	for (int k = 1; k < 80; k++) {
 		t *= (mu - (2.0 * k - 1.0) * (2.0 * k - 1.0)) / k * inv;
-		const double m = cabs(t);
+		const double m = creal(t) * creal(t) + cimag(t) * cimag(t);   /* |t|^2 */
 		if (m > prev)
 			break;
 		sum += t;
 		prev = m;
-		if (m < 1e-17 * cabs(sum))
+		if (m < 1e-34 * (creal(sum) * creal(sum) + cimag(sum) * cimag(sum)))
 			break;
 	}
 	const double c = (1.0 - nu) * LN2 + 0.5 * log(0.5 * CORE_PI) - lgamma(nu);

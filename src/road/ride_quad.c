@@ -707,23 +707,23 @@ static int delayed_pairs(const rq *q, double dtau, dpair *p)
 	return n;
 }
 
-/* sum over the pairs of rho_ij(z) A_i B_j for output u (A, B indexed u nc + c). */
-static double complex pair_sum(const rq *q, const dpair *p, int np, int u, double complex z,
-                               const double complex *a, const double complex *b)
+/* The isotropic coherence of each separation at the complex z. */
+static void rho_at(const rq *q, double complex z, double complex *rho)
 {
-	double complex rho[MAXPAIR];
 	for (int d = 0; d < q->k.ndy; d++)
-		rho[d] = -1.0;
+		rho[d] = road_coherence_iso_large(q->nu, CORE_TWO_PI * z * q->k.dy[d] / q->road.speed_m_s);
+}
+
+/* sum over the pairs of rho_ij A_i B_j for output u (A, B indexed u nc + c). */
+static double complex pair_sum(const rq *q, const dpair *p, int np, int u,
+                               const double complex *rho, const double complex *a,
+                               const double complex *b)
+{
 	double complex sum = 0.0;
 	for (int k = 0; k < np; k++) {
 		double complex t = core_cmul(a[u * q->nc + p[k].i], b[u * q->nc + p[k].j]);
-		if (p[k].dyi >= 0) {
-			const int d = p[k].dyi;
-			if (creal(rho[d]) < 0.0)
-				rho[d] = road_coherence_iso_large(
-				    q->nu, CORE_TWO_PI * z * q->k.dy[d] / q->road.speed_m_s);
-			t = core_cmul(t, rho[d]);
-		}
+		if (p[k].dyi >= 0)
+			t = core_cmul(t, rho[p[k].dyi]);
 		sum += t;
 	}
 	return sum;
@@ -759,8 +759,10 @@ static void ray(rq *q, double b, double dtau, double *val, double *err)
 			modal_at(q, s1, h1);
 			modal_at(q, s2, h2);
 			const double complex g = q->g0 * cexp(-q->road.waviness * clog(z / vn0));
+			double complex rho[MAXPAIR];
+			rho_at(q, z, rho);
 			for (int l = 0; l < nl; l++) {
-				double complex f = pair_sum(q, pairs, np, q->lslot[l], z, h1, h2);
+				double complex f = pair_sum(q, pairs, np, q->lslot[l], rho, h1, h2);
 				if (q->lw[l] != QCAR_WEIGHT_NONE)
 					f = core_cmul(f, core_cmul(road_weight_eval_s(q->lw[l], s1),
 					                           road_weight_eval_s(q->lw[l], s2)));
@@ -785,8 +787,10 @@ static void ray(rq *q, double b, double dtau, double *val, double *err)
 				r1[u * nc + c] = q->res[(q->used[u] * nc + c) * ns + k];
 		const double complex e = cexp(CMPLX(0.0, kappa) * z);
 		const double complex g = q->g0 * cexp(-q->road.waviness * clog(z / vn0));
+		double complex rho[MAXPAIR];
+		rho_at(q, z, rho);
 		for (int l = 0; l < nl; l++) {
-			double complex f = pair_sum(q, pairs, np, q->lslot[l], z, r1, h2);
+			double complex f = pair_sum(q, pairs, np, q->lslot[l], rho, r1, h2);
 			if (q->lw[l] != QCAR_WEIGHT_NONE)
 				f = core_cmul(f, core_cmul(road_weight_eval_s(q->lw[l], lam),
 				                           road_weight_eval_s(q->lw[l], -lam)));
@@ -809,7 +813,9 @@ static void ray(rq *q, double b, double dtau, double *val, double *err)
 			modal_at(q, -p, h2);
 			const double complex e = cexp(CMPLX(0.0, kappa) * z);
 			const double complex g = q->g0 * cexp(-q->road.waviness * clog(z / vn0));
-			const double complex f = pair_sum(q, pairs, np, q->lslot[l], z, h1, h2);
+			double complex rho[MAXPAIR];
+			rho_at(q, z, rho);
+			const double complex f = pair_sum(q, pairs, np, q->lslot[l], rho, h1, h2);
 			res[l] += core_cmul(core_cmul(core_cmul(g, e), core_cmul(rw[k],
 			                    road_weight_eval_s(q->lw[l], -p))), f);
 		}

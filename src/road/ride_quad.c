@@ -35,6 +35,10 @@ enum {
  * least RIDE_QUAD_RAY_DIST / (2 pi dtau) Hz away (doc/theory-road.md):
  * Gauss-Laguerre of 20 nodes is then exact to rounding. */
 #define RIDE_QUAD_RAY_DIST 12.0
+/* A pole higher above the real axis than this, in the ray's units s = 2
+ * pi dtau Im z, is past the Laguerre nodes (the last at 66.5): it does not
+ * constrain the start. */
+#define RIDE_QUAD_RAY_HEIGHT 80.0
 /* The rays start where a = 2 pi n dy of the isotropic pairs is at least
  * this (road_coherence_iso_large holds there). */
 #define RIDE_QUAD_ISO_RAY_A 14.0
@@ -402,14 +406,16 @@ static double road_g(const rq *q, double f)
 	return q->road.waviness == 2.0 ? q->g0 / (x * x) : q->g0 * exp(-q->road.waviness * log(x));
 }
 
-enum { PSD_FULL = 0, PSD_UPPER };
+enum { PSD_FULL = 0, PSD_UPPER, PSD_COH, PSD_WARP, PSD_MODES };
 
 /* The PSD of each live row at f into y[l], and its incoherent sum (each
  * contact alone, summed) into sc[l] (may be NULL).  PSD_FULL: every pair,
  *     Q = sum over groups |sum_c Y_c|^2 - 2 sum over isotropic pairs (1 - rho) Re(Y_i conj Y_j),
  * Y_c = H_c e^(-j w tau_c), the groups the profiles (independent) or
  * all contacts (identical, isotropic); PSD_UPPER: the clusters and the
- * isotropic pairs at one delay (no delayed cross term: the rays').  nz (may be
+ * isotropic pairs at one delay (no delayed cross term: the rays');
+ * PSD_COH and PSD_WARP: the two parts of PSD_FULL, the groups' and the
+ * isotropic pairs' (the warp), apart for the low tail.  nz (may be
  * NULL): a bound on the rounding of y, from eps times the magnitudes of
  * the terms of each modal sum (a response that vanishes at f = 0 or
  * infinity is their small difference there). */
@@ -466,17 +472,17 @@ static void psd_at(rq *q, double f, int mode, double g, double *y, double *sc, d
 			}
 		}
 		double sum = 0.0, noise = 0.0;
-		for (int gg = 0; gg < ngroup; gg++) {
+		for (int gg = 0; gg < ngroup && mode != PSD_WARP; gg++) {
 			const double a2 = gr[gg] * gr[gg] + gi[gg] * gi[gg];
 			sum += a2;
 			noise += 2.0 * sqrt(a2) * ge[gg] + ge[gg] * ge[gg];
 		}
-		for (int p = 0; p < q->k.niso; p++) {
+		for (int p = 0; p < q->k.niso && mode != PSD_COH; p++) {
 			const int i = q->k.iso_i[p], j = q->k.iso_j[p];
 			/* PSD_FULL: 1 - rho off the sum over all; PSD_UPPER: rho of
 			 * the pairs at one delay (the rays take the others) */
 			double c;
-			if (mode == PSD_FULL)
+			if (mode != PSD_UPPER)
 				c = -one_minus[q->k.iso_dy[p]];
 			else if (q->k.tau[i] == q->k.tau[j])
 				c = rho[q->k.iso_dy[p]];
@@ -512,7 +518,8 @@ typedef struct span {
 
 typedef struct rule {
 	rq *q;
-	double u_lo[MAXR], u_hi[MAXR];   /* row l counts the spans inside */
+	/* row l counts the spans of each mode inside [u_lo, u_hi] */
+	double u_lo[PSD_MODES][MAXR], u_hi[PSD_MODES][MAXR];
 	int n, cap;
 	span *s;
 	double *k, *e, *sc, *nz;   /* nz: the rounding of the span's integral */
@@ -586,7 +593,7 @@ static void gk15(rule *r, int i)
 		}
 	for (int l = 0; l < nl; l++) {
 		/* outside the row's window its tails hold the span */
-		const int in = s->a >= r->u_lo[l] && s->b <= r->u_hi[l];
+		const int in = s->a >= r->u_lo[s->mode][l] && s->b <= r->u_hi[s->mode][l];
 		r->k[(size_t)i * (size_t)nl + (size_t)l] = in ? h * kr[l] : 0.0;
 		r->e[(size_t)i * (size_t)nl + (size_t)l] = in ? fabs(h * (kr[l] - ga[l])) : 0.0;
 		r->sc[(size_t)i * (size_t)nl + (size_t)l] = in ? h * ks[l] : 0.0;
@@ -839,11 +846,15 @@ static void ray(rq *q, double b, double dtau, double *val, double *err)
  * rest). */
 enum { MAX_PROBE = 64 };
 
-static void tails(rq *q, double end0, double limit, int dir, int mode, double *val, double *err,
-                  double *f_end)
+static qcar_status tails(rq *q, double end0, double limit, int dir, int mode, double *val,
+                         double *err, double *f_end)
 {
 	const int nl = q->nlive;
-	double p[MAX_PROBE][MAXR], nz[MAX_PROBE][MAXR], f[MAX_PROBE];
+	/* the PSDs and their rounding at the probes, p[i][l] */
+	double (*p)[MAXR] = malloc(2 * sizeof *p * MAX_PROBE), (*nz)[MAXR] = p + MAX_PROBE;
+	double f[MAX_PROBE];
+	if (!p)
+		return QCAR_ENOMEM;
 	int np = 0;
 	for (; np < MAX_PROBE; np++) {
 		f[np] = end0 * pow(2.0, -dir * np);
@@ -882,6 +893,8 @@ static void tails(rq *q, double end0, double limit, int dir, int mode, double *v
 		val[l] += best_t;
 		err[l] += best_e;
 	}
+	free(p);
+	return QCAR_OK;
 }
 
 /* sqrt(V) and the bound on |sqrt(V) - sqrt(V_true)| for |V - V_true| <= E. */
@@ -977,16 +990,18 @@ qcar_status qcar_ride_road_quadrature(const qcar_ride *m, const qcar_road *road,
 	if (dtau_max > 0.0)
 		r_hz = fmin(r_hz, 1.0 / (CORE_TWO_PI * dtau_max));
 	/* Where the rays start: RIDE_QUAD_RAY_DIST / (2 pi dtau) from 0 and
-	 * from every pole's frequency (the model's, the weightings'), those
-	 * right of it enclosed (their residues); where the isotropic
-	 * coherence's asymptotic series holds. */
+	 * from the frequency of every pole (the model's, the weightings') near
+	 * enough to the real axis to matter, those right of it enclosed (their
+	 * residues); where the isotropic coherence's asymptotic series holds;
+	 * not below the band. */
 	double f_c = INFINITY;
 	if (isfinite(dtau_min)) {
-		const double dmin = RIDE_QUAD_RAY_DIST / (CORE_TWO_PI * dtau_min);
+		const double kappa = CORE_TWO_PI * dtau_min, dmin = RIDE_QUAD_RAY_DIST / kappa;
 		double fz[MAXS + 5 * QCAR_WEIGHT_MAX_NSTATE];
 		int nz = 0;
 		for (int j = 0; j < ns; j++)
-			if (cimag(q.lambda[j]) > 0.0)
+			if (cimag(q.lambda[j]) > 0.0 && -creal(q.lambda[j]) / CORE_TWO_PI * kappa <
+			                                    RIDE_QUAD_RAY_HEIGHT)
 				fz[nz++] = cimag(q.lambda[j]) / CORE_TWO_PI;
 		for (int w = QCAR_WEIGHT_WK; w <= QCAR_WEIGHT_WF; w++) {
 			if (!wseen[w])
@@ -994,11 +1009,12 @@ qcar_status qcar_ride_road_quadrature(const qcar_ride *m, const qcar_road *road,
 			double complex pole[QCAR_WEIGHT_MAX_NSTATE], rw[QCAR_WEIGHT_MAX_NSTATE];
 			const int npole = road_weight_poles((qcar_weighting)w, pole, rw);
 			for (int k = 0; k < npole; k++)
-				if (cimag(pole[k]) > 0.0)
+				if (cimag(pole[k]) > 0.0 &&
+				    -creal(pole[k]) / CORE_TWO_PI * kappa < RIDE_QUAD_RAY_HEIGHT)
 					fz[nz++] = cimag(pole[k]) / CORE_TWO_PI;
 		}
 		qsort(fz, (size_t)nz, sizeof fz[0], cmp_double);
-		f_c = dmin;
+		f_c = fmax(dmin, f_lo);
 		if (isfinite(dy_min))
 			f_c = fmax(f_c, RIDE_QUAD_ISO_RAY_A * v / (CORE_TWO_PI * dy_min));
 		for (int k = 0; k < nz; k++)
@@ -1021,35 +1037,61 @@ qcar_status qcar_ride_road_quadrature(const qcar_ride *m, const qcar_road *road,
 	if (dtau_max > 0.0 && main_hi > 0.5 / dtau_max)
 		nlin = (size_t)(main_hi * 2.0 * dtau_max) + 1;
 	if (nlin > RIDE_QUAD_MAX_INTERVALS) {
+		/* more half periods than intervals: no estimate at all */
+		for (int row = 0; row < nrows; row++) {
+			const int inf = res.why[row] != QCAR_RIDE_FINITE;
+			res.rms[row] = inf ? INFINITY : NAN;
+			res.rms_err[row] = inf ? 0.0 : INFINITY;
+		}
+		*out = res;
 		rq_free(&q);
 		return QCAR_ENOCONVERGE;
 	}
 	/* the tails first: where each row's starts is a cut */
 	rule r = { .q = &q };
-	double tail[MAXR] = { 0 }, tail_err[MAXR] = { 0 }, t_lo[MAXR], t_hi[MAXR];
+	double tail[MAXR] = { 0 }, tail_err[MAXR] = { 0 }, t_lo[MAXR], t_hi[MAXR], t_w[MAXR];
 	for (int l = 0; l < nl; l++) {
-		r.u_lo[l] = -INFINITY, r.u_hi[l] = INFINITY;
-		t_lo[l] = t_hi[l] = NAN;
+		for (int md = 0; md < PSD_MODES; md++)
+			r.u_lo[md][l] = -INFINITY, r.u_hi[md][l] = INFINITY;
+		t_lo[l] = t_hi[l] = t_w[l] = NAN;
 	}
 	const int upper_mode = isfinite(f_c) ? PSD_UPPER : PSD_FULL;
-	if (f_lo < f_a && main_lo < main_hi)
-		tails(&q, f_a, main_hi / 8.0, -1, PSD_FULL, tail, tail_err, t_lo);
-	if (f_hi > f_b)
-		tails(&q, f_b, 8.0 * (isfinite(f_c) ? up_lo : main_lo), +1, upper_mode, tail, tail_err,
-		      t_hi);
+	/* On an isotropic surface the low end is two laws: the groups' (the
+	 * car lifted whole), a power, and the warp's, G (1 - rho) ~ f^(min(w,
+	 * 2) - w) (with ln(1/f) at w = 2), which rounding does not touch: the
+	 * first's tail starts where its rounding allows, the second is
+	 * integrated down to f_a (its own tail below). */
+	const int warp = q.k.niso > 0;
+	if (f_lo < f_a && main_lo < main_hi) {
+		st = tails(&q, f_a, main_hi / 8.0, -1, warp ? PSD_COH : PSD_FULL, tail, tail_err, t_lo);
+		if (st == QCAR_OK && warp)
+			st = tails(&q, f_a, 4.0 * f_a, -1, PSD_WARP, tail, tail_err, t_w);
+	}
+	if (st == QCAR_OK && f_hi > f_b)
+		st = tails(&q, f_b, 8.0 * (isfinite(f_c) ? up_lo : main_lo), +1, upper_mode, tail,
+		           tail_err, t_hi);
+	if (st != QCAR_OK) {
+		rq_free(&q);
+		return st;
+	}
 	const size_t maxcut = (size_t)ns * (1 + 2 * ROAD_MODE_CUTS) + (size_t)ncorner + nlin +
-	                      2 * (size_t)nl + 1;
+	                      3 * (size_t)nl + 1;
 	double *cut = malloc(sizeof(double) * maxcut);
 	if (!cut) {
 		rq_free(&q);
 		return QCAR_ENOMEM;
 	}
 	int ncut = 0;
+	double warp_lo = INFINITY, warp_hi = 0.0;
 	for (int l = 0; l < nl; l++) {
 		if (!isnan(t_lo[l]))
-			r.u_lo[l] = log(cut[ncut++] = t_lo[l]);
+			r.u_lo[PSD_FULL][l] = r.u_hi[PSD_WARP][l] = log(cut[ncut++] = t_lo[l]);
+		if (!isnan(t_w[l])) {
+			r.u_lo[PSD_WARP][l] = log(cut[ncut++] = t_w[l]);
+			warp_lo = fmin(warp_lo, t_w[l]), warp_hi = fmax(warp_hi, t_lo[l]);
+		}
 		if (!isnan(t_hi[l]))
-			r.u_hi[l] = log(cut[ncut++] = t_hi[l]);
+			r.u_hi[PSD_FULL][l] = r.u_hi[PSD_UPPER][l] = log(cut[ncut++] = t_hi[l]);
 	}
 	for (int j = 0; j < ns; j++) {
 		if (undamped[j] || cimag(q.lambda[j]) < 0.0)
@@ -1072,9 +1114,11 @@ qcar_status qcar_ride_road_quadrature(const qcar_ride *m, const qcar_road *road,
 	if ((st = add_region(&r, main_lo, main_hi, PSD_FULL, cut, ncut)) == QCAR_OK &&
 	    isfinite(f_c))
 		st = add_region(&r, up_lo, up_hi, PSD_UPPER, cut, ncut);
+	if (st == QCAR_OK && warp_lo < warp_hi)
+		st = add_region(&r, warp_lo, warp_hi, PSD_WARP, cut, ncut);
 	free(cut);
 	if (st == QCAR_OK) {
-		/* the delayed cross terms above f_c, and the isotropic ones dropped */
+		/* the delayed cross terms above f_c, along their rays */
 		if (isfinite(f_c) && up_lo < f_hi) {
 			double done[MAXC * MAXC];
 			int ndone = 0;

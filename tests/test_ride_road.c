@@ -8,6 +8,7 @@
 
 #include "testutil.h"
 #include "road/road_private.h"
+#include "reference/ride_iso_reference.h"
 
 static qcar_ride *builtin(const char *name)
 {
@@ -554,6 +555,40 @@ Test(ride_quadrature, isotropic_tends_to_identical_as_the_tracks_close)
 		          diff[k]);
 	}
 	cr_expect(diff[0] / diff[1] > 40.0 && diff[0] / diff[1] < 100.0, "%g", diff[0] / diff[1]);
+	qcar_ride_free(m);
+}
+
+/* The full car on the isotropic surface against an integration that
+ * owes nothing to the library (tests/reference/ride_iso_reference.py: the
+ * car written from its parameters, the closed form per frequency, at 40
+ * digits below 0.05 Hz, K_1 by mpmath, Gauss-Legendre on fixed panels):
+ * the weighted heave, and the rear travel and tyre load, whose low end is
+ * the warp's a^2 ln(1/a). */
+Test(ride_quadrature, full_car_isotropic_against_an_independent_integration)
+{
+	qcar_ride *m = builtin("full");
+	qcar_ride_row rows[QCAR_RIDE_ROAD_MAX_ROWS];
+	const int n = qcar_ride_road_rows(m, rows);
+	qcar_road road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	qcar_ride_road_quad q;
+	cr_assert_eq(qcar_ride_road_quadrature(m, &road, QCAR_COHERENCE_ISOTROPIC, &q), QCAR_OK);
+	static const struct {
+		const char *row;
+		double ref;
+	} t[] = { { "heave_acc_wk", RIDE_ISO_REF_HEAVE_ACC_WK },
+		      { "travel_rl", RIDE_ISO_REF_TRAVEL_RL },
+		      { "tire_load_rl", RIDE_ISO_REF_TIRE_LOAD_RL } };
+	for (size_t k = 0; k < sizeof t / sizeof t[0]; k++) {
+		int r = 0;
+		while (r < n && strcmp(rows[r].name, t[k].row) != 0)
+			r++;
+		cr_assert(r < n);
+		/* 3e-14 measured; the reference's panels leave less than 1e-13 */
+		const double d = fabs(q.rms[r] - t[k].ref);
+		cr_expect(d <= 1e-12 * t[k].ref, "%s: %.17g against %.17g", t[k].row, q.rms[r], t[k].ref);
+		cr_expect(d <= q.rms_err[r] + 1e-13 * t[k].ref, "%s: off by %g, bound %g", t[k].row, d,
+		          q.rms_err[r]);
+	}
 	qcar_ride_free(m);
 }
 

@@ -800,4 +800,58 @@ QCAR_API qcar_status qcar_ride_fft_study(const qcar_ride *model, const qcar_ride
                                          qcar_error *err);
 QCAR_API void qcar_ride_fft_result_free(qcar_ride_fft_result *r);
 
+/* ---- the random road on any ride model: what `qcar road --model`
+ * computes.  The rows of qcar_ride_road_rows by the three routes of
+ * road.h: Lyapunov where it is exact (w = 2, no band, coherence
+ * independent or identical, and the row one it can carry), quadrature
+ * with its bound for every row, and the simulation; an infinite row is
+ * INFINITY on the exact routes with why[] saying why, and has no
+ * simulated value (what a finite record gives of it is not its RMS). */
+typedef struct qcar_ride_road_options {
+	qcar_road road;                /* class C at 20 m/s, w = 2, no band */
+	qcar_coherence coherence;      /* isotropic */
+	int simulate;                  /* 1 */
+	qcar_road_sim_options sim;     /* sim.welch for the PSDs and the plot */
+} qcar_ride_road_options;
+
+QCAR_API qcar_ride_road_options qcar_ride_road_options_default(void);
+
+typedef struct qcar_ride_road_result {
+	qcar_ride_road_options options;
+	qcar_road_class road_class;
+	double velocity_psd;           /* the road velocity's PSD at n0, m^2/s */
+	double tau_s[QCAR_RIDE_MAX_CONTACT];
+	int tracks;                    /* distinct tracks among the contacts */
+	int nrows;
+	qcar_ride_row rows[QCAR_RIDE_ROAD_MAX_ROWS];
+	qcar_ride_infinite why[QCAR_RIDE_ROAD_MAX_ROWS];
+	int has_lyapunov;              /* the route applied (white road, coherence 0 or 1) */
+	double lyapunov[QCAR_RIDE_ROAD_MAX_ROWS];   /* NaN where not exact */
+	qcar_ride_road_quad quadrature;
+	int has_simulation;
+	qcar_ride_road_sim simulation; /* owned */
+	/* The reference each row is judged against: Lyapunov where it has a
+	 * value, else the quadrature. */
+	double exact[QCAR_RIDE_ROAD_MAX_ROWS];
+	/* ISO 2631-1 Annex C of each COMFORT row (valid where exact is finite). */
+	qcar_comfort comfort_first[QCAR_RIDE_ROAD_MAX_ROWS], comfort_last[QCAR_RIDE_ROAD_MAX_ROWS];
+	/* With sim.welch: the analytic PSDs at the Welch bins, psd_exact[r *
+	 * n_psd + i] (simulation.f_hz), q_psd the road's there; and on
+	 * QCAR_ROAD_PSD_CURVE_POINTS log-spaced frequencies curve_f_hz[i],
+	 * curve_psd[r * QCAR_ROAD_PSD_CURVE_POINTS + i], curve_q_psd, and the
+	 * coherence of the two tracks there, curve_rho (NaN for one track).
+	 * One block, owned. */
+	double *psd_exact, *q_psd;
+	double *curve_f_hz, *curve_psd, *curve_q_psd, *curve_rho;
+} qcar_ride_road_result;
+
+/* The study of an assembled model.  err names the fault as
+ * qcar_road_study does (the road's fields, "duration", "dt", or the
+ * stage).  Release result with qcar_ride_road_result_free, on failure
+ * too. */
+QCAR_API qcar_status qcar_ride_road_study(const qcar_ride *model,
+                                          const qcar_ride_road_options *options,
+                                          qcar_ride_road_result *result, qcar_error *err);
+QCAR_API void qcar_ride_road_result_free(qcar_ride_road_result *result);
+
 #endif

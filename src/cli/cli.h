@@ -216,6 +216,12 @@ void cli_ride_modes_write_table(FILE *f, const qcar_ride *m, const qcar_ride_mod
 /* The mode shapes drawn (plots/ride_modes.gp): the bodies and wheels
  * displaced in each mode, side view (pitch) and rear view (roll). */
 int cli_ride_modes_plot(const char *path, const qcar_ride *m, const qcar_ride_modes *md);
+/* The panels of a plot, one per unit: "1 2|3|4 5" into groups lists the
+ * records (1-based) of each panel, "m/m|1/s^2|N/m" into units their y
+ * labels, in the order the units first appear among unit[0 .. n-1]; a
+ * record whose unit is NULL is left out. */
+void cli_plot_panels(const char *const *unit, size_t n, char *groups, size_t cap, char *units,
+                     size_t ucap);
 /* fmt_ride_signals.c: what `qcar bode`, `pulse` and `fft` write of a
  * model's study, in format to output (NULL: stdout), then the plot
  * (plots/ride_bode.gp, ride_pulse.gp: one panel per unit); the bode
@@ -362,6 +368,19 @@ void cli_road_write_psd(FILE *f, const qcar_road_result *r, const qcar_road_metr
  * travel and tire_load, analytic and Welch, and a stretch of the road and
  * the body.  r must hold the simulation with Welch. */
 int cli_road_plot(const char *path, const qcar_road_result *r);
+/* fmt_ride_road.c: the same for a model other than the quarter car, its
+ * rows by name (cli_ride_road_psd_rows: --outputs among all[0 .. nall-1],
+ * NULL for every row with a PSD, into rows[0 .. *n - 1]). */
+void cli_ride_road_write_csv(FILE *f, const qcar_ride_road_result *r);
+void cli_ride_road_write_table(FILE *f, const qcar_ride *m, const qcar_ride_road_result *r);
+int cli_ride_road_psd_rows(const qcar_ride_row *all, int nall, const char *list, int *rows,
+                           int *n);
+void cli_ride_road_write_psd(FILE *f, const qcar_ride_road_result *r, const int *rows, int n,
+                             int csv);
+/* plots/ride_road.gp: a panel of PSDs per unit (analytic lines, Welch
+ * points), the tracks' coherence, a stretch of the road at the front and
+ * rear contacts with the body's heave and pitch. */
+int cli_ride_road_plot(const char *path, const qcar_ride *m, const qcar_ride_road_result *r);
 /* ---- end road ---- */
 
 /* ---- sweep ---- */

@@ -8,7 +8,7 @@
 
 enum {
 	OPT_CLASS = 1, OPT_GD0, OPT_WAVINESS, OPT_BAND, OPT_SPEED, OPT_DURATION, OPT_DT, OPT_SEED,
-	OPT_PSD, OPT_OUTPUTS, OPT_NO_SIM
+	OPT_PSD, OPT_OUTPUTS, OPT_NO_SIM, OPT_COHERENCE
 };
 
 static const cli_option road_options[] = {
@@ -27,6 +27,8 @@ static const cli_option road_options[] = {
 	  "body_acc,travel,tire_load", OPT_OUTPUTS },
 	{ "no-simulation", NULL, "leave the simulation column empty (exact routes only)",
 	  OPT_NO_SIM },
+	{ "coherence", "NAME", "with --model: tracks isotropic (default), independent or "
+	  "identical", OPT_COHERENCE },
 	{ NULL, NULL, NULL, 0 },
 };
 
@@ -35,6 +37,9 @@ typedef struct road_args {
 	int has_class, has_gd0, psd, no_sim;
 	qcar_road_metric outputs[QCAR_ROAD_METRIC_COUNT];
 	int n_outputs;
+	const char *outputs_text;        /* --outputs as given (a model's rows) */
+	int has_coherence;
+	qcar_coherence coherence;
 } road_args;
 
 static int parse_outputs(road_args *a, const char *value)
@@ -108,7 +113,17 @@ static int on_option(void *ctx, const cli_option *opt, const char *value)
 		a->psd = 1;
 		return CLI_OK;
 	case OPT_OUTPUTS:
-		return parse_outputs(a, value);
+		a->outputs_text = value;
+		return cli_model() ? CLI_OK : parse_outputs(a, value);
+	case OPT_COHERENCE:
+		if (!cli_model())
+			return cli_error(CLI_USAGE, "--coherence", "the quarter car has one track; "
+			                 "--coherence applies with --model");
+		if (qcar_coherence_from_name(value, &a->coherence) != QCAR_OK)
+			return cli_error(CLI_USAGE, "--coherence", "expected isotropic, independent or "
+			                 "identical, got '%s'", value);
+		a->has_coherence = 1;
+		return CLI_OK;
 	case OPT_NO_SIM:
 		a->no_sim = 1;
 		return CLI_OK;
@@ -128,8 +143,14 @@ const cli_command cli_road_command = {
 	"ISO 2631-1 comfort reading and the probability that the dynamic tire load\n"
 	"exceeds the static one.  CSV: metric,unit,lyapunov,quadrature,simulation,\n"
 	"quadrature_err,simulation_sd.  --psd: f_hz,q_psd, then X_psd,X_psd_sim per\n"
-	"output (one-sided, unit^2/Hz; Welch: Hann, 50 % overlap).",
-	road_options, on_option, CLI_MODELS_QUARTER,
+	"output (one-sided, unit^2/Hz; Welch: Hann, 50 % overlap).\n"
+	"\n"
+	"With --model: one row per output of the model, then NAME_wk (_wd, _we, ...)\n"
+	"for a weighted one, then each comfort group's ISO 2631-1 total a_v; every\n"
+	"contact meets the road at its delay, contacts on different tracks are as\n"
+	"coherent as --coherence says.  A row without a finite variance reads inf and\n"
+	"the table says why; --outputs names the model's rows.",
+	road_options, on_option, CLI_MODELS_ANY,
 };
 
 static int check_combination(const road_args *a, const cli_common *common)
@@ -139,16 +160,56 @@ static int check_combination(const road_args *a, const cli_common *common)
 		return rc;
 	if (a->psd && a->no_sim)
 		return cli_error(CLI_USAGE, "--psd", "needs the simulation (not with --no-simulation)");
-	if (a->n_outputs && !a->psd)
+	if (a->outputs_text && !a->psd)
 		return cli_error(CLI_USAGE, "--outputs", "applies to --psd only");
 	if (common->plot && a->no_sim)
 		return cli_error(CLI_USAGE, "--plot", "needs the simulation (not with --no-simulation)");
 	char where[4200];
-	if (common->vehicle.damping_ns_m == 0.0)
+	if (!common->ride && common->vehicle.damping_ns_m == 0.0)
 		return cli_error(CLI_USAGE, cli_param_where(common, QCAR_PARAM_C, where, sizeof where),
 		                 "C = 0 has no finite random response (the undamped car resonates "
 		                 "without bound)");
 	return CLI_OK;
+}
+
+/* A model other than the quarter car. */
+static int ride_road(road_args *a, const cli_common *common)
+{
+	qcar_ride_road_options o = qcar_ride_road_options_default();
+	o.road = a->study.road;
+	o.sim = a->study.sim;
+	o.simulate = !a->no_sim;
+	o.sim.welch = a->psd || common->plot;
+	if (a->has_coherence)
+		o.coherence = a->coherence;
+	/* --outputs before anything is computed */
+	qcar_ride_row all[QCAR_RIDE_ROAD_MAX_ROWS];
+	int rows[QCAR_RIDE_ROAD_MAX_ROWS], n = 0;
+	const int nall = qcar_ride_road_rows(common->ride, all);
+	int rc = cli_ride_road_psd_rows(all, nall, a->outputs_text, rows, &n);
+	if (rc)
+		return rc;
+	qcar_ride_road_result r;
+	qcar_error err;
+	qcar_status st = qcar_ride_road_study(common->ride, &o, &r, &err);
+	if (st != QCAR_OK)
+		rc = cli_study_error(st, &err, "road", road_options);
+	/* The plot first: when it fails, nothing is written at all. */
+	if (rc == CLI_OK && common->plot)
+		rc = cli_ride_road_plot(common->plot, common->ride, &r);
+	cli_out out;
+	if (rc == CLI_OK && (rc = cli_out_open(&out, common->output)) == CLI_OK) {
+		const int csv = common->format == CLI_CSV;
+		if (a->psd)
+			cli_ride_road_write_psd(out.stream, &r, rows, n, csv);
+		else if (csv)
+			cli_ride_road_write_csv(out.stream, &r);
+		else
+			cli_ride_road_write_table(out.stream, common->ride, &r);
+		rc = cli_out_close(&out);
+	}
+	qcar_ride_road_result_free(&r);
+	return rc;
 }
 
 int cmd_road(int argc, char **argv)
@@ -162,9 +223,11 @@ int cmd_road(int argc, char **argv)
 		return rc;
 	if ((rc = check_combination(&a, &common)) != CLI_OK)
 		return rc;
+	a.study.simulate = !a.no_sim;
+	if (common.ride)
+		return ride_road(&a, &common);
 	if (!a.n_outputs && parse_outputs(&a, cli_road_default_outputs) != CLI_OK)
 		return CLI_RUNTIME;
-	a.study.simulate = !a.no_sim;
 	a.study.sim.welch = a.psd || common.plot;
 	qcar_road_result r;
 	qcar_error err;

@@ -128,12 +128,8 @@ static int bode_plot_csv(FILE *f, const void *data)
 	return ferror(f) ? cli_error(CLI_RUNTIME, "--plot", "cannot write the plot data") : CLI_OK;
 }
 
-/* The panels of a plot, one per unit: "1 2|3|4 5" into groups lists the
- * records (1-based) of each panel, "m/m|1/s^2|N/m" into units their y
- * labels, in the order the units first appear among unit[0 .. n-1]; a
- * record whose unit is NULL is left out. */
-static void panels(const char *const *unit, size_t n, char *groups, size_t cap, char *units,
-                   size_t ucap)
+void cli_plot_panels(const char *const *unit, size_t n, char *groups, size_t cap, char *units,
+                     size_t ucap)
 {
 	const char *seen[QCAR_RIDE_MAX_OUTPUT];
 	size_t nseen = 0;
@@ -202,7 +198,7 @@ int cli_ride_bode_write(const qcar_ride *m, const qcar_ride_bode_result *r, int 
 		for (size_t k = 0; k < r->n_outputs; k++)
 			unit[k] = zero_to_rounding(m, r, k) ? NULL
 			                                    : gain_unit(qcar_ride_output_unit(m, r->outputs[k]));
-		panels(unit, r->n_outputs, groups, sizeof groups, units, sizeof units);
+		cli_plot_panels(unit, r->n_outputs, groups, sizeof groups, units, sizeof units);
 		for (size_t k = 0; k < r->n_outputs; k++) {
 			size_t n = strlen(titles);
 			snprintf(titles + n, sizeof titles - n, "%s%s", k ? " " : "",
@@ -310,7 +306,7 @@ int cli_ride_pulse_write(const qcar_ride *m, const qcar_ride_pulse_result *r, in
 		const char *unit[QCAR_RIDE_MAX_OUTPUT];
 		for (int o = 0; o < m->noutput; o++)
 			unit[o] = qcar_ride_output_unit(m, o);
-		panels(unit, (size_t)m->noutput, groups, sizeof groups, units, sizeof units);
+		cli_plot_panels(unit, (size_t)m->noutput, groups, sizeof groups, units, sizeof units);
 		snprintf(nc, sizeof nc, "%d", m->ncontact);
 		snprintf(subtitle, sizeof subtitle, "pulse of %g m from %g s for %g s, at %g m/s",
 		         r->pulse.amplitude_m, r->pulse.start_s, r->pulse.width_s, r->speed_m_s);

@@ -543,7 +543,7 @@ QCAR_API qcar_status qcar_coherence_from_name(const char *name, qcar_coherence *
  * when the variance is infinite (a static gain from the road that no
  * coherent group of contacts cancels: the warp of a four-wheeled car on
  * independent tracks, a damper to the road); NaN where this route cannot
- * be exact (isotropic coherence, a weighted output, a static gain that
+ * be exact (isotropic coherence across tracks, a weighted output, a static gain that
  * cancels only across delayed contacts).  QCAR_EINVAL for a bad argument
  * or a road that is not white in velocity, QCAR_ENOMEM, QCAR_ELAPACK. */
 QCAR_API qcar_status qcar_ride_road_lyapunov(const qcar_ride *model, const qcar_road *road,

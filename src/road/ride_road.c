@@ -204,8 +204,11 @@ static qcar_status lyapunov(const qcar_ride *m, const qcar_road *road, qcar_cohe
 	const int n = rows ? nrows : m->noutput;
 	for (int r = 0; r < n; r++)
 		rms[r] = NAN;
-	if (coh == QCAR_COHERENCE_ISOTROPIC)
-		return QCAR_OK;
+	/* The isotropic surface's cross-spectrum is not rational in f: only
+	 * a model on one track is this route's then. */
+	for (int c = 1; c < nc; c++)
+		if (coh == QCAR_COHERENCE_ISOTROPIC && m->contact[c].track != m->contact[0].track)
+			return QCAR_OK;
 	double tau[MAXC];
 	qcar_status st = qcar_ride_delays(m, road->speed_m_s, tau);
 	if (st != QCAR_OK)

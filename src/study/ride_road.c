@@ -122,7 +122,8 @@ qcar_status qcar_ride_road_study(const qcar_ride *m, const qcar_ride_road_option
 
 	for (int i = 0; i < r->nrows; i++)
 		r->lyapunov[i] = NAN;
-	if (qcar_road_velocity_is_white(road) && options->coherence != QCAR_COHERENCE_ISOTROPIC) {
+	if (qcar_road_velocity_is_white(road) &&
+	    (options->coherence != QCAR_COHERENCE_ISOTROPIC || count_tracks(m) == 1)) {
 		if ((st = qcar_ride_road_lyapunov_rows(m, road, options->coherence, r->lyapunov)) !=
 		    QCAR_OK)
 			return fail(err, st, "lyapunov", qcar_strerror(st));

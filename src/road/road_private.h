@@ -62,12 +62,14 @@ qcar_status road_car_tf(const road_car *car, double omega_rad_s, double complex 
 double road_weight_gain2(qcar_weighting w, double omega_rad_s);
 double road_wk_gain2(double omega_rad_s);
 
-/* wk_step.c: Wk stepped exactly for an input linear between samples, in
- * the real modal basis of its state matrix (states in pairs, one pair per
- * complex pole pair): x <- p0 .* x + p1 .* swap(x) + g0 u_prev + g1 u,
- * y = c x, swap exchanging the states of each pair.  off: the largest
- * entry of T^-1 phi T outside its blocks over the largest inside, the
- * rounding the form leaves out (at most ROAD_WK_STEP_OFF_MAX). */
+/* wk_step.c: Wk (or any weighting of qcar_weight_state_space) stepped
+ * exactly for an input linear between samples, in the real modal basis of
+ * its state matrix (states in pairs, one pair per complex pole pair):
+ * x <- p0 .* x + p1 .* swap(x) + g0 u_prev + g1 u, y = c x, swap
+ * exchanging the states of each pair; a weighting of 6 states has the last
+ * pair's coefficients 0.  off: the largest entry of T^-1 phi T outside its
+ * blocks over the largest inside, the rounding the form leaves out (at
+ * most ROAD_WK_STEP_OFF_MAX). */
 typedef struct road_wk_step {
 	double p0[QCAR_WK_NSTATE], p1[QCAR_WK_NSTATE];
 	double g0[QCAR_WK_NSTATE], g1[QCAR_WK_NSTATE], c[QCAR_WK_NSTATE];
@@ -79,6 +81,9 @@ typedef struct road_wk_step {
  * QCAR_ENOMEM, QCAR_ELAPACK when LAPACK fails or the form would leave out
  * more than rounding. */
 qcar_status road_wk_step_init(double dt, road_wk_step *f);
+/* The same for weighting w (QCAR_EINVAL for QCAR_WEIGHT_NONE or out of
+ * range); road_wk_step_init is w = QCAR_WEIGHT_WK. */
+qcar_status road_weight_step_init(qcar_weighting w, double dt, road_wk_step *f);
 /* out[i] = y at input u[i * stride] for i < count, carrying the modal
  * state x and the previous input *u_prev from block to block; first: the
  * block starts the run (its row 0 is not stepped, x and *u_prev being
@@ -117,6 +122,35 @@ qcar_status road_welch_init(road_welch *w, size_t segment);
 void road_welch_add(road_welch *w, const double *first, const double *second, double *sum);
 void road_welch_finish(const road_welch *w, double dt_s, size_t count, double *sum);
 void road_welch_free(road_welch *w);
+
+/* simulate.c: the parts of route 3 that the simulation of any ride model
+ * (ride_sim.c) shares with the quarter car's.
+ *
+ * road_sim_check_record: the record of options, refused with err naming
+ * "duration" or "dt" (QCAR_EINVAL, QCAR_ERANGE) as qcar_road_sim_check
+ * does; else its *samples and the synthesis's *n_fft.
+ * road_sim_check_band: QCAR_ERANGE (field "band") when the road's band
+ * lies wholly outside the synthesised f_lo .. f_hi of n_fft at dt.
+ * road_sim_check_step: QCAR_ERANGE (field "dt", the message giving the
+ * largest step allowed) when fn_hz, the fastest oscillatory mode, lies
+ * above QCAR_ROAD_SIM_NYQUIST_FRACTION of the Nyquist frequency. */
+qcar_status road_sim_check_record(const qcar_road_sim_options *options, size_t *samples,
+                                  size_t *n_fft, qcar_error *err);
+qcar_status road_sim_check_band(const qcar_road *road, double dt, size_t n_fft, qcar_error *err);
+qcar_status road_sim_check_step(double dt, double fn_hz, qcar_error *err);
+/* The smallest even 2^a 3^b 5^c 7^d >= n: sizes FFTW is fast at. */
+size_t road_sim_fft_size(size_t n);
+/* The half spectrum spec[0 .. n_fft/2] of the realisation of road at dt
+ * from seed (route 3 of road.h): spec[j] = A_j e^(i phi_j) / 2, 0 at j = 0,
+ * n_fft/2 and outside the band, phi_j from the j-th SplitMix64 draw of
+ * seed; core_fftw_c2r_split of it is the road. */
+void road_sim_spectrum(const qcar_road *road, double dt, size_t n_fft, uint64_t seed,
+                       double _Complex *spec);
+/* Welch's segment for a record of that many samples at dt: the power of
+ * two nearest QCAR_ROAD_WELCH_SEGMENT_S (on a log scale), at most a
+ * quarter of the record, so that seven half-overlapping segments at least
+ * are averaged. */
+size_t road_sim_welch_segment(double dt, size_t record);
 
 /* Exponents of the power laws of the response PSD of each signal on the
  * road velocity, (PSD of q') x |H|^2: ~ f^beta as f -> 0 and ~ f^-gamma as

@@ -40,8 +40,7 @@ static qcar_status fail(qcar_error *err, qcar_status st, const char *field, cons
 	return st;
 }
 
-/* The smallest 2^a 3^b 5^c 7^d >= n that is even: sizes FFTW is fast at. */
-static size_t fft_size(size_t n)
+size_t road_sim_fft_size(size_t n)
 {
 	for (size_t m = n + (n & 1);; m += 2) {
 		size_t r = m;
@@ -159,15 +158,10 @@ static void synth_bins(const qcar_road *road, double df, double amp0, size_t hal
 	}
 }
 
-/* q[0 .. n_fft-1] = sum_j A_j cos(2 pi j k / n_fft + phi_j),
- * A_j = sqrt(2 G(f_j) df) = sqrt(2 Gd(n0) df / v) (f_j / (v n0))^(-w/2). */
-static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
-                              unsigned long long seed, double *q)
+void road_sim_spectrum(const qcar_road *road, double dt, size_t n_fft, uint64_t seed,
+                       double complex *spec)
 {
-	const size_t half = n_fft / 2, bytes = (half + 1) * sizeof(double complex);
-	double complex *spec = core_fftw_alloc_huge(bytes);
-	if (!spec)
-		return QCAR_ENOMEM;
+	const size_t half = n_fft / 2;
 	const double df = 1.0 / ((double)n_fft * dt);
 	/* c2r sums X_j e^(...) + conj: X_j = A_j / 2 e^(i phi_j); for w = 2,
 	 * A_j = sqrt(2 Gd(n0) v / df) n0 / j. */
@@ -176,6 +170,18 @@ static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
 	                                          : 0.5 * sqrt(2.0 * gd0 * df / v);
 	spec[0] = spec[half] = 0.0;
 	synth_bins(road, df, amp0, half, seed, spec);
+}
+
+/* q[0 .. n_fft-1] = sum_j A_j cos(2 pi j k / n_fft + phi_j),
+ * A_j = sqrt(2 G(f_j) df) = sqrt(2 Gd(n0) df / v) (f_j / (v n0))^(-w/2). */
+static qcar_status synthesise(const qcar_road *road, double dt, size_t n_fft,
+                              unsigned long long seed, double *q)
+{
+	const size_t bytes = (n_fft / 2 + 1) * sizeof(double complex);
+	double complex *spec = core_fftw_alloc_huge(bytes);
+	if (!spec)
+		return QCAR_ENOMEM;
+	road_sim_spectrum(road, dt, n_fft, seed, spec);
 	qcar_status st = core_fftw_c2r_split(n_fft, spec, q);
 	core_fftw_free_huge(spec, bytes);
 	return st;
@@ -298,13 +304,9 @@ static double down3(double x)
 	return floor(x / p) * p;
 }
 
-qcar_status qcar_road_sim_check(const qcar_model *model, const qcar_road *road,
-                                const qcar_road_sim_options *options, qcar_error *err)
+qcar_status road_sim_check_record(const qcar_road_sim_options *options, size_t *samples,
+                                  size_t *n_fft, qcar_error *err)
 {
-	if (err)
-		err->line = 0, err->field = NULL, err->message[0] = '\0';
-	if (!model || !road || !options)
-		return QCAR_EINVAL;
 	const double duration = options->duration_s, dt = options->dt_s;
 	if (!isfinite(duration) || !(duration > 0.0))
 		return fail(err, QCAR_EINVAL, "duration", "must be finite and > 0", 0.0);
@@ -314,8 +316,62 @@ qcar_status qcar_road_sim_check(const qcar_model *model, const qcar_road *road,
 	if (steps + 1.0 > (double)QCAR_ROAD_SIM_MAX_SAMPLES)
 		return fail(err, QCAR_ERANGE, "duration",
 		            "too many samples: duration / dt + 1 = %.17g exceeds 2^25", steps + 1.0);
-	qcar_status st = qcar_road_check(road, err);
+	*samples = (size_t)steps + 1;
+	*n_fft = road_sim_fft_size(*samples);
+	return QCAR_OK;
+}
+
+qcar_status road_sim_check_band(const qcar_road *road, double dt, size_t n_fft, qcar_error *err)
+{
+	const double f_lo = 1.0 / ((double)n_fft * dt), f_hi = (double)(n_fft / 2 - 1) * f_lo;
+	const double v = road->speed_m_s;
+	if (road->band_lo_cyc_m * v < f_hi && road->band_hi_cyc_m * v > f_lo)
+		return QCAR_OK;
+	if (err) {
+		err->field = "band";
+		snprintf(err->message, sizeof err->message, "%g .. %g cycles/m at %g m/s is "
+		         "%.4g .. %.4g Hz, outside the simulation's %.4g .. %.4g Hz (up to 1/(2 "
+		         "dt)): it would see no road",
+		         road->band_lo_cyc_m, road->band_hi_cyc_m, v, road->band_lo_cyc_m * v,
+		         road->band_hi_cyc_m * v, f_lo, f_hi);
+	}
+	return QCAR_ERANGE;
+}
+
+qcar_status road_sim_check_step(double dt, double fn_hz, qcar_error *err)
+{
+	const double nyquist = 0.5 / dt;
+	if (!(fn_hz > QCAR_ROAD_SIM_NYQUIST_FRACTION * nyquist))
+		return QCAR_OK;
+	if (err) {
+		/* the bias of the hold, to first order in (f dt)^2 */
+		const double bias = CORE_PI * CORE_PI * fn_hz * fn_hz * dt * dt / 3.0;
+		char biased[48];
+		if (bias < 0.1)
+			snprintf(biased, sizeof biased, "an RMS biased by about %.2g %%", 100.0 * bias);
+		else
+			snprintf(biased, sizeof biased, "an RMS biased by 10 %% or more");
+		err->field = "dt";
+		snprintf(err->message, sizeof err->message, "%g s puts the fastest mode, %.4g Hz, "
+		         "above %g of the Nyquist frequency %.4g Hz (%s); must be at most %.3g s",
+		         dt, fn_hz, QCAR_ROAD_SIM_NYQUIST_FRACTION, nyquist, biased,
+		         down3(QCAR_ROAD_SIM_NYQUIST_FRACTION * 0.5 / fn_hz));
+	}
+	return QCAR_ERANGE;
+}
+
+qcar_status qcar_road_sim_check(const qcar_model *model, const qcar_road *road,
+                                const qcar_road_sim_options *options, qcar_error *err)
+{
+	if (err)
+		err->line = 0, err->field = NULL, err->message[0] = '\0';
+	if (!model || !road || !options)
+		return QCAR_EINVAL;
+	size_t samples, n_fft;
+	qcar_status st = road_sim_check_record(options, &samples, &n_fft, err);
 	if (st != QCAR_OK)
+		return st;
+	if ((st = qcar_road_check(road, err)) != QCAR_OK)
 		return st;
 	if (model->vehicle.damping_ns_m == 0.0)
 		return fail(err, QCAR_ENONFINITE, "c",
@@ -323,21 +379,8 @@ qcar_status qcar_road_sim_check(const qcar_model *model, const qcar_road *road,
 	road_car car;
 	if ((st = road_car_build(model, &car)) != QCAR_OK)
 		return fail(err, st, "c", "no finite random response", 0.0);
-
-	const size_t n_fft = fft_size((size_t)steps + 1);
-	const double f_lo = 1.0 / ((double)n_fft * dt), f_hi = (double)(n_fft / 2 - 1) * f_lo;
-	const double v = road->speed_m_s;
-	if (!(road->band_lo_cyc_m * v < f_hi && road->band_hi_cyc_m * v > f_lo)) {
-		if (err) {
-			err->field = "band";
-			snprintf(err->message, sizeof err->message, "%g .. %g cycles/m at %g m/s is "
-			         "%.4g .. %.4g Hz, outside the simulation's %.4g .. %.4g Hz (up to 1/(2 "
-			         "dt)): it would see no road",
-			         road->band_lo_cyc_m, road->band_hi_cyc_m, v, road->band_lo_cyc_m * v,
-			         road->band_hi_cyc_m * v, f_lo, f_hi);
-		}
-		return QCAR_ERANGE;
-	}
+	if ((st = road_sim_check_band(road, options->dt_s, n_fft, err)) != QCAR_OK)
+		return st;
 
 	double wr[ROAD_NX], wi[ROAD_NX], fn = 0.0;
 	if ((st = car_poles(&car, wr, wi)) != QCAR_OK)
@@ -345,25 +388,7 @@ qcar_status qcar_road_sim_check(const qcar_model *model, const qcar_road *road,
 	for (int i = 0; i < ROAD_NX; i++)
 		if (wi[i] != 0.0)
 			fn = fmax(fn, hypot(wr[i], wi[i]) / CORE_TWO_PI);
-	const double nyquist = 0.5 / dt;
-	if (fn > QCAR_ROAD_SIM_NYQUIST_FRACTION * nyquist) {
-		if (err) {
-			/* the bias of the hold, to first order in (f dt)^2 */
-			const double bias = CORE_PI * CORE_PI * fn * fn * dt * dt / 3.0;
-			char biased[48];
-			if (bias < 0.1)
-				snprintf(biased, sizeof biased, "an RMS biased by about %.2g %%", 100.0 * bias);
-			else
-				snprintf(biased, sizeof biased, "an RMS biased by 10 %% or more");
-			err->field = "dt";
-			snprintf(err->message, sizeof err->message, "%g s puts the fastest mode, %.4g Hz, "
-			         "above %g of the Nyquist frequency %.4g Hz (%s); must be at most %.3g s",
-			         dt, fn, QCAR_ROAD_SIM_NYQUIST_FRACTION, nyquist, biased,
-			         down3(QCAR_ROAD_SIM_NYQUIST_FRACTION * 0.5 / fn));
-		}
-		return QCAR_ERANGE;
-	}
-	return QCAR_OK;
+	return road_sim_check_step(options->dt_s, fn, err);
 }
 
 /* integral of (G / var)^2 over [lo, hi] for each metric, G its PSD and var
@@ -391,10 +416,7 @@ static qcar_status psd_squared(const qcar_model *model, const qcar_road *road, d
 	return QCAR_OK;
 }
 
-/* The power of two nearest QCAR_ROAD_WELCH_SEGMENT_S in samples (on a log
- * scale: doubling while below sqrt 2 times it), at most a quarter of the
- * record so that seven half-overlapping segments at least are averaged. */
-static size_t welch_segment(double dt, size_t record)
+size_t road_sim_welch_segment(double dt, size_t record)
 {
 	const double sqrt2 = 1.41421356237309504880168872420969808;
 	size_t l = 2;
@@ -411,7 +433,7 @@ static const int welch_metric[ROAD_NOUT] = { QCAR_ROAD_BODY_ACC, QCAR_ROAD_BODY_
 static qcar_status welch_prepare(run *r, size_t kept, double dt, road_welch *w,
                                  qcar_road_sim *out, qcar_error *err)
 {
-	const size_t l = welch_segment(dt, kept);
+	const size_t l = road_sim_welch_segment(dt, kept);
 	if (kept < l)
 		return fail(err, QCAR_ERANGE, "duration", "too short for a Welch estimate", 0.0);
 	out->segment = l;
@@ -481,7 +503,7 @@ qcar_status qcar_road_simulate(const qcar_model *model, const qcar_road *road,
 		            out->settle_s);
 
 	out->samples = samples;
-	out->n_fft = fft_size(samples);
+	out->n_fft = road_sim_fft_size(samples);
 	out->f_lo_hz = 1.0 / ((double)out->n_fft * dt);
 	out->f_hi_hz = (double)(out->n_fft / 2 - 1) * out->f_lo_hz;
 	const size_t q_bytes = out->n_fft * sizeof(double);

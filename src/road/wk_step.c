@@ -1,6 +1,6 @@
-/* wk_step.c - Wk stepped exactly in time, for an input linear between
- * samples, in the real modal form of its state matrix (doc/theory-road.md,
- * "Wk in the time domain"). */
+/* wk_step.c - an ISO 2631-1 weighting (Wk first, hence the name) stepped
+ * exactly in time, for an input linear between samples, in the real modal
+ * form of its state matrix (doc/theory-road.md, "Wk in the time domain"). */
 #include "road/road_private.h"
 
 #include <math.h>
@@ -9,41 +9,51 @@
 enum { N = QCAR_WK_NSTATE, NA = QCAR_WK_NSTATE + 2 };
 
 /* The exact first-order-hold step of the realisation x' = A x + b u,
- * y = c x: x <- phi x + g0 u_prev + g1 u, from one matrix exponential,
- * expm([[A, b, 0], [0, 0, 1/dt], [0, 0, 0]] dt) = [[phi, G0 + g1, g1], ...]
- * (row-major, phi[i][j]). */
-static qcar_status foh(double dt, const qcar_wk *wk, double phi[N][N], double g0[N], double g1[N])
+ * y = c x (its n states): x <- phi x + g0 u_prev + g1 u, from one matrix
+ * exponential, expm([[A, b, 0], [0, 0, 1/dt], [0, 0, 0]] dt) = [[phi,
+ * G0 + g1, g1], ...] (row-major, phi[i][j]). */
+static qcar_status foh(double dt, const qcar_weight_ss *ss, double phi[N][N], double g0[N],
+                       double g1[N])
 {
+	const int n = ss->n, na = n + 2;
 	double m[NA * NA] = { 0 }, e[NA * NA];
-	for (int i = 0; i < N; i++) {
-		for (int j = 0; j < N; j++)
-			m[i * NA + j] = wk->a[i][j] * dt;
-		m[i * NA + N] = wk->b[i] * dt;
+	for (int i = 0; i < n; i++) {
+		for (int j = 0; j < n; j++)
+			m[i * na + j] = ss->a[i][j] * dt;
+		m[i * na + n] = ss->b[i] * dt;
 	}
-	m[N * NA + N + 1] = 1.0;
-	qcar_expm_workspace *ws = qcar_expm_workspace_alloc(NA);
+	m[n * na + n + 1] = 1.0;
+	qcar_expm_workspace *ws = qcar_expm_workspace_alloc(na);
 	if (!ws)
 		return QCAR_ENOMEM;
-	qcar_status st = qcar_expm_compute(NA, m, e, NULL, ws);
+	qcar_status st = qcar_expm_compute(na, m, e, NULL, ws);
 	qcar_expm_workspace_free(ws);
 	if (st != QCAR_OK)
 		return st;
-	for (int i = 0; i < N; i++) {
-		for (int j = 0; j < N; j++)
-			phi[i][j] = e[i * NA + j];
-		g1[i] = e[i * NA + N + 1];
-		g0[i] = e[i * NA + N] - g1[i];
+	for (int i = 0; i < n; i++) {
+		for (int j = 0; j < n; j++)
+			phi[i][j] = e[i * na + j];
+		g1[i] = e[i * na + n + 1];
+		g0[i] = e[i * na + n] - g1[i];
 	}
 	return QCAR_OK;
 }
 
 qcar_status road_wk_step_init(double dt, road_wk_step *f)
 {
+	return road_weight_step_init(QCAR_WEIGHT_WK, dt, f);
+}
+
+qcar_status road_weight_step_init(qcar_weighting w, double dt, road_wk_step *f)
+{
 	if (!f || !isfinite(dt) || !(dt > 0.0))
 		return QCAR_EINVAL;
 	memset(f, 0, sizeof *f);
-	qcar_wk wk;
-	qcar_wk_state_space(&wk);
+	qcar_weight_ss wk;
+	if (w == QCAR_WEIGHT_NONE || qcar_weight_state_space(w, &wk) != QCAR_OK)
+		return QCAR_EINVAL;
+	/* the states past n (a weighting of 6) stay 0: coefficients 0 */
+	const int n = wk.n;
 	double phi[N][N], g0[N], g1[N];
 	qcar_status st = foh(dt, &wk, phi, g0, g1);
 	if (st != QCAR_OK)
@@ -53,54 +63,54 @@ qcar_status road_wk_step_init(double dt, road_wk_step *f)
 	 * A vr = sigma vr - omega vi and A vi = omega vr + sigma vi, so in the
 	 * basis T = [vr vi ...] every pair is the block [[sigma, omega],
 	 * [-omega, sigma]], and so is phi's (e^(sigma dt) times a rotation). */
-	double a[N * N], wr[N], wi[N], t[N * N], work[64 * N];   /* column-major */
-	for (int i = 0; i < N; i++)
-		for (int j = 0; j < N; j++)
-			a[j * N + i] = wk.a[i][j];
-	/* dgeev takes any workspace of 4 N or more, and blocks with more */
+	double a[N * N], wr[N], wi[N], t[N * N], work[64 * N];   /* column-major, n x n */
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j < n; j++)
+			a[j * n + i] = wk.a[i][j];
+	/* dgeev takes any workspace of 4 n or more, and blocks with more */
 	int lwork;
-	if ((st = core_lapack_dgeev_lwork(N, &lwork)) != QCAR_OK)
+	if ((st = core_lapack_dgeev_lwork(n, &lwork)) != QCAR_OK)
 		return st;
 	if (lwork > 64 * N)
 		lwork = 64 * N;
-	if ((st = core_lapack_dgeev(N, a, wr, wi, t, work, lwork)) != QCAR_OK)
+	if ((st = core_lapack_dgeev(n, a, wr, wi, t, work, lwork)) != QCAR_OK)
 		return st;
-	for (int k = 0; k < N; k += 2)
+	for (int k = 0; k < n; k += 2)
 		if (!(wi[k] > 0.0) || wi[k + 1] != -wi[k])
-			return QCAR_ELAPACK;   /* every section of Wk has complex poles */
+			return QCAR_ELAPACK;   /* every section of a weighting has complex poles */
 	/* T^-1 from T, by one solve with the identity. */
 	double lu[N * N], tinv[N * N] = { 0 };
 	int ipiv[N];
-	memcpy(lu, t, sizeof lu);
-	for (int i = 0; i < N; i++)
-		tinv[i * N + i] = 1.0;
-	if ((st = core_lapack_dgesv(N, N, lu, ipiv, tinv)) != QCAR_OK)
+	memcpy(lu, t, sizeof(double) * (size_t)(n * n));
+	for (int i = 0; i < n; i++)
+		tinv[i * n + i] = 1.0;
+	if ((st = core_lapack_dgesv(n, n, lu, ipiv, tinv)) != QCAR_OK)
 		return st;
 	/* phi in the modal basis, T^-1 phi T: its blocks; what lies outside
 	 * them is rounding, measured into f->off. */
 	double pt[N][N];   /* phi T */
-	for (int i = 0; i < N; i++)
-		for (int j = 0; j < N; j++) {
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j < n; j++) {
 			long double s = 0.0L;
-			for (int k = 0; k < N; k++)
-				s += (long double)phi[i][k] * t[j * N + k];
+			for (int k = 0; k < n; k++)
+				s += (long double)phi[i][k] * t[j * n + k];
 			pt[i][j] = (double)s;
 		}
 	double largest = 0.0, off = 0.0;
-	for (int i = 0; i < N; i++) {
+	for (int i = 0; i < n; i++) {
 		long double s0 = 0.0L, s1 = 0.0L, c = 0.0L;
-		for (int k = 0; k < N; k++) {
-			s0 += (long double)tinv[k * N + i] * g0[k];
-			s1 += (long double)tinv[k * N + i] * g1[k];
-			c += (long double)wk.c[k] * t[i * N + k];
+		for (int k = 0; k < n; k++) {
+			s0 += (long double)tinv[k * n + i] * g0[k];
+			s1 += (long double)tinv[k * n + i] * g1[k];
+			c += (long double)wk.c[k] * t[i * n + k];
 		}
 		f->g0[i] = (double)s0;
 		f->g1[i] = (double)s1;
 		f->c[i] = (double)c;
-		for (int j = 0; j < N; j++) {
+		for (int j = 0; j < n; j++) {
 			long double s = 0.0L;
-			for (int k = 0; k < N; k++)
-				s += (long double)tinv[k * N + i] * pt[k][j];
+			for (int k = 0; k < n; k++)
+				s += (long double)tinv[k * n + i] * pt[k][j];
 			const double v = (double)s;
 			largest = fmax(largest, fabs(v));
 			if (j == i)

@@ -96,6 +96,14 @@ qcar_status road_weight_step_init(qcar_weighting w, double dt, road_wk_step *f);
 void road_wk_step_run(const road_wk_step *f, double x[QCAR_WK_NSTATE], double *u_prev, int first,
                       size_t count, const double *u, size_t stride, double *restrict out);
 
+/* Four steps run side by side, filter l of f[l] on u[l] into out[l]
+ * (each with its state x[l] and previous input u_prev[l]): the outputs of
+ * road_wk_step_run on each, bit for bit; the four may share an input and
+ * repeat a filter (fewer than four to run: repeat one). */
+void road_wk_step_run4(const road_wk_step *const f[4], double x[4][QCAR_WK_NSTATE],
+                       double u_prev[4], int first, size_t count, const double *const u[4],
+                       size_t stride, double *restrict const out[4]);
+
 /* rms of the six metrics from the variances of the ROAD_NOUT signals (m
  * the vehicle).  QCAR_ENONFINITE
  * when a result is not finite. */
@@ -156,6 +164,83 @@ void road_sim_spectrum(const qcar_road *road, double dt, size_t n_fft, uint64_t 
  * quarter of the record, so that seven half-overlapping segments at least
  * are averaged. */
 size_t road_sim_welch_segment(double dt, size_t record);
+
+/* ride_synth.c: the road of a ride model's simulation.  The contacts'
+ * profiles: one per track (in the order of the tracks' first contacts),
+ * one for all when the tracks are identical; each at the mean lateral
+ * place y_m of its contacts, which sets the distance the coherence of two
+ * profiles is taken at. */
+#define ROAD_MAX_TRACKS 3
+typedef struct road_tracks {
+	int n;                              /* profiles */
+	int of[QCAR_RIDE_MAX_CONTACT];      /* the profile of each contact */
+	double y_m[ROAD_MAX_TRACKS];
+} road_tracks;
+void road_tracks_of(const qcar_ride *model, qcar_coherence coherence, road_tracks *t);
+/* rho[p][s], the coherence of profiles p and s at n_cyc_m > 0 (1 on the
+ * diagonal). */
+void road_tracks_coherence(const road_tracks *t, qcar_coherence coherence, double waviness,
+                           double n_cyc_m, double rho[ROAD_MAX_TRACKS][ROAD_MAX_TRACKS]);
+/* rho[i] = qcar_road_coherence(coherence, waviness, n_i, dy_m) on the
+ * grid n_i = n0 + i step, or n0 e^(i step) when geometric (i < count,
+ * n0 > 0), to rounding: exactly at Chebyshev nodes of blocks of the grid,
+ * interpolated between them and checked (ride_synth.c). */
+void road_coherence_grid(qcar_coherence coherence, double waviness, double dy_m, double n0,
+                         double step, int geometric, size_t count, double *rho);
+/* A coherence below this is taken as 0 where the isotropic coherence has
+ * fallen below it for good (its terms then lie under the rounding of the
+ * profile's own amplitude). */
+#define ROAD_RHO_NEGLIGIBLE 0x1p-64
+/* The seed of profile p's phases: the options' seed for p = 0 (a one-track
+ * model's road is the quarter car's, bit for bit), else SplitMix64's
+ * output 2^40 + p of that seed, past every bin's draw. */
+static inline uint64_t road_track_seed(uint64_t seed, int p)
+{
+	return p == 0 ? seed : core_splitmix_output(seed, ((uint64_t)1 << 40) + (uint64_t)p);
+}
+/* r[c][0 .. n_fft-1], the road at contact c, delayed by tau[c] (s), for
+ * every contact, and rate[c][...] its time derivative where want_rate[c]
+ * (else NULL): arrays the function allocates, of road_ride_array_bytes
+ * each (core_fftw_alloc_huge), which the caller frees with
+ * core_fftw_free_huge.  QCAR_ENOMEM, QCAR_EFFTW (then nothing to free). */
+qcar_status road_ride_synthesise(const qcar_ride *model, const qcar_road *road,
+                                 qcar_coherence coherence, const road_tracks *t,
+                                 const double *tau, double dt, size_t n_fft, uint64_t seed,
+                                 const int *want_rate, double **r, double **rate);
+/* The bytes of each: a half spectrum of n_fft, n_fft + 2 doubles. */
+static inline size_t road_ride_array_bytes(size_t n_fft)
+{
+	return (n_fft / 2 + 1) * sizeof(double _Complex);
+}
+
+/* ride_sim.c: a row whose exact variance over the band is at most this
+ * many DBL_EPSILON of what its contacts give each on its own (their
+ * responses' squares summed) is cancelled to rounding (the roll of a
+ * car symmetric left and right on identical tracks): its expected error
+ * is taken as 0, and so its z. */
+#define ROAD_SIM_CANCELLED 1e4
+
+/* welch.c: Welch's estimate of several signals streamed a block at a
+ * time (road_welch_add's arithmetic, the segments of qcar_road_welch): each
+ * signal passes through a buffer of one segment in two halves; when both
+ * are full the segment's periodogram is added to sum[i] (segment / 2
+ * values, the caller's, zeroed), and the newer half becomes the first of
+ * the next segment.  road_welch_stream_push takes count samples of each
+ * signal, sample k of signal i at sig[i][k * stride[i]].  init:
+ * QCAR_EINVAL, QCAR_ENOMEM, QCAR_EFFTW (nothing to free then). */
+typedef struct road_welch_stream {
+	road_welch welch;
+	size_t nsig, fill, older, segments;
+	double *buf;                        /* nsig segments */
+	double **sum;
+} road_welch_stream;
+qcar_status road_welch_stream_init(road_welch_stream *s, size_t segment, size_t nsig,
+                                   double **sum);
+void road_welch_stream_push(road_welch_stream *s, size_t count, const double *const *sig,
+                            const size_t *stride);
+/* The sums to one-sided PSDs at dt. */
+void road_welch_stream_finish(road_welch_stream *s, double dt_s);
+void road_welch_stream_free(road_welch_stream *s);
 
 /* Exponents of the power laws of the response PSD of each signal on the
  * road velocity, (PSD of q') x |H|^2: ~ f^beta as f -> 0 and ~ f^-gamma as

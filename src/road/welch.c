@@ -120,3 +120,68 @@ qcar_status qcar_road_welch(const double *x, size_t n, double dt_s, size_t segme
 	road_welch_free(&w);
 	return QCAR_OK;
 }
+
+qcar_status road_welch_stream_init(road_welch_stream *s, size_t segment, size_t nsig,
+                                   double **sum)
+{
+	memset(s, 0, sizeof *s);
+	if (!sum || nsig == 0 || segment < 2 || segment % 2 || segment > (size_t)1 << 30)
+		return QCAR_EINVAL;
+	s->buf = malloc(nsig * segment * sizeof *s->buf);
+	if (!s->buf)
+		return QCAR_ENOMEM;
+	qcar_status st = road_welch_init(&s->welch, segment);
+	if (st != QCAR_OK) {
+		free(s->buf);
+		s->buf = NULL;
+		return st;
+	}
+	s->nsig = nsig;
+	s->sum = sum;
+	return QCAR_OK;
+}
+
+void road_welch_stream_push(road_welch_stream *s, size_t count, const double *const *sig,
+                            const size_t *stride)
+{
+	const size_t segment = s->welch.segment, half = segment / 2;
+	size_t i = 0;
+	while (i < count) {
+		/* the rest of the half being filled, or of the block */
+		const size_t in_half = s->fill < half ? s->fill : s->fill - half;
+		const size_t m = half - in_half < count - i ? half - in_half : count - i;
+		const size_t at = (s->fill < half ? s->older : 1 - s->older) * half + in_half;
+		for (size_t g = 0; g < s->nsig; g++) {
+			double *b = s->buf + g * segment + at;
+			const double *x = sig[g] + i * stride[g];
+			for (size_t k = 0; k < m; k++)
+				b[k] = x[k * stride[g]];
+		}
+		i += m;
+		s->fill += m;
+		if (s->fill == segment) {
+			for (size_t g = 0; g < s->nsig; g++) {
+				const double *b = s->buf + g * segment;
+				road_welch_add(&s->welch, b + s->older * half, b + (1 - s->older) * half,
+				               s->sum[g]);
+			}
+			s->older = 1 - s->older;
+			s->fill = half;
+			s->segments++;
+		}
+	}
+}
+
+void road_welch_stream_finish(road_welch_stream *s, double dt_s)
+{
+	for (size_t g = 0; g < s->nsig; g++)
+		road_welch_finish(&s->welch, dt_s, s->segments, s->sum[g]);
+}
+
+void road_welch_stream_free(road_welch_stream *s)
+{
+	if (s->buf)
+		road_welch_free(&s->welch);
+	free(s->buf);
+	memset(s, 0, sizeof *s);
+}

@@ -182,3 +182,61 @@ void road_wk_step_run(const road_wk_step *f, double x[QCAR_WK_NSTATE], double *u
 	memcpy(x + 4, &xb, sizeof xb);
 	*u_prev = u0;
 }
+
+/* Four weightings at once, one per lane: state a of filter l in lane l of
+ * s_a, so that x <- p0 x + p1 swap(x) + (g0 u_prev + g1 u) is, per lane,
+ * road_wk_step_run's arithmetic, product for product and sum for sum, and
+ * the chains of the four filters run side by side.  The eight states are
+ * written out one by one (a loop over them is not unrolled at -O2, and
+ * its copies then go through memory). */
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__linux__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+void road_wk_step_run4(const road_wk_step *const f[4], double x[4][QCAR_WK_NSTATE],
+                       double u_prev[4], int first, size_t count, const double *const u[4],
+                       size_t stride, double *restrict const out[4])
+{
+	_Static_assert(N == 8, "the eight states are written out");
+	road_v4d p0[N], p1[N], g0[N], g1[N], c[N], s[N];
+	for (int a = 0; a < N; a++)
+		for (int l = 0; l < 4; l++) {
+			p0[a][l] = f[l]->p0[a];
+			p1[a][l] = f[l]->p1[a];
+			g0[a][l] = f[l]->g0[a];
+			g1[a][l] = f[l]->g1[a];
+			c[a][l] = f[l]->c[a];
+			s[a][l] = x[l][a];
+		}
+	road_v4d s0 = s[0], s1 = s[1], s2 = s[2], s3 = s[3], s4 = s[4], s5 = s[5], s6 = s[6],
+	         s7 = s[7];
+	road_v4d u0 = { u_prev[0], u_prev[1], u_prev[2], u_prev[3] };
+	const double *u_0 = u[0], *u_1 = u[1], *u_2 = u[2], *u_3 = u[3];
+	double *restrict o0 = out[0], *restrict o1 = out[1], *restrict o2 = out[2],
+	                 *restrict o3 = out[3];
+	for (size_t i = 0; i < count; i++) {
+		const road_v4d u1 = { u_0[i * stride], u_1[i * stride], u_2[i * stride],
+			                  u_3[i * stride] };
+		if (!first || i > 0) {
+#define STATE(a, self, pair) (p0[a] * self + (p1[a] * pair + (g0[a] * u0 + g1[a] * u1)))
+			const road_v4d n0 = STATE(0, s0, s1), n1 = STATE(1, s1, s0);
+			const road_v4d n2 = STATE(2, s2, s3), n3 = STATE(3, s3, s2);
+			const road_v4d n4 = STATE(4, s4, s5), n5 = STATE(5, s5, s4);
+			const road_v4d n6 = STATE(6, s6, s7), n7 = STATE(7, s7, s6);
+#undef STATE
+			s0 = n0, s1 = n1, s2 = n2, s3 = n3, s4 = n4, s5 = n5, s6 = n6, s7 = n7;
+		}
+		u0 = u1;
+		const road_v4d y = ((c[0] * s0 + c[4] * s4) + (c[1] * s1 + c[5] * s5)) +
+		                   ((c[2] * s2 + c[6] * s6) + (c[3] * s3 + c[7] * s7));
+		o0[i] = y[0];
+		o1[i] = y[1];
+		o2[i] = y[2];
+		o3[i] = y[3];
+	}
+	s[0] = s0, s[1] = s1, s[2] = s2, s[3] = s3, s[4] = s4, s[5] = s5, s[6] = s6, s[7] = s7;
+	for (int a = 0; a < N; a++)
+		for (int l = 0; l < 4; l++)
+			x[l][a] = s[a][l];
+	for (int l = 0; l < 4; l++)
+		u_prev[l] = u0[l];
+}

@@ -332,6 +332,53 @@ Test(ride_road_sim, two_tracks_cross_spectrum_is_rho_g)
 	qcar_ride_free(m);
 }
 
+/* The coherence at the synthesis's lines (linear in n) and at the error
+ * integral's points (geometric), interpolated between exact nodes: every
+ * value within 16 eps of qcar_road_coherence at that n (rounding: the
+ * exact function moves by 2.5 eps between neighbouring arguments; 10.5 eps
+ * measured), and 0 only where the coherence has fallen below 2^-64;
+ * independent and identical tracks 0 and 1 exactly. */
+Test(ride_road_sim, the_coherence_on_a_grid_is_the_coherence)
+{
+	enum { N = 60000 };
+	double *rho = malloc(N * sizeof *rho);
+	cr_assert(rho);
+	const double waviness[] = { 2.0, 2.5, 1.2 };
+	for (int w = 0; w < 3; w++)
+		for (int geometric = 0; geometric < 2; geometric++) {
+			/* 600 s at 1 ms and 20 m/s; 2048 points over 5.5 decades */
+			const double n0 = geometric ? 1e-4 : 1.0 / 600.25 / 20.0;
+			const double step = geometric ? log(5.5e4) / 2047.0 : n0;
+			const size_t count = geometric ? 2048 : N;
+			road_coherence_grid(QCAR_COHERENCE_ISOTROPIC, waviness[w], 1.613, n0, step, geometric,
+			                    count, rho);
+			double worst = 0.0;
+			size_t zeros = 0;
+			for (size_t i = 0; i < count; i++) {
+				const double n = geometric ? n0 * exp(step * (double)i) : n0 + step * (double)i;
+				const double exact = qcar_road_coherence(QCAR_COHERENCE_ISOTROPIC, waviness[w], n,
+				                                         1.613);
+				if (rho[i] == 0.0) {
+					zeros++;
+					cr_expect(exact < 0x1p-64, "w %g: 0 at n %g where rho is %g", waviness[w], n,
+					          exact);
+				} else {
+					worst = fmax(worst, fabs(rho[i] - exact));
+				}
+			}
+			cr_expect(worst <= 16.0 * DBL_EPSILON, "w %g, %s grid: off by %g", waviness[w],
+			          geometric ? "geometric" : "linear", worst);
+			cr_expect(zeros > 0 && zeros < count, "w %g: %zu zeros", waviness[w], zeros);
+		}
+	road_coherence_grid(QCAR_COHERENCE_INDEPENDENT, 2.0, 1.6, 0.01, 0.01, 0, 100, rho);
+	for (int i = 0; i < 100; i++)
+		cr_assert_eq(rho[i], 0.0);
+	road_coherence_grid(QCAR_COHERENCE_IDENTICAL, 2.0, 1.6, 0.01, 0.01, 0, 100, rho);
+	for (int i = 0; i < 100; i++)
+		cr_assert_eq(rho[i], 1.0);
+	free(rho);
+}
+
 /* The same seed, the same bytes; another seed, another road. */
 Test(ride_road_sim, same_seed_same_bytes)
 {

@@ -495,6 +495,18 @@ static qcar_status expected_errors(const qcar_ride *m, const qcar_road *band,
 		return QCAR_ENOMEM;
 	}
 	double complex *yp = h + no * nc;     /* each output's response to each profile */
+	/* the profiles' coherence on the grid, pair by pair */
+	const int npair = t->n * (t->n - 1) / 2;
+	double *rho_grid = malloc(sizeof(double) * (size_t)(np * (npair > 0 ? npair : 1)));
+	if (!rho_grid) {
+		free(h);
+		qcar_ride_freq_free(fr);
+		return QCAR_ENOMEM;
+	}
+	for (int p = 1, q = 0; p < t->n; p++)
+		for (int s = 0; s < p; s++, q++)
+			road_coherence_grid(coherence, band->waviness, fabs(t->y_m[p] - t->y_m[s]), lo / v,
+			                    step, 1, (size_t)np, rho_grid + (size_t)q * (size_t)np);
 	double integral[MAXR] = { 0 }, own[MAXR] = { 0 };
 	for (int i = 0; i < np; i++) {
 		const double f = lo * exp(step * i), w = CORE_TWO_PI * f;
@@ -504,7 +516,11 @@ static qcar_status expected_errors(const qcar_ride *m, const qcar_road *band,
 			break;
 		const double g = qcar_road_psd_temporal(band, f);
 		double rho[ROAD_MAX_TRACKS][ROAD_MAX_TRACKS];
-		road_tracks_coherence(t, coherence, band->waviness, f / v, rho);
+		for (int p = 0, q = 0; p < t->n; p++) {
+			rho[p][p] = 1.0;
+			for (int s = 0; s < p; s++, q++)
+				rho[p][s] = rho[s][p] = rho_grid[(size_t)q * (size_t)np + (size_t)i];
+		}
 		double complex delay[MAXC];
 		for (int c = 0; c < nc; c++)
 			delay[c] = CMPLX(cos(w * tau[c]), -sin(w * tau[c]));
@@ -548,6 +564,7 @@ static qcar_status expected_errors(const qcar_ride *m, const qcar_road *band,
 		}
 	}
 	free(h);
+	free(rho_grid);
 	qcar_ride_freq_free(fr);
 	if (st != QCAR_OK)
 		return st;

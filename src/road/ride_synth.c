@@ -32,16 +32,6 @@ void road_tracks_of(const qcar_ride *m, qcar_coherence coherence, road_tracks *t
 		t->y_m[p] /= count[p];
 }
 
-void road_tracks_coherence(const road_tracks *t, qcar_coherence coherence, double waviness,
-                           double n_cyc_m, double rho[ROAD_MAX_TRACKS][ROAD_MAX_TRACKS])
-{
-	for (int p = 0; p < t->n; p++)
-		for (int s = 0; s <= p; s++)
-			rho[p][s] = rho[s][p] = p == s ? 1.0
-			            : qcar_road_coherence(coherence, waviness, n_cyc_m,
-			                                  fabs(t->y_m[p] - t->y_m[s]));
-}
-
 /* The coherence on a grid: rho at n_i = n0 + i step (geometric: n0 e^(i
  * step)), i = 0 .. count - 1.  qcar_road_coherence costs a microsecond or
  * more, and a record's synthesis has tens of thousands of lines below the
@@ -50,15 +40,18 @@ void road_tracks_coherence(const road_tracks *t, qcar_coherence coherence, doubl
  * lines and interpolated between them.  A block spans at most RHO_BLOCK
  * lines and, in a = 2 pi n dy, at most RHO_SPAN of its start: rho's one
  * singularity is at a = 0, so the interpolant's error is within about
- * 2 (RHO_SPAN / 2)^RHO_NODES / 2^(RHO_NODES - 1), under 1e-17.  Each block
- * is also checked against the exact value halfway between two nodes, and
- * taken line by line where they differ by more than RHO_CHECK; blocks too
- * short for the nodes are too.  Past the first block that starts below
+ * 2 (RHO_SPAN / 2)^RHO_NODES / 2^(RHO_NODES - 1), under 1e-17; what is
+ * left is rounding: the nodes' own (qcar_road_coherence moves by up to 2.5
+ * eps between neighbouring arguments) through the interpolant, and
+ * Clenshaw's sum, about 10 eps in all (test_ride_sim).  Each block is also
+ * checked against the exact value halfway between two nodes, and taken
+ * line by line where they differ by more than RHO_CHECK, a failure of
+ * smoothness and not rounding; blocks too short for the nodes are too.  Past the first block that starts below
  * ROAD_RHO_NEGLIGIBLE the rest is 0 (the coherence of the isotropic
  * surface falls monotonically). */
 enum { RHO_NODES = 13, RHO_BLOCK = 256 };
 #define RHO_SPAN 0.2
-#define RHO_CHECK (4.0 * DBL_EPSILON)
+#define RHO_CHECK (64.0 * DBL_EPSILON)
 
 static double grid_n(double n0, double step, int geometric, double i)
 {

@@ -177,10 +177,6 @@ typedef struct road_tracks {
 	double y_m[ROAD_MAX_TRACKS];
 } road_tracks;
 void road_tracks_of(const qcar_ride *model, qcar_coherence coherence, road_tracks *t);
-/* rho[p][s], the coherence of profiles p and s at n_cyc_m > 0 (1 on the
- * diagonal). */
-void road_tracks_coherence(const road_tracks *t, qcar_coherence coherence, double waviness,
-                           double n_cyc_m, double rho[ROAD_MAX_TRACKS][ROAD_MAX_TRACKS]);
 /* rho[i] = qcar_road_coherence(coherence, waviness, n_i, dy_m) on the
  * grid n_i = n0 + i step, or n0 e^(i step) when geometric (i < count,
  * n0 > 0), to rounding: exactly at Chebyshev nodes of blocks of the grid,

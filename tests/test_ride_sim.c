@@ -501,6 +501,77 @@ Test(ride_road_sim, a_damper_to_the_road)
 	qcar_ride_free(m);
 }
 
+/* The model's step in the real modal form of A where A has complex
+ * poles (the built-ins), with real ones too (an overdamped quarter car):
+ * each within its statistical error. */
+Test(ride_road_sim, modal_steps_with_complex_and_real_poles)
+{
+	static const char *const overdamped =
+		"[model]\nname = overdamped\n"
+		"[body body]\nmass = 317.5\n"
+		"[mass wheel]\nmass = 45.4\nat = 0, 0\n"
+		"[road road]\nat = 0, 0\n"
+		"[spring suspension]\nbetween = body wheel\nk = 22000\nc = 40000\n"
+		"[spring tire]\nbetween = wheel road\nk = 192000\n"
+		"[output body_acc]\nacc = body\nweight = Wk\n"
+		"[output tire_load]\nforce = tire\n";
+	qcar_ride *models[] = { builtin("full"), from_text(overdamped) };
+	const qcar_road road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	for (int i = 0; i < 2; i++) {
+		int modal = -1;
+		cr_assert_eq(road_ride_step_form(models[i], 0.001, &modal), QCAR_OK);
+		cr_expect_eq(modal, 1, "%s", models[i]->name);
+		qcar_ride_road_sim s;
+		simulate(models[i], &road, QCAR_COHERENCE_ISOTROPIC, 300.0, 0.001, 31, 0, &s);
+		expect_within(models[i], &s, models[i]->name);
+		qcar_ride_road_sim_free(&s);
+		qcar_ride_free(models[i]);
+	}
+}
+
+/* A defective A (a unit mass on a unit spring to the road, critically
+ * damped to the ground: a double pole at -1) is stepped densely; its
+ * acceleration, s^2 / (s + 1)^2 from the road, and its spring's force,
+ * 1 / (s + 1)^2 - 1 = -(s^2 + 2 s) / (s + 1)^2, against their exact RMS
+ * over the synthesised band (trapezoid in ln f, 20,000 points) within
+ * five of their statistical errors sqrt(integral G_y^2 df / T) / (2 rms),
+ * both of the closed form. */
+Test(ride_road_sim, a_defective_model_is_stepped_densely)
+{
+	qcar_ride *m = from_text("[model]\nname = critical\n"
+	                         "[mass mass]\nmass = 1\nat = 0, 0\n"
+	                         "[road road]\nat = 0, 0\n"
+	                         "[spring spring]\nbetween = mass road\nk = 1\n"
+	                         "[spring damper]\nbetween = mass ground\nk = 0\nc = 2\n"
+	                         "[output acc]\nacc = mass\n"
+	                         "[output force]\nforce = spring\n");
+	int modal = -1;
+	cr_assert_eq(road_ride_step_form(m, 0.001, &modal), QCAR_OK);
+	cr_expect_eq(modal, 0);
+	const qcar_road road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	qcar_ride_road_sim s;
+	simulate(m, &road, QCAR_COHERENCE_ISOTROPIC, 600.0, 0.001, 31, 0, &s);
+	enum { P = 20000 };
+	const double lo = s.f_lo_hz, hi = s.f_hi_hz, step = log(hi / lo) / (P - 1);
+	for (int r = 0; r < 2; r++) {
+		double var = 0.0, g2 = 0.0;
+		for (int i = 0; i < P; i++) {
+			const double f = lo * exp(step * i), w = 2.0 * M_PI * f;
+			const double h2 = (pow(w, 4) + (r == 1 ? 4.0 * w * w : 0.0)) / pow(1.0 + w * w, 2);
+			const double g = h2 * qcar_road_psd_temporal(&road, f);
+			const double weight = (i == 0 || i == P - 1 ? 0.5 : 1.0) * step * f;
+			var += weight * g;
+			g2 += weight * g * g;
+		}
+		const double rms = sqrt(var), sd = sqrt(g2 / s.record_s) / (2.0 * rms);
+		cr_expect(fabs(s.rms[r] - rms) <= 5.0 * sd, "row %d: %.6g against %.6g (sd %.3g)", r,
+		          s.rms[r], rms, sd);
+		cr_expect(sd < 0.05 * rms, "row %d: sd %g of %g", r, sd, rms);
+	}
+	qcar_ride_road_sim_free(&s);
+	qcar_ride_free(m);
+}
+
 /* The four-lane step of the weightings is road_wk_step_run on each lane,
  * bit for bit, in blocks (lanes sharing an input and repeating a
  * filter). */

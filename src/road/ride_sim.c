@@ -117,12 +117,120 @@ qcar_status qcar_ride_road_sim_check(const qcar_ride *model, const qcar_road *ro
  * (doc/theory-road.md). */
 typedef struct stepper {
 	int ns, nc, nsv, nz, nov;
+	/* modal: the state is eta = T^-1 xi in the real modal basis of A (a
+	 * pair of states per complex pole pair, as Wk's step), stepped as eta
+	 * <- p0 eta + p1 swap(eta) + psi d; else xi itself, by phi */
+	int modal;
 	road_v4d phi[MAXS * MAXV];       /* column j of phi: phi[j * nsv + v] */
-	road_v4d psi[MAXC * MAXV];       /* column c of psi / dt */
-	road_v4d out[MAXZ * MAXOV];      /* column i of the outputs' rows, [sc, g, se] */
+	road_v4d p0[MAXV], p1[MAXV];
+	road_v4d psi[MAXC * MAXV];       /* column c of psi / dt (T^-1 psi / dt when modal) */
+	road_v4d out[MAXZ * MAXOV];      /* column i of the outputs' rows, [sc (sc T), g, se] */
 	double ainvb[MAXS * MAXC];       /* A^-1 B, row-major */
+	double t_dof[QCAR_RIDE_MAX_DOF * MAXS];   /* modal: T's rows of the DOFs */
 	int rate_of[MAXC];               /* the rate's place in z, -1 when no output reads it */
 } stepper;
+
+/* The modal form of the step: A's eigenvectors (dgeev) as T = [Re v, Im v,
+ * ...] for its complex pairs, then its real eigenvectors; T^-1 phi T is
+ * then block diagonal, 2 x 2 blocks [[c, s], [-s, c]] e^(sigma dt) for the
+ * pairs and 1 x 1 for the real poles.  What it holds outside those blocks
+ * is rounding, measured against its largest entry: beyond
+ * ROAD_WK_STEP_OFF_MAX (a defective or badly conditioned A) the form is
+ * not taken, nor when LAPACK fails; the dense step stays.  phi and psi
+ * row-major, psi already over dt; sums in long double. */
+static void stepper_modal(const qcar_ride *m, stepper *s, const double *phi, const double *psi)
+{
+	const int n = s->ns, nc = s->nc;
+	int lwork;
+	if (core_lapack_dgeev_lwork(n, &lwork) != QCAR_OK)
+		return;
+	double *buf = malloc(sizeof(double) * (size_t)(6 * n * n + 2 * n + lwork));
+	int ipiv[MAXS];
+	if (!buf)
+		return;
+	double *a = buf, *vr = a + n * n, *t = vr + n * n, *lu = t + n * n, *tinv = lu + n * n;
+	double *pt = tinv + n * n, *wr = pt + n * n, *wi = wr + n, *work = wi + n;
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j < n; j++)
+			a[j * n + i] = m->a[i * n + j];   /* column-major */
+	if (core_lapack_dgeev(n, a, wr, wi, vr, work, lwork) != QCAR_OK)
+		goto done;
+	/* T, column-major: the pairs first (dgeev gives Re v, Im v of each in
+	 * two columns, wi > 0 first), then the real poles */
+	int col = 0, paired_states = 0;
+	for (int pass = 0; pass < 2; pass++)
+		for (int j = 0; j < n; j++) {
+			const int pair = wi[j] != 0.0;
+			if (pair && (wi[j] < 0.0 || j + 1 >= n || wi[j + 1] != -wi[j]))
+				continue;
+			if (pair != (pass == 0))
+				continue;
+			for (int k = 0; k <= pair; k++, col++)
+				memcpy(t + col * n, vr + (j + k) * n, sizeof(double) * (size_t)n);
+		}
+	for (int j = 0; j < n; j++)
+		paired_states += wi[j] != 0.0;
+	if (col != n)
+		goto done;
+	memcpy(lu, t, sizeof(double) * (size_t)(n * n));
+	memset(tinv, 0, sizeof(double) * (size_t)(n * n));
+	for (int i = 0; i < n; i++)
+		tinv[i * n + i] = 1.0;
+	if (core_lapack_dgesv(n, n, lu, ipiv, tinv) != QCAR_OK)
+		goto done;
+	/* phi T (row-major), then T^-1 phi T: its blocks */
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j < n; j++) {
+			long double x = 0.0L;
+			for (int k = 0; k < n; k++)
+				x += (long double)phi[i * n + k] * t[j * n + k];
+			pt[i * n + j] = (double)x;
+		}
+	/* state i is of a pair when i < paired_states; two real poles share a
+	 * slot of the vectors with p1 = 0 */
+	double largest = 0.0, off = 0.0, p0[MAXS], p1[MAXS] = { 0 };
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j < n; j++) {
+			long double x = 0.0L;
+			for (int k = 0; k < n; k++)
+				x += (long double)tinv[k * n + i] * pt[k * n + j];
+			const double v = (double)x;
+			largest = fmax(largest, fabs(v));
+			if (j == i)
+				p0[i] = v;
+			else if (j == (i ^ 1) && i < paired_states)
+				p1[i] = v;
+			else
+				off = fmax(off, fabs(v));
+		}
+	if (!(off <= ROAD_WK_STEP_OFF_MAX * largest))
+		goto done;
+	memset(s->p0, 0, sizeof s->p0);
+	memset(s->p1, 0, sizeof s->p1);
+	for (int i = 0; i < n; i++) {
+		s->p0[i / 4][i % 4] = p0[i];
+		s->p1[i / 4][i % 4] = p1[i];
+		for (int c = 0; c < nc; c++) {
+			long double x = 0.0L;
+			for (int k = 0; k < n; k++)
+				x += (long double)tinv[k * n + i] * psi[k * nc + c];
+			s->psi[c * s->nsv + i / 4][i % 4] = (double)x;
+		}
+	}
+	for (int o = 0; o < m->noutput; o++)
+		for (int j = 0; j < n; j++) {
+			long double x = 0.0L;
+			for (int k = 0; k < n; k++)
+				x += (long double)m->output[o].sc[k] * t[j * n + k];
+			s->out[j * s->nov + o / 4][o % 4] = (double)x;
+		}
+	for (int d = 0; d < m->ndof; d++)
+		for (int j = 0; j < n; j++)
+			s->t_dof[d * n + j] = t[j * n + d];
+	s->modal = 1;
+done:
+	free(buf);
+}
 
 /* z, what the outputs read, for a sample: xi (ns, padded to 4 nsv), the
  * roads (nc), the rates that some output reads. */
@@ -179,11 +287,13 @@ static qcar_status stepper_init(const qcar_ride *m, double dt, stepper *s)
 	}
 	if ((st = qcar_expm_compute(na, aug, e, NULL, ws)) != QCAR_OK)
 		goto done;
+	/* phi and psi / dt row-major, into lu and x (done with) */
+	double *phi = lu, *psi = x;
 	for (int i = 0; i < ns; i++) {
 		for (int j = 0; j < ns; j++)
-			s->phi[j * s->nsv + i / 4][i % 4] = e[i * na + j];
+			phi[i * ns + j] = s->phi[j * s->nsv + i / 4][i % 4] = e[i * na + j];
 		for (int c = 0; c < nc; c++)
-			s->psi[c * s->nsv + i / 4][i % 4] = e[i * na + ns + c] / dt;
+			psi[i * nc + c] = s->psi[c * s->nsv + i / 4][i % 4] = e[i * na + ns + c] / dt;
 	}
 	/* the outputs' rows on z */
 	for (int o = 0; o < no; o++) {
@@ -199,9 +309,22 @@ static qcar_status stepper_init(const qcar_ride *m, double dt, stepper *s)
 				s->out[s->rate_of[c] * s->nov + o / 4][o % 4] = out->se[c];
 		}
 	}
+	s->modal = 0;
+	stepper_modal(m, s, phi, psi);
 done:
 	qcar_expm_workspace_free(ws);
 	free(buf);
+	return st;
+}
+
+qcar_status road_ride_step_form(const qcar_ride *m, double dt, int *modal)
+{
+	stepper *s = aligned_alloc(32, (sizeof *s + 31) / 32 * 32);
+	if (!s)
+		return QCAR_ENOMEM;
+	const qcar_status st = stepper_init(m, dt, s);
+	*modal = s->modal;
+	free(s);
 	return st;
 }
 
@@ -261,6 +384,39 @@ products(int nv, const road_v4d *restrict col, int nx, const double *restrict x,
 	}
 }
 
+/* Vectors v0 .. v0 + n - 1 of the modal step from x into dst: p0 x + p1
+ * swap(x) + sum_c psi_c d_c, the pairs of states within a vector. */
+static inline __attribute__((always_inline)) void
+modal_step(const int n, int v0, const stepper *restrict s, const double *restrict x,
+           const double *restrict d, double *restrict dst)
+{
+	const int nsv = s->nsv;
+	road_v4d u[4];
+	EACH4(n, v, u[v] = s->psi[v0 + v] * d[0];);
+	for (int c = 1; c < s->nc; c++) {
+		const double e = d[c];
+		EACH4(n, v, u[v] += s->psi[c * nsv + v0 + v] * e;);
+	}
+	EACH4(n, v, road_v4d e; LOAD4(e, x + 4 * (v0 + v));
+	      const road_v4d t = (s->p0[v0 + v] * e + s->p1[v0 + v] * ROAD_SWAP_PAIRS(e)) + u[v];
+	      STORE4(dst + 4 * (v0 + v), t););
+}
+
+static inline __attribute__((always_inline)) void
+modal_steps(const stepper *restrict s, const double *restrict x, const double *restrict d,
+            double *restrict dst)
+{
+	int v0 = 0;
+	for (; v0 + 4 <= s->nsv; v0 += 4)
+		modal_step(4, v0, s, x, d, dst);
+	switch (s->nsv - v0) {
+	case 1: modal_step(1, v0, s, x, d, dst); break;
+	case 2: modal_step(2, v0, s, x, d, dst); break;
+	case 3: modal_step(3, v0, s, x, d, dst); break;
+	default: break;
+	}
+}
+
 /* One block: the rows z[i] = [xi, r, r'] at samples k0 + i (z[0]'s xi
  * from *xi), xi stepped after each of the first `steps` rows on the
  * slopes of the roads, the last one's successor back into *xi; the
@@ -286,7 +442,11 @@ static void step_block(const stepper *s, double *xi, size_t k0, size_t count, si
 			double d[MAXC];
 			for (int c = 0; c < nc; c++)
 				d[c] = r[c][k + 1] - r[c][k];
-			products(s->nsv, s->phi, s->ns, zi, s->psi, nc, d, i + 1 < count ? zi + nz : xi);
+			double *next = i + 1 < count ? zi + nz : xi;
+			if (s->modal)
+				modal_steps(s, zi, d, next);
+			else
+				products(s->nsv, s->phi, s->ns, zi, s->psi, nc, d, next);
 		}
 	}
 	const int nu = nz - base;
@@ -374,7 +534,12 @@ static void take_block(run *u, size_t k0, size_t count, const double *z, const d
 	for (size_t i = i0; i < count && u->kept + (i - i0) < u->n_stretch; i++) {
 		const double *zi = z + i * (size_t)s->nz;
 		for (int d = 0; d < u->m->ndof; d++) {
-			double v = zi[d];
+			double v = 0.0;
+			if (s->modal)
+				for (int j = 0; j < s->ns; j++)
+					v += s->t_dof[d * s->ns + j] * zi[j];
+			else
+				v = zi[d];
 			for (int c = 0; c < s->nc; c++)
 				v -= s->ainvb[d * s->nc + c] * r[c][k0 + i];
 			u->stretch_dof[d][u->kept + (i - i0)] = v;
@@ -459,7 +624,7 @@ static double complex cross(const road_tracks *t, double rho[ROAD_MAX_TRACKS][RO
  * (2 a_v).  Each PSD in units of the variance (as the quarter car's),
  * log trapezoid over the band.  A row cancelled to rounding
  * (ROAD_SIM_CANCELLED) has sd 0. */
-static qcar_status expected_errors(const qcar_ride *m, const qcar_road *band,
+static qcar_status expected_errors(const qcar_ride *m, int modal, const qcar_road *band,
                                    qcar_coherence coherence, const road_tracks *t,
                                    const double *tau, const qcar_ride_row *rows, int nrows,
                                    const double *rms_band, double record_s, double *rms_sd)
@@ -485,8 +650,10 @@ static qcar_status expected_errors(const qcar_ride *m, const qcar_road *band,
 			k2[r][a] = k * k;
 		}
 	}
+	/* the modal form where the model's step is modal, else (a defective
+	 * or badly conditioned A) the closed one */
 	qcar_ride_freq *fr = NULL;
-	qcar_status st = qcar_ride_freq_alloc(m, &fr);
+	qcar_status st = modal ? qcar_ride_freq_alloc(m, &fr) : QCAR_OK;
 	if (st != QCAR_OK && st != QCAR_ELAPACK)
 		return st;
 	double complex *h = malloc(sizeof(double complex) * (size_t)(no * nc + no * t->n));
@@ -511,7 +678,6 @@ static qcar_status expected_errors(const qcar_ride *m, const qcar_road *band,
 	for (int i = 0; i < np; i++) {
 		const double f = lo * exp(step * i), w = CORE_TWO_PI * f;
 		const double weight = (i == 0 || i == np - 1 ? 0.5 : 1.0) * step * f;
-		/* the modal form, or the closed one where A is defective */
 		if ((st = fr ? qcar_ride_freq_eval(fr, f, h) : qcar_ride_freq_closed(m, f, h)) != QCAR_OK)
 			break;
 		const double g = qcar_road_psd_temporal(band, f);
@@ -786,7 +952,7 @@ qcar_status qcar_ride_road_simulate(const qcar_ride *model, const qcar_road *roa
 			goto done;
 		}
 		memcpy(out->rms_band, quad.rms, sizeof out->rms_band);
-		if ((st = expected_errors(m, &band, coherence, &tracks, tau, u->rows, u->nrows,
+		if ((st = expected_errors(m, s->modal, &band, coherence, &tracks, tau, u->rows, u->nrows,
 		                          out->rms_band, out->record_s, out->rms_sd)) != QCAR_OK) {
 			core_error_set(err, st, "simulation", "the expected error: %s", qcar_strerror(st));
 			goto done;

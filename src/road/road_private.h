@@ -15,6 +15,12 @@
 typedef double road_v4d __attribute__((vector_size(4 * sizeof(double))));
 typedef uint64_t road_v4u __attribute__((vector_size(4 * sizeof(uint64_t))));
 typedef int64_t road_v4i __attribute__((vector_size(4 * sizeof(int64_t))));
+/* The lanes of a road_v4d swapped in pairs: (x1, x0, x3, x2). */
+#if defined(__clang__)
+#define ROAD_SWAP_PAIRS(v) __builtin_shufflevector((v), (v), 1, 0, 3, 2)
+#else
+#define ROAD_SWAP_PAIRS(v) __builtin_shuffle((v), (road_v4i){ 1, 0, 3, 2 })
+#endif
 
 /* States of the car on the road (doc/theory-road.md):
  *   x' = A x + b q',   q' the road velocity. */
@@ -209,7 +215,11 @@ static inline size_t road_ride_array_bytes(size_t n_fft)
 	return (n_fft / 2 + 1) * sizeof(double _Complex);
 }
 
-/* ride_sim.c: a row whose exact variance over the band is at most this
+/* ride_sim.c: whether the model's step at dt is taken in the real modal
+ * form of A (*modal 1) or dense (0: a defective or badly conditioned A).
+ * Statuses of the discretisation. */
+qcar_status road_ride_step_form(const qcar_ride *model, double dt, int *modal);
+/* A row whose exact variance over the band is at most this
  * many DBL_EPSILON of what its contacts give each on its own (their
  * responses' squares summed) is cancelled to rounding (the roll of a
  * car symmetric left and right on identical tracks): its expected error

@@ -4,8 +4,8 @@
 # the two tracks when the model has two, and a stretch of the simulated
 # road at the front and rear contacts with the body's heave and pitch.
 #
-#   gnuplot -c ride_road.gp DATA.csv IMAGE TERMINAL MODEL SUBTITLE GROUPS UNITS
-#              TITLES TRACKS FRONT REAR HEAVE PITCH SPEED
+#   gnuplot -c ride_road.gp DATA.csv IMAGE TERMINAL TITLE GROUPS UNITS TITLES
+#              "TRACKS|SPEED" "FRONT|REAR|HEAVE|PITCH"
 #
 # DATA: four blocks, two blank lines apart (SI units):
 #   0 analytic   f_hz, then one PSD column per output
@@ -14,18 +14,21 @@
 #   3 stretch    t_s,road_front_m,road_rear_m,heave_m,pitch_rad
 # GROUPS lists the outputs (1-based) of each PSD panel, panels separated
 # by '|'; UNITS their PSD units the same way; TITLES the outputs' names
-# as words; TRACKS 1 when the coherence panel is drawn; FRONT and REAR the
-# keys of the two roads; HEAVE and PITCH the body's DOFs ("" if none).
+# as words; TRACKS 1 when the coherence panel is drawn, SPEED in m/s;
+# FRONT and REAR the keys of the two roads; HEAVE and PITCH the body's
+# DOFs (empty if none).  (gnuplot passes at most nine arguments.)
 
 data = ARG1
-groups = ARG6
-units = ARG7
-titles = ARG8
-tracks = int(ARG9)
-heave = ARG12
-pitch = ARG13
-speed = real(ARG14)
+groups = ARG5
+units = ARG6
+titles = ARG7
 field(s, i) = (i == 1) ? (strstrt(s, "|") ? s[1:strstrt(s, "|") - 1] : s) : field(strstrt(s, "|") ? s[strstrt(s, "|") + 1:] : "", i - 1)
+tracks = int(field(ARG8, 1))
+speed = real(field(ARG8, 2))
+front = field(ARG9, 1)
+rear = field(ARG9, 2)
+heave = field(ARG9, 3)
+pitch = field(ARG9, 4)
 npsd = 1
 do for [i = 1:strlen(groups)] { if (groups[i:i] eq "|") { npsd = npsd + 1 } }
 npanel = npsd + tracks + 1
@@ -56,7 +59,7 @@ stats data index 3 using 1 nooutput
 t0 = STATS_min
 t1 = STATS_max
 
-set multiplot layout nrow,2 title sprintf("The %s model on a random road\n%s", ARG4, ARG5) noenhanced font ",13"
+set multiplot layout nrow,2 title ARG4 noenhanced font ",13"
 set logscale xy
 set format x "10^{%L}"
 set format y "10^{%L}"
@@ -65,7 +68,10 @@ set xlabel "frequency f (Hz)"
 set key bottom left box opaque samplen 2 spacing 1.1 font ",9"
 do for [p = 1:npsd] {
 	g = field(groups, p)
-	# the y range: the analytic curves over the shown band, at most nine decades
+	# the y range: the analytic curves over the shown band, at most nine
+	# decades (stats keeps only the points inside the ranges: the last
+	# panel's y range goes first)
+	set autoscale y
 	hi = 0
 	lo = 1e300
 	do for [i = 1:words(g)] {
@@ -102,17 +108,17 @@ if (strlen(pitch) > 0) { set y2label "pitch (mrad)"; set y2tics; set ytics nomir
 set title sprintf("simulated, x = v t = %.0f .. %.0f m", t0 * speed, t1 * speed) font ",10"
 set key top left horizontal box opaque
 if (strlen(heave) > 0 && strlen(pitch) > 0) {
-	plot data index 3 using 1:($2 * 1e3) with lines lw 1 lc rgb "#444444" title ARG10, \
-	     ''   index 3 using 1:($3 * 1e3) with lines lw 1 lc rgb "#a0a0a0" title ARG11, \
+	plot data index 3 using 1:($2 * 1e3) with lines lw 1 lc rgb "#444444" title front, \
+	     ''   index 3 using 1:($3 * 1e3) with lines lw 1 lc rgb "#a0a0a0" title rear, \
 	     ''   index 3 using 1:($4 * 1e3) with lines lw 2 lc rgb colour[1] title heave." heave", \
 	     ''   index 3 using 1:($5 * 1e3) axes x1y2 with lines lw 2 lc rgb colour[2] title pitch." (right axis)"
 } else {
 	if (strlen(heave) > 0) {
-		plot data index 3 using 1:($2 * 1e3) with lines lw 1 lc rgb "#444444" title ARG10, \
+		plot data index 3 using 1:($2 * 1e3) with lines lw 1 lc rgb "#444444" title front, \
 		     ''   index 3 using 1:($4 * 1e3) with lines lw 2 lc rgb colour[1] title heave." heave"
 	} else {
-		plot data index 3 using 1:($2 * 1e3) with lines lw 1 lc rgb "#444444" title ARG10, \
-		     ''   index 3 using 1:($3 * 1e3) with lines lw 1 lc rgb "#a0a0a0" title ARG11
+		plot data index 3 using 1:($2 * 1e3) with lines lw 1 lc rgb "#444444" title front, \
+		     ''   index 3 using 1:($3 * 1e3) with lines lw 1 lc rgb "#a0a0a0" title rear
 	}
 }
 unset multiplot

@@ -322,6 +322,8 @@ int cli_ride_road_plot(const char *path, const qcar_ride *m, const qcar_ride_roa
 			const char *u = r->rows[i].unit;
 			if (strcmp(u, "1") == 0)
 				snprintf(unit_text[p.n], sizeof unit_text[0], "1/Hz");
+			else if (!strpbrk(u, "/^"))
+				snprintf(unit_text[p.n], sizeof unit_text[0], "%s^2/Hz", u);
 			else
 				snprintf(unit_text[p.n], sizeof unit_text[p.n], "(%s)^2/Hz", u);
 			unit[p.n] = unit_text[p.n];
@@ -352,13 +354,12 @@ int cli_ride_road_plot(const char *path, const qcar_ride *m, const qcar_ride_roa
 		snprintf(sub + len, sizeof sub - len, ", %s tracks",
 		         qcar_coherence_name(r->options.coherence));
 	}
-	char tracks[8], front[80], rear[80], speed[32];
-	snprintf(tracks, sizeof tracks, "%d", r->tracks > 1);
-	snprintf(front, sizeof front, "road at %s", m->contact[p.front].name);
-	snprintf(rear, sizeof rear, "road at %s", m->contact[p.rear].name);
-	snprintf(speed, sizeof speed, "%.17g", road->speed_m_s);
-	const char *extra[] = { m->name, sub, groups, units, titles, tracks, front, rear,
-		                p.heave >= 0 ? m->dof[p.heave].name : "",
-		                p.pitch >= 0 ? m->dof[p.pitch].name : "", speed, NULL };
+	char title[640], first[48], keys[256];
+	snprintf(title, sizeof title, "The %s model on a random road\n%s", m->name, sub);
+	snprintf(first, sizeof first, "%d|%.17g", r->tracks > 1, road->speed_m_s);
+	snprintf(keys, sizeof keys, "road at %s|road at %s|%s|%s", m->contact[p.front].name,
+	         m->contact[p.rear].name, p.heave >= 0 ? m->dof[p.heave].name : "",
+	         p.pitch >= 0 ? m->dof[p.pitch].name : "");
+	const char *extra[] = { title, groups, units, titles, first, keys, NULL };
 	return cli_plot("ride_road", path, write_plot_csv, &p, extra);
 }

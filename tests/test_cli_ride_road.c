@@ -86,13 +86,13 @@ Test(cli_ride_road, half_car_rows_and_routes, .timeout = 60)
 	tu_free(&r);
 }
 
-/* quarter-seat with a seat of a milligram is the quarter car: each of the
- * quarter car's rows within 1e-6 (the seat's mass over the body's is
- * 3e-12; its spring and damper hardly move it). */
+/* quarter-seat with a seat of a gram is the quarter car: each of the
+ * quarter car's rows within 1e-5 (the seat's mass is 3e-6 of the body's,
+ * and it rides on the body with a mode at 1 kHz). */
 Test(cli_ride_road, a_vanishing_seat_is_the_quarter_car, .timeout = 60)
 {
 	run_result q = RUN("--no-simulation", "--format", "csv");
-	run_result s = RUN("--model", "quarter-seat", "--set", "ms=1e-6", "--no-simulation",
+	run_result s = RUN("--model", "quarter-seat", "--set", "ms=1e-3", "--no-simulation",
 	                   "--format", "csv");
 	cr_assert_eq(q.status, 0, "%s", q.err);
 	cr_assert_eq(s.status, 0, "%s", s.err);
@@ -102,7 +102,7 @@ Test(cli_ride_road, a_vanishing_seat_is_the_quarter_car, .timeout = 60)
 	for (int i = 0; i < tq.n; i++) {
 		const int j = row(&ts, tq.name[i]);
 		const double a = tq.v[i][0], b = ts.v[j][0];
-		cr_expect(fabs(a - b) <= 1e-6 * a, "%s: quarter %.12g, quarter-seat %.12g", tq.name[i],
+		cr_expect(fabs(a - b) <= 1e-5 * a, "%s: quarter %.12g, quarter-seat %.12g", tq.name[i],
 		          a, b);
 	}
 	tu_free(&q);

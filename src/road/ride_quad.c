@@ -188,6 +188,8 @@ static void classify_rows(const qcar_ride *m, const qcar_road *road, qcar_cohere
 	const double v = road->speed_m_s, w = road->waviness;
 	const double f_lo = v * road->band_lo_cyc_m, f_hi = v * road->band_hi_cyc_m;
 	qcar_ride_infinite out_why[MAXO];
+	double q0[QCAR_RIDE_MAX_DOF * MAXC], q1[QCAR_RIDE_MAX_DOF * MAXC];
+	road_ride_taylor(m, q0, q1);   /* K is regular: assemble refuses a floating DOF */
 	for (int o = 0; o < m->noutput; o++) {
 		const qcar_ride_output *out = &m->output[o];
 		qcar_ride_infinite y = QCAR_RIDE_FINITE;
@@ -222,21 +224,13 @@ static void classify_rows(const qcar_ride *m, const qcar_road *road, qcar_cohere
 		 * + ...), and on an isotropic surface the warp between profiles,
 		 * whose PSD goes as f^min(w, 2) G (doc/theory-road.md) */
 		if (y == QCAR_RIDE_FINITE && f_lo == 0.0) {
-			double y0[MAXC], y1[MAXC], s0 = 0.0, s1 = 0.0;
+			/* from the statics: a stiff mode's eigenvectors would blur
+			 * the zeros */
+			double y0[MAXC], y1[MAXC], m0[MAXC], m1[MAXC], s0 = 0.0, s1 = 0.0;
+			road_ride_output_taylor(m, q0, q1, o, y0, y1, m0, m1);
 			for (int c = 0; c < nc; c++) {
-				double complex a0 = 0.0, a1 = 0.0;
-				double m0 = fabs(out->sd[c]), m1 = fabs(out->se[c]);
-				for (int j = 0; j < ns; j++) {
-					const double complex r = core_cmul(cv[o * ns + j], wb[j + c * ns]);
-					const double complex t0 = core_cmul(r, core_cinv(lambda[j]));
-					const double complex t1 = core_cmul(t0, core_cinv(lambda[j]));
-					a0 += t0, a1 += t1;
-					m0 += cabs(t0), m1 += cabs(t1);
-				}
-				y0[c] = out->sd[c] - creal(a0);
-				y1[c] = out->se[c] - creal(a1);
-				s0 = fmax(s0, m0);
-				s1 = fmax(s1, m1 + k->tau[c] * m0);
+				s0 = fmax(s0, m0[c]);
+				s1 = fmax(s1, m1[c] + k->tau[c] * m0[c]);
 			}
 			int p0 = 0, p2 = 0;
 			const int ngroup = coh == QCAR_COHERENCE_INDEPENDENT ? k->nprofile : 1;

@@ -61,10 +61,12 @@ typedef struct modal_model {
 	int ns, nc;
 	const double complex *lambda, *cv, *wb;
 	double complex *beta;
+	double q0[QCAR_RIDE_MAX_DOF * MAXC], q1[QCAR_RIDE_MAX_DOF * MAXC];   /* road_ride_taylor */
 } modal_model;
 
-/* Output o unweighted: residues cv_k beta_kc at lambda_k, the step
- * sd - sc A^-1 B. */
+/* Output o unweighted: residues cv_k beta_kc at lambda_k, and the step,
+ * the static gain H(0) (sd - sc A^-1 B in the state space, taken from the
+ * statics, where a stiff mode cannot blur a zero). */
 static void output_row(const qcar_ride *m, const modal_model *mm, int o, modal_row *row)
 {
 	const qcar_ride_output *out = &m->output[o];
@@ -74,18 +76,12 @@ static void output_row(const qcar_ride *m, const modal_model *mm, int o, modal_r
 	row->feedthrough = 0;
 	for (int k = 0; k < ns; k++)
 		row->mu[k] = mm->lambda[k];
+	double y1[MAXC], s0[MAXC];
+	road_ride_output_taylor(m, mm->q0, mm->q1, o, row->step, y1, s0, NULL);
 	for (int c = 0; c < nc; c++) {
-		double complex s = 0.0;
-		double mag = fabs(out->sd[c]);
-		for (int k = 0; k < ns; k++) {
-			double complex t = core_cmul(mm->cv[o * ns + k], mm->beta[k + c * ns]);
-			row->r[k + c * row->n] = t;
-			s += t;
-			mag += cabs(t);
-		}
-		/* x = xi - A^-1 B r, so A^-1 B enters with a minus. */
-		row->step[c] = out->sd[c] - creal(s);
-		row->scale = fmax(row->scale, mag);
+		for (int k = 0; k < ns; k++)
+			row->r[k + c * row->n] = core_cmul(mm->cv[o * ns + k], mm->beta[k + c * ns]);
+		row->scale = fmax(row->scale, s0[c]);
 		row->feedthrough |= out->se[c] != 0.0;
 	}
 }
@@ -219,20 +215,23 @@ static qcar_status lyapunov(const qcar_ride *m, const qcar_road *road, qcar_cohe
 	qcar_ride_freq *fr;
 	if ((st = qcar_ride_freq_alloc(m, &fr)) != QCAR_OK)
 		return st;
-	modal_model mm = { .ns = ns, .nc = nc };
-	qcar_ride_freq_modal(fr, &mm.lambda, &mm.cv, &mm.wb);
-	/* V^-1 A^-1 B = Lambda^-1 V^-1 B */
-	mm.beta = malloc(sizeof(double complex) * (size_t)(ns * nc));
+	modal_model *mm = malloc(sizeof *mm);
 	modal_row *row = malloc(sizeof *row);
-	if (!mm.beta || !row) {
-		free(mm.beta);
+	double complex *beta = malloc(sizeof(double complex) * (size_t)(ns * nc));
+	if (!mm || !row || !beta) {
+		free(mm);
 		free(row);
+		free(beta);
 		qcar_ride_freq_free(fr);
 		return QCAR_ENOMEM;
 	}
+	mm->ns = ns, mm->nc = nc, mm->beta = beta;
+	qcar_ride_freq_modal(fr, &mm->lambda, &mm->cv, &mm->wb);
+	road_ride_taylor(m, mm->q0, mm->q1);   /* K is regular: assemble refuses a floating DOF */
+	/* V^-1 A^-1 B = Lambda^-1 V^-1 B */
 	for (int c = 0; c < nc; c++)
 		for (int k = 0; k < ns; k++)
-			mm.beta[k + c * ns] = core_cmul(mm.wb[k + c * ns], core_cinv(mm.lambda[k]));
+			mm->beta[k + c * ns] = core_cmul(mm->wb[k + c * ns], core_cinv(mm->lambda[k]));
 
 	for (int r = 0; r < n; r++) {
 		const int o = rows ? rows[r].output : r;
@@ -240,17 +239,18 @@ static qcar_status lyapunov(const qcar_ride *m, const qcar_road *road, qcar_cohe
 		if (kind == QCAR_RIDE_ROW_COMFORT || (!rows && m->output[o].weight != QCAR_WEIGHT_NONE))
 			continue;
 		if (kind == QCAR_RIDE_ROW_WEIGHTED) {
-			if (weighted_row(m, &mm, o, rows[r].weight, row))
+			if (weighted_row(m, mm, o, rows[r].weight, row))
 				rms[r] = row_rms(m, row, tau, coh, w);
 		} else {
-			output_row(m, &mm, o, row);
+			output_row(m, mm, o, row);
 			rms[r] = row_rms(m, row, tau, coh, w);
 		}
 	}
 	if (rows)
 		qcar_ride_road_comfort(m, rows, nrows, rms);
 	free(row);
-	free(mm.beta);
+	free(beta);
+	free(mm);
 	qcar_ride_freq_free(fr);
 	return QCAR_OK;
 }

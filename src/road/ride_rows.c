@@ -95,3 +95,55 @@ const char *qcar_ride_infinite_reason(qcar_ride_infinite why)
 {
 	return (int)why >= 0 && why <= QCAR_RIDE_INF_STATIC ? infinite_reasons[why] : NULL;
 }
+
+/* q0 = K^-1 K_r and q1 = K^-1 (C_r - C q0): the DOFs' response to the road
+ * at contact c to first order in s, q(s) = q0 + s q1 + ..., column c of
+ * each (ndof x ncontact, column-major).  From the statics alone, with no
+ * eigenvectors: exact to rounding however stiff a mode is. */
+int road_ride_taylor(const qcar_ride *m, double *q0, double *q1)
+{
+	enum { MAXD = QCAR_RIDE_MAX_DOF };
+	const int n = m->ndof, nc = m->ncontact;
+	double a[MAXD * MAXD];
+	for (int c = 0; c < nc; c++) {
+		double *x0 = q0 + c * n, *x1 = q1 + c * n;
+		memcpy(a, m->k, sizeof(double) * (size_t)(n * n));
+		for (int i = 0; i < n; i++)
+			x0[i] = m->kr[i * nc + c];
+		if (!core_dsolve_inline(n, a, x0))
+			return 0;
+		memcpy(a, m->k, sizeof(double) * (size_t)(n * n));
+		for (int i = 0; i < n; i++) {
+			double s = m->cr[i * nc + c];
+			for (int j = 0; j < n; j++)
+				s -= m->c[i * n + j] * x0[j];
+			x1[i] = s;
+		}
+		if (!core_dsolve_inline(n, a, x1))
+			return 0;
+	}
+	return 1;
+}
+
+void road_ride_output_taylor(const qcar_ride *m, const double *q0, const double *q1, int o,
+                             double *y0, double *y1, double *s0, double *s1)
+{
+	const qcar_ride_output *out = &m->output[o];
+	const int n = m->ndof;
+	for (int c = 0; c < m->ncontact; c++) {
+		const double *x0 = q0 + c * n, *x1 = q1 + c * n;
+		double a = out->dr[c], b = out->dv[c];
+		double ma = fabs(a), mb = fabs(b);
+		for (int i = 0; i < n; i++) {
+			a += out->cq[i] * x0[i];
+			b += out->cq[i] * x1[i] + out->cv[i] * x0[i];
+			ma += fabs(out->cq[i] * x0[i]);
+			mb += fabs(out->cq[i] * x1[i]) + fabs(out->cv[i] * x0[i]);
+		}
+		y0[c] = a, y1[c] = b;
+		if (s0)
+			s0[c] = ma;
+		if (s1)
+			s1[c] = mb;
+	}
+}

@@ -288,4 +288,15 @@ void road_coherence_iso(double nu, double a, double *rho, double *one_minus);
  * about e^(-2 |a|) of itself, 1e-12 at a = 14. */
 double complex road_coherence_iso_large(double nu, double complex a);
 
+/* ride_rows.c: the low-frequency expansion of a ride model's response to
+ * each contact's road, H(s) = y0 + s y1 + ..., from the statics (no
+ * eigenvectors: exact to rounding however stiff a mode is).
+ * road_ride_taylor fills q0 = K^-1 K_r and q1 = K^-1 (C_r - C q0), ndof x
+ * ncontact column-major (0 when K is singular); road_ride_output_taylor
+ * gives output o's y0[c], y1[c] and (when not NULL) the sums of the
+ * magnitudes of their terms, the scale a zero is judged against. */
+int road_ride_taylor(const qcar_ride *model, double *q0, double *q1);
+void road_ride_output_taylor(const qcar_ride *model, const double *q0, const double *q1, int o,
+                             double *y0, double *y1, double *s0, double *s1);
+
 #endif

@@ -133,7 +133,8 @@ static void road_lines(FILE *f, const qcar_ride *m, const qcar_ride_road_result 
 {
 	const qcar_road *road = &r->options.road;
 	char b[32];
-	fprintf(f, "model: %s (%d DOFs, %d road inputs", m->name, m->ndof, m->ncontact);
+	fprintf(f, "model: %s (%d DOFs, %d road input%s", m->name, m->ndof, m->ncontact,
+	        m->ncontact == 1 ? "" : "s");
 	for (int p = 0, first = 1; p < m->nparam; p++)
 		if (m->param[p].overridden) {
 			fprintf(f, "%s%s %s", first ? "; set: " : ", ", m->param[p].name,

@@ -304,6 +304,19 @@ qcar_status qcar_expr_eval(const qcar_expr *e, const double *params, double *out
 {
 	if (!e || !out || e->n <= 0 || e->n > QCAR_EXPR_MAX_OPS)
 		return QCAR_EINVAL;
+	/* A number or a parameter alone does no arithmetic, so nothing can
+	 * trap: most values of a model are one or the other, and holding the
+	 * environment costs more than the rest of an assembly's evaluations. */
+	if (e->n == 1 && (e->op[0].code == QCAR_EXPR_NUM || e->op[0].code == QCAR_EXPR_PARAM)) {
+		const qcar_expr_op *op = &e->op[0];
+		if (op->code == QCAR_EXPR_PARAM && (!params || op->index < 0))
+			return QCAR_EINVAL;
+		const double x = op->code == QCAR_EXPR_NUM ? op->value : params[op->index];
+		if (!isfinite(x))
+			return QCAR_ERANGE;
+		*out = x;
+		return QCAR_OK;
+	}
 	double stack[QCAR_EXPR_MAX_OPS];
 	int top = 0;
 	fenv_t env;

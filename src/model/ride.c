@@ -357,11 +357,13 @@ qcar_status qcar_ride_assemble(qcar_ride *m, qcar_error *err)
 			return st;
 	}
 
-	memset(m->m, 0, sizeof m->m);
-	memset(m->c, 0, sizeof m->c);
-	memset(m->k, 0, sizeof m->k);
-	memset(m->kr, 0, sizeof m->kr);
-	memset(m->cr, 0, sizeof m->cr);
+	/* The matrices as far as their sizes (what qcar_ride_copy copies):
+	 * the whole arrays are 32 KB, ten times a half car's assembly. */
+	memset(m->m, 0, sizeof(double) * (size_t)(n * n));
+	memset(m->c, 0, sizeof(double) * (size_t)(n * n));
+	memset(m->k, 0, sizeof(double) * (size_t)(n * n));
+	memset(m->kr, 0, sizeof(double) * (size_t)(n * nc));
+	memset(m->cr, 0, sizeof(double) * (size_t)(n * nc));
 	for (int i = 0; i < n; i++)
 		m->m[i * n + i] = mass[i];
 	for (int e = 0; e < m->nelement; e++) {

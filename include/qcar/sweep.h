@@ -58,6 +58,13 @@ typedef struct qcar_range {
 QCAR_API qcar_status qcar_range_parse(const char *text, qcar_param param, int random,
                                       qcar_range *out, qcar_error *err);
 
+/* qcar_range_parse for a parameter of a ride model (qcar/ride.h), whose
+ * bounds only its assembly knows: every value a finite number (log bounds
+ * still > 0), err->field name (the caller's string).  QCAR_EINVAL for
+ * NULL text, name or out. */
+QCAR_API qcar_status qcar_range_parse_any(const char *text, const char *name, int random,
+                                          qcar_range *out, qcar_error *err);
+
 /* Value j (0 <= j < r->n) of the Cartesian form: FIXED lo; LINEAR
  * lo + (hi - lo) j / (n - 1); LOG lo (hi / lo)^(j / (n - 1)) (by exp and
  * log where hi / lo overflows); both ends exact (n = 1 gives lo), every
@@ -196,6 +203,11 @@ typedef struct qcar_sweep_check {
 	/* Designs flagged unsolved (qcar_design.status not QCAR_OK) and the
 	 * lowest index among them (UINT64_MAX while none). */
 	uint64_t unsolved, first_unsolved_index;
+	/* A ride model's sweep (qcar_ride_sweep_eval): the largest relative
+	 * difference of a road row from qcar_ride_road_lyapunov's, and its
+	 * design (UINT64_MAX while none); 0 for the quarter car. */
+	double max_rms_rel;
+	uint64_t worst_rms_index;
 } qcar_sweep_check;
 
 /* An empty record (zero counts, maxima 0, worst and first indices
@@ -267,5 +279,174 @@ QCAR_API qcar_status qcar_pareto_add(qcar_pareto *front, const qcar_design *d);
  * copy (two objectives: the front is copied out of its tree; O(h log h)
  * when it changed since the last call, else O(1)). */
 QCAR_API const qcar_design *qcar_pareto_designs(qcar_pareto *front, size_t *n);
+
+/* ---- a sweep of any ride model (qcar/ride.h) ----
+ *
+ * The plan of a sweep holds a copy of the model, assembled: the base
+ * design.  Some of its parameters are given ranges (the others keep the
+ * base design's values); design i is the Cartesian product numbered as
+ * the quarter car's, the last parameter of the model varying fastest (the
+ * quarter car's kt is its last), or with random_n the draw of
+ * qcar_space_design, p the parameter's index in the model.  Every design
+ * is evaluated on a worker's own copy of the model, set by value and
+ * assembled (no copy of the 1.7 MB model per design).
+ *
+ * A design's columns (qcar_ride_sweep_columns): its parameters in model
+ * order, the values in force; for each oscillatory mode of the base
+ * design in order of frequency LABEL_fn_hz and LABEL_zeta (a label met a
+ * second time is LABEL.2, then LABEL.3, ...); one column per road row of
+ * qcar_ride_road_rows.  In a design, column (LABEL, k) holds its k-th
+ * oscillatory mode of that label in order of frequency, NaN when it has
+ * fewer (a mode no longer oscillatory); a label the base design lacks has
+ * no column.  The road rows are exact where the Lyapunov route is
+ * (route QCAR_RIDE_ROUTE_LYAPUNOV: modal sums, the weightings' poles
+ * appended), else every row of the design comes from
+ * qcar_ride_road_quadrature (QCAR_RIDE_ROUTE_QUADRATURE); +INFINITY for
+ * an infinite variance.  Theory and decisions: doc/theory-sweep.md,
+ * "Sweeps of any model".  Nothing here prints or starts threads
+ * (qcar_batch_ride_run runs a sweep in threads). */
+
+/* Mode labels and value columns a design can have. */
+#define QCAR_RIDE_SWEEP_MAX_MODES QCAR_RIDE_MAX_DOF
+#define QCAR_RIDE_SWEEP_MAX_VALUES (2 * QCAR_RIDE_SWEEP_MAX_MODES + QCAR_RIDE_ROAD_MAX_ROWS)
+/* A column's name with its NUL: a label, ".K", "_fn_hz". */
+#define QCAR_RIDE_SWEEP_NAME_MAX (QCAR_RIDE_NAME_MAX + 24)
+
+/* Which route gave a design's road rows. */
+typedef enum qcar_ride_route {
+	QCAR_RIDE_ROUTE_NONE = 0,       /* not evaluated (the design is flagged) */
+	QCAR_RIDE_ROUTE_LYAPUNOV,       /* every row exact */
+	QCAR_RIDE_ROUTE_QUADRATURE      /* every row by qcar_ride_road_quadrature */
+} qcar_ride_route;
+/* "", "lyapunov", "quadrature"; NULL out of range. */
+QCAR_API const char *qcar_ride_route_name(qcar_ride_route route);
+
+/* A mode whose poles lie nearer than this, relative to their modulus, to
+ * a pole of a weighting (or to minus another pole) is not summed in
+ * partial fractions: the design's rows then come from the quadrature. */
+#define QCAR_RIDE_SWEEP_POLE_SEPARATION 1e-6
+
+typedef struct qcar_ride_sweep_columns {
+	int nparam;             /* the model's parameters, in model order */
+	int nmode;              /* value[2 m], value[2 m + 1]: mode m's fn (Hz) and zeta */
+	int nrow;               /* value[2 nmode + r]: road row r */
+	int nvalue;             /* 2 nmode + nrow */
+	char name[QCAR_RIDE_SWEEP_MAX_VALUES][QCAR_RIDE_SWEEP_NAME_MAX];   /* per value */
+	char mode_label[QCAR_RIDE_SWEEP_MAX_MODES][QCAR_RIDE_NAME_MAX];
+	int mode_rank[QCAR_RIDE_SWEEP_MAX_MODES];   /* k of (LABEL, k): 1, 2, ... */
+	qcar_ride_row row[QCAR_RIDE_ROAD_MAX_ROWS];
+} qcar_ride_sweep_columns;
+
+typedef struct qcar_ride_sweep qcar_ride_sweep;
+
+/* The plan of a sweep of model (assembled; copied, so it may change or go
+ * after): the base design and its columns (its modes by
+ * qcar_ride_modes_compute), no ranges, Table 1's road (class C at 20 m/s,
+ * w = 2, no band), isotropic coherence, no constraints.  QCAR_EINVAL
+ * (NULL arguments, an unassembled model, no contact), QCAR_ENOMEM, the
+ * status of the modes.  err may be NULL. */
+QCAR_API qcar_status qcar_ride_sweep_alloc(const qcar_ride *model, qcar_ride_sweep **out,
+                                           qcar_error *err);
+/* NULL is a no-op. */
+QCAR_API void qcar_ride_sweep_free(qcar_ride_sweep *sweep);
+
+/* The base design (assembled) and the columns; valid until free. */
+QCAR_API const qcar_ride *qcar_ride_sweep_model(const qcar_ride_sweep *sweep);
+QCAR_API const qcar_ride_sweep_columns *qcar_ride_sweep_columns_of(const qcar_ride_sweep *sweep);
+/* The value column called name, -1 when none (the first of equal names). */
+QCAR_API int qcar_ride_sweep_value_index(const qcar_ride_sweep *sweep, const char *name);
+
+/* Gives parameter param (its index in the model) the range r (replacing
+ * one given before; a FIXED range is a range of one value).  The model
+ * is assembled at r's ends, lo and hi, every other parameter at its base
+ * value: QCAR_EINVAL for a bad param or invalid r, else the assembly's
+ * status with err (may be NULL) naming the parameter (field, the model's
+ * string) and "cannot assemble the model at NAME = X: WHY".  Designs
+ * within the ends that still fail (two ranges together) are flagged. */
+QCAR_API qcar_status qcar_ride_sweep_set_range(qcar_ride_sweep *sweep, int param,
+                                               const qcar_range *r, qcar_error *err);
+/* n random designs (0: the Cartesian product) of the given seed. */
+QCAR_API void qcar_ride_sweep_set_random(qcar_ride_sweep *sweep, uint64_t n, uint64_t seed);
+/* The road (qcar_road_velocity_is_white, accepted by qcar_road_check) and
+ * the coherence of the tracks.  QCAR_EINVAL otherwise. */
+QCAR_API qcar_status qcar_ride_sweep_set_road(qcar_ride_sweep *sweep, const qcar_road *road,
+                                              qcar_coherence coherence);
+/* Constraint value[column] <= x (+INFINITY: none); the rules of
+ * qcar_sweep.max.  QCAR_EINVAL for a column out of range or NaN x. */
+QCAR_API qcar_status qcar_ride_sweep_set_max(qcar_ride_sweep *sweep, int column, double x);
+/* Nonzero: compare every design with qcar_ride_modes_compute and
+ * qcar_ride_road_lyapunov (default: the designs whose index is a multiple
+ * of QCAR_SWEEP_CHECK_STRIDE). */
+QCAR_API void qcar_ride_sweep_set_check_all(qcar_ride_sweep *sweep, int on);
+
+/* What the plan was given, for the caller's summary: the range of param
+ * (NULL when it has none), random_n and seed, road and coherence, the
+ * constraint of a column (+INFINITY: none). */
+QCAR_API const qcar_range *qcar_ride_sweep_range(const qcar_ride_sweep *sweep, int param);
+QCAR_API void qcar_ride_sweep_random(const qcar_ride_sweep *sweep, uint64_t *n, uint64_t *seed);
+QCAR_API void qcar_ride_sweep_road(const qcar_ride_sweep *sweep, qcar_road *road,
+                                   qcar_coherence *coherence);
+QCAR_API double qcar_ride_sweep_max(const qcar_ride_sweep *sweep, int column);
+QCAR_API int qcar_ride_sweep_check_all(const qcar_ride_sweep *sweep);
+
+/* The number of designs, as qcar_space_count (QCAR_ERANGE beyond
+ * QCAR_SPACE_MAX_DESIGNS). */
+QCAR_API qcar_status qcar_ride_sweep_count(const qcar_ride_sweep *sweep, uint64_t *count);
+/* The value design index gives each ranged parameter into
+ * value[0 .. nparam) (the others: their base values; a parameter whose
+ * base expression uses a ranged one, as its expression gives it only
+ * once assembled: NaN here).  QCAR_EINVAL for bad arguments or index out
+ * of range. */
+QCAR_API qcar_status qcar_ride_sweep_design(const qcar_ride_sweep *sweep, uint64_t index,
+                                            double *value);
+
+/* One evaluated design.  param and value point into the storage of
+ * qcar_ride_designs_alloc. */
+typedef struct qcar_ride_design {
+	uint64_t index;
+	double *param;          /* nparam: the values in force (NaN where unknown: a flagged
+	                         * design's parameters derived from a ranged one) */
+	double *value;          /* nvalue: NaN for an empty field, +INFINITY */
+	int feasible;           /* every constraint met, and status QCAR_OK */
+	qcar_ride_route route;
+	/* QCAR_OK, or the status of the stage that failed (the model's
+	 * assembly: a mass <= 0 at a corner of the ranges; the modes; the
+	 * road): the design is flagged, its values NaN, feasible 0, route
+	 * NONE. */
+	qcar_status status;
+} qcar_ride_design;
+
+/* n designs with room for the numbers of sweep's columns (their pointers
+ * set); NULL when out of memory.  NULL is a no-op for free. */
+QCAR_API qcar_ride_design *qcar_ride_designs_alloc(const qcar_ride_sweep *sweep, size_t n);
+QCAR_API void qcar_ride_designs_free(qcar_ride_design *rows);
+
+/* Per-thread scratch space of qcar_ride_sweep_eval (a copy of the base
+ * model among it); NULL when out of memory or for NULL sweep. */
+typedef struct qcar_ride_sweep_workspace qcar_ride_sweep_workspace;
+QCAR_API qcar_ride_sweep_workspace *qcar_ride_sweep_workspace_alloc(const qcar_ride_sweep *sweep);
+QCAR_API void qcar_ride_sweep_workspace_free(qcar_ride_sweep_workspace *ws);
+
+/* Evaluates designs i0 <= index < i1 into rows[0 .. i1 - i0) (of
+ * qcar_ride_designs_alloc for this sweep) and adds the comparisons made
+ * to *check (may be NULL): of the modes with qcar_ride_modes_compute
+ * (fn, zeta, label of each oscillatory mode in order; a different number
+ * of them is a label mismatch), of the unweighted road rows with
+ * qcar_ride_road_lyapunov (max_rms_rel).  Reentrant as qcar_sweep_eval.
+ * QCAR_EINVAL for NULL sweep or ws, NULL rows with i1 > i0, i0 > i1, i1
+ * beyond the sweep; QCAR_ENOMEM.  A design that fails (its assembly, its
+ * modes or its road numerically) is flagged in its row and counted in
+ * *check (unsolved), and the block goes on. */
+QCAR_API qcar_status qcar_ride_sweep_eval(const qcar_ride_sweep *sweep, uint64_t i0,
+                                          uint64_t i1, qcar_ride_design *rows,
+                                          qcar_ride_sweep_workspace *ws,
+                                          qcar_sweep_check *check, qcar_error *err);
+
+/* Design d as a point of a front (qcar_pareto) over the value columns
+ * columns[0 .. n) (1 <= n <= QCAR_PARETO_MAX_OBJECTIVES): out->index and
+ * feasible, out->value[k] = d->value[columns[k]]; the rest of out zero.
+ * A front over such points takes the objectives 0 .. n - 1. */
+QCAR_API void qcar_ride_design_point(const qcar_ride_design *d, const int *columns, int n,
+                                     qcar_design *out);
 
 #endif

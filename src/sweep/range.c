@@ -35,10 +35,13 @@ static const char *form_names(int random)
 	              : "X, LO:HI:N, LO:HI:N:log or A,B,C";
 }
 
-/* The parse in progress: the whole text (for messages), its parameter. */
+/* The parse in progress: the whole text (for messages), the name its
+ * errors give, and the quarter car's parameter whose bound every value
+ * must pass (param < 0: any finite number, a ride model's parameter). */
 typedef struct parse {
 	const char *text;
-	qcar_param param;
+	const char *name;
+	int param;
 	int random;
 	qcar_error *err;
 } parse;
@@ -49,13 +52,13 @@ static qcar_status fail(const parse *p, qcar_status st, const char *what, const 
 {
 	quote t = shorten(p->text, QUOTE_TEXT);
 	if (!token || strcmp(token, p->text) == 0)
-		return core_error_set(p->err, st, qcar_param_name(p->param), "%s '%s'", what, t.s);
+		return core_error_set(p->err, st, p->name, "%s '%s'", what, t.s);
 	quote k = shorten(token, QUOTE_TOKEN);
-	return core_error_set(p->err, st, qcar_param_name(p->param), "%s '%s' in '%s'", what, k.s,
-	                      t.s);
+	return core_error_set(p->err, st, p->name, "%s '%s' in '%s'", what, k.s, t.s);
 }
 
-/* One value of the range: a decimal number that passes qcar_param_check. */
+/* One value of the range: a decimal number that passes qcar_param_check
+ * (a ride model's parameter: any finite number). */
 static qcar_status read_value(const parse *p, const char *token, double *out)
 {
 	double x;
@@ -66,8 +69,12 @@ static qcar_status read_value(const parse *p, const char *token, double *out)
 		return fail(p, QCAR_ERANGE, "number out of range:", token);
 	if (x == 0.0)
 		x = 0.0;   /* "-0" means zero */
-	const qcar_param_info *info = qcar_param_describe(p->param);
-	if (qcar_param_check(p->param, x) != QCAR_OK) {
+	if (p->param < 0) {
+		*out = x;
+		return QCAR_OK;
+	}
+	const qcar_param_info *info = qcar_param_describe((qcar_param)p->param);
+	if (qcar_param_check((qcar_param)p->param, x) != QCAR_OK) {
 		char what[32];
 		snprintf(what, sizeof what, "must be %s, got", info->bound_text);
 		return fail(p, info->invalid, what, token);
@@ -140,7 +147,7 @@ static qcar_status parse_interval(const parse *p, char **field, int nfield, qcar
 	int has_n = nfield - is_log == 3;
 	if (nfield - is_log != 2 + has_n || (!has_n && !p->random) ||
 	    (nfield == 4 && !is_log)) {
-		return core_error_set(p->err, QCAR_ESYNTAX, qcar_param_name(p->param),
+		return core_error_set(p->err, QCAR_ESYNTAX, p->name,
 		                      "expected %s, got '%s'", form_names(p->random),
 		                      shorten(p->text, QUOTE_TEXT).s);
 	}
@@ -159,13 +166,11 @@ static qcar_status parse_interval(const parse *p, char **field, int nfield, qcar
 	return QCAR_OK;
 }
 
-qcar_status qcar_range_parse(const char *text, qcar_param param, int random, qcar_range *out,
-                             qcar_error *err)
+static qcar_status parse_range(const parse p, qcar_range *out)
 {
-	core_error_clear(err);
-	if (!text || !out || !qcar_param_describe(param))
-		return QCAR_EINVAL;
-	const parse p = { text, param, random, err };
+	const char *text = p.text;
+	const int random = p.random;
+	qcar_error *err = p.err;
 	const size_t len = strlen(text);
 	char *copy = malloc(len + 1);
 	if (!copy)
@@ -188,7 +193,7 @@ qcar_status qcar_range_parse(const char *text, qcar_param param, int random, qca
 		st = read_value(&p, copy, &r->lo);
 		r->hi = r->lo;
 		if (st == QCAR_ESYNTAX)
-			st = core_error_set(err, st, qcar_param_name(param), "expected %s, got '%s'",
+			st = core_error_set(err, st, p.name, "expected %s, got '%s'",
 			                    form_names(random), shorten(text, QUOTE_TEXT).s);
 	} else {
 		char *field[5];
@@ -205,7 +210,7 @@ qcar_status qcar_range_parse(const char *text, qcar_param param, int random, qca
 			s = end + 1;
 		}
 		if (nfield > 4 || strchr(text, ','))
-			st = core_error_set(err, QCAR_ESYNTAX, qcar_param_name(param),
+			st = core_error_set(err, QCAR_ESYNTAX, p.name,
 			                    "expected %s, got '%s'", form_names(random),
 			                    shorten(text, QUOTE_TEXT).s);
 		else
@@ -216,6 +221,24 @@ qcar_status qcar_range_parse(const char *text, qcar_param param, int random, qca
 	free(r);
 	free(copy);
 	return st;
+}
+
+qcar_status qcar_range_parse(const char *text, qcar_param param, int random, qcar_range *out,
+                             qcar_error *err)
+{
+	core_error_clear(err);
+	if (!text || !out || !qcar_param_describe(param))
+		return QCAR_EINVAL;
+	return parse_range((parse){ text, qcar_param_name(param), (int)param, random, err }, out);
+}
+
+qcar_status qcar_range_parse_any(const char *text, const char *name, int random,
+                                 qcar_range *out, qcar_error *err)
+{
+	core_error_clear(err);
+	if (!text || !name || !out)
+		return QCAR_EINVAL;
+	return parse_range((parse){ text, name, -1, random, err }, out);
 }
 
 qcar_status sweep_range_valid(const qcar_range *r)

@@ -43,7 +43,7 @@ qcar_status qcar_space_count(const qcar_space *space, uint64_t *count)
 /* Parameter p of random design i: u in [0, 1) from the top 53 bits of the
  * hash, which the double holds exactly; a list's entry j = floor(h n /
  * 2^64), the high word of the 128-bit product (bias at most n / 2^64). */
-static double random_value(const qcar_range *r, uint64_t stream, uint64_t i)
+double sweep_random_value(const qcar_range *r, uint64_t stream, uint64_t i)
 {
 	const uint64_t h = core_splitmix_output(stream, i + 1);
 	switch (r->kind) {
@@ -69,7 +69,7 @@ qcar_status qcar_space_design(const qcar_space *space, uint64_t index, qcar_vehi
 	if (space->random_n) {
 		for (int p = 0; p < QCAR_PARAM_COUNT; p++) {
 			const uint64_t stream = core_splitmix_output(space->seed, (uint64_t)p + 1);
-			qcar_vehicle_set(&v, (qcar_param)p, random_value(&space->range[p], stream, index));
+			qcar_vehicle_set(&v, (qcar_param)p, sweep_random_value(&space->range[p], stream, index));
 		}
 	} else {
 		/* Mixed radix, kt the lowest digit: the parameters in reverse. */

@@ -45,6 +45,7 @@ qcar_sweep_check qcar_sweep_check_init(void)
 	qcar_sweep_check c;
 	memset(&c, 0, sizeof c);
 	c.worst_fn_index = c.worst_zeta_index = c.first_unsolved_index = UINT64_MAX;
+	c.worst_rms_index = UINT64_MAX;
 	return c;
 }
 
@@ -72,4 +73,6 @@ void qcar_sweep_check_merge(qcar_sweep_check *into, const qcar_sweep_check *from
 	                  from->worst_fn_index);
 	sweep_check_worst(&into->max_zeta_rel, &into->worst_zeta_index, from->max_zeta_rel,
 	                  from->worst_zeta_index);
+	sweep_check_worst(&into->max_rms_rel, &into->worst_rms_index, from->max_rms_rel,
+	                  from->worst_rms_index);
 }

@@ -1,0 +1,455 @@
+/* ride_modal.c - one design of a ride model's sweep from one
+ * eigen-decomposition of its A: the modes of the mode columns and the
+ * exact road rows, the unweighted ones by the modal sums of
+ * qcar_ride_road_lyapunov, the weighted ones with the weighting's poles
+ * appended in partial fractions (doc/theory-sweep.md, "Sweeps of any
+ * model"). */
+#include "sweep/sweep_private.h"
+
+#include <float.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum {
+	MAXS = QCAR_RIDE_MAX_STATE, MAXC = QCAR_RIDE_MAX_CONTACT,
+	MAXW = QCAR_WEIGHT_MAX_NSTATE,
+	MAXPAIR = MAXC * (MAXC + 1) / 2
+};
+
+/* A static gain below this many eps of the output's own scale is the
+ * zero the model's statics make it, as qcar_ride_road_lyapunov judges. */
+#define STATIC_GAIN_EPS 1e4
+
+/* Two contacts that see one profile: a pair's term of the variance. */
+typedef struct pair {
+	int first, second;      /* the earlier contact first */
+	double delta_s;         /* tau[second] - tau[first] */
+	double mult;            /* 1 for a contact with itself, 2 for two (both orders) */
+} pair;
+
+/* What a weighting appended to the design's poles needs, once per
+ * design and weighting. */
+typedef struct appended {
+	int state;                         /* 0: not yet, 1: ready, -1: a pole too near */
+	double complex gl[MAXS * MAXW];    /* 1 / (lambda_p + mu_m), gl[p + m MAXS] */
+	double complex inv[MAXS * MAXW];   /* 1 / (lambda_p - mu_m) */
+	double complex w_at[MAXS];         /* W(lambda_p) */
+	double complex e[MAXPAIR][MAXW];   /* e^{mu_m delta} of each pair */
+} appended;
+
+struct sweep_ride_kernel {
+	int lwork;
+	double *work;
+	double at[MAXS * MAXS], vr[MAXS * MAXS], wr[MAXS], wi[MAXS];
+	double complex lambda[MAXS];       /* the model's poles */
+	double half[MAXS];                 /* 2 for im > 0, 1 for a real pole, 0 for im < 0 */
+	double complex v[MAXS * MAXS];     /* V, column-major */
+	double complex lu[MAXS * MAXS];
+	double complex beta[MAXS * MAXC];  /* Lambda^-1 V^-1 B, beta[k + c ns] */
+	double complex g[MAXS * MAXS];     /* 1 / (lambda_p + lambda_q), g[p + q MAXS] */
+	double complex e[MAXPAIR][MAXS];   /* e^{lambda_p delta} of each pair */
+	pair pairs[MAXPAIR];
+	int npair;
+	/* sum over the pairs of mult half_k beta_kf e_k g_kl beta_ls: every
+	 * unweighted row's variance is -W Re cv Q cv^T. */
+	double complex q[MAXS * MAXS];
+	appended wt[QCAR_WEIGHT_WF + 1];   /* indexed by qcar_weighting */
+};
+
+sweep_ride_kernel *sweep_ride_kernel_alloc(const qcar_ride_sweep *s)
+{
+	sweep_ride_kernel *k = malloc(sizeof *k);
+	if (!k)
+		return NULL;
+	if (core_lapack_dgeev_lwork(s->base->nstate, &k->lwork) != QCAR_OK ||
+	    !(k->work = malloc(sizeof(double) * (size_t)k->lwork))) {
+		free(k);
+		return NULL;
+	}
+	return k;
+}
+
+void sweep_ride_kernel_free(sweep_ride_kernel *k)
+{
+	if (!k)
+		return;
+	free(k->work);
+	free(k);
+}
+
+/* |z| without hypot's care for overflow: these numbers are far from it. */
+static inline double mag(double complex z)
+{
+	return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
+}
+
+/* ---- modes ---- */
+
+typedef struct osc {
+	double wn, im, re, fn, zeta;
+	int dof;
+} osc;
+
+/* The order of qcar_ride_modes_compute among the poles with im > 0: wn,
+ * then |im| descending, re, the DOF of the label. */
+static int osc_order(const void *pa, const void *pb)
+{
+	const osc *a = pa, *b = pb;
+	if (a->wn != b->wn)
+		return a->wn < b->wn ? -1 : 1;
+	if (a->im != b->im)
+		return a->im > b->im ? -1 : 1;
+	if (a->re != b->re)
+		return a->re < b->re ? -1 : 1;
+	return (a->dof > b->dof) - (a->dof < b->dof);
+}
+
+/* Each oscillatory mode of the design into the column of its label and
+ * rank, as qcar_ride_modes_compute labels it: the DOF with the largest
+ * share of the kinetic energy m_ii |v_i|^2. */
+static void modes(const sweep_ride_kernel *k, const qcar_ride_sweep *s, const qcar_ride *m,
+                  double *value)
+{
+	const int ns = m->nstate, n = m->ndof;
+	const qcar_ride_sweep_columns *c = &s->cols;
+	osc o[MAXS];
+	int no = 0;
+	for (int j = 0; j < ns; j++) {
+		if (!(k->wi[j] > 0.0))
+			continue;
+		const double complex *v = &k->v[j * ns];
+		double largest = -1.0;
+		int best = 0;
+		for (int i = 0; i < n; i++) {
+			const double energy = m->m[i * n + i] * (creal(v[i]) * creal(v[i]) +
+			                                         cimag(v[i]) * cimag(v[i]));
+			if (energy > largest)
+				largest = energy, best = i;
+		}
+		osc *p = &o[no++];
+		p->re = k->wr[j];
+		p->im = k->wi[j];
+		p->wn = mag(CMPLX(p->re, p->im));
+		p->fn = p->wn / CORE_TWO_PI;
+		p->zeta = p->re == 0.0 ? 0.0 : -p->re / p->wn;
+		p->dof = best;
+	}
+	qsort(o, (size_t)no, sizeof o[0], osc_order);
+	for (int i = 0; i < 2 * c->nmode; i++)
+		value[i] = NAN;
+	int seen[MAXS] = { 0 };
+	for (int i = 0; i < no; i++) {
+		const char *label = m->dof[o[i].dof].label;
+		int rank = 1;
+		for (int j = 0; j < i; j++)
+			rank += strcmp(m->dof[o[j].dof].label, label) == 0;
+		for (int col = 0; col < c->nmode; col++)
+			if (!seen[col] && c->mode_rank[col] == rank && strcmp(c->mode_label[col], label) == 0) {
+				seen[col] = 1;
+				value[2 * col] = o[i].fn;
+				value[2 * col + 1] = o[i].zeta;
+				break;
+			}
+	}
+}
+
+/* ---- the road ---- */
+
+/* The pairs of contacts that see one profile; the model's pole sums g and
+ * exponentials e; Q. */
+static void pairs_and_poles(sweep_ride_kernel *k, const qcar_ride_sweep *s, const qcar_ride *m,
+                            const double *tau)
+{
+	const int ns = m->nstate, nc = m->ncontact;
+	k->npair = 0;
+	for (int i = 0; i < nc; i++)
+		for (int j = i; j < nc; j++) {
+			if (s->coherence_exact != QCAR_COHERENCE_IDENTICAL &&
+			    m->contact[i].track != m->contact[j].track)
+				continue;
+			pair *p = &k->pairs[k->npair++];
+			p->first = tau[i] <= tau[j] ? i : j;
+			p->second = p->first == i ? j : i;
+			p->delta_s = tau[p->second] - tau[p->first];
+			p->mult = i == j ? 1.0 : 2.0;
+		}
+	for (int p = 0; p < ns; p++)
+		for (int q = p; q < ns; q++)
+			k->g[p + q * MAXS] = k->g[q + p * MAXS] = core_cinv(k->lambda[p] + k->lambda[q]);
+	for (int q = 0; q < k->npair; q++)
+		for (int p = 0; p < ns && k->pairs[q].delta_s > 0.0; p++)
+			k->e[q][p] = k->wi[p] < 0.0 ? conj(k->e[q][p - 1])
+			                            : cexp(k->lambda[p] * k->pairs[q].delta_s);
+	/* The unweighted rows' residues are cv_k beta_kc: summed over the
+	 * pairs once, every output's variance is one quadratic form in cv. */
+	for (int l = 0; l < ns; l++)
+		for (int p = 0; p < ns; p++)
+			k->q[p + l * MAXS] = 0.0;
+	for (int q = 0; q < k->npair; q++) {
+		const pair *pr = &k->pairs[q];
+		const double complex *bf = &k->beta[pr->first * ns], *bs = &k->beta[pr->second * ns];
+		for (int p = 0; p < ns; p++) {
+			if (k->half[p] == 0.0)
+				continue;
+			const double complex x = pr->delta_s > 0.0 ? core_cmul(bf[p], k->e[q][p]) : bf[p];
+			const double complex xm = pr->mult * k->half[p] * x;
+			for (int l = 0; l < ns; l++)
+				k->q[p + l * MAXS] += core_cmul(xm, core_cmul(k->g[p + l * MAXS], bs[l]));
+		}
+	}
+	for (int w = 0; w <= QCAR_WEIGHT_WF; w++)
+		k->wt[w].state = 0;
+}
+
+/* Re sum_kl cv_k q_kl cv_l: the rows of q with im < 0 are zero and those
+ * with im > 0 counted twice (half), for conjugate poles give conjugate
+ * terms. */
+static double quadratic(const sweep_ride_kernel *k, int ns, const double complex *cv)
+{
+	double sum = 0.0;
+	for (int p = 0; p < ns; p++) {
+		if (k->half[p] == 0.0)
+			continue;
+		double complex t = 0.0;
+		for (int l = 0; l < ns; l++)
+			t += core_cmul(k->q[p + l * MAXS], cv[l]);
+		sum += creal(core_cmul(cv[p], t));
+	}
+	return sum;
+}
+
+/* Weighting pf appended to the design's poles: its sums with them, its
+ * exponentials, 1 / (lambda - mu) and W(lambda); -1 when one of its poles
+ * lies within QCAR_RIDE_SWEEP_POLE_SEPARATION of one of the model's. */
+static int append_weight(sweep_ride_kernel *k, const sweep_weight_pf *pf, appended *ap, int ns)
+{
+	for (int m = 0; m < pf->n; m++)
+		for (int p = 0; p < ns; p++)
+			if (mag(k->lambda[p] - pf->pole[m]) < QCAR_RIDE_SWEEP_POLE_SEPARATION * mag(pf->pole[m]))
+				return -1;
+	for (int p = 0; p < ns; p++) {
+		double complex wl = 0.0;
+		for (int m = 0; m < pf->n; m++) {
+			ap->gl[p + m * MAXS] = core_cinv(k->lambda[p] + pf->pole[m]);
+			const double complex inv = core_cinv(k->lambda[p] - pf->pole[m]);
+			ap->inv[p + m * MAXS] = inv;
+			wl += core_cmul(pf->residue[m], inv);
+		}
+		ap->w_at[p] = wl;
+	}
+	for (int q = 0; q < k->npair; q++)
+		for (int m = 0; m < pf->n && k->pairs[q].delta_s > 0.0; m++)
+			ap->e[q][m] = cexp(pf->pole[m] * k->pairs[q].delta_s);
+	return 1;
+}
+
+/* Output o: cv = s_c V, its residues a[k + c MAXS] = cv_k beta_kc at the
+ * model's poles, its static gains gain[c] = s_d - s_c A^-1 B and their
+ * scale; returns whether the road velocity reaches it directly. */
+static int residues(const sweep_ride_kernel *k, const qcar_ride *m, int o, double complex *cv,
+                    double complex *a, double *gain, double *scale)
+{
+	const qcar_ride_output *out = &m->output[o];
+	const int ns = m->nstate, nc = m->ncontact;
+	for (int j = 0; j < ns; j++) {
+		double complex t = 0.0;
+		for (int i = 0; i < ns; i++)
+			t += out->sc[i] * k->v[i + j * ns];
+		cv[j] = t;
+	}
+	int any_se = 0;
+	*scale = 0.0;
+	for (int c = 0; c < nc; c++) {
+		double complex sum = 0.0;
+		double size = fabs(out->sd[c]);
+		for (int j = 0; j < ns; j++) {
+			const double complex t = core_cmul(cv[j], k->beta[j + c * ns]);
+			a[j + c * MAXS] = t;
+			sum += t;
+			size += mag(t);
+		}
+		gain[c] = out->sd[c] - creal(sum);
+		*scale = fmax(*scale, size);
+		any_se |= out->se[c] != 0.0;
+	}
+	return any_se;
+}
+
+/* The unweighted row of output o: +INFINITY when the road's velocity or
+ * its uncancelled height reaches it, NaN when its gains cancel only
+ * across delays (road increments: not this route's), else the RMS. */
+static double unweighted(const sweep_ride_kernel *k, const qcar_ride_sweep *s,
+                         const qcar_ride *m, const double *tau, const double complex *cv,
+                         const double *gain, double scale, int any_se, double w)
+{
+	const int nc = m->ncontact;
+	if (any_se)
+		return INFINITY;
+	const double zero = STATIC_GAIN_EPS * DBL_EPSILON * scale;
+	int uncancelled = 0, across_delays = 0;
+	for (int c = 0; c < nc; c++) {
+		double sum = 0.0, now = 0.0;
+		for (int d = 0; d < nc; d++)
+			if (s->coherence_exact == QCAR_COHERENCE_IDENTICAL ||
+			    m->contact[c].track == m->contact[d].track) {
+				sum += gain[d];
+				if (tau[d] == tau[c])
+					now += gain[d];
+			}
+		uncancelled |= fabs(sum) > zero;
+		across_delays |= fabs(now) > zero;
+	}
+	if (uncancelled)
+		return INFINITY;
+	if (across_delays)
+		return NAN;
+	const double var = -w * quadratic(k, m->nstate, cv);
+	return var >= 0.0 ? sqrt(var) : NAN;
+}
+
+/* The weighted row of output o through W = sum_m rho_m / (s - mu_m): the
+ * response to road velocity c is W(s) (sum_k a_k / (s - lambda_k) +
+ * gain / s + se), whose residues are a_k W(lambda_k) at lambda_k and
+ * rho_m (sum_k a_k / (mu_m - lambda_k) + gain / mu_m + se) at mu_m (W(0)
+ * = 0: no pole at 0).  The variance sums over the pairs and over both
+ * sets of poles, each block of pole sums from its own table.  NaN when a
+ * pole of W is too near the model's. */
+static double weighted(sweep_ride_kernel *k, const qcar_ride_sweep *s, const qcar_ride *m, int o,
+                       const double complex *a, const double *gain, double w)
+{
+	const qcar_weighting kind = m->output[o].weight;
+	const sweep_weight_pf *pf = &s->weight[kind];
+	appended *ap = &k->wt[kind];
+	const int ns = m->nstate, nc = m->ncontact, nw = pf->n;
+	if (ap->state == 0)
+		ap->state = append_weight(k, pf, ap, ns);
+	if (ap->state < 0)
+		return NAN;
+	/* rl[j + c MAXS] at the model's poles, rw[q + c MAXW] at W's */
+	double complex rl[MAXS * MAXC], rw[MAXW * MAXC];
+	for (int c = 0; c < nc; c++) {
+		const double complex *ac = &a[c * MAXS];
+		for (int j = 0; j < ns; j++)
+			rl[j + c * MAXS] = core_cmul(ac[j], ap->w_at[j]);
+		for (int q = 0; q < nw; q++) {
+			double complex h = gain[c] * core_cinv(pf->pole[q]) + m->output[o].se[c];
+			for (int j = 0; j < ns; j++)
+				h -= core_cmul(ac[j], ap->inv[j + q * MAXS]);
+			rw[q + c * MAXW] = core_cmul(pf->residue[q], h);
+		}
+	}
+	double var = 0.0;
+	for (int pi = 0; pi < k->npair; pi++) {
+		const pair *pr = &k->pairs[pi];
+		const int f = pr->first, sc = pr->second;
+		const int delayed = pr->delta_s > 0.0;
+		double sum = 0.0;
+		for (int p = 0; p < ns; p++) {   /* a model's pole p, its sums with every pole */
+			if (k->half[p] == 0.0)
+				continue;
+			double complex t = 0.0;
+			for (int l = 0; l < ns; l++)
+				t += core_cmul(k->g[p + l * MAXS], rl[l + sc * MAXS]);
+			for (int q = 0; q < nw; q++)
+				t += core_cmul(ap->gl[p + q * MAXS], rw[q + sc * MAXW]);
+			const double complex x = delayed ? core_cmul(rl[p + f * MAXS], k->e[pi][p])
+			                                 : rl[p + f * MAXS];
+			sum += k->half[p] * creal(core_cmul(x, t));
+		}
+		for (int q = 0; q < nw; q++) {   /* a pole of W */
+			if (pf->half[q] == 0.0)
+				continue;
+			double complex t = 0.0;
+			for (int l = 0; l < ns; l++)
+				t += core_cmul(ap->gl[l + q * MAXS], rl[l + sc * MAXS]);
+			for (int r = 0; r < nw; r++)
+				t += core_cmul(pf->g[q + r * MAXW], rw[r + sc * MAXW]);
+			const double complex x = delayed ? core_cmul(rw[q + f * MAXW], ap->e[pi][q])
+			                                 : rw[q + f * MAXW];
+			sum += pf->half[q] * creal(core_cmul(x, t));
+		}
+		var -= pr->mult * w * sum;
+	}
+	return var >= 0.0 ? sqrt(var) : NAN;
+}
+
+qcar_status sweep_ride_kernel_eval(sweep_ride_kernel *k, const qcar_ride_sweep *s,
+                                   const qcar_ride *m, double *value, double *rms)
+{
+	const int ns = m->nstate, nc = m->ncontact, n = m->ndof;
+	const qcar_ride_sweep_columns *cols = &s->cols;
+	for (int i = 0; i < ns; i++)
+		for (int j = 0; j < ns; j++)
+			k->at[i + j * ns] = m->a[i * ns + j];
+	qcar_status st = core_lapack_dgeev(ns, k->at, k->wr, k->wi, k->vr, k->work, k->lwork);
+	if (st != QCAR_OK)
+		return st;
+	/* C = 0: poles exactly +-j w, as qcar_ride_modes_compute has them. */
+	int undamped = 1;
+	for (int i = 0; i < n * n; i++)
+		undamped &= m->c[i] == 0.0;
+	for (int j = 0; j < ns; j++) {
+		if (undamped && k->wi[j] != 0.0)
+			k->wr[j] = 0.0;
+		k->lambda[j] = CMPLX(k->wr[j], k->wi[j]);
+		k->half[j] = k->wi[j] > 0.0 ? 2.0 : k->wi[j] < 0.0 ? 0.0 : 1.0;
+		for (int i = 0; i < ns; i++) {
+			if (k->wi[j] == 0.0)
+				k->v[i + j * ns] = k->vr[i + j * ns];
+			else if (k->wi[j] > 0.0)
+				k->v[i + j * ns] = CMPLX(k->vr[i + j * ns], k->vr[i + (j + 1) * ns]);
+			else
+				k->v[i + j * ns] = CMPLX(k->vr[i + (j - 1) * ns], -k->vr[i + j * ns]);
+		}
+	}
+	modes(k, s, m, value);
+
+	const int nrow = cols->nrow;
+	if (undamped) {   /* no stationary response at all */
+		for (int r = 0; r < nrow; r++)
+			rms[r] = INFINITY;
+		return QCAR_OK;
+	}
+	for (int r = 0; r < nrow; r++)
+		rms[r] = NAN;
+	/* A pole not in the open left half-plane (a mode no damper reaches):
+	 * the quadrature says which rows it makes infinite. */
+	for (int j = 0; j < ns; j++)
+		if (!(k->wr[j] < 0.0))
+			return QCAR_OK;
+
+	double tau[MAXC];
+	if ((st = qcar_ride_delays(m, s->road.speed_m_s, tau)) != QCAR_OK)
+		return st;
+	const double w = 0.5 * qcar_road_psd_velocity(&s->road, QCAR_ROAD_N0_CYC_M * s->road.speed_m_s);
+	memcpy(k->lu, k->v, sizeof(double complex) * (size_t)(ns * ns));
+	for (int i = 0; i < ns; i++)
+		for (int c = 0; c < nc; c++)
+			k->beta[i + c * ns] = m->b[i * nc + c];
+	if ((st = core_csolve(ns, nc, k->lu, k->beta, NULL)) != QCAR_OK)
+		return st;
+	for (int j = 0; j < ns; j++) {
+		const double complex inv = core_cinv(k->lambda[j]);
+		for (int c = 0; c < nc; c++)
+			k->beta[j + c * ns] = core_cmul(k->beta[j + c * ns], inv);
+	}
+	pairs_and_poles(k, s, m, tau);
+
+	for (int r = 0; r < nrow;) {
+		const qcar_ride_row *row = &cols->row[r];
+		if (row->kind == QCAR_RIDE_ROW_COMFORT) {
+			r++;
+			continue;
+		}
+		const int o = row->output;
+		double complex a[MAXC * MAXS], cv[MAXS];
+		double gain[MAXC], scale;
+		const int any_se = residues(k, m, o, cv, a, gain, &scale);
+		for (; r < nrow && cols->row[r].output == o; r++)
+			rms[r] = cols->row[r].kind == QCAR_RIDE_ROW_OUTPUT
+			         ? unweighted(k, s, m, tau, cv, gain, scale, any_se, w)
+			         : weighted(k, s, m, o, a, gain, w);
+	}
+	qcar_ride_road_comfort(m, cols->row, nrow, rms);
+	return QCAR_OK;
+}

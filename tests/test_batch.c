@@ -249,7 +249,7 @@ Test(batch, trailer_written_and_read_back)
 {
 	qcar_shard_trailer t = { 2, 5, 1000001, UINT64_C(0x0123456789abcdef), 1,
 		                     UINT64_C(0xfedcba9876543210), 1,
-		                     { QCAR_SWEEP_TRAVEL, QCAR_SWEEP_BODY_FN }, 2 };
+		                     { QCAR_SWEEP_TRAVEL, QCAR_SWEEP_BODY_FN }, 2, "" };
 	char line[QCAR_SHARD_TRAILER_MAX];
 	size_t len = qcar_shard_trailer_format(&t, line);
 	const char want[] = "# qcar shard 2/5 of 1000001 designs, sweep 0123456789abcdef, checksum "
@@ -316,7 +316,7 @@ Test(batch, a_shard_written_is_read_back, .timeout = 60)
 	collected c;
 	cr_assert_eq(run(&sw, i0, i1, 2, &c, NULL), QCAR_OK);
 	qcar_shard_trailer t = { 1, 2, 9000, qcar_batch_hash(&sw, NULL, 0), 1, QCAR_FNV1A_OFFSET,
-		                     0, { 0 }, 0 };
+		                     0, { 0 }, 0, "" };
 	qcar_batch_fnv1a(&t.checksum, c.text, c.len);
 	char trailer[QCAR_SHARD_TRAILER_MAX];
 	size_t tl = qcar_shard_trailer_format(&t, trailer);

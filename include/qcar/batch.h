@@ -72,12 +72,17 @@ typedef struct qcar_shard_trailer {
 	int has_checksum;       /* 0: a trailer of an older qcar, without one */
 	uint64_t checksum;      /* qcar_batch_fnv1a of the rows' bytes, newlines included */
 	int pareto;             /* the rows are the shard's front */
-	qcar_sweep_value objectives[QCAR_PARETO_MAX_OBJECTIVES];   /* with pareto */
+	/* With pareto: the quarter car's objectives (when every name is one
+	 * of its metrics); and the names as written, for a ride model's
+	 * columns: when objective_names is not empty, format writes it, and
+	 * parse fills it always. */
+	qcar_sweep_value objectives[QCAR_PARETO_MAX_OBJECTIVES];
 	int n_objectives;
+	char objective_names[QCAR_PARETO_MAX_OBJECTIVES * QCAR_RIDE_SWEEP_NAME_MAX];
 } qcar_shard_trailer;
 
 /* Room for any trailer qcar_shard_trailer_format writes, its NUL included. */
-#define QCAR_SHARD_TRAILER_MAX 512
+#define QCAR_SHARD_TRAILER_MAX 1024
 
 /* "# qcar shard I/N of T designs, sweep HHHHHHHHHHHHHHHH, checksum
  * CCCCCCCCCCCCCCCC[, pareto LIST]\n" into buf (QCAR_SHARD_TRAILER_MAX
@@ -85,7 +90,8 @@ typedef struct qcar_shard_trailer {
 QCAR_API size_t qcar_shard_trailer_format(const qcar_shard_trailer *t, char *buf);
 
 /* Parses line (without its newline) as a trailer into *t: 1 if it is one
- * (with or without a checksum, and n >= 1, i < n), else 0. */
+ * (with or without a checksum, and n >= 1, i < n; a pareto list of the
+ * quarter car's metrics or of distinct column names), else 0. */
 QCAR_API int qcar_shard_trailer_parse(const char *line, qcar_shard_trailer *t);
 
 /* The designs [i0, i1) as text into buf (cap bytes): "designs A to B",
@@ -134,22 +140,94 @@ typedef struct qcar_batch_options {
 QCAR_API qcar_status qcar_batch_run(const qcar_sweep *sweep, const qcar_batch_options *opt,
                                     qcar_sweep_check *check, qcar_error *err);
 
+/* ---- a ride model's sweep (qcar_ride_sweep, qcar/sweep.h) ----
+ *
+ * The same engine, blocks and guarantees as qcar_batch_run, for rows of
+ * any width: index, every parameter of the model, the value columns of
+ * qcar_ride_sweep_columns, feasible, route. */
+
+/* The header line into buf (cap bytes, NUL-terminated, cut short if need
+ * be): "index,PARAM...,VALUE...,feasible,route"; returns its full length
+ * (0 for NULL sweep). */
+QCAR_API size_t qcar_batch_ride_header(const qcar_ride_sweep *sweep, char *buf, size_t cap);
+
+/* Room for any row qcar_batch_ride_row_format writes of sweep, its
+ * newline included. */
+QCAR_API size_t qcar_batch_ride_row_max(const qcar_ride_sweep *sweep);
+
+/* The row of d into buf (qcar_batch_ride_row_max bytes), newline
+ * included, no NUL; returns its length.  Numbers as
+ * qcar_batch_row_format writes them (NaN empty, +INFINITY "inf"),
+ * feasible 0 or 1, the route's name (qcar_ride_route_name: empty for a
+ * flagged design). */
+QCAR_API size_t qcar_batch_ride_row_format(const qcar_ride_sweep *sweep,
+                                           const qcar_ride_design *d, char *buf);
+
+/* 1 when d can be on a front over the value columns columns[0 .. n). */
+QCAR_API int qcar_batch_ride_front_candidate(const qcar_ride_design *d, const int *columns,
+                                             int n);
+
+/* Reads list, value column names of sweep separated by commas, into out
+ * (QCAR_PARETO_MAX_OBJECTIVES entries); the count, or 0 with *bad a
+ * static phrase: "expected column names separated by commas", "unknown
+ * column", "a column listed twice", "more objectives than a front takes". */
+QCAR_API int qcar_batch_ride_objectives_parse(const qcar_ride_sweep *sweep, const char *list,
+                                              int *out, const char **bad);
+
+/* The FNV-1a hash of a canonical text of the sweep (the model: name,
+ * columns, assembled matrices, outputs; every parameter's range or base
+ * value; random and seed; the road and coherence; the constraints) and of
+ * the objectives' names: a shard trailer's. */
+QCAR_API uint64_t qcar_batch_ride_hash(const qcar_ride_sweep *sweep, const int *objectives,
+                                       int n_objectives);
+
+typedef qcar_status (*qcar_batch_ride_sink)(void *ctx, const qcar_ride_design *rows, size_t n,
+                                            const char *text, size_t len);
+
+/* As qcar_batch_options, with the ride sink. */
+typedef struct qcar_batch_ride_options {
+	uint64_t i0, i1;
+	long threads;
+	int want_text;
+	qcar_batch_ride_sink sink;      /* may be NULL */
+	qcar_batch_progress progress;   /* may be NULL */
+	long progress_ms;
+	void *ctx;
+} qcar_batch_ride_options;
+
+/* qcar_batch_run for a ride model's sweep: qcar_ride_sweep_eval in blocks
+ * of QCAR_BATCH_BLOCK, a workspace (a copy of the model) per thread, the
+ * same returns. */
+QCAR_API qcar_status qcar_batch_ride_run(const qcar_ride_sweep *sweep,
+                                         const qcar_batch_ride_options *opt,
+                                         qcar_sweep_check *check, qcar_error *err);
+
 /* ---- reading a shard back (a merge) ----
  *
  * A shard's CSV read line by line by the caller, who owns the file (the
  * library reads none of it itself): qcar_shard_scan_line for each line in
  * order, then qcar_shard_scan_end.  Memory: the caller's line.  Checked:
- * the header is qcar_batch_header(); every row has QCAR_BATCH_COLUMNS
- * fields, each as qcar_batch_row_format writes it (the index a whole
- * number without leading zeros, every number the shortest text of its
- * double, parameters within their bounds, values >= 0 or empty, "inf" in
- * the RMS columns only, feasible 0 or 1); indices increase; the trailer
+ * the header is qcar_batch_header(), or that of a ride model's sweep
+ * (qcar_batch_ride_header: "index,...,feasible,route", names as model
+ * files write them), or with s->header set that text exactly; every row
+ * has the header's fields, each as the row formats write them (the index
+ * a whole number without leading zeros, every number the shortest text of
+ * its double; the quarter car's parameters within their bounds, values
+ * >= 0 or empty, "inf" in the RMS columns only; a ride model's numbers
+ * empty, "inf" or any shortest number, its route empty, "lyapunov" or
+ * "quadrature"; feasible 0 or 1); indices increase; the trailer
  * is the last line, and its checksum (when it has one) that of the rows;
  * the rows lie in the trailer's shard, every one of them unless the shard
  * holds a front.  Accepted as other systems' tools leave them: a CRLF
  * line end and a UTF-8 byte-order mark at the start of the file. */
 typedef struct qcar_shard_scan {
 	int check_fields;       /* nonzero: every field judged (else only the row's shape) */
+	/* The header expected (the caller's, without its newline), NULL for
+	 * any header of the two kinds above: what a merge sets from its first
+	 * file for the others. */
+	const char *header;
+	int ride;               /* after the header: the rows are a ride model's */
+	int columns;            /* after the header: fields per row */
 	int have_trailer;
 	uint64_t lines;         /* lines read */
 	uint64_t rows, first, last;   /* rows read, the first and last index */
@@ -186,6 +264,10 @@ QCAR_API qcar_status qcar_shard_scan_end(qcar_shard_scan *s, qcar_error *err);
 /* The field k (0-based) of a row: its start and length (up to the next
  * comma or newline); 0 if the row has fewer fields. */
 QCAR_API int qcar_batch_row_field(const char *row, int k, const char **start, size_t *len);
+
+/* Field k of a row that qcar_shard_scan_line accepted as a number: NaN
+ * for an empty field, +INFINITY for "inf". */
+QCAR_API double qcar_batch_row_number(const char *row, int k);
 
 /* The design of a row that qcar_shard_scan_line accepted, for a front:
  * index, the values (empty fields NaN; read back exactly, being written

@@ -169,6 +169,102 @@ static int bad_row(const char *line, size_t len, int fields, uint64_t *index, ch
 	return 0;
 }
 
+/* ---- a ride model's rows ---- */
+
+/* The fields of a header line of a ride model's sweep: "index", names
+ * (words of letters, digits, '-', '_', '.'), ending "feasible,route";
+ * 0 when it is none. */
+static int ride_header_columns(const char *line)
+{
+	static const char word[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.";
+	if (strncmp(line, "index,", 6) != 0)
+		return 0;
+	const size_t len = strlen(line);
+	if (len < 21 || strcmp(line + len - 15, ",feasible,route") != 0)
+		return 0;
+	int n = 1;
+	for (const char *p = line + 6;; n++) {
+		size_t k = strspn(p, word);
+		if (k == 0)
+			return 0;
+		p += k;
+		if (*p == '\0')
+			return n + 1;
+		if (*p != ',')
+			return 0;
+		p++;
+	}
+}
+
+/* What is wrong with a ride model's row (len bytes, newline included) of
+ * columns fields, into why; 0 when nothing, its index into *index. */
+static int bad_ride_row(const char *line, size_t len, int columns, int fields, uint64_t *index,
+                        char *why, size_t cap)
+{
+	const char *p = line, *end = line + len - 1;
+	uint64_t v = 0;
+	if (*p < '0' || *p > '9') {
+		snprintf(why, cap, "not a row: the index is not a whole number");
+		return 1;
+	}
+	for (; *p >= '0' && *p <= '9'; p++) {
+		if (v > (UINT64_MAX - 9) / 10) {
+			snprintf(why, cap, "index out of range");
+			return 1;
+		}
+		v = v * 10 + (uint64_t)(*p - '0');
+	}
+	int commas = 0;
+	for (const char *q = p; q < end; q++)
+		commas += *q == ',';
+	if (*p != ',' || commas != columns - 1) {
+		snprintf(why, cap, "not a row: expected %d fields", columns);
+		return 1;
+	}
+	if (line[0] == '0' && p - line > 1) {
+		snprintf(why, cap, "index '%.*s' is not as qcar sweep writes it (a leading zero)",
+		         (int)(p - line), line);
+		return 1;
+	}
+	const char *route = end;
+	while (route[-1] != ',')
+		route--;
+	const size_t nr = (size_t)(end - route);
+	if (!(nr == 0 || (nr == 8 && memcmp(route, "lyapunov", 8) == 0) ||
+	      (nr == 10 && memcmp(route, "quadrature", 10) == 0))) {
+		snprintf(why, cap, "not a row: route is not lyapunov, quadrature or empty");
+		return 1;
+	}
+	const char *feasible = route - 2;
+	if (feasible[-1] != ',' || (*feasible != '0' && *feasible != '1')) {
+		snprintf(why, cap, "not a row: feasible is not 0 or 1");
+		return 1;
+	}
+	const char *f = p + 1;
+	for (int k = 1; fields && k < columns - 2; k++) {
+		const size_t n = strcspn(f, ",");
+		char field[64], canonical[QCAR_NUMBER_FORMAT_MAX];
+		double x;
+		if (n >= sizeof field || (memcpy(field, f, n), field[n] = '\0',
+		                          n && strcmp(field, "inf") != 0 && read_number(field, n, &x) != 0)) {
+			snprintf(why, cap, "field %d: expected a number as qcar sweep writes it (or inf, or "
+			         "empty), got '%.*s'", k + 1, (int)(n < 64 ? n : 64), f);
+			return 1;
+		}
+		if (n && strcmp(field, "inf") != 0) {
+			qcar_number_format(x + 0.0, canonical);
+			if (strcmp(canonical, field) != 0) {
+				snprintf(why, cap, "field %d: '%s' is not as qcar sweep writes it ('%s', the "
+				         "shortest form)", k + 1, field, canonical);
+				return 1;
+			}
+		}
+		f += n + 1;
+	}
+	*index = v;
+	return 0;
+}
+
 static qcar_status at(const qcar_shard_scan *s, qcar_error *err, const char *fmt,
                       const char *what)
 {
@@ -213,8 +309,17 @@ qcar_status qcar_shard_scan_line(qcar_shard_scan *s, char *line, size_t len, con
 		return at(s, err, "%s", "a UTF-8 byte-order mark after the start of the file");
 	if (s->lines == 1) {
 		line[len - 1] = '\0';
-		return strcmp(line, qcar_batch_header()) == 0
-		       ? QCAR_OK : at(s, err, "header differs from qcar sweep's '%s'", qcar_batch_header());
+		if (s->header && strcmp(line, s->header) != 0)
+			return strcmp(s->header, qcar_batch_header()) == 0
+			       ? at(s, err, "header differs from qcar sweep's '%s'", qcar_batch_header())
+			       : at(s, err, "header differs from the first file's '%.300s'", s->header);
+		s->columns = QCAR_BATCH_COLUMNS;
+		if (strcmp(line, qcar_batch_header()) == 0)
+			return QCAR_OK;
+		if (!(s->columns = ride_header_columns(line)))
+			return at(s, err, "header differs from qcar sweep's '%s'", qcar_batch_header());
+		s->ride = 1;
+		return QCAR_OK;
 	}
 	if (s->have_trailer)
 		return at(s, err, "%s", "a line after the shard trailer");
@@ -227,7 +332,8 @@ qcar_status qcar_shard_scan_line(qcar_shard_scan *s, char *line, size_t len, con
 	}
 	uint64_t v;
 	char why[200];
-	if (bad_row(line, len, s->check_fields, &v, why, sizeof why))
+	if (s->ride ? bad_ride_row(line, len, s->columns, s->check_fields, &v, why, sizeof why)
+	            : bad_row(line, len, s->check_fields, &v, why, sizeof why))
 		return at(s, err, "%s", why);
 	qcar_batch_fnv1a(&s->checksum, line, len);
 	if (s->rows && v <= s->last) {
@@ -301,6 +407,15 @@ qcar_status qcar_shard_scan_end(qcar_shard_scan *s, qcar_error *err)
 	}
 	return core_error_line(err, QCAR_EPARSE, line, "designs %llu to %llu missing",
 	                       (unsigned long long)from, (unsigned long long)to);
+}
+
+double qcar_batch_row_number(const char *row, int k)
+{
+	const char *s;
+	size_t n;
+	if (!row || !qcar_batch_row_field(row, k, &s, &n) || n == 0)
+		return NAN;
+	return n == 3 && memcmp(s, "inf", 3) == 0 ? INFINITY : strtod(s, NULL);
 }
 
 void qcar_batch_row_read(const char *row, size_t len, uint64_t index, qcar_design *d)

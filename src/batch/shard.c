@@ -80,7 +80,10 @@ size_t qcar_shard_trailer_format(const qcar_shard_trailer *t, char *buf)
 	                 PRIu64 " designs, sweep %016" PRIx64 ", checksum %016" PRIx64, t->i, t->n,
 	                 t->total, t->hash, t->checksum);
 	size_t len = (size_t)n;
-	if (t->pareto) {
+	if (t->pareto && t->objective_names[0]) {
+		len += (size_t)snprintf(buf + len, QCAR_SHARD_TRAILER_MAX - len, ", pareto %s",
+		                        t->objective_names);
+	} else if (t->pareto) {
 		len += (size_t)snprintf(buf + len, QCAR_SHARD_TRAILER_MAX - len, ", pareto ");
 		for (int k = 0; k < t->n_objectives; k++)
 			len += (size_t)snprintf(buf + len, QCAR_SHARD_TRAILER_MAX - len, "%s%s",
@@ -134,6 +137,30 @@ static int get_hex(const char **p, uint64_t *out)
 	return 1;
 }
 
+/* A list of at most QCAR_PARETO_MAX_OBJECTIVES distinct names (words of
+ * letters, digits, '-', '_', '.') separated by commas: their count, else 0. */
+static int name_list(const char *s)
+{
+	int n = 0;
+	const char *tok[QCAR_PARETO_MAX_OBJECTIVES];
+	size_t len[QCAR_PARETO_MAX_OBJECTIVES];
+	for (;;) {
+		size_t k = strspn(s, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.");
+		if (k == 0 || n == QCAR_PARETO_MAX_OBJECTIVES)
+			return 0;
+		for (int i = 0; i < n; i++)
+			if (len[i] == k && memcmp(tok[i], s, k) == 0)
+				return 0;
+		tok[n] = s;
+		len[n++] = k;
+		if (s[k] == '\0')
+			return n;
+		if (s[k] != ',')
+			return 0;
+		s += k + 1;
+	}
+}
+
 int qcar_shard_trailer_parse(const char *line, qcar_shard_trailer *t)
 {
 	const char *p = line;
@@ -152,9 +179,12 @@ int qcar_shard_trailer_parse(const char *line, qcar_shard_trailer *t)
 	if (get_literal(&p, ", pareto ")) {
 		const char *bad;
 		t->pareto = 1;
-		t->n_objectives = qcar_batch_objectives_parse(p, t->objectives, &bad);
-		if (!t->n_objectives)
+		if (strlen(p) >= sizeof t->objective_names)
 			return 0;
+		t->n_objectives = qcar_batch_objectives_parse(p, t->objectives, &bad);
+		if (!t->n_objectives && !(t->n_objectives = name_list(p)))
+			return 0;
+		memcpy(t->objective_names, p, strlen(p) + 1);
 		p += strlen(p);
 	}
 	return *p == '\0' && t->n >= 1 && t->i < t->n;

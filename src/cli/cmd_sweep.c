@@ -125,7 +125,7 @@ static int finish(const cli_sweep_args *a, int csv, sink_ctx *s, const qcar_swee
 	if (a->sharded) {
 		qcar_shard_trailer t = { a->shard_i, a->shard_n, a->total,
 		                         qcar_batch_hash(&a->sweep, a->objectives, a->n_objectives), 1,
-		                         s->checksum, a->pareto, { 0 }, a->n_objectives };
+		                         s->checksum, a->pareto, { 0 }, a->n_objectives, "" };
 		for (int k = 0; k < a->n_objectives; k++)
 			t.objectives[k] = a->objectives[k];
 		char line[QCAR_SHARD_TRAILER_MAX];

@@ -1,0 +1,34 @@
+/* batch_private.h - what the files of src/batch/ share, never installed:
+ * a job the engine runs, whatever its rows are (the quarter car's
+ * qcar_design, a ride model's qcar_ride_design). */
+#ifndef BATCH_PRIVATE_H
+#define BATCH_PRIVATE_H
+
+#include "core/core_private.h"
+
+/* What the engine of run.c needs of a sweep: its rows' storage, per-thread
+ * workspaces, the evaluation of a block, the text of a row (at most
+ * row_max bytes), and the sink that receives a block. */
+typedef struct batch_job {
+	const void *sweep;
+	size_t row_max;
+	void *(*rows_alloc)(const void *sweep, size_t n);
+	void (*rows_free)(void *rows);
+	void *(*ws_alloc)(const void *sweep);
+	void (*ws_free)(void *ws);
+	qcar_status (*eval)(const void *sweep, uint64_t i0, uint64_t i1, void *rows, void *ws,
+	                    qcar_sweep_check *check, qcar_error *err);
+	size_t (*format)(const void *sweep, const void *rows, size_t i, char *buf);
+	qcar_status (*sink)(const void *sink_ctx, const void *rows, size_t n, const char *text,
+	                    size_t len);
+	const void *sink_ctx;   /* what the sink needs: the caller's options */
+	int has_sink;
+} batch_job;
+
+/* The run of qcar_batch_run and qcar_batch_ride_run: designs [i0, i1) in
+ * threads, progress as their options say.  run.c. */
+qcar_status batch_run(const batch_job *job, uint64_t i0, uint64_t i1, long threads,
+                      int want_text, qcar_batch_progress progress, long progress_ms, void *ctx,
+                      qcar_sweep_check *check, qcar_error *err);
+
+#endif

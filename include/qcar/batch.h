@@ -242,6 +242,10 @@ typedef struct qcar_shard_scan {
  * the first reading's). */
 QCAR_API void qcar_shard_scan_init(qcar_shard_scan *s, int check_fields);
 
+/* What header line (without its newline) is: 1 the quarter car's
+ * (qcar_batch_header), 2 a ride model's sweep's, 0 neither. */
+QCAR_API int qcar_shard_header_kind(const char *line);
+
 /* Reads the next line (len bytes, its newline included; a CRLF end and a
  * leading byte-order mark are taken off in place).  QCAR_OK with *row the
  * row (*row_len bytes, newline included) and *index its index, or *row

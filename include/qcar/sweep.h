@@ -374,6 +374,13 @@ QCAR_API qcar_status qcar_ride_sweep_set_road(qcar_ride_sweep *sweep, const qcar
 /* Constraint value[column] <= x (+INFINITY: none); the rules of
  * qcar_sweep.max.  QCAR_EINVAL for a column out of range or NaN x. */
 QCAR_API qcar_status qcar_ride_sweep_set_max(qcar_ride_sweep *sweep, int column, double x);
+/* The difference of a road row from qcar_ride_road_lyapunov's beyond
+ * which the check of a ride model's sweep has failed (its modes are held
+ * to QCAR_SWEEP_CHECK_FN_RTOL and QCAR_SWEEP_CHECK_ZETA_RTOL, and no
+ * label mismatch).  The two sum the same modal terms in another order:
+ * over the half car's designs they agree to a few eps. */
+#define QCAR_RIDE_SWEEP_CHECK_RMS_RTOL 1e-9
+
 /* Nonzero: compare every design with qcar_ride_modes_compute and
  * qcar_ride_road_lyapunov (default: the designs whose index is a multiple
  * of QCAR_SWEEP_CHECK_STRIDE). */

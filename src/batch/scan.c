@@ -196,6 +196,15 @@ static int ride_header_columns(const char *line)
 	}
 }
 
+int qcar_shard_header_kind(const char *line)
+{
+	if (!line)
+		return 0;
+	if (strcmp(line, qcar_batch_header()) == 0)
+		return 1;
+	return ride_header_columns(line) ? 2 : 0;
+}
+
 /* What is wrong with a ride model's row (len bytes, newline included) of
  * columns fields, into why; 0 when nothing, its index into *index. */
 static int bad_ride_row(const char *line, size_t len, int columns, int fields, uint64_t *index,

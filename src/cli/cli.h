@@ -370,6 +370,7 @@ int cli_road_plot(const char *path, const qcar_road_result *r);
 typedef struct cli_sweep_args {
 	qcar_sweep sweep;       /* space, road, constraints, check_all */
 	const char *range_text[QCAR_PARAM_COUNT];   /* as typed; NULL: the vehicle's value */
+	char range_where[QCAR_PARAM_COUNT][80];     /* the option that gave it: "--k", "--set k" */
 	const char *max_text[QCAR_SWEEP_VALUE_COUNT];   /* X of --max METRIC=X as typed */
 	qcar_sweep_value objectives[QCAR_PARETO_MAX_OBJECTIVES];
 	int n_objectives;
@@ -382,18 +383,45 @@ typedef struct cli_sweep_args {
 	long slurm_id, slurm_min;   /* with slurm_shard: SLURM_ARRAY_TASK_ID and _MIN */
 	uint64_t total;         /* designs of the whole space */
 	uint64_t i0, i1;        /* this run's designs, the shard's */
+	/* With --model other than the quarter car: the ranges as typed, by
+	 * --set NAME=RANGE (or --NAME RANGE for a parameter of that name),
+	 * the constraints and objectives by column name, the coherence; and
+	 * once resolved the library's plan (owned: cli_sweep_args_free). */
+	int n_sets;
+	struct {
+		int param;          /* the model's parameter */
+		const char *text;   /* RANGE */
+		char shown[80];     /* the option as an error names it: "--set kf" */
+	} set[QCAR_RIDE_MAX_PARAM];
+	int n_max;
+	struct {
+		const char *name;   /* points into the option's value: NAME=X */
+		size_t len;
+		double x;
+		const char *text;   /* X as typed */
+	} max[QCAR_RIDE_SWEEP_MAX_VALUES];
+	const char *objectives_text;
+	int has_coherence;
+	qcar_coherence coherence;
+	qcar_ride_sweep *ride;
+	int ride_objectives[QCAR_PARETO_MAX_OBJECTIVES];
+	int max_column[QCAR_RIDE_SWEEP_MAX_VALUES];   /* of max[k], resolved */
 } cli_sweep_args;
 
 /* The option table of `qcar sweep` (the five vehicle options among them,
  * taken over for ranges) and its handler. */
 extern const cli_option cli_sweep_options[];
 int cli_sweep_on_option(void *ctx, const cli_option *opt, const char *value);
-/* Defaults before parsing. */
+/* Defaults before parsing; what resolving made is freed by
+ * cli_sweep_args_free. */
 void cli_sweep_args_init(cli_sweep_args *a);
+void cli_sweep_args_free(cli_sweep_args *a);
 /* After parsing: the ranges (a vehicle option not given is fixed at the
- * vehicle's value), the space's size, the shard (--shard, else the
- * SLURM_ARRAY_* variables of env, a getenv-like function), the threads.
- * CLI_OK or CLI_USAGE after cli_error naming the option or variable. */
+ * vehicle's value; on another model, a->ride: the plan of the model with
+ * its ranges, constraints and objectives), the space's size, the shard
+ * (--shard, else the SLURM_ARRAY_* variables of env, a getenv-like
+ * function), the threads.  CLI_OK or CLI_USAGE after cli_error naming
+ * the option or variable. */
 int cli_sweep_resolve(cli_sweep_args *a, const cli_common *common,
                       const char *(*env)(const char *name));
 /* sweep_shard.c.  Without --shard: the shard of a Slurm job array, from
@@ -453,6 +481,25 @@ void cli_sweep_plot_add(cli_sweep_plot *p, const cli_sweep_args *a, const qcar_d
 int cli_sweep_plot_draw(const cli_sweep_plot *p, const cli_sweep_args *a, const char *path,
                         const qcar_design *front, size_t n_front);
 void cli_sweep_plot_free(cli_sweep_plot *p);
+/* sweep_model.c: the sweep of a model other than the quarter car (a->ride
+ * resolved): rows, front, trailer or table as for the quarter car.
+ * CLI_OK or the code of the first failure (after cli_error). */
+int cli_sweep_model_run(const cli_sweep_args *a, const cli_common *common);
+/* fmt_sweep_model.c: its table's summary. */
+typedef struct cli_sweep_model_summary {
+	uint64_t evaluated, feasible, lyapunov, quadrature;
+	uint64_t empty_modes;   /* designs with a mode column empty */
+	int has_best[QCAR_PARETO_MAX_OBJECTIVES];
+	qcar_ride_design *best; /* per objective of the args (qcar_ride_designs_alloc) */
+} cli_sweep_model_summary;
+/* CLI_OK or CLI_RUNTIME (out of memory) after cli_error. */
+int cli_sweep_model_summary_init(cli_sweep_model_summary *s, const cli_sweep_args *a);
+void cli_sweep_model_summary_free(cli_sweep_model_summary *s);
+void cli_sweep_model_summary_add(cli_sweep_model_summary *s, const cli_sweep_args *a,
+                                 const qcar_ride_design *rows, size_t n);
+void cli_sweep_model_write_table(FILE *f, const cli_sweep_args *a,
+                                 const cli_sweep_model_summary *s, const qcar_ride_design *front,
+                                 size_t n_front, const qcar_sweep_check *check);
 /* ---- end sweep ---- */
 
 /* ---- merge ---- */
@@ -461,6 +508,12 @@ void cli_sweep_plot_free(cli_sweep_plot *p);
  * qcar_shard_scan_end (qcar/batch.h says what they check). */
 typedef struct cli_merge_file {
 	const char *path;
+	/* The header learnt by the first reading (owned: cli_merge_file_free),
+	 * and the one it must equal (another file's, NULL for the first). */
+	char *header;
+	const char *expect_header;
+	int ride;               /* the header is a ride model's sweep's */
+	int fields;             /* of its rows */
 	qcar_shard_trailer trailer;
 	uint64_t i0, i1;        /* the shard's designs */
 	uint64_t rows, first, last;
@@ -475,16 +528,24 @@ typedef int (*cli_merge_row)(void *ctx, const cli_merge_file *f, uint64_t index,
  * changed meanwhile.  CLI_OK, CLI_USAGE after cli_error naming FILE or
  * FILE:LINE, CLI_RUNTIME (cannot read), or the code of row. */
 int cli_merge_scan(cli_merge_file *f, cli_merge_row row, void *ctx);
+void cli_merge_file_free(cli_merge_file *f);
 /* merge_front.c.  The objectives of --pareto: those the shards' trailers
  * name, else text (--objectives, may be NULL), else the default; CLI_OK or
  * CLI_USAGE naming --objectives when text is bad or differs from them. */
 int cli_merge_objectives(const cli_merge_file *files, const char *text, qcar_sweep_value *obj,
                          int *n);
+/* The same for the shards of a ride model's sweep: the fields of the
+ * header (field[0 .. *n)) named by the trailers' objectives, else by text;
+ * without either, CLI_USAGE naming --objectives (the default objectives
+ * of a model are the sweep's, which a merge does not know). */
+int cli_merge_model_objectives(const cli_merge_file *files, const char *text, int *field,
+                               int *n);
 /* Writes the rows of files[0 .. n_files) (learnt and in shard order) that
- * are on the front over obj[0 .. n_obj), in index order, to out (named
+ * are on the front over obj[0 .. n_obj) (field NULL), or over the fields
+ * field[0 .. n_obj) of a ride model's rows, in index order, to out (named
  * where in a write error). */
 int cli_merge_write_front(cli_merge_file *files, int n_files, const qcar_sweep_value *obj,
-                          int n_obj, FILE *out, const char *where);
+                          const int *field, int n_obj, FILE *out, const char *where);
 /* ---- end merge ---- */
 
 /* Commands: each runs with argv[0] its name; each is described once, by

@@ -14,6 +14,7 @@
 typedef struct merge_args {
 	int pareto;
 	const char *output, *objectives_text;
+	const char *objectives_bad;   /* not the quarter car's metrics: why */
 	cli_merge_file *files;
 	int n_files;
 } merge_args;
@@ -59,6 +60,26 @@ static int is_option(const char *arg, const char *name)
 	return strncmp(arg, name, n) == 0 && (arg[n] == '\0' || arg[n] == '=');
 }
 
+/* Whether the file at path begins with the header of a ride model's
+ * sweep (a first look; the scan judges the file). */
+static int model_header(const char *path)
+{
+	FILE *f = fopen(path, "rb");
+	if (!f)
+		return 0;
+	char *line = NULL;
+	size_t cap = 0;
+	ssize_t n = getline(&line, &cap, f);
+	fclose(f);
+	int kind = 0;
+	if (n > 0) {
+		line[strcspn(line, "\r\n")] = '\0';
+		kind = qcar_shard_header_kind(strncmp(line, "\xEF\xBB\xBF", 3) == 0 ? line + 3 : line);
+	}
+	free(line);
+	return kind == 2;
+}
+
 static int parse(int argc, char **argv, merge_args *m)
 {
 	int rc, only_files = 0;
@@ -89,9 +110,9 @@ static int parse(int argc, char **argv, merge_args *m)
 			const char *bad;
 			if ((rc = value_of(argc, argv, &i, "--objectives", &m->objectives_text)) != CLI_OK)
 				return rc;
-			if (!qcar_batch_objectives_parse(m->objectives_text, obj, &bad))
-				return cli_error(CLI_USAGE, "--objectives", "%s in '%s'", bad,
-				                 m->objectives_text);
+			/* Not the quarter car's: perhaps a model's columns (merge_args) */
+			m->objectives_bad = qcar_batch_objectives_parse(m->objectives_text, obj, &bad)
+			                    ? NULL : bad;
 		} else {
 			char shown[80];
 			snprintf(shown, sizeof shown, "%.*s", (int)strcspn(arg, "="), arg);
@@ -103,6 +124,11 @@ static int parse(int argc, char **argv, merge_args *m)
 	if (!m->n_files)
 		return cli_error(CLI_USAGE, "merge", "no files (qcar merge [--pareto] [-o FILE] "
 		                 "FILE...)");
+	/* Objectives that are no metrics of the quarter car may be columns of
+	 * a model's sweep: the first file's header says. */
+	if (m->objectives_bad && !model_header(m->files[0].path))
+		return cli_error(CLI_USAGE, "--objectives", "%s in '%s'", m->objectives_bad,
+		                 m->objectives_text);
 	return CLI_OK;
 }
 
@@ -183,19 +209,26 @@ int cmd_merge(int argc, char **argv)
 	if (!m.files)
 		return cli_error(CLI_RUNTIME, "merge", "out of memory");
 	int rc = parse(argc, argv, &m);
-	for (int k = 0; rc == CLI_OK && k < m.n_files; k++)
+	/* Every file's header is the first file's. */
+	for (int k = 0; rc == CLI_OK && k < m.n_files; k++) {
+		m.files[k].expect_header = k ? m.files[0].header : NULL;
 		rc = cli_merge_scan(&m.files[k], NULL, NULL);
+	}
 	if (rc == CLI_OK)
 		rc = check_set(&m);
 	qcar_sweep_value obj[QCAR_PARETO_MAX_OBJECTIVES];
+	int field[QCAR_PARETO_MAX_OBJECTIVES];
 	int n_obj = 0;
+	const int ride = rc == CLI_OK && m.files[0].ride;
 	if (rc == CLI_OK && m.pareto)
-		rc = cli_merge_objectives(m.files, m.objectives_text, obj, &n_obj);
+		rc = ride ? cli_merge_model_objectives(m.files, m.objectives_text, field, &n_obj)
+		          : cli_merge_objectives(m.files, m.objectives_text, obj, &n_obj);
 	cli_out out;
 	if (rc == CLI_OK && (rc = cli_out_open(&out, m.output)) == CLI_OK) {
-		fprintf(out.stream, "%s\n", qcar_batch_header());
+		fprintf(out.stream, "%s\n", m.files[0].header);
 		if (m.pareto)
-			rc = cli_merge_write_front(m.files, m.n_files, obj, n_obj, out.stream, out.where);
+			rc = cli_merge_write_front(m.files, m.n_files, obj, ride ? field : NULL, n_obj,
+			                           out.stream, out.where);
 		for (int k = 0; !m.pareto && rc == CLI_OK && k < m.n_files; k++)
 			rc = cli_merge_scan(&m.files[k], copy_row, &out);
 		if (rc == CLI_OK)
@@ -203,6 +236,8 @@ int cmd_merge(int argc, char **argv)
 		else
 			cli_out_abort(&out);
 	}
+	for (int k = 0; k < m.n_files; k++)
+		cli_merge_file_free(&m.files[k]);
 	free(m.files);
 	return rc;
 }

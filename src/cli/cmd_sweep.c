@@ -16,7 +16,7 @@ const cli_command cli_sweep_command = {
 	"index order, numbers in their shortest exact form; --pareto keeps the feasible\n"
 	"designs no other dominates.  The table is a summary.  --shard I/N (or a Slurm\n"
 	"job array) evaluates one part; qcar merge joins the parts.",
-	cli_sweep_options, cli_sweep_on_option, CLI_MODELS_QUARTER,
+	cli_sweep_options, cli_sweep_on_option, CLI_MODELS_ANY,
 };
 
 typedef struct sink_ctx {
@@ -191,11 +191,18 @@ int cmd_sweep(int argc, char **argv)
 	int rc = cli_parse(argc, argv, &cli_sweep_command, &a, &common);
 	if (rc)
 		return rc;
-	if ((rc = cli_sweep_resolve(&a, &common, environment)) != CLI_OK)
+	if ((rc = cli_sweep_resolve(&a, &common, environment)) != CLI_OK) {
+		cli_sweep_args_free(&a);
 		return rc;
+	}
 	/* A shard taken from the environment is not what the command line
 	 * says: tell, whatever --quiet (a cluster's log keeps it). */
 	cli_sweep_shard_notice(stderr, &a);
+	if (a.ride) {
+		rc = cli_sweep_model_run(&a, &common);
+		cli_sweep_args_free(&a);
+		return rc;
+	}
 	/* The table's summary shows the front too. */
 	qcar_pareto *front = NULL;
 	const int want_front = a.pareto || common.plot || common.format != CLI_CSV;

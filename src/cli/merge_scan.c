@@ -40,6 +40,26 @@ static int judge(cli_merge_file *f, qcar_shard_scan *s, int learning)
 	return CLI_OK;
 }
 
+/* The header as the scan left it (its newline cut, a byte-order mark
+ * before it). */
+static int learn_header(cli_merge_file *f, const char *line, int ride, int fields)
+{
+	f->fields = fields;
+	if (strncmp(line, "\xEF\xBB\xBF", 3) == 0)
+		line += 3;
+	free(f->header);
+	if (!(f->header = strdup(line)))
+		return cli_error(CLI_RUNTIME, f->path, "out of memory");
+	f->ride = ride;
+	return CLI_OK;
+}
+
+void cli_merge_file_free(cli_merge_file *f)
+{
+	free(f->header);
+	f->header = NULL;
+}
+
 int cli_merge_scan(cli_merge_file *f, cli_merge_row row, void *ctx)
 {
 	FILE *in = fopen(f->path, "rb");
@@ -48,6 +68,7 @@ int cli_merge_scan(cli_merge_file *f, cli_merge_row row, void *ctx)
 	const int learning = f->lines == 0;
 	qcar_shard_scan s;
 	qcar_shard_scan_init(&s, learning);
+	s.header = f->expect_header;
 	char *line = NULL;
 	size_t cap = 0;
 	ssize_t n;
@@ -59,6 +80,8 @@ int cli_merge_scan(cli_merge_file *f, cli_merge_row row, void *ctx)
 		qcar_error err;
 		if (qcar_shard_scan_line(&s, line, (size_t)n, &text, &len, &index, &err) != QCAR_OK)
 			rc = refused(f, s.lines, &err);
+		else if (s.lines == 1 && learning)
+			rc = learn_header(f, line, s.ride, s.columns);
 		else if (text && row)
 			rc = row(ctx, f, index, text, len);
 	}

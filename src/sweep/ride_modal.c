@@ -19,6 +19,9 @@ enum {
 /* A static gain below this many eps of the output's own scale is the
  * zero the model's statics make it, as qcar_ride_road_lyapunov judges. */
 #define STATIC_GAIN_EPS 1e4
+/* A variance below zero by at most this many eps of its bound (rms_of)
+ * is a zero that rounding made negative. */
+#define ZERO_EPS 1e4
 
 /* Two contacts that see one profile: a pair's term of the variance. */
 typedef struct pair {
@@ -218,6 +221,47 @@ static double quadratic(const sweep_ride_kernel *k, int ns, const double complex
 	return sum;
 }
 
+/* The variance a response would have with residues of sizes x[p] at
+ * every pole (the model's, then nw of the weighting ap, pf) from every
+ * contact of the pairs: what a variance is judged against. */
+static double bound(const sweep_ride_kernel *k, const sweep_weight_pf *pf, const appended *ap,
+                    int ns, int nw, const double *x, double w)
+{
+	double mult = 0.0, sum = 0.0;
+	for (int q = 0; q < k->npair; q++)
+		mult += k->pairs[q].mult;
+	for (int p = 0; p < ns + nw; p++)
+		for (int l = 0; l < ns + nw; l++) {
+			const double complex g = p < ns && l < ns ? k->g[p + l * MAXS]
+			                         : p < ns ? ap->gl[p + (l - ns) * MAXS]
+			                         : l < ns ? ap->gl[l + (p - ns) * MAXS]
+			                         : pf->g[(p - ns) + (l - ns) * MAXW];
+			sum += x[p] * mag(g) * x[l];
+		}
+	return w * mult * sum;
+}
+
+/* The RMS of a variance var: a variance below zero by no more than
+ * ZERO_EPS eps of what the same response with every modal input at the
+ * largest would have (bound) is a zero that rounding made negative (a
+ * response the road does not reach: roll on identical tracks); further
+ * below it is NaN. */
+static double rms_of(double var, double bound_var)
+{
+	if (var >= 0.0)
+		return sqrt(var);
+	return -var <= ZERO_EPS * DBL_EPSILON * bound_var ? 0.0 : NAN;
+}
+
+/* The largest modal input |beta_kc|. */
+static double beta_max(const sweep_ride_kernel *k, int ns, int nc)
+{
+	double b = 0.0;
+	for (int i = 0; i < ns * nc; i++)
+		b = fmax(b, mag(k->beta[i]));
+	return b;
+}
+
 /* Weighting pf appended to the design's poles: its sums with them, its
  * exponentials, 1 / (lambda - mu) and W(lambda); -1 when one of its poles
  * lies within QCAR_RIDE_SWEEP_POLE_SEPARATION of one of the model's. */
@@ -303,8 +347,15 @@ static double unweighted(const sweep_ride_kernel *k, const qcar_ride_sweep *s,
 		return INFINITY;
 	if (across_delays)
 		return NAN;
-	const double var = -w * quadratic(k, m->nstate, cv);
-	return var >= 0.0 ? sqrt(var) : NAN;
+	const int ns = m->nstate;
+	const double var = -w * quadratic(k, ns, cv);
+	if (var >= 0.0)
+		return sqrt(var);
+	double x[MAXS];
+	const double b = beta_max(k, ns, nc);
+	for (int p = 0; p < ns; p++)
+		x[p] = mag(cv[p]) * b;
+	return rms_of(var, bound(k, NULL, NULL, ns, 0, x, w));
 }
 
 /* The weighted row of output o through W = sum_m rho_m / (s - mu_m): the
@@ -315,7 +366,8 @@ static double unweighted(const sweep_ride_kernel *k, const qcar_ride_sweep *s,
  * sets of poles, each block of pole sums from its own table.  NaN when a
  * pole of W is too near the model's. */
 static double weighted(sweep_ride_kernel *k, const qcar_ride_sweep *s, const qcar_ride *m, int o,
-                       const double complex *a, const double *gain, double w)
+                       const double complex *cv, const double complex *a, const double *gain,
+                       double w)
 {
 	const qcar_weighting kind = m->output[o].weight;
 	const sweep_weight_pf *pf = &s->weight[kind];
@@ -370,7 +422,24 @@ static double weighted(sweep_ride_kernel *k, const qcar_ride_sweep *s, const qca
 		}
 		var -= pr->mult * w * sum;
 	}
-	return var >= 0.0 ? sqrt(var) : NAN;
+	if (var >= 0.0)
+		return sqrt(var);
+	/* The sizes the residues above would have at the largest modal input. */
+	double x[MAXS + MAXW], gmax = 0.0, semax = 0.0;
+	const double b = beta_max(k, ns, nc);
+	for (int c = 0; c < nc; c++) {
+		gmax = fmax(gmax, fabs(gain[c]));
+		semax = fmax(semax, fabs(m->output[o].se[c]));
+	}
+	for (int j = 0; j < ns; j++)
+		x[j] = mag(cv[j]) * b * mag(ap->w_at[j]);
+	for (int q = 0; q < nw; q++) {
+		double h = gmax / mag(pf->pole[q]) + semax;
+		for (int j = 0; j < ns; j++)
+			h += mag(cv[j]) * b * mag(ap->inv[j + q * MAXS]);
+		x[ns + q] = mag(pf->residue[q]) * h;
+	}
+	return rms_of(var, bound(k, pf, ap, ns, nw, x, w));
 }
 
 qcar_status sweep_ride_kernel_eval(sweep_ride_kernel *k, const qcar_ride_sweep *s,
@@ -412,6 +481,10 @@ qcar_status sweep_ride_kernel_eval(sweep_ride_kernel *k, const qcar_ride_sweep *
 	}
 	for (int r = 0; r < nrow; r++)
 		rms[r] = NAN;
+	/* Isotropic tracks: their coherence varies with frequency, which no
+	 * modal sum of this route carries. */
+	if (s->coherence_exact == QCAR_COHERENCE_ISOTROPIC)
+		return QCAR_OK;
 	/* A pole not in the open left half-plane (a mode no damper reaches):
 	 * the quadrature says which rows it makes infinite. */
 	for (int j = 0; j < ns; j++)
@@ -448,7 +521,7 @@ qcar_status sweep_ride_kernel_eval(sweep_ride_kernel *k, const qcar_ride_sweep *
 		for (; r < nrow && cols->row[r].output == o; r++)
 			rms[r] = cols->row[r].kind == QCAR_RIDE_ROW_OUTPUT
 			         ? unweighted(k, s, m, tau, cv, gain, scale, any_se, w)
-			         : weighted(k, s, m, o, a, gain, w);
+			         : weighted(k, s, m, o, cv, a, gain, w);
 	}
 	qcar_ride_road_comfort(m, cols->row, nrow, rms);
 	return QCAR_OK;

@@ -204,7 +204,7 @@ typedef struct qcar_sweep_check {
 	 * lowest index among them (UINT64_MAX while none). */
 	uint64_t unsolved, first_unsolved_index;
 	/* A ride model's sweep (qcar_ride_sweep_eval): the largest relative
-	 * difference of a road row from qcar_ride_road_lyapunov's, and its
+	 * difference of a road row from qcar_ride_road_lyapunov_rows', and its
 	 * design (UINT64_MAX while none); 0 for the quarter car. */
 	double max_rms_rel;
 	uint64_t worst_rms_index;
@@ -374,7 +374,7 @@ QCAR_API qcar_status qcar_ride_sweep_set_road(qcar_ride_sweep *sweep, const qcar
 /* Constraint value[column] <= x (+INFINITY: none); the rules of
  * qcar_sweep.max.  QCAR_EINVAL for a column out of range or NaN x. */
 QCAR_API qcar_status qcar_ride_sweep_set_max(qcar_ride_sweep *sweep, int column, double x);
-/* The difference of a road row from qcar_ride_road_lyapunov's beyond
+/* The difference of a road row from qcar_ride_road_lyapunov_rows' beyond
  * which the check of a ride model's sweep has failed (its modes are held
  * to QCAR_SWEEP_CHECK_FN_RTOL and QCAR_SWEEP_CHECK_ZETA_RTOL, and no
  * label mismatch).  The two sum the same modal terms in another order:
@@ -382,8 +382,8 @@ QCAR_API qcar_status qcar_ride_sweep_set_max(qcar_ride_sweep *sweep, int column,
 #define QCAR_RIDE_SWEEP_CHECK_RMS_RTOL 1e-9
 
 /* Nonzero: compare every design with qcar_ride_modes_compute and
- * qcar_ride_road_lyapunov (default: the designs whose index is a multiple
- * of QCAR_SWEEP_CHECK_STRIDE). */
+ * qcar_ride_road_lyapunov_rows (default: the designs whose index is a
+ * multiple of QCAR_SWEEP_CHECK_STRIDE). */
 QCAR_API void qcar_ride_sweep_set_check_all(qcar_ride_sweep *sweep, int on);
 
 /* What the plan was given, for the caller's summary: the range of param
@@ -437,9 +437,11 @@ QCAR_API void qcar_ride_sweep_workspace_free(qcar_ride_sweep_workspace *ws);
 /* Evaluates designs i0 <= index < i1 into rows[0 .. i1 - i0) (of
  * qcar_ride_designs_alloc for this sweep) and adds the comparisons made
  * to *check (may be NULL): of the modes with qcar_ride_modes_compute
- * (fn, zeta, label of each oscillatory mode in order; a different number
- * of them is a label mismatch), of the unweighted road rows with
- * qcar_ride_road_lyapunov (max_rms_rel).  Reentrant as qcar_sweep_eval.
+ * (fn, zeta and label of the mode of each mode column; a column that one
+ * fills and the other leaves empty is a label mismatch), of the road rows
+ * of the exact route with qcar_ride_road_lyapunov_rows (max_rms_rel;
+ * rows both find zero to rounding beside the largest of their unit
+ * agree).  Reentrant as qcar_sweep_eval.
  * QCAR_EINVAL for NULL sweep or ws, NULL rows with i1 > i0, i0 > i1, i1
  * beyond the sweep; QCAR_ENOMEM.  A design that fails (its assembly, its
  * modes or its road numerically) is flagged in its row and counted in

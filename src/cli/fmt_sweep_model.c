@@ -214,7 +214,7 @@ void cli_sweep_model_write_table(FILE *f, const cli_sweep_args *a,
 		for (size_t i = 0; i < n_front && i < CLI_SWEEP_TABLE_FRONT; i++)
 			write_design(f, a, "", &front[i]);
 	}
-	fprintf(f, "\nCheck against qcar_ride_modes_compute and qcar_ride_road_lyapunov: %llu "
+	fprintf(f, "\nCheck against qcar_ride_modes_compute and qcar_ride_road_lyapunov_rows: %llu "
 	        "designs compared%s\n", (unsigned long long)check->checked,
 	        qcar_ride_sweep_check_all(a->ride) ? " (--check: all)" : ", a fixed sample");
 	if (check->checked)

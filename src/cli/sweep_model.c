@@ -65,7 +65,7 @@ static int check_failed(const qcar_sweep_check *c)
 		                 c->max_zeta_rel, QCAR_SWEEP_CHECK_ZETA_RTOL);
 	if (!(c->max_rms_rel <= QCAR_RIDE_SWEEP_CHECK_RMS_RTOL))
 		return cli_error(CLI_RUNTIME, "check", "design %llu: a road row differs from "
-		                 "qcar_ride_road_lyapunov's by %.3g (relative), above %g",
+		                 "qcar_ride_road_lyapunov_rows' by %.3g (relative), above %g",
 		                 (unsigned long long)c->worst_rms_index, c->max_rms_rel,
 		                 QCAR_RIDE_SWEEP_CHECK_RMS_RTOL);
 	return CLI_OK;
@@ -221,7 +221,7 @@ int cli_sweep_model_run(const cli_sweep_args *a, const cli_common *common)
 		        (unsigned long long)check.first_unsolved_index);
 	if (csv && !a->quiet)
 		fprintf(stderr, "qcar: checked %llu designs against qcar_ride_modes_compute and "
-		        "qcar_ride_road_lyapunov: fn %.2g, zeta %.2g, rms %.2g\n",
+		        "qcar_ride_road_lyapunov_rows: fn %.2g, zeta %.2g, rms %.2g\n",
 		        (unsigned long long)check.checked, check.max_fn_rel, check.max_zeta_rel,
 		        check.max_rms_rel);
 	return CLI_OK;

@@ -3,11 +3,16 @@
  * road rows from one eigen-decomposition (ride_modal.c), else the
  * quadrature, the constraints, and the cross-check of a fixed sample (or
  * every design) against qcar_ride_modes_compute and
- * qcar_ride_road_lyapunov. */
+ * qcar_ride_road_lyapunov_rows. */
 #include "sweep/sweep_private.h"
 
 #include <stdlib.h>
 #include <string.h>
+
+/* An RMS below this fraction of the largest of its unit is zero to
+ * rounding: sqrt(1e4 eps), the RMS of a variance of 1e4 eps of the
+ * largest. */
+#define CHECK_ZERO 1.5e-6
 
 struct qcar_ride_sweep_workspace {
 	qcar_ride *model;              /* the worker's copy of the base design */
@@ -15,7 +20,7 @@ struct qcar_ride_sweep_workspace {
 	qcar_ride_modes *modes;        /* the cross-check's */
 	qcar_ride_road_quad quad;
 	double rms[QCAR_RIDE_ROAD_MAX_ROWS];
-	double check_rms[QCAR_RIDE_MAX_OUTPUT];
+	double check_rms[QCAR_RIDE_ROAD_MAX_ROWS];
 };
 
 qcar_ride_sweep_workspace *qcar_ride_sweep_workspace_alloc(const qcar_ride_sweep *s)
@@ -73,9 +78,9 @@ static double rel_diff(double x, double ref)
 	return isnan(d) ? INFINITY : d;
 }
 
-/* The design's modes and unweighted rows against the library's own
- * routes: qcar_ride_modes_compute (the oscillatory modes in order: fn,
- * zeta, label) and qcar_ride_road_lyapunov. */
+/* The design's modes and road rows against the library's own routes:
+ * qcar_ride_modes_compute (the oscillatory modes in order: fn, zeta,
+ * label) and qcar_ride_road_lyapunov_rows (every row it gives). */
 static qcar_status compare(const qcar_ride_sweep *s, qcar_ride_sweep_workspace *ws,
                            const qcar_ride_design *row, qcar_sweep_check *check)
 {
@@ -123,14 +128,23 @@ static qcar_status compare(const qcar_ride_sweep *s, qcar_ride_sweep_workspace *
 
 	if (row->route != QCAR_RIDE_ROUTE_LYAPUNOV)
 		return QCAR_OK;
-	if ((st = qcar_ride_road_lyapunov(m, &s->road, s->coherence_exact, ws->check_rms)) != QCAR_OK)
+	st = qcar_ride_road_lyapunov_rows(m, &s->road, s->coherence_exact, ws->check_rms);
+	if (st != QCAR_OK)
 		return st;
+	/* A row that both routes find zero to rounding beside the largest row
+	 * of its unit (roll on identical tracks) agrees, whatever its digits. */
 	double drms = 0.0;
 	for (int r = 0; r < c->nrow; r++) {
-		const qcar_ride_row *rr = &c->row[r];
-		const double ref = ws->check_rms[rr->output];
-		if (rr->kind == QCAR_RIDE_ROW_OUTPUT && !isnan(ref))
-			drms = fmax(drms, rel_diff(row->value[2 * c->nmode + r], ref));
+		const double ref = ws->check_rms[r], x = row->value[2 * c->nmode + r];
+		if (isnan(ref))
+			continue;
+		double largest = 0.0;
+		for (int q = 0; q < c->nrow; q++)
+			if (strcmp(c->row[q].unit, c->row[r].unit) == 0 && isfinite(ws->check_rms[q]))
+				largest = fmax(largest, ws->check_rms[q]);
+		const double zero = CHECK_ZERO * largest;
+		if (!(ref <= zero && x <= zero))
+			drms = fmax(drms, rel_diff(x, ref));
 	}
 	sweep_check_worst(&check->max_rms_rel, &check->worst_rms_index, drms, row->index);
 	return QCAR_OK;

@@ -121,9 +121,12 @@ static void write_space(FILE *f, const cli_sweep_args *a)
 	qcar_ride_sweep_road(a->ride, &road, &coherence);
 	qcar_road_class cls;
 	qcar_road_class_of(road.gd0_m3, &cls);
-	fprintf(f, "Road: Gd(n0) = %.4g m^3 (class %s), %.4g m/s, w = 2, no band; tracks %s\n",
+	int one_track = 1;
+	for (int i = 1; i < m->ncontact; i++)
+		one_track &= m->contact[i].track == m->contact[0].track;
+	fprintf(f, "Road: Gd(n0) = %.4g m^3 (class %s), %.4g m/s, w = 2, no band; %s%s\n",
 	        road.gd0_m3, qcar_road_class_name(cls), road.speed_m_s,
-	        qcar_coherence_name(coherence));
+	        one_track ? "one track" : "tracks ", one_track ? "" : qcar_coherence_name(coherence));
 	for (int k = 0; k < a->n_max; k++)
 		fprintf(f, "Constraint: %s <= %s\n", c->name[a->max_column[k]], a->max[k].text);
 	char designs[64];

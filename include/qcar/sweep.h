@@ -208,6 +208,11 @@ typedef struct qcar_sweep_check {
 	 * design (UINT64_MAX while none); 0 for the quarter car. */
 	double max_rms_rel;
 	uint64_t worst_rms_index;
+	/* Designs where one route finds a row's variance infinite and the
+	 * other finite: the sweep judges a static gain by K's statics, the
+	 * reference by its modal sums, which designs with modes decades apart
+	 * leave short of cancelling (doc/theory-sweep.md); not a failure. */
+	uint64_t infinite_disagreements;
 } qcar_sweep_check;
 
 /* An empty record (zero counts, maxima 0, worst and first indices
@@ -377,9 +382,11 @@ QCAR_API qcar_status qcar_ride_sweep_set_max(qcar_ride_sweep *sweep, int column,
 /* The difference of a road row from qcar_ride_road_lyapunov_rows' beyond
  * which the check of a ride model's sweep has failed (its modes are held
  * to QCAR_SWEEP_CHECK_FN_RTOL and QCAR_SWEEP_CHECK_ZETA_RTOL, and no
- * label mismatch).  The two sum the same modal terms in another order:
- * over the half car's designs they agree to a few eps. */
-#define QCAR_RIDE_SWEEP_CHECK_RMS_RTOL 1e-9
+ * label mismatch).  The two sum the same modal terms from eigenvectors
+ * found two ways: over 2 x 10^4 random half cars in ranges a decade wide
+ * they agree to 2e-11, over ranges of decades (a tyre of 1e8 N/m under a
+ * wheel of 1 kg) to 8e-10, where either is as far from exact. */
+#define QCAR_RIDE_SWEEP_CHECK_RMS_RTOL 1e-8
 
 /* Nonzero: compare every design with qcar_ride_modes_compute and
  * qcar_ride_road_lyapunov_rows (default: the designs whose index is a

@@ -228,4 +228,8 @@ void cli_sweep_model_write_table(FILE *f, const cli_sweep_args *a,
 		fprintf(f, "  largest relative difference of a road row: %.3g (design %llu)\n",
 		        check->max_rms_rel, (unsigned long long)check->worst_rms_index);
 	fprintf(f, "  mode mismatches: %llu\n", (unsigned long long)check->label_mismatches);
+	if (check->infinite_disagreements)
+		fprintf(f, "  designs where one route finds a row infinite and the other finite: %llu "
+		        "(the sweep judges static gains by K, the reference by its modal sums)\n",
+		        (unsigned long long)check->infinite_disagreements);
 }

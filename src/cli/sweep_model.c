@@ -221,8 +221,9 @@ int cli_sweep_model_run(const cli_sweep_args *a, const cli_common *common)
 		        (unsigned long long)check.first_unsolved_index);
 	if (csv && !a->quiet)
 		fprintf(stderr, "qcar: checked %llu designs against qcar_ride_modes_compute and "
-		        "qcar_ride_road_lyapunov_rows: fn %.2g, zeta %.2g, rms %.2g\n",
+		        "qcar_ride_road_lyapunov_rows: fn %.2g, zeta %.2g, rms %.2g%s\n",
 		        (unsigned long long)check.checked, check.max_fn_rel, check.max_zeta_rel,
-		        check.max_rms_rel);
+		        check.max_rms_rel, check.infinite_disagreements ? " (some rows infinite by one "
+		        "route only: see the table)" : "");
 	return CLI_OK;
 }

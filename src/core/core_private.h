@@ -215,6 +215,10 @@ qcar_status core_lapack_dgeev_lwork(int n, int *lwork);
 /* Eigenvalues (wr, wi) and right eigenvectors vr (n x n) of a (overwritten). */
 qcar_status core_lapack_dgeev(int n, double *a, double *wr, double *wi, double *vr,
                               double *work, int lwork);
+/* The eigenvalues alone (dgeev without vectors: the same balancing and
+ * Hessenberg QR, a third less work); work of core_lapack_dgeev_lwork. */
+qcar_status core_lapack_dgeev_values(int n, double *a, double *wr, double *wi, double *work,
+                                     int lwork);
 /* Generalised symmetric-definite problem K phi = w M phi; eigenvalues
  * ascending into w, eigenvectors into k, m overwritten.  n <= 8. */
 qcar_status core_lapack_dsygv(int n, double *k, double *m, double *w);

@@ -39,6 +39,19 @@ qcar_status core_lapack_dgeev(int n, double *a, double *wr, double *wi, double *
 	return info == 0 ? QCAR_OK : QCAR_ELAPACK;
 }
 
+qcar_status core_lapack_dgeev_values(int n, double *a, double *wr, double *wi, double *work,
+                                     int lwork)
+{
+	if (n < 1 || !a || !wr || !wi || !work)
+		return QCAR_EINVAL;
+	if (!all_finite(a, (size_t)n * (size_t)n))
+		return QCAR_ENONFINITE;
+	double dummy = 0.0;
+	lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', n, a, n, wr, wi, NULL, 1,
+	                                     &dummy, 1, work, lwork);
+	return info == 0 ? QCAR_OK : QCAR_ELAPACK;
+}
+
 qcar_status core_lapack_dsygv(int n, double *k, double *m, double *w)
 {
 	if (n < 1 || n > 8 || !k || !m || !w)

@@ -134,10 +134,15 @@ static qcar_status compare(const qcar_ride_sweep *s, qcar_ride_sweep_workspace *
 	/* A row that both routes find zero to rounding beside the largest row
 	 * of its unit (roll on identical tracks) agrees, whatever its digits. */
 	double drms = 0.0;
+	int infinite = 0;
 	for (int r = 0; r < c->nrow; r++) {
 		const double ref = ws->check_rms[r], x = row->value[2 * c->nmode + r];
 		if (isnan(ref))
 			continue;
+		if (isinf(ref) != isinf(x)) {
+			infinite = 1;
+			continue;
+		}
 		double largest = 0.0;
 		for (int q = 0; q < c->nrow; q++)
 			if (strcmp(c->row[q].unit, c->row[r].unit) == 0 && isfinite(ws->check_rms[q]))
@@ -147,6 +152,7 @@ static qcar_status compare(const qcar_ride_sweep *s, qcar_ride_sweep_workspace *
 			drms = fmax(drms, rel_diff(x, ref));
 	}
 	sweep_check_worst(&check->max_rms_rel, &check->worst_rms_index, drms, row->index);
+	check->infinite_disagreements += (uint64_t)infinite;
 	return QCAR_OK;
 }
 

@@ -46,6 +46,8 @@ struct sweep_ride_kernel {
 	double at[MAXS * MAXS], vr[MAXS * MAXS], wr[MAXS], wi[MAXS];
 	double complex lambda[MAXS];       /* the model's poles */
 	double half[MAXS];                 /* 2 for im > 0, 1 for a real pole, 0 for im < 0 */
+	int partner[MAXS];                 /* the conjugate pole: j + 1 for im > 0, j - 1 for
+	                                      im < 0 (dgeev's order), j for a real pole */
 	double complex v[MAXS * MAXS];     /* V, column-major */
 	double complex lu[MAXS * MAXS];
 	double complex beta[MAXS * MAXC];  /* Lambda^-1 V^-1 B, beta[k + c ns] */
@@ -53,6 +55,9 @@ struct sweep_ride_kernel {
 	double complex e[MAXPAIR][MAXS];   /* e^{lambda_p delta} of each pair */
 	pair pairs[MAXPAIR];
 	int npair;
+	/* The state at rest on a road raised by 1 at contact c alone, x_s[i + c
+	 * ns] = [K^-1 K_r; -M^-1 C_r] (x' = 0: x_s = -A^-1 B). */
+	double xs[MAXS * MAXC];
 	/* sum over the pairs of mult half_k beta_kf e_k g_kl beta_ls: every
 	 * unweighted row's variance is -W Re cv Q cv^T. */
 	double complex q[MAXS * MAXS];
@@ -80,10 +85,17 @@ void sweep_ride_kernel_free(sweep_ride_kernel *k)
 	free(k);
 }
 
-/* |z| without hypot's care for overflow: these numbers are far from it. */
+/* |z| and 1 / z without the care of hypot and Smith's scaling for
+ * overflow: these are poles and their sums, far from it (|z| < 1e150). */
 static inline double mag(double complex z)
 {
 	return sqrt(creal(z) * creal(z) + cimag(z) * cimag(z));
+}
+
+static inline double complex recip(double complex z)
+{
+	const double d = 1.0 / (creal(z) * creal(z) + cimag(z) * cimag(z));
+	return CMPLX(creal(z) * d, -cimag(z) * d);
 }
 
 /* ---- modes ---- */
@@ -176,9 +188,10 @@ static void pairs_and_poles(sweep_ride_kernel *k, const qcar_ride_sweep *s, cons
 			p->delta_s = tau[p->second] - tau[p->first];
 			p->mult = i == j ? 1.0 : 2.0;
 		}
+	/* Only the rows of the poles with im >= 0 are summed (half). */
 	for (int p = 0; p < ns; p++)
-		for (int q = p; q < ns; q++)
-			k->g[p + q * MAXS] = k->g[q + p * MAXS] = core_cinv(k->lambda[p] + k->lambda[q]);
+		for (int q = 0; q < ns && k->half[p] != 0.0; q++)
+			k->g[p + q * MAXS] = recip(k->lambda[p] + k->lambda[q]);
 	for (int q = 0; q < k->npair; q++)
 		for (int p = 0; p < ns && k->pairs[q].delta_s > 0.0; p++)
 			k->e[q][p] = k->wi[p] < 0.0 ? conj(k->e[q][p - 1])
@@ -224,7 +237,7 @@ static double quadratic(const sweep_ride_kernel *k, int ns, const double complex
 /* The variance a response would have with residues of sizes x[p] at
  * every pole (the model's, then nw of the weighting ap, pf) from every
  * contact of the pairs: what a variance is judged against. */
-static double bound(const sweep_ride_kernel *k, const sweep_weight_pf *pf, const appended *ap,
+static double bound(const sweep_ride_kernel *k, const sweep_weight_pf *pf,
                     int ns, int nw, const double *x, double w)
 {
 	double mult = 0.0, sum = 0.0;
@@ -232,11 +245,9 @@ static double bound(const sweep_ride_kernel *k, const sweep_weight_pf *pf, const
 		mult += k->pairs[q].mult;
 	for (int p = 0; p < ns + nw; p++)
 		for (int l = 0; l < ns + nw; l++) {
-			const double complex g = p < ns && l < ns ? k->g[p + l * MAXS]
-			                         : p < ns ? ap->gl[p + (l - ns) * MAXS]
-			                         : l < ns ? ap->gl[l + (p - ns) * MAXS]
-			                         : pf->g[(p - ns) + (l - ns) * MAXW];
-			sum += x[p] * mag(g) * x[l];
+			const double complex lp = p < ns ? k->lambda[p] : pf->pole[p - ns];
+			const double complex ll = l < ns ? k->lambda[l] : pf->pole[l - ns];
+			sum += x[p] * x[l] / mag(lp + ll);
 		}
 	return w * mult * sum;
 }
@@ -267,52 +278,123 @@ static double beta_max(const sweep_ride_kernel *k, int ns, int nc)
  * lies within QCAR_RIDE_SWEEP_POLE_SEPARATION of one of the model's. */
 static int append_weight(sweep_ride_kernel *k, const sweep_weight_pf *pf, appended *ap, int ns)
 {
-	for (int m = 0; m < pf->n; m++)
-		for (int p = 0; p < ns; p++)
-			if (mag(k->lambda[p] - pf->pole[m]) < QCAR_RIDE_SWEEP_POLE_SEPARATION * mag(pf->pole[m]))
-				return -1;
+	/* Each for the poles with im >= 0; its conjugate's by conjugation
+	 * (the conjugate of pole m of W is pf->partner[m]). */
 	for (int p = 0; p < ns; p++) {
+		if (k->half[p] == 0.0)
+			continue;
 		double complex wl = 0.0;
 		for (int m = 0; m < pf->n; m++) {
-			ap->gl[p + m * MAXS] = core_cinv(k->lambda[p] + pf->pole[m]);
-			const double complex inv = core_cinv(k->lambda[p] - pf->pole[m]);
+			const double complex mu = pf->pole[m];
+			if (mag(k->lambda[p] - mu) < QCAR_RIDE_SWEEP_POLE_SEPARATION * mag(mu))
+				return -1;
+			ap->gl[p + m * MAXS] = recip(k->lambda[p] + mu);
+			const double complex inv = recip(k->lambda[p] - mu);
 			ap->inv[p + m * MAXS] = inv;
 			wl += core_cmul(pf->residue[m], inv);
 		}
 		ap->w_at[p] = wl;
 	}
+	for (int p = 0; p < ns; p++) {
+		if (k->half[p] != 0.0)
+			continue;
+		const int pp = k->partner[p];
+		for (int m = 0; m < pf->n; m++) {
+			ap->gl[p + m * MAXS] = conj(ap->gl[pp + pf->partner[m] * MAXS]);
+			ap->inv[p + m * MAXS] = conj(ap->inv[pp + pf->partner[m] * MAXS]);
+		}
+		ap->w_at[p] = conj(ap->w_at[pp]);
+	}
 	for (int q = 0; q < k->npair; q++)
 		for (int m = 0; m < pf->n && k->pairs[q].delta_s > 0.0; m++)
-			ap->e[q][m] = cexp(pf->pole[m] * k->pairs[q].delta_s);
+			ap->e[q][m] = pf->half[m] != 0.0 ? cexp(pf->pole[m] * k->pairs[q].delta_s) : 0.0;
+	for (int q = 0; q < k->npair; q++)
+		for (int m = 0; m < pf->n && k->pairs[q].delta_s > 0.0; m++)
+			if (pf->half[m] == 0.0)
+				ap->e[q][m] = conj(ap->e[q][pf->partner[m]]);
+	return 1;
+}
+
+/* The state at rest of a road raised at each contact, from the statics
+ * K q = K_r r by Cholesky (K is positive definite: the assembly solved
+ * with it): the static gains then owe nothing to the modal sums, whose
+ * cancellation in designs with modes decades apart can leave more than
+ * rounding.  0 when K is not positive definite after all. */
+static int statics(sweep_ride_kernel *k, const qcar_ride *m)
+{
+	const int n = m->ndof, ns = m->nstate, nc = m->ncontact;
+	double l[QCAR_RIDE_MAX_DOF * QCAR_RIDE_MAX_DOF];
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j <= i; j++) {
+			double t = m->k[i * n + j];
+			for (int p = 0; p < j; p++)
+				t -= l[i * n + p] * l[j * n + p];
+			if (i == j) {
+				if (!(t > 0.0))
+					return 0;
+				l[i * n + i] = sqrt(t);
+			} else {
+				l[i * n + j] = t / l[j * n + j];
+			}
+		}
+	for (int c = 0; c < nc; c++) {
+		double *x = &k->xs[c * ns];
+		for (int i = 0; i < n; i++) {
+			double t = m->kr[i * nc + c];
+			for (int p = 0; p < i; p++)
+				t -= l[i * n + p] * x[p];
+			x[i] = t / l[i * n + i];
+		}
+		for (int i = n - 1; i >= 0; i--) {
+			double t = x[i];
+			for (int p = i + 1; p < n; p++)
+				t -= l[p * n + i] * x[p];
+			x[i] = t / l[i * n + i];
+		}
+		for (int i = 0; i < n; i++)
+			x[n + i] = (0.0 - m->cr[i * nc + c]) / m->m[i * n + i];
+	}
 	return 1;
 }
 
 /* Output o: cv = s_c V, its residues a[k + c MAXS] = cv_k beta_kc at the
- * model's poles, its static gains gain[c] = s_d - s_c A^-1 B and their
- * scale; returns whether the road velocity reaches it directly. */
+ * model's poles, its static gains gain[c] = s_d + s_c x_s and their scale
+ * (the size of the terms that cancel in them); returns whether the road
+ * velocity reaches it directly. */
 static int residues(const sweep_ride_kernel *k, const qcar_ride *m, int o, double complex *cv,
                     double complex *a, double *gain, double *scale)
 {
 	const qcar_ride_output *out = &m->output[o];
 	const int ns = m->nstate, nc = m->ncontact;
+	/* Each for the poles with im >= 0; the conjugate's by conjugation. */
 	for (int j = 0; j < ns; j++) {
+		if (k->half[j] == 0.0)
+			continue;
 		double complex t = 0.0;
 		for (int i = 0; i < ns; i++)
 			t += out->sc[i] * k->v[i + j * ns];
 		cv[j] = t;
 	}
+	for (int j = 0; j < ns; j++)
+		if (k->half[j] == 0.0)
+			cv[j] = conj(cv[k->partner[j]]);
 	int any_se = 0;
 	*scale = 0.0;
 	for (int c = 0; c < nc; c++) {
-		double complex sum = 0.0;
-		double size = fabs(out->sd[c]);
 		for (int j = 0; j < ns; j++) {
+			if (k->half[j] == 0.0)
+				continue;
 			const double complex t = core_cmul(cv[j], k->beta[j + c * ns]);
 			a[j + c * MAXS] = t;
-			sum += t;
-			size += mag(t);
+			a[k->partner[j] + c * MAXS] = conj(t);
 		}
-		gain[c] = out->sd[c] - creal(sum);
+		double sum = out->sd[c], size = fabs(out->sd[c]);
+		for (int i = 0; i < ns; i++) {
+			const double t = out->sc[i] * k->xs[i + c * ns];
+			sum += t;
+			size += fabs(t);
+		}
+		gain[c] = sum;
 		*scale = fmax(*scale, size);
 		any_se |= out->se[c] != 0.0;
 	}
@@ -355,7 +437,7 @@ static double unweighted(const sweep_ride_kernel *k, const qcar_ride_sweep *s,
 	const double b = beta_max(k, ns, nc);
 	for (int p = 0; p < ns; p++)
 		x[p] = mag(cv[p]) * b;
-	return rms_of(var, bound(k, NULL, NULL, ns, 0, x, w));
+	return rms_of(var, bound(k, NULL, ns, 0, x, w));
 }
 
 /* The weighted row of output o through W = sum_m rho_m / (s - mu_m): the
@@ -382,12 +464,18 @@ static double weighted(sweep_ride_kernel *k, const qcar_ride_sweep *s, const qca
 	for (int c = 0; c < nc; c++) {
 		const double complex *ac = &a[c * MAXS];
 		for (int j = 0; j < ns; j++)
-			rl[j + c * MAXS] = core_cmul(ac[j], ap->w_at[j]);
+			if (k->half[j] != 0.0) {
+				rl[j + c * MAXS] = core_cmul(ac[j], ap->w_at[j]);
+				rl[k->partner[j] + c * MAXS] = conj(rl[j + c * MAXS]);
+			}
 		for (int q = 0; q < nw; q++) {
-			double complex h = gain[c] * core_cinv(pf->pole[q]) + m->output[o].se[c];
+			if (pf->half[q] == 0.0)
+				continue;
+			double complex h = gain[c] * pf->inv_pole[q] + m->output[o].se[c];
 			for (int j = 0; j < ns; j++)
 				h -= core_cmul(ac[j], ap->inv[j + q * MAXS]);
 			rw[q + c * MAXW] = core_cmul(pf->residue[q], h);
+			rw[pf->partner[q] + c * MAXW] = conj(rw[q + c * MAXW]);
 		}
 	}
 	double var = 0.0;
@@ -439,29 +527,114 @@ static double weighted(sweep_ride_kernel *k, const qcar_ride_sweep *s, const qca
 			h += mag(cv[j]) * b * mag(ap->inv[j + q * MAXS]);
 		x[ns + q] = mag(pf->residue[q]) * h;
 	}
-	return rms_of(var, bound(k, pf, ap, ns, nw, x, w));
+	return rms_of(var, bound(k, pf, ns, nw, x, w));
 }
 
-qcar_status sweep_ride_kernel_eval(sweep_ride_kernel *k, const qcar_ride_sweep *s,
-                                   const qcar_ride *m, double *value, double *rms)
+/* The poles from wr, wi: lambda, half, partner; C = 0 (undamped) puts
+ * the poles exactly on the imaginary axis, as qcar_ride_modes_compute
+ * has them. */
+static void poles(sweep_ride_kernel *k, int ns, int undamped)
 {
-	const int ns = m->nstate, nc = m->ncontact, n = m->ndof;
-	const qcar_ride_sweep_columns *cols = &s->cols;
+	for (int j = 0; j < ns; j++) {
+		if (undamped && k->wi[j] != 0.0)
+			k->wr[j] = 0.0;
+		k->lambda[j] = CMPLX(k->wr[j], k->wi[j]);
+		k->half[j] = k->wi[j] > 0.0 ? 2.0 : k->wi[j] < 0.0 ? 0.0 : 1.0;
+		k->partner[j] = k->wi[j] > 0.0 ? j + 1 : k->wi[j] < 0.0 ? j - 1 : j;
+	}
+}
+
+/* The eigenvectors from the model's own form: for each pole lambda, phi
+ * spanning the null space of P = lambda^2 M + lambda C + K (complete
+ * pivoting: the last pivot is the one lambda makes zero) and v = [phi;
+ * lambda phi], what x = [q; q' - M^-1 C_r r] is in a free motion; an n x
+ * n complex elimination per pair of poles where dgeev would reduce A to
+ * Schur form and back-substitute for every vector of the 2n x 2n.  Into
+ * k->v; 0 when a pole lies within QCAR_RIDE_SWEEP_POLE_SEPARATION of
+ * another (the null space is then ill-determined), and dgeev's vectors
+ * serve. */
+static int model_vectors(sweep_ride_kernel *k, const qcar_ride *m)
+{
+	const int n = m->ndof, ns = m->nstate;
+	for (int p = 0; p < ns; p++)
+		for (int q = p + 1; q < ns; q++)
+			if (mag(k->lambda[p] - k->lambda[q]) <
+			    QCAR_RIDE_SWEEP_POLE_SEPARATION * mag(k->lambda[p]))
+				return 0;
+	for (int j = 0; j < ns; j++) {
+		if (k->half[j] == 0.0)
+			continue;
+		const double complex l = k->lambda[j], l2 = core_cmul(l, l);
+		double complex *a = k->lu;   /* P, column-major, n x n */
+		for (int c = 0; c < n; c++)
+			for (int r = 0; r < n; r++)
+				a[r + c * n] = (r == c ? m->m[r * n + c] * l2 : 0.0) + m->c[r * n + c] * l +
+				               m->k[r * n + c];
+		int col[QCAR_RIDE_MAX_DOF];
+		for (int c = 0; c < n; c++)
+			col[c] = c;
+		for (int d = 0; d < n - 1; d++) {
+			int pr = d, pc = d;
+			double best = -1.0;
+			for (int c = d; c < n; c++)
+				for (int r = d; r < n; r++)
+					if (core_csize1(a[r + c * n]) > best)
+						best = core_csize1(a[r + c * n]), pr = r, pc = c;
+			if (!(best > 0.0))
+				return 0;   /* a null space of two dimensions or more */
+			for (int c = 0; c < n; c++) {
+				const double complex t = a[d + c * n];
+				a[d + c * n] = a[pr + c * n];
+				a[pr + c * n] = t;
+			}
+			for (int r = 0; r < n; r++) {
+				const double complex t = a[r + d * n];
+				a[r + d * n] = a[r + pc * n];
+				a[r + pc * n] = t;
+			}
+			const int t = col[d];
+			col[d] = col[pc];
+			col[pc] = t;
+			const double complex inv = recip(a[d + d * n]);
+			for (int r = d + 1; r < n; r++) {
+				const double complex f = core_cmul(a[r + d * n], inv);
+				for (int c = d + 1; c < n; c++)
+					a[r + c * n] -= core_cmul(f, a[d + c * n]);
+			}
+		}
+		/* U y = 0 with y_{n-1} = 1, phi = Q y */
+		double complex y[QCAR_RIDE_MAX_DOF];
+		y[n - 1] = 1.0;
+		for (int r = n - 2; r >= 0; r--) {
+			double complex t = 0.0;
+			for (int c = r + 1; c < n; c++)
+				t += core_cmul(a[r + c * n], y[c]);
+			y[r] = -core_cmul(t, recip(a[r + r * n]));
+		}
+		const int jj = k->partner[j];
+		for (int r = 0; r < n; r++) {
+			const double complex phi = y[r];
+			k->v[col[r] + j * ns] = phi;
+			k->v[n + col[r] + j * ns] = core_cmul(l, phi);
+		}
+		for (int r = 0; r < ns; r++)
+			k->v[r + jj * ns] = conj(k->v[r + j * ns]);
+	}
+	return 1;
+}
+
+/* dgeev's eigenvectors: where the model's own form does not serve. */
+static qcar_status dgeev_vectors(sweep_ride_kernel *k, const qcar_ride *m, int undamped)
+{
+	const int ns = m->nstate;
 	for (int i = 0; i < ns; i++)
 		for (int j = 0; j < ns; j++)
 			k->at[i + j * ns] = m->a[i * ns + j];
 	qcar_status st = core_lapack_dgeev(ns, k->at, k->wr, k->wi, k->vr, k->work, k->lwork);
 	if (st != QCAR_OK)
 		return st;
-	/* C = 0: poles exactly +-j w, as qcar_ride_modes_compute has them. */
-	int undamped = 1;
-	for (int i = 0; i < n * n; i++)
-		undamped &= m->c[i] == 0.0;
-	for (int j = 0; j < ns; j++) {
-		if (undamped && k->wi[j] != 0.0)
-			k->wr[j] = 0.0;
-		k->lambda[j] = CMPLX(k->wr[j], k->wi[j]);
-		k->half[j] = k->wi[j] > 0.0 ? 2.0 : k->wi[j] < 0.0 ? 0.0 : 1.0;
+	poles(k, ns, undamped);
+	for (int j = 0; j < ns; j++)
 		for (int i = 0; i < ns; i++) {
 			if (k->wi[j] == 0.0)
 				k->v[i + j * ns] = k->vr[i + j * ns];
@@ -470,7 +643,26 @@ qcar_status sweep_ride_kernel_eval(sweep_ride_kernel *k, const qcar_ride_sweep *
 			else
 				k->v[i + j * ns] = CMPLX(k->vr[i + (j - 1) * ns], -k->vr[i + j * ns]);
 		}
-	}
+	return QCAR_OK;
+}
+
+qcar_status sweep_ride_kernel_eval(sweep_ride_kernel *k, const qcar_ride_sweep *s,
+                                   const qcar_ride *m, double *value, double *rms)
+{
+	const int ns = m->nstate, n = m->ndof, nc = m->ncontact;
+	const qcar_ride_sweep_columns *cols = &s->cols;
+	for (int i = 0; i < ns; i++)
+		for (int j = 0; j < ns; j++)
+			k->at[i + j * ns] = m->a[i * ns + j];
+	qcar_status st = core_lapack_dgeev_values(ns, k->at, k->wr, k->wi, k->work, k->lwork);
+	if (st != QCAR_OK)
+		return st;
+	int undamped = 1;
+	for (int i = 0; i < n * n; i++)
+		undamped &= m->c[i] == 0.0;
+	poles(k, ns, undamped);
+	if (!model_vectors(k, m) && (st = dgeev_vectors(k, m, undamped)) != QCAR_OK)
+		return st;
 	modes(k, s, m, value);
 
 	const int nrow = cols->nrow;
@@ -494,7 +686,12 @@ qcar_status sweep_ride_kernel_eval(sweep_ride_kernel *k, const qcar_ride_sweep *
 	double tau[MAXC];
 	if ((st = qcar_ride_delays(m, s->road.speed_m_s, tau)) != QCAR_OK)
 		return st;
+	if (!statics(k, m))
+		return QCAR_OK;
 	const double w = 0.5 * qcar_road_psd_velocity(&s->road, QCAR_ROAD_N0_CYC_M * s->road.speed_m_s);
+	/* V^-1 B by one solve with the V the sums use, whatever its source:
+	 * then sum_k v_k (V^-1 B)_k is B to rounding, and a static gain that
+	 * cancels does so in the sums too. */
 	memcpy(k->lu, k->v, sizeof(double complex) * (size_t)(ns * ns));
 	for (int i = 0; i < ns; i++)
 		for (int c = 0; c < nc; c++)
@@ -502,7 +699,7 @@ qcar_status sweep_ride_kernel_eval(sweep_ride_kernel *k, const qcar_ride_sweep *
 	if ((st = core_csolve(ns, nc, k->lu, k->beta, NULL)) != QCAR_OK)
 		return st;
 	for (int j = 0; j < ns; j++) {
-		const double complex inv = core_cinv(k->lambda[j]);
+		const double complex inv = recip(k->lambda[j]);
 		for (int c = 0; c < nc; c++)
 			k->beta[j + c * ns] = core_cmul(k->beta[j + c * ns], inv);
 	}

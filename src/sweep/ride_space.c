@@ -110,6 +110,8 @@ static qcar_status weight_fractions(qcar_ride_sweep *s)
 		for (int j = 0; j < n; j++) {
 			pf->residue[j] = core_cmul(cv[j], rhs[j]);
 			pf->half[j] = wi[j] > 0.0 ? 2.0 : wi[j] < 0.0 ? 0.0 : 1.0;
+			pf->partner[j] = wi[j] > 0.0 ? j + 1 : wi[j] < 0.0 ? j - 1 : j;
+			pf->inv_pole[j] = core_cinv(pf->pole[j]);
 			for (int l = 0; l < n; l++)
 				pf->g[j + l * QCAR_WEIGHT_MAX_NSTATE] =
 					core_cinv(CMPLX(wr[j] + wr[l], wi[j] + wi[l]));

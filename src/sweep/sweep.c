@@ -67,6 +67,7 @@ void qcar_sweep_check_merge(qcar_sweep_check *into, const qcar_sweep_check *from
 	into->fallbacks += from->fallbacks;
 	into->label_mismatches += from->label_mismatches;
 	into->unsolved += from->unsolved;
+	into->infinite_disagreements += from->infinite_disagreements;
 	if (from->first_unsolved_index < into->first_unsolved_index)
 		into->first_unsolved_index = from->first_unsolved_index;
 	sweep_check_worst(&into->max_fn_rel, &into->worst_fn_index, from->max_fn_rel,

@@ -27,6 +27,8 @@ typedef struct sweep_weight_pf {
 	int n;
 	double complex pole[QCAR_WEIGHT_MAX_NSTATE], residue[QCAR_WEIGHT_MAX_NSTATE];
 	double half[QCAR_WEIGHT_MAX_NSTATE];   /* 2 for im > 0, 1 real, 0 im < 0 */
+	int partner[QCAR_WEIGHT_MAX_NSTATE];   /* the conjugate pole (dgeev's order) */
+	double complex inv_pole[QCAR_WEIGHT_MAX_NSTATE];   /* 1 / pole[m] */
 	/* 1 / (pole[m] + pole[l]), g[m + l QCAR_WEIGHT_MAX_NSTATE] */
 	double complex g[QCAR_WEIGHT_MAX_NSTATE * QCAR_WEIGHT_MAX_NSTATE];
 } sweep_weight_pf;

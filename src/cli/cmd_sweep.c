@@ -15,7 +15,12 @@ const cli_command cli_sweep_command = {
 	"(w = 2, no band, as qcar road's lyapunov column).  CSV: one row per design in\n"
 	"index order, numbers in their shortest exact form; --pareto keeps the feasible\n"
 	"designs no other dominates.  The table is a summary.  --shard I/N (or a Slurm\n"
-	"job array) evaluates one part; qcar merge joins the parts.",
+	"job array) evaluates one part; qcar merge joins the parts.\n\n"
+	"With --model M (quarter-seat, half, full or a model file), --set NAME=RANGE\n"
+	"gives any of its parameters a range (the last parameter of the model varies\n"
+	"fastest) and each design has the model's parameters, its modes by label and\n"
+	"every row of qcar road --model, exact by the Lyapunov route or else by\n"
+	"quadrature (the CSV's last column, route, says which).",
 	cli_sweep_options, cli_sweep_on_option, CLI_MODELS_ANY,
 };
 

@@ -228,7 +228,7 @@ examples: all
 	$(MAKE) --no-print-directory install DESTDIR=$(STAGE) PREFIX=/usr >/dev/null
 	mkdir -p $(BUILD)/examples
 	PKG_CONFIG_SYSROOT_DIR=$(STAGE) PKG_CONFIG_PATH=$(STAGE)/usr/lib/pkgconfig \
-	  sh -c 'for e in natfreq ride_modes sweep; do $(CC) $(WARN) $(OPT) $(FPFLAGS) $(SAN) examples/$$e.c \
+	  sh -c 'for e in natfreq ride_modes sweep ride_sweep; do $(CC) $(WARN) $(OPT) $(FPFLAGS) $(SAN) examples/$$e.c \
 	    -o $(BUILD)/examples/$$e $$(pkg-config --cflags qcar) -Wl,-rpath,$(STAGE)/usr/lib \
 	    $$(pkg-config --libs qcar) || exit 1; done'
 
@@ -336,7 +336,7 @@ bench: all $(BENCH_BIN)
 	@for b in $(BENCH_BIN); do echo "== $$b"; \
 	  case $$b in */bench_startup) $$b $(QCAR) ;; *) $$b ;; esac || exit 1; done
 
-bench-peers: all $(BUILD)/bench/bench_startup $(BUILD)/bench/bench_ride
+bench-peers: all $(BUILD)/bench/bench_startup $(BUILD)/bench/bench_ride $(BUILD)/bench/bench_ride_sweep
 	@sh tests/bench/peers/run.sh $(BUILD)/bench/bench_startup $(QCAR)
 
 # qcar.pc is written by install itself, for the PREFIX of that install (a

@@ -143,3 +143,28 @@ Test(example, sweep_prints_the_rows_of_qcar_sweep, .timeout = 120)
 	cr_assert_eq(infinite, 100 * 2, "the designs with c = 0 read inf");
 	free(got);
 }
+
+/* examples/ride_sweep, the half car through the public engine in two
+ * threads over two blocks: its CSV is qcar sweep --model half's, byte for
+ * byte. */
+Test(example, ride_sweep_prints_the_rows_of_qcar_sweep, .timeout = 120)
+{
+	const char *exe = QCAR_BUILD_DIR "/examples/ride_sweep";
+	cr_assert_eq(access(exe, X_OK), 0, "%s not built: run make examples", exe);
+	char cmd[512];
+	snprintf(cmd, sizeof cmd, "%s half 2 kf=12000:24000:90 cr=800:2000:50 2>/dev/null", exe);
+	size_t len;
+	int status;
+	char *got = read_command(cmd, &len, &status);
+	cr_assert_not_null(got);
+	cr_assert_eq(status, 0);
+	run_result want = tu_run((const char *const[]){ "qcar", "sweep", "--model", "half",
+	                                                "--format", "csv", "--quiet", "--threads",
+	                                                "1", "--set", "cr=800:2000:50", "--set",
+	                                                "kf=12000:24000:90", NULL });
+	cr_assert_eq(want.status, 0);
+	cr_assert_eq(len, want.out_len);
+	cr_assert(memcmp(got, want.out, len) == 0, "the example's CSV differs from qcar sweep's");
+	tu_free(&want);
+	free(got);
+}

@@ -92,3 +92,16 @@ fi
 rm -rf "$tmp"
 echo "the full car in qcar (bench_ride):"
 "$(dirname "$bench")/bench_ride"
+
+# A half car's sweep (ride_sweep.py): every road row exact with the rear
+# wheel's delay, by SciPy's Lyapunov solver with expm per design in a loop
+# and by a quadrature vectorised over the designs; qcar's own figures are
+# bench_ride_sweep's, on designs drawn the same way.
+echo
+if [ -n "$python" ]; then
+	"$python" -W ignore "$here/ride_sweep.py" 2000
+else
+	echo "half-car sweep in SciPy: not measured (no python3 with numpy and scipy)"
+fi
+echo "the half car's sweep in qcar (bench_ride_sweep):"
+"$(dirname "$bench")/bench_ride_sweep"

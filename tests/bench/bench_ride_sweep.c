@@ -134,17 +134,20 @@ static qcar_status drop(void *ctx, const qcar_ride_design *rows, size_t n, const
 	return QCAR_OK;
 }
 
-/* Wall seconds per design of the engine with the rows' text. */
-static double engine(const qcar_ride_sweep *s, uint64_t n, long threads)
+/* CPU seconds per design of the engine with the rows' text (every
+ * thread's), and the wall seconds into *wall. */
+static double engine(const qcar_ride_sweep *s, uint64_t n, long threads, double *wall)
 {
 	const qcar_batch_ride_options opt = { 0, n, threads, 1, drop, NULL, 0, NULL };
 	double best = INFINITY;
+	*wall = INFINITY;
 	for (int r = 0; r < 3; r++) {
 		qcar_error err;
-		const double t0 = bench_now_s();
+		const double t0 = bench_cpu_s(), w0 = bench_now_s();
 		if (qcar_batch_ride_run(s, &opt, NULL, &err) != QCAR_OK)
 			abort();
-		best = fmin(best, bench_now_s() - t0);
+		best = fmin(best, bench_cpu_s() - t0);
+		*wall = fmin(*wall, (bench_now_s() - w0) / (double)n);
 	}
 	return best / (double)n;
 }
@@ -154,7 +157,8 @@ int main(void)
 	qcar_ride_sweep *half = plan("half", QCAR_COHERENCE_ISOTROPIC, 4 * N);
 	const double t_half = per_design(half, N);
 	const parts p = split(half, N);
-	const double t_one = engine(half, 4 * N, 1), t_two = engine(half, 4 * N, 2);
+	double w_one, w_two;
+	const double t_one = engine(half, 4 * N, 1, &w_one), t_two = engine(half, 4 * N, 2, &w_two);
 	qcar_ride_sweep *full = plan("full", QCAR_COHERENCE_IDENTICAL, N);
 	const double t_full = per_design(full, N / 4);
 	qcar_ride_sweep *iso = plan("full", QCAR_COHERENCE_ISOTROPIC, N);
@@ -168,10 +172,12 @@ int main(void)
 	       "  (with vectors %.2f us)\n", 1e6 * p.values, 1e6 * p.vectors);
 	printf("    the rest: vectors, statics, modal sums, rows    %8.2f us\n",
 	       1e6 * (t_half - p.assemble - p.values));
-	printf("  the reference routes, qcar_ride_modes_compute + qcar_ride_road_lyapunov_rows"
-	       "  %8.2f us  (%.1fx)\n", 1e6 * p.reference, p.reference / (t_half - p.assemble));
-	printf("  the engine with the CSV text, %d designs: 1 thread %.2f us, 2 threads %.2f us "
-	       "(wall)\n", 4 * N, 1e6 * t_one, 1e6 * t_two);
+	printf("  the library's reference routes on the assembled design, qcar_ride_modes_compute +\n"
+	       "    qcar_ride_road_lyapunov_rows                    %8.2f us  (%.1fx the sweep "
+	       "beyond the assembly)\n", 1e6 * p.reference, p.reference / (t_half - p.assemble));
+	printf("  the engine with the CSV text, %d designs, CPU (wall) per design: 1 thread "
+	       "%.2f us (%.2f), 2 threads %.2f us (%.2f)\n", 4 * N, 1e6 * t_one, 1e6 * w_one,
+	       1e6 * t_two, 1e6 * w_two);
 	printf("full car, every row: identical tracks (exact) %.2f us, isotropic (quadrature) "
 	       "%.0f us\n", 1e6 * t_full, 1e6 * t_iso);
 	qcar_ride_sweep_free(half);

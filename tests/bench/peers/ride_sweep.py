@@ -15,7 +15,7 @@ doc/theory-road.md), independently of qcar, by two routes:
               of frequencies (a batched 4 x 4 complex solve per design and
               frequency), the trapezoidal rule.
 
-  ride_sweep.py [N]              times both routes on N random designs
+  ride_sweep.py [N]              times both routes on N random designs (CPU time)
                                  (default 2000; kf, kr, cf, cr spread
                                  +-30 % about the built-in values)
   ride_sweep.py --check FILE     recomputes every row of a `qcar sweep
@@ -277,15 +277,17 @@ def timing(n):
         for k in ("kf", "kr", "cf", "cr"):
             d[k] = BASE[k] * rng.uniform(0.7, 1.3)
         designs.append(d)
-    t0 = time.perf_counter()
+    # CPU time, as bench_ride_sweep measures qcar's: a loaded machine
+    # inflates it less than the wall clock
+    t0 = time.process_time()
     for d in designs:
         lyapunov_rows(d)
-    t_lyap = (time.perf_counter() - t0) / n
-    t0 = time.perf_counter()
+    t_lyap = (time.process_time() - t0) / n
+    t0 = time.process_time()
     quadrature_rows(designs, nf=2000)
-    t_quad = (time.perf_counter() - t0) / n
-    print("half car with delay, every road row and the modes, %d designs (imports %.0f ms):"
-          % (n, 1e3 * t_import))
+    t_quad = (time.process_time() - t0) / n
+    print("half car with delay, every road row and the modes, %d designs, CPU time "
+          "(imports %.0f ms):" % (n, 1e3 * t_import))
     print("  %-62s %9.1f us/design" % ("solve_continuous_lyapunov + expm per design, loop",
                                        1e6 * t_lyap))
     print("  %-62s %9.1f us/design" % ("quadrature vectorised over designs (2000 frequencies)",

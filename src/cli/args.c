@@ -334,7 +334,7 @@ static int find_model(int argc, char **argv, const cli_command *cmd, const char 
 		return CLI_OK;
 	if (cmd->models != CLI_MODELS_ANY)
 		return cli_error(CLI_USAGE, "--model", "qcar %s analyses the quarter car only; got "
-		                 "'%s' (models go to modes, bode, pulse, fft and model)", cmd->name,
+		                 "'%s' (models go to modes, bode, pulse, fft, sweep and model)", cmd->name,
 		                 value);
 	if (!builtin && !strchr(value, '/') && !strchr(value, '.')) {
 		FILE *f = fopen(value, "r");

@@ -510,3 +510,47 @@ Test(ride_sweep, the_hash_tells_sweeps_apart)
 	qcar_ride_sweep_free(a);
 	qcar_ride_sweep_free(b);
 }
+
+Test(ride_sweep, refusals)
+{
+	qcar_error err;
+	qcar_ride_sweep *s = NULL;
+	qcar_ride *m = qcar_ride_alloc();
+	cr_expect_eq(qcar_ride_sweep_alloc(NULL, &s, &err), QCAR_EINVAL);
+	cr_expect_eq(qcar_ride_sweep_alloc(m, &s, &err), QCAR_EINVAL);   /* not assembled */
+	qcar_ride_free(m);
+	s = half_sweep();
+	qcar_range r;
+	cr_expect_eq(qcar_range_parse_any(NULL, "kf", 0, &r, &err), QCAR_EINVAL);
+	cr_expect_eq(qcar_range_parse_any("1:2:3", NULL, 0, &r, &err), QCAR_EINVAL);
+	cr_expect_eq(qcar_range_parse_any("2:1:3", "kf", 0, &r, &err), QCAR_ERANGE);
+	cr_expect_str_eq(err.field, "kf");
+	cr_expect_eq(qcar_range_parse_any("-1:1:3", "xs", 0, &r, &err), QCAR_OK);   /* any sign */
+	cr_expect_eq(qcar_range_parse_any("-1:1:3:log", "xs", 0, &r, &err), QCAR_ERANGE);
+	cr_expect_eq(qcar_ride_sweep_set_range(s, -1, &r, &err), QCAR_EINVAL);
+	cr_expect_eq(qcar_ride_sweep_set_range(s, 99, &r, &err), QCAR_EINVAL);
+	qcar_road road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	road.waviness = 2.5;   /* not white in velocity: not this sweep's */
+	cr_expect_eq(qcar_ride_sweep_set_road(s, &road, QCAR_COHERENCE_ISOTROPIC), QCAR_EINVAL);
+	road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	cr_expect_eq(qcar_ride_sweep_set_road(s, &road, (qcar_coherence)7), QCAR_EINVAL);
+	qcar_ride_design *rows = qcar_ride_designs_alloc(s, 2);
+	qcar_ride_sweep_workspace *ws = qcar_ride_sweep_workspace_alloc(s);
+	cr_expect_eq(qcar_ride_sweep_eval(s, 35, 37, rows, ws, NULL, &err), QCAR_EINVAL);
+	cr_expect_eq(qcar_ride_sweep_eval(s, 2, 1, rows, ws, NULL, &err), QCAR_EINVAL);
+	cr_expect_eq(qcar_ride_sweep_eval(s, 0, 1, rows, NULL, NULL, &err), QCAR_EINVAL);
+	cr_expect_eq(qcar_ride_sweep_eval(s, 0, 0, NULL, ws, NULL, &err), QCAR_OK);
+	cr_expect_eq(qcar_batch_ride_run(NULL, NULL, NULL, &err), QCAR_EINVAL);
+	const qcar_batch_ride_options opt = { 0, 36, 0, 0, NULL, NULL, 0, NULL };   /* no threads */
+	cr_expect_eq(qcar_batch_ride_run(s, &opt, NULL, &err), QCAR_EINVAL);
+	cr_expect_null(qcar_ride_designs_alloc(NULL, 1));
+	cr_expect_null(qcar_ride_sweep_workspace_alloc(NULL));
+	cr_expect_null(qcar_ride_route_name((qcar_ride_route)9));
+	cr_expect_str_eq(qcar_ride_route_name(QCAR_RIDE_ROUTE_LYAPUNOV), "lyapunov");
+	qcar_ride_sweep_workspace_free(ws);
+	qcar_ride_designs_free(rows);
+	qcar_ride_sweep_free(s);
+	qcar_ride_sweep_free(NULL);
+	qcar_ride_designs_free(NULL);
+	qcar_ride_sweep_workspace_free(NULL);
+}

@@ -92,7 +92,7 @@ static qcar_status compare(const qcar_ride_sweep *s, qcar_ride_sweep_workspace *
 	check->checked++;
 	/* The reference's modes into the columns by the same rule. */
 	double fn[QCAR_RIDE_SWEEP_MAX_MODES], zeta[QCAR_RIDE_SWEEP_MAX_MODES];
-	int seen[QCAR_RIDE_SWEEP_MAX_MODES] = { 0 }, n_osc = 0;
+	int seen[QCAR_RIDE_SWEEP_MAX_MODES] = { 0 };
 	for (int j = 0; j < ws->modes->npole; j++) {
 		const qcar_ride_pole *p = &ws->modes->pole[j];
 		if (!(p->im > 0.0))
@@ -106,7 +106,6 @@ static qcar_status compare(const qcar_ride_sweep *s, qcar_ride_sweep_workspace *
 				fn[col] = p->fn_hz;
 				zeta[col] = p->zeta;
 			}
-		n_osc++;
 	}
 	int mismatch = 0;
 	double dfn = 0.0, dzeta = 0.0;
@@ -121,7 +120,6 @@ static qcar_status compare(const qcar_ride_sweep *s, qcar_ride_sweep_workspace *
 		dfn = fmax(dfn, rel_diff(x, fn[col]));
 		dzeta = fmax(dzeta, rel_diff(z, zeta[col]));
 	}
-	(void)n_osc;
 	check->label_mismatches += (uint64_t)mismatch;
 	sweep_check_worst(&check->max_fn_rel, &check->worst_fn_index, dfn, row->index);
 	sweep_check_worst(&check->max_zeta_rel, &check->worst_zeta_index, dzeta, row->index);

@@ -15,8 +15,13 @@ const cli_command cli_sweep_command = {
 	"(w = 2, no band, as qcar road's lyapunov column).  CSV: one row per design in\n"
 	"index order, numbers in their shortest exact form; --pareto keeps the feasible\n"
 	"designs no other dominates.  The table is a summary.  --shard I/N (or a Slurm\n"
-	"job array) evaluates one part; qcar merge joins the parts.",
-	cli_sweep_options, cli_sweep_on_option, CLI_MODELS_QUARTER,
+	"job array) evaluates one part; qcar merge joins the parts.\n\n"
+	"With --model M (quarter-seat, half, full or a model file), --set NAME=RANGE\n"
+	"gives any of its parameters a range (the last parameter of the model varies\n"
+	"fastest) and each design has the model's parameters, its modes by label and\n"
+	"every row of qcar road --model, exact by the Lyapunov route or else by\n"
+	"quadrature (the CSV's last column, route, says which).",
+	cli_sweep_options, cli_sweep_on_option, CLI_MODELS_ANY,
 };
 
 typedef struct sink_ctx {
@@ -125,7 +130,7 @@ static int finish(const cli_sweep_args *a, int csv, sink_ctx *s, const qcar_swee
 	if (a->sharded) {
 		qcar_shard_trailer t = { a->shard_i, a->shard_n, a->total,
 		                         qcar_batch_hash(&a->sweep, a->objectives, a->n_objectives), 1,
-		                         s->checksum, a->pareto, { 0 }, a->n_objectives };
+		                         s->checksum, a->pareto, { 0 }, a->n_objectives, "" };
 		for (int k = 0; k < a->n_objectives; k++)
 			t.objectives[k] = a->objectives[k];
 		char line[QCAR_SHARD_TRAILER_MAX];
@@ -191,11 +196,18 @@ int cmd_sweep(int argc, char **argv)
 	int rc = cli_parse(argc, argv, &cli_sweep_command, &a, &common);
 	if (rc)
 		return rc;
-	if ((rc = cli_sweep_resolve(&a, &common, environment)) != CLI_OK)
+	if ((rc = cli_sweep_resolve(&a, &common, environment)) != CLI_OK) {
+		cli_sweep_args_free(&a);
 		return rc;
+	}
 	/* A shard taken from the environment is not what the command line
 	 * says: tell, whatever --quiet (a cluster's log keeps it). */
 	cli_sweep_shard_notice(stderr, &a);
+	if (a.ride) {
+		rc = cli_sweep_model_run(&a, &common);
+		cli_sweep_args_free(&a);
+		return rc;
+	}
 	/* The table's summary shows the front too. */
 	qcar_pareto *front = NULL;
 	const int want_front = a.pareto || common.plot || common.format != CLI_CSV;

@@ -15,9 +15,11 @@
  *   unbounded displacement but white velocity, and these states stay
  *   stationary.
  * - Every function is reentrant (no static state) and nothing allocates,
- *   except qcar_road_simulate and qcar_road_welch: they allocate for the
- *   call and plan FFTs, and FFTW's planner is global to the process, so
- *   those two must not run in two threads at once. */
+ *   except qcar_road_simulate, qcar_ride_road_simulate and
+ *   qcar_road_welch: they allocate for the call and plan FFTs, and FFTW's
+ *   planner is global to the process, so those three must not run in two
+ *   threads at once; the other routes on a ride model say when they
+ *   allocate. */
 #ifndef QCAR_ROAD_H
 #define QCAR_ROAD_H
 
@@ -669,12 +671,25 @@ QCAR_API qcar_status qcar_ride_road_psd(const qcar_ride *model, const qcar_road 
                                         double *psd, double *q_psd);
 
 /* ---- simulation on a ride model ----
- * One synthesised surface: for a model with two tracks, two profiles with
- * the coherence asked for (each the random-phase synthesis of the quarter
- * car, the second mixed from the first and an independent one), sampled
- * at every contact at its delay; the model's state by its exact ZOH/FOH
- * discretisation, each weighted row through its weighting's.  rms, rms_sd,
- * rms_band and z as for the quarter car (qcar_road_sim), per row. */
+ * One synthesised surface: a profile per track (one for all when the
+ * tracks are identical), each the random-phase synthesis of the quarter
+ * car from a seed of its own (the first from options->seed, so that a
+ * model of one track has the quarter car's road bit for bit); on the
+ * isotropic surface the profiles mixed at each line by the Cholesky
+ * factor of their coherence, rho G their cross-spectrum, each track at
+ * the mean y of its contacts.  Every contact's road sampled at its own
+ * delay (a phase shift, never a whole number of steps).  The model's
+ * state stepped exactly for a road linear between samples, from rest on
+ * the road at t = 0; each weighted row through its weighting's exact step
+ * on the sampled output; an output with r' (a damper to the road) reads
+ * the synthesised rate at the samples.  rms, rms_sd, rms_band and z as
+ * for the quarter car (qcar_road_sim), per row; rms_band is the
+ * quadrature of the model with every contact at its track's place (what
+ * two profiles are; qcar_ride_road_quadrature takes each pair at its own
+ * distance), rms_sd of a comfort row from its rows' cross-spectra, and
+ * rms_sd and z are 0 for a row cancelled to rounding (the roll of a car
+ * symmetric left and right on identical tracks).  doc/theory-road.md,
+ * section 11. */
 typedef struct qcar_ride_road_sim {
 	int nrows;
 	double rms[QCAR_RIDE_ROAD_MAX_ROWS];
@@ -697,17 +712,31 @@ typedef struct qcar_ride_road_sim {
 	double *stretch_dof[QCAR_RIDE_MAX_DOF];
 } qcar_ride_road_sim;
 
-/* Refusals before anything is computed, as qcar_road_sim_check ("dt"
- * names the largest step allowed by the fastest mode). */
+/* Refusals before anything is computed: QCAR_OK, or err (may be NULL)
+ * naming the fault: "duration" and "dt" as qcar_road_sim_check (the
+ * fastest oscillatory mode of the model above
+ * QCAR_ROAD_SIM_NYQUIST_FRACTION of the Nyquist frequency: QCAR_ERANGE,
+ * the message giving the largest step allowed), a field of
+ * qcar_road_check, "band" as there, "model" (QCAR_EINVAL: not assembled or
+ * no contact; QCAR_ENONFINITE: a mode without damping, no stationary
+ * response), "simulation" (QCAR_ELAPACK: the model's poles).  QCAR_EINVAL
+ * with field NULL for NULL arguments. */
 QCAR_API qcar_status qcar_ride_road_sim_check(const qcar_ride *model, const qcar_road *road,
                                               const qcar_road_sim_options *options,
                                               qcar_error *err);
 /* Simulates into *out, released with qcar_ride_road_sim_free (on failure
- * too); err as qcar_road_simulate. */
+ * too).  err names the fault: those of qcar_ride_road_sim_check,
+ * "duration" (QCAR_ERANGE: the transient longer than the record, or too
+ * short for a Welch estimate), or the stage that failed: "weighting",
+ * "synthesis" (QCAR_ENOMEM, QCAR_EFFTW), "simulation", "welch",
+ * "quadrature".  QCAR_EINVAL with field NULL for NULL arguments or a
+ * coherence out of range.  Allocates for the call and plans FFTs: not in
+ * two threads at once (as qcar_road_simulate). */
 QCAR_API qcar_status qcar_ride_road_simulate(const qcar_ride *model, const qcar_road *road,
                                              qcar_coherence coherence,
                                              const qcar_road_sim_options *options,
                                              qcar_ride_road_sim *out, qcar_error *err);
+/* Frees what sim owns and zeroes it; NULL is a no-op. */
 QCAR_API void qcar_ride_road_sim_free(qcar_ride_road_sim *sim);
 
 #endif

@@ -5,7 +5,10 @@
  * the closed form (one complex LU of the 7 x 7 dynamic stiffness per
  * frequency, what qcar bode prints), and by what python-control does, a
  * dense complex solve of (j w I - A) X = B per frequency (LAPACK zgesv
- * called directly).  Medians of several runs, figures only. */
+ * called directly); the simulation route of qcar road on the full car and
+ * on the quarter model (600 s at 1 ms, class C at 20 m/s, isotropic
+ * tracks: the road, the run, the band's quadrature and the expected
+ * errors).  Medians of several runs, figures only. */
 #include "bench.h"
 #include <complex.h>
 #include <math.h>
@@ -88,6 +91,22 @@ static void dense(void)
 	sink += creal(h[0]);
 }
 
+/* The default simulation of qcar road on m: wall time, *cpu its CPU. */
+static double time_road_sim(const qcar_ride *m, double *cpu)
+{
+	const qcar_road road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	const qcar_road_sim_options o = qcar_road_sim_options_default();
+	qcar_ride_road_sim s;
+	const double c0 = bench_cpu_s(), t0 = bench_now_s();
+	if (qcar_ride_road_simulate(m, &road, QCAR_COHERENCE_ISOTROPIC, &o, &s, NULL) != QCAR_OK)
+		abort();
+	const double t = bench_now_s() - t0;
+	*cpu = bench_cpu_s() - c0;
+	sink += s.rms[0];
+	qcar_ride_road_sim_free(&s);
+	return t;
+}
+
 static double time_job(job j)
 {
 	double t[RUNS];
@@ -122,6 +141,24 @@ int main(void)
 	printf("    dense (j w I - A) X = B per point (zgesv)  %9.1f us  %6.0f ns/point"
 	       "  (python-control's method; modal is %.1fx faster)\n",
 	       1e6 * t_dense, 1e9 * t_dense / NF, t_dense / t_modal);
+	enum { SIM_RUNS = 7 };
+	qcar_ride *quarter = qcar_ride_alloc();
+	qcar_error err;
+	if (!quarter || qcar_ride_builtin("quarter", quarter, &err) != QCAR_OK)
+		return 1;
+	const qcar_ride *sims[2] = { model, quarter };
+	const char *names[2] = { "full car", "quarter model" };
+	printf("road simulation, 600 s at 1 ms, class C at 20 m/s, isotropic (medians of %d runs):\n",
+	       SIM_RUNS);
+	for (int k = 0; k < 2; k++) {
+		double wall[SIM_RUNS], cpu[SIM_RUNS];
+		for (int r = 0; r < SIM_RUNS; r++)
+			wall[r] = time_road_sim(sims[k], &cpu[r]);
+		printf("  %-14s %9.1f ms (CPU %.1f ms)\n", names[k], 1e3 * bench_median(wall, SIM_RUNS),
+		       1e3 * bench_median(cpu, SIM_RUNS));
+	}
+	printf("target: the whole qcar road --model full (quadrature and this simulation) <= 150 ms\n");
+	qcar_ride_free(quarter);
 	qcar_ride_free(model);
 	return sink == 12345.0;
 }

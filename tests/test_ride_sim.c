@@ -267,8 +267,9 @@ Test(ride_road_sim, two_tracks_cross_spectrum_is_rho_g)
 	cr_assert(tau[fl] == 0.0 && tau[fr] == 0.0);
 
 	enum { L = 2048 };
-	double *wl = malloc(L * sizeof *wl), *wr = malloc(L * sizeof *wr), win[L], w2 = 0.0;
-	double complex *xl = malloc((L / 2 + 1) * sizeof *xl), *xr = malloc((L / 2 + 1) * sizeof *xr);
+	/* FFTW's alignment for all four, so that one plan does for both */
+	double *wl = core_fftw_alloc_real(L), *wr = core_fftw_alloc_real(L), win[L], w2 = 0.0;
+	double complex *xl = core_fftw_alloc_complex(L / 2 + 1), *xr = core_fftw_alloc_complex(L / 2 + 1);
 	cr_assert(wl && wr && xl && xr);
 	double sll[L / 2] = { 0 }, srr[L / 2] = { 0 };
 	double complex slr[L / 2] = { 0 };
@@ -276,20 +277,18 @@ Test(ride_road_sim, two_tracks_cross_spectrum_is_rho_g)
 		win[i] = 0.5 * (1.0 - cos(2.0 * M_PI * i / L));
 		w2 += win[i] * win[i];
 	}
+	/* the segments' DFTs by FFTW through the library's gateway (which
+	 * test_spectrum checks against direct sums) */
+	core_fftw_plan *plan = NULL;
+	cr_assert_eq(core_fftw_r2c_plan(L, wl, xl, 0, &plan), QCAR_OK);
 	size_t segments = 0;
 	for (size_t start = 0; start + L <= n_fft; start += L / 2, segments++) {
 		for (int i = 0; i < L; i++) {
 			wl[i] = win[i] * r[fl][start + (size_t)i];
 			wr[i] = win[i] * r[fr][start + (size_t)i];
 		}
-		/* a direct DFT would do; the test's own r2c by LAPACK-free sums is
-		 * slow at this length, so FFTW's plan, through the library's
-		 * gateway, which test_spectrum checks against direct sums */
-		core_fftw_plan *p = NULL;
-		cr_assert_eq(core_fftw_r2c_plan(L, wl, xl, 0, &p), QCAR_OK);
-		core_fftw_r2c_execute(p, wl, xl);
-		core_fftw_r2c_execute(p, wr, xr);
-		core_fftw_destroy(p);
+		core_fftw_r2c_execute(plan, wl, xl);
+		core_fftw_r2c_execute(plan, wr, xr);
 		for (int k = 1; k < L / 2; k++) {
 			sll[k] += creal(xl[k] * conj(xl[k]));
 			srr[k] += creal(xr[k] * conj(xr[k]));
@@ -323,12 +322,13 @@ Test(ride_road_sim, two_tracks_cross_spectrum_is_rho_g)
 		bands++;
 	}
 	cr_assert_eq(bands, 7);
+	core_fftw_destroy(plan);
 	for (int c = 0; c < m->ncontact; c++)
 		core_fftw_free_huge(r[c], road_ride_array_bytes(n_fft));
-	free(wl);
-	free(wr);
-	free(xl);
-	free(xr);
+	core_fftw_free(wl);
+	core_fftw_free(wr);
+	core_fftw_free(xl);
+	core_fftw_free(xr);
 	qcar_ride_free(m);
 }
 

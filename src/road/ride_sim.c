@@ -3,7 +3,7 @@
  * the road of the instant, driven by the road's slopes), each weighted row
  * through its weighting's exact step, the RMS of the stationary part with
  * its expected statistical error, and Welch estimates
- * (doc/theory-road.md, "Two coherent tracks and the delays"). */
+ * (doc/theory-road.md, section 11). */
 #include "road/road_private.h"
 
 #include <float.h>

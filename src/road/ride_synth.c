@@ -1,7 +1,6 @@
 /* ride_synth.c - the road of a ride model's simulation: one profile per
  * track, the tracks mixed to the coherence asked for, every contact's road
- * sampled at its own delay (doc/theory-road.md, "Two coherent tracks and
- * the delays"). */
+ * sampled at its own delay (doc/theory-road.md, section 11). */
 #include "road/road_private.h"
 
 #include <float.h>
@@ -46,9 +45,9 @@ void road_tracks_of(const qcar_ride *m, qcar_coherence coherence, road_tracks *t
  * Clenshaw's sum, about 10 eps in all (test_ride_sim).  Each block is also
  * checked against the exact value halfway between two nodes, and taken
  * line by line where they differ by more than RHO_CHECK, a failure of
- * smoothness and not rounding; blocks too short for the nodes are too.  Past the first block that starts below
- * ROAD_RHO_NEGLIGIBLE the rest is 0 (the coherence of the isotropic
- * surface falls monotonically). */
+ * smoothness and not rounding; blocks too short for the nodes are too.
+ * Past the first block that starts below ROAD_RHO_NEGLIGIBLE the rest is
+ * 0 (the coherence of the isotropic surface falls monotonically). */
 enum { RHO_NODES = 13, RHO_BLOCK = 256 };
 #define RHO_SPAN 0.2
 #define RHO_CHECK (64.0 * DBL_EPSILON)
@@ -56,6 +55,17 @@ enum { RHO_NODES = 13, RHO_BLOCK = 256 };
 static double grid_n(double n0, double step, int geometric, double i)
 {
 	return geometric ? n0 * exp(step * i) : n0 + step * i;
+}
+
+/* sum_m coef[m] T_m(t), m < RHO_NODES, by Clenshaw's recurrence. */
+static double clenshaw(const double *coef, double t)
+{
+	double b1 = 0.0, b2 = 0.0;
+	for (int m = RHO_NODES - 1; m > 0; m--) {
+		const double b0 = coef[m] + 2.0 * t * b1 - b2;
+		b2 = b1, b1 = b0;
+	}
+	return coef[0] + t * b1 - b2;
 }
 
 void road_coherence_grid(qcar_coherence coherence, double waviness, double dy_m, double n0,
@@ -101,29 +111,14 @@ void road_coherence_grid(qcar_coherence coherence, double waviness, double dy_m,
 					sum += f[k] * basis[m][k];
 				coef[m] = (m == 0 ? 1.0 : 2.0) * sum / RHO_NODES;
 			}
-			/* Clenshaw's sum of sum_m coef_m T_m(t) */
-#define CHEB(t, out)                                                         \
-	do {                                                                     \
-		double b1 = 0.0, b2 = 0.0;                                           \
-		for (int m = RHO_NODES - 1; m > 0; m--) {                            \
-			const double b0 = coef[m] + 2.0 * (t) * b1 - b2;                 \
-			b2 = b1, b1 = b0;                                                \
-		}                                                                    \
-		(out) = coef[0] + (t) * b1 - b2;                                     \
-	} while (0)
 			const double t_check = 0.5 * (node_t[RHO_NODES / 2] + node_t[RHO_NODES / 2 + 1]);
-			double check;
-			CHEB(t_check, check);
-			direct = !(fabs(check - qcar_road_coherence(coherence, waviness,
-			                                            grid_n(n0, step, geometric,
-			                                                   c + h * t_check),
-			                                            dy_m)) <= RHO_CHECK);
+			const double exact = qcar_road_coherence(coherence, waviness,
+			                                         grid_n(n0, step, geometric, c + h * t_check),
+			                                         dy_m);
+			direct = !(fabs(clenshaw(coef, t_check) - exact) <= RHO_CHECK);
 			if (!direct)
-				for (size_t i = i0; i <= i1; i++) {
-					const double t = ((double)i - c) / h;
-					CHEB(t, rho[i]);
-				}
-#undef CHEB
+				for (size_t i = i0; i <= i1; i++)
+					rho[i] = clenshaw(coef, ((double)i - c) / h);
 		}
 		if (direct) {
 			rho[i0] = first;

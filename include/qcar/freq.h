@@ -171,7 +171,10 @@ QCAR_API qcar_status qcar_ride_freq_closed(const qcar_ride *model, double f_hz,
 
 typedef struct qcar_ride_freq qcar_ride_freq;
 /* The eigendecomposition of an assembled model's A.  QCAR_EINVAL,
- * QCAR_ENOMEM, QCAR_ELAPACK (also when V is singular: a defective A). */
+ * QCAR_ENOMEM, QCAR_ELAPACK (also when V is singular or its condition
+ * ||V||_1 ||V^-1||_1 exceeds QCAR_RIDE_FREQ_COND_MAX: A defective, or so
+ * nearly that the modal form would keep fewer than 6 digits). */
+#define QCAR_RIDE_FREQ_COND_MAX 1e10
 QCAR_API qcar_status qcar_ride_freq_alloc(const qcar_ride *model, qcar_ride_freq **out);
 QCAR_API void qcar_ride_freq_free(qcar_ride_freq *fr);
 /* The modal form at f_hz.  Reentrant on one fr. */

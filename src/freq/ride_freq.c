@@ -54,6 +54,7 @@ struct qcar_ride_freq {
 	double complex lambda[MAXS];
 	double complex *cv;   /* no x ns: sc V */
 	double complex *wb;   /* ns x nc: V^-1 B */
+	double cond;          /* ||V||_1 ||V^-1||_1 */
 	int npair, nreal;
 	double pair_re[MAXS], pair_abs2[MAXS];   /* Re l, |l|^2 of each pair */
 	double real_pole[MAXS];
@@ -154,7 +155,42 @@ qcar_status qcar_ride_freq_alloc(const qcar_ride *m, qcar_ride_freq **out)
 			for (int i = 0; i < ns; i++)
 				for (int c = 0; c < nc; c++)
 					fr->wb[i + c * ns] = m->b[i * nc + c];
-			st = core_csolve(ns, nc, v, fr->wb, NULL);
+			double norm = 0.0;   /* ||V||_1 */
+			for (int j = 0; j < ns; j++) {
+				double col = 0.0;
+				for (int i = 0; i < ns; i++)
+					col += cabs(v[i + j * ns]);
+				norm = fmax(norm, col);
+			}
+			/* V^-1 too, from the same factors, for the condition of V */
+			double complex *inv = calloc((size_t)(ns * (ns + nc)), sizeof *inv);
+			if (!inv)
+				st = QCAR_ENOMEM;
+			if (st == QCAR_OK) {
+				for (int j = 0; j < ns; j++)
+					inv[j + j * ns] = 1.0;
+				for (int c = 0; c < nc; c++)
+					for (int i = 0; i < ns; i++)
+						inv[ns * ns + i + c * ns] = fr->wb[i + c * ns];
+				st = core_csolve(ns, ns + nc, v, inv, NULL);
+			}
+			if (st == QCAR_OK) {
+				double ninv = 0.0;
+				for (int j = 0; j < ns; j++) {
+					double col = 0.0;
+					for (int i = 0; i < ns; i++)
+						col += cabs(inv[i + j * ns]);
+					ninv = fmax(ninv, col);
+				}
+				fr->cond = norm * ninv;
+				/* A defective A (a double pole with one eigenvector: a
+				 * critically damped mode) has no modal form; nearly so,
+				 * the form loses cond eps of every response. */
+				if (!(fr->cond <= QCAR_RIDE_FREQ_COND_MAX))
+					st = QCAR_ELAPACK;
+				memcpy(fr->wb, inv + ns * ns, sizeof(double complex) * (size_t)(ns * nc));
+			}
+			free(inv);
 		}
 	}
 	if (st == QCAR_OK)

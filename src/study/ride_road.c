@@ -118,7 +118,10 @@ qcar_status qcar_ride_road_study(const qcar_ride *m, const qcar_ride_road_option
 	r->velocity_psd = qcar_road_psd_velocity(road, QCAR_ROAD_N0_CYC_M * road->speed_m_s);
 	r->nrows = qcar_ride_road_rows(m, r->rows);
 	if ((st = qcar_ride_road_classify(m, road, options->coherence, r->why)) != QCAR_OK)
-		return fail(err, st, "classify", qcar_strerror(st));
+		return fail(err, st, "modes", st == QCAR_ELAPACK
+		            ? "A has no modal form (defective, or so nearly that it would keep "
+		              "fewer than 6 digits: a critically damped mode)"
+		            : qcar_strerror(st));
 
 	for (int i = 0; i < r->nrows; i++)
 		r->lyapunov[i] = NAN;

@@ -688,8 +688,9 @@ QCAR_API qcar_status qcar_ride_road_psd(const qcar_ride *model, const qcar_road 
  * two profiles are; qcar_ride_road_quadrature takes each pair at its own
  * distance), rms_sd of a comfort row from its rows' cross-spectra, and
  * rms_sd and z are 0 for a row cancelled to rounding (the roll of a car
- * symmetric left and right on identical tracks).  doc/theory-road.md,
- * section 11. */
+ * symmetric left and right on identical tracks); rms_band and z NaN for
+ * a defective A, which has no modal form for the quadrature (rms_sd then
+ * judged against rms).  doc/theory-road.md, section 11. */
 typedef struct qcar_ride_road_sim {
 	int nrows;
 	double rms[QCAR_RIDE_ROAD_MAX_ROWS];

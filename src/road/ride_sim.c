@@ -946,19 +946,28 @@ qcar_status qcar_ride_road_simulate(const qcar_ride *model, const qcar_road *roa
 		}
 		if (placed)
 			as_simulated = placed;
-		if ((st = qcar_ride_road_quadrature(as_simulated, &band, coherence, &quad)) != QCAR_OK) {
+		st = qcar_ride_road_quadrature(as_simulated, &band, coherence, &quad);
+		/* A defective A has no modal form for the quadrature: the band's
+		 * exact RMS and z are then unknown (NaN), the expected error is
+		 * judged against the simulated RMS itself. */
+		const int exact = st == QCAR_OK;
+		if (!exact && st != QCAR_ELAPACK) {
 			core_error_set(err, st, "quadrature", "the band of the realisation: %s",
 			               qcar_strerror(st));
 			goto done;
 		}
-		memcpy(out->rms_band, quad.rms, sizeof out->rms_band);
+		st = QCAR_OK;
+		for (int g = 0; g < u->nrows; g++)
+			out->rms_band[g] = exact ? quad.rms[g] : NAN;
 		if ((st = expected_errors(m, s->modal, &band, coherence, &tracks, tau, u->rows, u->nrows,
-		                          out->rms_band, out->record_s, out->rms_sd)) != QCAR_OK) {
+		                          exact ? out->rms_band : out->rms, out->record_s,
+		                          out->rms_sd)) != QCAR_OK) {
 			core_error_set(err, st, "simulation", "the expected error: %s", qcar_strerror(st));
 			goto done;
 		}
 		for (int g = 0; g < u->nrows; g++)
-			out->z[g] = out->rms_sd[g] > 0.0 ? (out->rms[g] - out->rms_band[g]) / out->rms_sd[g]
+			out->z[g] = !exact ? NAN
+			          : out->rms_sd[g] > 0.0 ? (out->rms[g] - out->rms_band[g]) / out->rms_sd[g]
 			                                 : 0.0;
 	}
 done:

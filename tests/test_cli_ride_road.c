@@ -126,8 +126,8 @@ Test(cli_ride_road, full_car_warp_on_independent_tracks, .timeout = 60)
 	tu_free(&r);
 	r = RUN("--model", "full", "--coherence", "independent", "--no-simulation");
 	cr_assert_eq(r.status, 0, "%s", r.err);
-	cr_expect(strstr(r.out, "tire_load_fl: it follows the road's height at low frequency"),
-	          "%s", r.out);
+	cr_expect(strstr(r.out, "tire_load_fl: it follows the road's height, or two tracks' "
+	                        "difference, at low frequency"), "%s", r.out);
 	tu_free(&r);
 	r = RUN("--model", "full", "--coherence", "independent", "--band", "0.011,2.83",
 	        "--no-simulation", "--format", "csv");

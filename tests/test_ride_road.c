@@ -227,7 +227,8 @@ Test(ride_classify, warp_and_delays)
 		if (rows[r].output == fl && rows[r].kind == QCAR_RIDE_ROW_OUTPUT) {
 			cr_expect(isinf(q.rms[r]) && q.why[r] == QCAR_RIDE_INF_STATIC);
 			cr_expect_str_eq(qcar_ride_infinite_reason(q.why[r]),
-			                 "it follows the road's height at low frequency");
+			                 "it follows the road's height, or two tracks' difference, "
+			                 "at low frequency");
 		}
 	cr_assert_eq(qcar_ride_road_quadrature(m, &banded, QCAR_COHERENCE_INDEPENDENT, &q), QCAR_OK);
 	for (int r = 0; r < n; r++)

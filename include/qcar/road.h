@@ -601,8 +601,9 @@ typedef enum qcar_ride_infinite {
 } qcar_ride_infinite;
 
 /* A phrase for the table: "no damping on a mode", "the road velocity
- * reaches it directly", "it follows the road's height at low frequency";
- * "" for QCAR_RIDE_FINITE, NULL out of range. */
+ * reaches it directly", "it follows the road's height, or two tracks'
+ * difference, at low frequency"; "" for QCAR_RIDE_FINITE, NULL out of
+ * range. */
 QCAR_API const char *qcar_ride_infinite_reason(qcar_ride_infinite why);
 
 /* why[r] for each row of qcar_ride_road_rows (COMFORT rows: the first

@@ -88,7 +88,7 @@ void qcar_ride_road_comfort(const qcar_ride *m, const qcar_ride_row *rows, int n
 
 static const char *const infinite_reasons[] = {
 	"", "no damping on a mode", "the road velocity reaches it directly",
-	"it follows the road's height at low frequency"
+	"it follows the road's height, or two tracks' difference, at low frequency"
 };
 
 const char *qcar_ride_infinite_reason(qcar_ride_infinite why)

@@ -170,6 +170,9 @@ void cli_csv_number(FILE *f, double x);
 /* cli_csv_number of x, or nothing (an empty field) when x is not finite
  * (tau on the imaginary axis). */
 void cli_csv_finite(FILE *f, double x);
+/* ",x" for a plot's data, or "," alone (an empty cell, which gnuplot
+ * skips) for what a log axis cannot show: x not finite and > 0. */
+void cli_plot_cell(FILE *f, double x);
 
 /* x as %.DIGITSg in buf, with fewer digits where that is wider than width
  * characters, so that a table column keeps its width (a tiny zeta prints
@@ -360,6 +363,10 @@ void cli_road_write_csv(FILE *f, const qcar_road_result *r);
 /* The road, the three routes and their differences, the comfort reading
  * and the tire-contact probability (and warning). */
 void cli_road_write_table(FILE *f, const qcar_road_result *r);
+/* The table's "road: ..." line, and the legend of its simulation columns:
+ * the quarter car's and the models' alike. */
+void cli_road_write_line(FILE *f, const qcar_road *road, qcar_road_class cls);
+void cli_road_write_sim_legend(FILE *f);
 /* f_hz,q_psd, then X_psd,X_psd_sim for the n metrics out, one row per
  * Welch bin; aligned columns when csv is 0. */
 void cli_road_write_psd(FILE *f, const qcar_road_result *r, const qcar_road_metric *out, int n,

@@ -142,13 +142,7 @@ static void road_lines(FILE *f, const qcar_ride *m, const qcar_ride_road_result 
 			first = 0;
 		}
 	fputs(")\n", f);
-	fprintf(f, "road: ISO 8608 class %s, Gd(n0) %g m^3 at n0 = 0.1 cycles/m, w %g, ",
-	        qcar_road_class_name(r->road_class), road->gd0_m3, road->waviness);
-	if (road->band_lo_cyc_m == 0.0 && isinf(road->band_hi_cyc_m))
-		fputs("no band", f);
-	else
-		fprintf(f, "band %g .. %g cycles/m", road->band_lo_cyc_m, road->band_hi_cyc_m);
-	fprintf(f, ", speed %g m/s\n", road->speed_m_s);
+	cli_road_write_line(f, road, r->road_class);
 	fputs("contacts (delay behind the foremost):", f);
 	for (int c = 0; c < m->ncontact; c++)
 		fprintf(f, "%s %s %s s", c ? "," : "", m->contact[c].name,
@@ -203,9 +197,7 @@ void cli_ride_road_write_table(FILE *f, const qcar_ride *m, const qcar_ride_road
 	                        "isotropic tracks)", f);
 	fprintf(f, "; quadrature error bound at most %.1e relative\n", bound);
 	if (r->has_simulation)
-		fputs("expected sd: standard error of the simulated RMS for the record (Gaussian "
-		      "road), relative;\nz: simulated minus the exact RMS of the synthesised band, "
-		      "in expected sd\n", f);
+		cli_road_write_sim_legend(f);
 	if (beyond) {
 		fputs("warning: |z| > 3 for ", f);
 		for (int i = 0, n = 0; i < r->nrows; i++)
@@ -257,14 +249,6 @@ typedef struct road_plot {
 	int heave, pitch;                       /* DOFs of the first rigid body, -1 if none */
 } road_plot;
 
-/* Empty for what a log axis cannot show. */
-static void plot_cell(FILE *f, double x)
-{
-	fputc(',', f);
-	if (isfinite(x) && x > 0.0)
-		cli_csv_number(f, x);
-}
-
 /* Four blocks for plots/ride_road.gp, two blank lines apart: the analytic
  * PSDs, the Welch estimates, the tracks' coherence, the stretch. */
 static int write_plot_csv(FILE *f, const void *data)
@@ -277,14 +261,14 @@ static int write_plot_csv(FILE *f, const void *data)
 	for (int i = 0; i < P; i++) {
 		cli_csv_number(f, r->curve_f_hz[i]);
 		for (int k = 0; k < p->n; k++)
-			plot_cell(f, r->curve_psd[(size_t)p->rows[k] * P + (size_t)i]);
+			cli_plot_cell(f, r->curve_psd[(size_t)p->rows[k] * P + (size_t)i]);
 		fputc('\n', f);
 	}
 	fputs("\n\n# f_hz, then each output's PSD: Welch, unit^2/Hz\n", f);
 	for (size_t i = 0; i < s->n_psd; i++) {
 		cli_csv_number(f, s->f_hz[i]);
 		for (int k = 0; k < p->n; k++)
-			plot_cell(f, s->psd[p->rows[k]][i]);
+			cli_plot_cell(f, s->psd[p->rows[k]][i]);
 		fputc('\n', f);
 	}
 	fputs("\n\n# f_hz,rho: the coherence of the two tracks\n", f);

@@ -79,19 +79,31 @@ static void comfort_line(FILE *f, const qcar_road_result *r)
 	fputc('\n', f);
 }
 
+void cli_road_write_line(FILE *f, const qcar_road *road, qcar_road_class cls)
+{
+	fprintf(f, "road: ISO 8608 class %s, Gd(n0) %g m^3 at n0 = 0.1 cycles/m, w %g, ",
+	        qcar_road_class_name(cls), road->gd0_m3, road->waviness);
+	if (road->band_lo_cyc_m == 0.0 && isinf(road->band_hi_cyc_m))
+		fputs("no band", f);
+	else
+		fprintf(f, "band %g .. %g cycles/m", road->band_lo_cyc_m, road->band_hi_cyc_m);
+	fprintf(f, ", speed %g m/s\n", road->speed_m_s);
+}
+
+void cli_road_write_sim_legend(FILE *f)
+{
+	fputs("expected sd: standard error of the simulated RMS for the record (Gaussian "
+	      "road), relative;\nz: simulated minus the exact RMS of the synthesised band, "
+	      "in expected sd\n", f);
+}
+
 void cli_road_write_table(FILE *f, const qcar_road_result *r)
 {
 	const qcar_road *road = &r->options.road;
 	char vehicle[256];
 	cli_vehicle_text(&r->vehicle, vehicle, sizeof vehicle);
 	fprintf(f, "vehicle: %s\n", vehicle);
-	fprintf(f, "road: ISO 8608 class %s, Gd(n0) %g m^3 at n0 = 0.1 cycles/m, w %g, ",
-	        qcar_road_class_name(r->road_class), road->gd0_m3, road->waviness);
-	if (road->band_lo_cyc_m == 0.0 && isinf(road->band_hi_cyc_m))
-		fputs("no band", f);
-	else
-		fprintf(f, "band %g .. %g cycles/m", road->band_lo_cyc_m, road->band_hi_cyc_m);
-	fprintf(f, ", speed %g m/s\n", road->speed_m_s);
+	cli_road_write_line(f, road, r->road_class);
 	fprintf(f, "road velocity PSD: %.5g m^2/s%s\n", r->velocity_psd,
 	        r->has_lyapunov ? " (white)" : " at n0");
 	const qcar_road_sim *s = &r->simulation;
@@ -129,9 +141,7 @@ void cli_road_write_table(FILE *f, const qcar_road_result *r)
 		bound = fmax(bound, r->quadrature.rms_err[m] / r->quadrature.rms[m]);
 	fprintf(f, "; quadrature error bound at most %.1e relative\n", bound);
 	if (r->has_simulation)
-		fputs("expected sd: standard error of the simulated RMS for the record (Gaussian "
-		      "road), relative;\nz: simulated minus the exact RMS of the synthesised band, "
-		      "in expected sd\n", f);
+		cli_road_write_sim_legend(f);
 	int beyond = 0;
 	for (int m = 0; r->has_simulation && m < QCAR_ROAD_METRIC_COUNT; m++)
 		if (fabs(s->z[m]) > QCAR_ROAD_SIM_Z_MAX)
@@ -155,14 +165,6 @@ static const qcar_road_metric plotted[] = {
 };
 enum { N_PLOTTED = sizeof plotted / sizeof plotted[0] };
 
-/* Empty for what a log axis cannot show (0 outside the band). */
-static void plot_cell(FILE *f, double x)
-{
-	fputc(',', f);
-	if (isfinite(x) && x > 0.0)
-		cli_csv_number(f, x);
-}
-
 /* Three blocks for plots/road.gp, two blank lines apart: the analytic
  * PSDs, the Welch estimates, the stretch of road and body. */
 static int write_plot_csv(FILE *f, const void *data)
@@ -172,16 +174,16 @@ static int write_plot_csv(FILE *f, const void *data)
 	fputs("# f_hz,q_psd,body_acc,body_acc_wk,travel,tire_load: analytic, unit^2/Hz\n", f);
 	for (int i = 0; i < QCAR_ROAD_PSD_CURVE_POINTS; i++) {
 		cli_csv_number(f, r->curve_f_hz[i]);
-		plot_cell(f, r->curve_q_psd[i]);
+		cli_plot_cell(f, r->curve_q_psd[i]);
 		for (int m = 0; m < N_PLOTTED; m++)
-			plot_cell(f, r->curve_psd[plotted[m]][i]);
+			cli_plot_cell(f, r->curve_psd[plotted[m]][i]);
 		fputc('\n', f);
 	}
 	fputs("\n\n# f_hz,body_acc,body_acc_wk,travel,tire_load: Welch, unit^2/Hz\n", f);
 	for (size_t k = 0; k < s->n_psd; k++) {
 		cli_csv_number(f, s->f_hz[k]);
 		for (int m = 0; m < N_PLOTTED; m++)
-			plot_cell(f, s->psd[plotted[m]][k]);
+			cli_plot_cell(f, s->psd[plotted[m]][k]);
 		fputc('\n', f);
 	}
 	fputs("\n\n# t_s,q_m,body_m: after the transient\n", f);

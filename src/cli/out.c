@@ -61,6 +61,13 @@ void cli_csv_finite(FILE *f, double x)
 		cli_csv_number(f, x);
 }
 
+void cli_plot_cell(FILE *f, double x)
+{
+	fputc(',', f);
+	if (isfinite(x) && x > 0.0)
+		cli_csv_number(f, x);
+}
+
 const char *cli_fit_number(char *buf, size_t cap, double x, int digits, int width)
 {
 	if (x == 0.0)

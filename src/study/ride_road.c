@@ -28,16 +28,6 @@ void qcar_ride_road_result_free(qcar_ride_road_result *r)
 	memset(r, 0, sizeof *r);
 }
 
-static qcar_status fail(qcar_error *err, qcar_status st, const char *field, const char *message)
-{
-	if (err) {
-		err->line = 0;
-		err->field = field;
-		snprintf(err->message, sizeof err->message, "%s", message);
-	}
-	return st;
-}
-
 /* The first two contacts on different tracks, their distance apart in y
  * (0 when the model has one track). */
 static double track_gap(const qcar_ride *m)
@@ -112,13 +102,13 @@ qcar_status qcar_ride_road_study(const qcar_ride *m, const qcar_ride_road_option
 	    (st = qcar_ride_road_sim_check(m, road, &options->sim, err)) != QCAR_OK)
 		return st;
 	if ((st = qcar_ride_delays(m, road->speed_m_s, r->tau_s)) != QCAR_OK)
-		return fail(err, st, "speed", qcar_strerror(st));
+		return core_error_set(err, st, "speed", "%s", qcar_strerror(st));
 	r->tracks = count_tracks(m);
 	qcar_road_class_of(road->gd0_m3, &r->road_class);
 	r->velocity_psd = qcar_road_psd_velocity(road, QCAR_ROAD_N0_CYC_M * road->speed_m_s);
 	r->nrows = qcar_ride_road_rows(m, r->rows);
 	if ((st = qcar_ride_road_classify(m, road, options->coherence, r->why)) != QCAR_OK)
-		return fail(err, st, "modes", st == QCAR_ELAPACK
+		return core_error_set(err, st, "modes", "%s", st == QCAR_ELAPACK
 		            ? "A has no modal form (defective, or so nearly that it would keep "
 		              "fewer than 6 digits: a critically damped mode)"
 		            : qcar_strerror(st));
@@ -129,19 +119,19 @@ qcar_status qcar_ride_road_study(const qcar_ride *m, const qcar_ride_road_option
 	    (options->coherence != QCAR_COHERENCE_ISOTROPIC || count_tracks(m) == 1)) {
 		if ((st = qcar_ride_road_lyapunov_rows(m, road, options->coherence, r->lyapunov)) !=
 		    QCAR_OK)
-			return fail(err, st, "lyapunov", qcar_strerror(st));
+			return core_error_set(err, st, "lyapunov", "%s", qcar_strerror(st));
 		r->has_lyapunov = 1;
 	}
 	st = qcar_ride_road_quadrature(m, road, options->coherence, &r->quadrature);
 	if (st != QCAR_OK)
-		return fail(err, st, "quadrature", qcar_strerror(st));
+		return core_error_set(err, st, "quadrature", "%s", qcar_strerror(st));
 	if (options->simulate) {
 		if ((st = qcar_ride_road_simulate(m, road, options->coherence, &options->sim,
 		                                  &r->simulation, err)) != QCAR_OK)
 			return st;
 		r->has_simulation = 1;
 		if (options->sim.welch && (st = analytic_psd(m, r)) != QCAR_OK)
-			return fail(err, st, "psd", qcar_strerror(st));
+			return core_error_set(err, st, "psd", "%s", qcar_strerror(st));
 	}
 	for (int i = 0; i < r->nrows; i++) {
 		if (r->why[i] != QCAR_RIDE_FINITE) {

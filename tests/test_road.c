@@ -12,6 +12,7 @@
 #include "testutil.h"
 #include "qcar.h"
 #include "reference/road_reference.h"
+#include "road/road_private.h"
 
 #define EPS DBL_EPSILON
 #define TWO_PI (2.0 * M_PI)
@@ -219,6 +220,59 @@ Test(road_wk, eval_is_the_product_of_the_iso_sections)
 	}
 	cr_assert_eq(qcar_wk_eval(0.0), 0.0);
 	cr_assert(isnan(creal(qcar_wk_eval(-1.0))));
+}
+
+/* wk_iso in long double: the oracle of the sections the Lyapunov route's
+ * fixed basis is made from. */
+static long double complex wk_iso_ld(long double f)
+{
+	const long double two_pi = 6.283185307179586476925286766559005768L;
+	const long double complex p = CMPLXL(0.0L, two_pi * f);
+	const long double w1 = two_pi * 0.4, w2 = two_pi * 100.0, w3 = two_pi * 12.5;
+	const long double w4 = two_pi * 12.5, w5 = two_pi * 2.37, w6 = two_pi * 3.35;
+	const long double sqrt2 = sqrtl(2.0L);
+	const long double complex hh = 1.0L / (1.0L + sqrt2 * w1 / p + (w1 / p) * (w1 / p));
+	const long double complex hl = 1.0L / (1.0L + sqrt2 * p / w2 + (p / w2) * (p / w2));
+	const long double complex ht =
+		(1.0L + p / w3) / (1.0L + p / (0.63 * w4) + (p / w4) * (p / w4));
+	const long double complex hs = (1.0L + p / (0.91 * w5) + (p / w5) * (p / w5)) /
+	                               (1.0L + p / (0.91 * w6) + (p / w6) * (p / w6)) *
+	                               (w5 / w6) * (w5 / w6);
+	return hh * hl * ht * hs;
+}
+
+/* The long double sections are Wk to long double precision (the double
+ * ones, rounded in more places, are 1e-16 off; the test holds them to
+ * 64 eps above), and the other weightings' agree with their double
+ * evaluation. */
+Test(road_wk, long_double_sections_are_wk_to_long_double_precision)
+{
+	road_section_ld s[QCAR_WEIGHT_MAX_NSTATE / 2];
+	cr_assert_eq(road_weight_sections_ld(QCAR_WEIGHT_WK, s), 4);
+	cr_assert_eq(road_weight_sections_ld(QCAR_WEIGHT_NONE, s), 0);
+	cr_assert_eq(road_weight_sections_ld((qcar_weighting)99, s), 0);
+	for (long double f = 0.01L; f < 2000.0L; f *= 1.37L) {
+		const long double complex p = CMPLXL(0.0L, 6.283185307179586476925286766559005768L * f);
+		long double complex h = 1.0L;
+		for (int k = 0; k < 4; k++)
+			h *= ((s[k].n2 * p + s[k].n1) * p + s[k].n0) / ((p + s[k].a1) * p + s[k].a0);
+		const long double complex want = wk_iso_ld(f);
+		cr_assert(cabsl(h - want) <= 64 * LDBL_EPSILON * cabsl(want), "%Lg Hz: %Lg", f,
+		          cabsl(h / want - 1.0L));
+	}
+	for (int w = QCAR_WEIGHT_WK; w <= QCAR_WEIGHT_WF; w++) {
+		const int n = road_weight_sections_ld((qcar_weighting)w, s);
+		cr_assert_eq(2 * n, qcar_weight_nstate((qcar_weighting)w), "weighting %d", w);
+		for (double f = 0.01; f < 2000.0; f *= 1.9) {
+			const long double complex p = CMPLXL(0.0L, TWO_PI * f);
+			long double complex h = 1.0L;
+			for (int k = 0; k < n; k++)
+				h *= ((s[k].n2 * p + s[k].n1) * p + s[k].n0) / ((p + s[k].a1) * p + s[k].a0);
+			const double complex want = qcar_weight_eval((qcar_weighting)w, f);
+			cr_assert(cabs((double complex)h - want) <= 64 * EPS * cabs(want), "%d at %g Hz",
+			          w, f);
+		}
+	}
 }
 
 Test(road_wk, state_space_realises_wk_in_schur_form)

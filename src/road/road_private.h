@@ -62,6 +62,16 @@ qcar_status road_car_tf(const road_car *car, double omega_rad_s, double complex 
 double road_weight_gain2(qcar_weighting w, double omega_rad_s);
 double road_wk_gain2(double omega_rad_s);
 
+/* The second-order sections of weighting w, H(s) = (n2 s^2 + n1 s + n0) /
+ * (s^2 + a1 s + a0), in the order the signal passes them, computed in long
+ * double from the constants of ISO 2631-1 (the double sections of the
+ * realisation and the gains, rounded in fewer places): returns their
+ * count, 0 for a w without sections (QCAR_WEIGHT_NONE, unknown). */
+typedef struct road_section_ld {
+	long double n2, n1, n0, a1, a0;
+} road_section_ld;
+int road_weight_sections_ld(qcar_weighting w, road_section_ld s[QCAR_WEIGHT_MAX_NSTATE / 2]);
+
 /* wk_step.c: Wk stepped exactly for an input linear between samples, in
  * the real modal basis of its state matrix (states in pairs, one pair per
  * complex pole pair): x <- p0 .* x + p1 .* swap(x) + g0 u_prev + g1 u,

@@ -30,26 +30,46 @@ static int known(qcar_weighting w)
 	return w >= QCAR_WEIGHT_WK && w <= QCAR_WEIGHT_WF;
 }
 
-/* The sections of weighting w (known(w)) into s; returns their count.
- * Inline, so that for a constant w the compiler folds the table in. */
+/* The body of the sections of weighting w (known(w)) into s, computed in
+ * the floating type T with the constants two_pi and sqrt2 of that type;
+ * returns their count.  One text for the double sections (the
+ * realisation, the gains) and the long double ones (the fixed basis of
+ * the Lyapunov route, road_weight_sections_ld). */
+#define SECTIONS_BODY(T, SECTION, w, s, two_pi, sqrt2)                                        \
+	const qcar_weight_constants *p = &table[w];                                            \
+	const T w1 = two_pi * p->f1_hz, w2 = two_pi * p->f2_hz;                                \
+	const T w3 = two_pi * p->f3_hz, w4 = two_pi * p->f4_hz;                                \
+	/* high-pass and low-pass of the band limitation (Butterworth, 1 / Q1 = 1 / Q2 =     \
+	 * sqrt 2) */                                                                          \
+	s[0] = (SECTION){ 1.0, 0.0, 0.0, sqrt2 * w1, w1 * w1 };                                \
+	s[1] = (SECTION){ 0.0, 0.0, w2 * w2, sqrt2 * w2, w2 * w2 };                            \
+	/* acceleration-velocity transition: w4^2 (1 + s/w3) over the poles;                   \
+	 * f3 infinite (Wf) leaves the poles alone */                                          \
+	s[2] = (SECTION){ 0.0, isinf(p->f3_hz) ? 0.0 : w4 * w4 / w3, w4 * w4, w4 / p->q4, w4 * w4 }; \
+	if (isinf(p->f5_hz))                                                                   \
+		return 3; /* no upward step */                                                     \
+	/* upward step, from (f5 / f6)^2 below f5 to 1 above f6 */                             \
+	const T w5 = two_pi * p->f5_hz, w6 = two_pi * p->f6_hz;                                \
+	s[3] = (SECTION){ 1.0, w5 / p->q5, w5 * w5, w6 / p->q6, w6 * w6 };                     \
+	return 4
+
+/* The sections in double.  Inline, so that for a constant w the compiler
+ * folds the table in. */
 static inline int sections(qcar_weighting w, section s[MAX_SECTION])
 {
-	const qcar_weight_constants *p = &table[w];
-	const double w1 = CORE_TWO_PI * p->f1_hz, w2 = CORE_TWO_PI * p->f2_hz;
-	const double w3 = CORE_TWO_PI * p->f3_hz, w4 = CORE_TWO_PI * p->f4_hz;
-	const double sqrt2 = 1.41421356237309504880168872420969808;   /* 1 / Q1 = 1 / Q2 */
-	/* high-pass and low-pass of the band limitation (Butterworth) */
-	s[0] = (section){ 1.0, 0.0, 0.0, sqrt2 * w1, w1 * w1 };
-	s[1] = (section){ 0.0, 0.0, w2 * w2, sqrt2 * w2, w2 * w2 };
-	/* acceleration-velocity transition: w4^2 (1 + s/w3) over the poles;
-	 * f3 infinite (Wf) leaves the poles alone */
-	s[2] = (section){ 0.0, isinf(p->f3_hz) ? 0.0 : w4 * w4 / w3, w4 * w4, w4 / p->q4, w4 * w4 };
-	if (isinf(p->f5_hz))
-		return 3;   /* no upward step */
-	/* upward step, from (f5 / f6)^2 below f5 to 1 above f6 */
-	const double w5 = CORE_TWO_PI * p->f5_hz, w6 = CORE_TWO_PI * p->f6_hz;
-	s[3] = (section){ 1.0, w5 / p->q5, w5 * w5, w6 / p->q6, w6 * w6 };
-	return 4;
+	SECTIONS_BODY(double, section, w, s, CORE_TWO_PI, 1.41421356237309504880168872420969808);
+}
+
+/* A literal of CORE_PI's digits as a long double. */
+#define LONG_LITERAL_(x) x##L
+#define LONG_LITERAL(x) LONG_LITERAL_(x)
+
+int road_weight_sections_ld(qcar_weighting w, road_section_ld s[QCAR_WEIGHT_MAX_NSTATE / 2])
+{
+	if (!known(w))
+		return 0;
+	SECTIONS_BODY(long double, road_section_ld, w, s, 2.0L * LONG_LITERAL(CORE_PI),
+	              1.41421356237309504880168872420969808L);
 }
 
 qcar_status qcar_weight_constants_of(qcar_weighting w, qcar_weight_constants *c)

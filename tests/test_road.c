@@ -622,17 +622,20 @@ Test(road_lyapunov, refusals)
 /* ---- quadrature ---- */
 
 /* ---- 60-digit references (tests/reference/road_reference.py) ----
- * The route's own figures, measured: the unweighted metrics within 1.5
- * eps of every reference; body_acc_wk within 29 eps where Wk passes a
- * fair part of body_acc, 190 eps on a 1e9 N/m tire (Wk passes 1/81 of
- * it), 2.1e4 eps and 3.1e6 eps (7e-10) where it passes 1/500 and 1/5000
- * of it at damping ratios of 1e-11 and below.  Before the car's block
- * was taken in closed form, sweep_2847 failed ("result is not finite")
- * and heavy_wheel_locked was 7e-9 off in body_acc_wk. */
+ * The route's own figures, measured: the unweighted metrics within 1.7
+ * eps of every reference; body_acc_wk within 0.7 eps wherever Wk passes
+ * more than 1/100 of body_acc (the sum over Wk's poles in long double),
+ * 84 eps (1.9e-14) and 1.2e-12 where it passes 1/500 and 1/5000 of it at
+ * damping ratios of 1e-11 and below: the cancellation of the sum, a
+ * body's acceleration far below Wk's high-pass.  The route in Wk's real
+ * Schur form was 0.6 to 190 eps off where Wk passes more than 1/100,
+ * 2.1e4 eps and 6.8e-10 at 1/500 and 1/5000; before the car's block was
+ * taken in closed form, sweep_2847 failed ("result is not finite") and
+ * heavy_wheel_locked was 7e-9 off in body_acc_wk. */
 static double weighted_tolerance(const struct road_ref *ref)
 {
 	const double passed = ref->rms[QCAR_ROAD_BODY_ACC_WK] / ref->rms[QCAR_ROAD_BODY_ACC];
-	return passed > 1e-2 ? 256 * EPS : passed > 1e-3 ? 1e-11 : 1e-9;
+	return passed > 1e-2 ? 4 * EPS : passed > 1e-3 ? 512 * EPS : 1e-11;
 }
 
 Test(road_lyapunov, direct_route_equals_the_60_digit_references)

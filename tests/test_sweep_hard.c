@@ -129,8 +129,9 @@ Test(sweep_hard, design_2847_of_the_issue_sweep_is_evaluated_to_its_reference)
 	          row.vehicle.tire_n_m == ref->kt, "design 2847 is the reference's vehicle");
 	cr_expect_eq(row.status, QCAR_OK);
 	cr_expect_eq(check.unsolved, 0);
-	/* measured: 1.5 eps and 22 eps (body_acc_wk) */
-	rms_columns_near(&row, ref, 8 * DBL_EPSILON, 256 * DBL_EPSILON);
+	/* measured: 1.5 eps and 0.3 eps (body_acc_wk; 22 eps by the route in
+	 * Wk's real Schur form) */
+	rms_columns_near(&row, ref, 8 * DBL_EPSILON, 8 * DBL_EPSILON);
 	qcar_sweep_workspace_free(ws);
 }
 

@@ -300,18 +300,22 @@ QCAR_API double qcar_road_contact_loss_probability(double tire_load_ratio);
  * relative for damping ratios of 0.1 and more (test_road, over random
  * designs); the direct one is the more accurate of the two (the
  * unweighted metrics within 4.6e-16 of the closed forms over 20,000
- * designs, doc/theory-road.md), and the one that stays right where a
- * damper locks the masses:
+ * designs, body_acc_wk correctly rounded for nearly all of them,
+ * doc/theory-road.md), and the one that stays right where a damper locks
+ * the masses:
  *
  * qcar_road_lyapunov, the direct route, no LAPACK (what the study and the
- * sweep call): A is [[A_f, b_f c], [0, A_c]], so P follows block by block:
- * the car's 4 x 4 block in closed form from the parameters, the 8 x 4
- * coupling by one complex 4 x 4 solve per section of Wk (in the car's
- * coordinates with the relative velocity, refined once in long double),
- * and the 8 x 8 filter block, 2 x 2 by 2 x 2 in closed form (Wk's
- * sections are already in real Schur form).
+ * sweep call): A is [[A_f, b_f c], [0, A_c]], so P follows block by block
+ * in Wk's modal basis (its poles and residues, made once per process in
+ * long double from ISO 2631-1's constants): the car's 4 x 4 block in
+ * closed form from the parameters, the coupling by one 2 x 2 complex
+ * solve per pole pair of Wk, eliminated by hand, and the weighted
+ * variance from the coupling as one sum over the poles, taken in long
+ * double (it cancels where the body moves slowly beside Wk's high-pass).
  * residual: ||A P + P A^T + B W B^T||_F / (2 ||A||_F ||P||_F +
- * ||B W B^T||_F) in those coordinates.
+ * ||B W B^T||_F) in the coordinates of the solve (Wk's 8 complex modal
+ * states with unit inputs, then the car's); +INFINITY where the car's
+ * block beyond the metrics' entries does not fit in a double.
  *
  * qcar_road_lyapunov_schur, through LAPACK: Bartels-Stewart, the car's
  * block to real Schur form (dgees), Wk's already in it (qcar_wk), then

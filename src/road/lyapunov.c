@@ -130,9 +130,13 @@ qcar_status road_lyapunov_setup(const qcar_model *model, const qcar_road *road,
 		return QCAR_ERANGE;
 	if (!qcar_road_velocity_is_white(road))
 		return QCAR_EINVAL;
-	qcar_status st = road_car_build(model, car);
-	if (st != QCAR_OK)
-		return st;
+	if (car) {
+		qcar_status st = road_car_build(model, car);
+		if (st != QCAR_OK)
+			return st;
+	} else if (model->vehicle.damping_ns_m == 0.0) {
+		return QCAR_ENONFINITE;   /* as road_car_build */
+	}
 	/* Two-sided intensity of the white road velocity: half its one-sided
 	 * PSD (its value at any frequency). */
 	*w = 0.5 * qcar_road_psd_velocity(road, QCAR_ROAD_N0_CYC_M * road->speed_m_s);

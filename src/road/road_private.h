@@ -104,8 +104,9 @@ qcar_status road_metrics_from_variances(const qcar_vehicle *v, const double var[
 
 /* What both Lyapunov routes check and build first: QCAR_EINVAL for NULL
  * model, road or rms or a road whose velocity is not white, QCAR_ERANGE
- * for a road qcar_road_check refuses, road_car_build's status; *w the
- * two-sided intensity of the white road velocity, m^2/s. */
+ * for a road qcar_road_check refuses, road_car_build's status (car NULL:
+ * no car built, QCAR_ENONFINITE for C = 0 alone); *w the two-sided
+ * intensity of the white road velocity, m^2/s. */
 qcar_status road_lyapunov_setup(const qcar_model *model, const qcar_road *road,
                                 const double *rms, road_car *car, double *w);
 

@@ -656,6 +656,29 @@ Test(road_lyapunov, direct_route_equals_the_60_digit_references)
 	}
 }
 
+/* Designs of the sweep's ranges, among them those of the golden cases and
+ * the six of 10^6 where the route in Wk's real Schur form was furthest
+ * off (17 to 32 eps): body_acc_wk within 2 eps of the 60-digit solution
+ * (measured 0.8; the rounding of the road's intensity W, the same for
+ * every metric, beside a correctly rounded result). */
+Test(road_lyapunov, weighted_acceleration_within_2_eps_over_the_sweep_references)
+{
+	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	for (int i = 0; i < ROAD_REF_SWEEP_COUNT; i++) {
+		const struct road_ref *ref = &road_ref_sweep[i];
+		const qcar_model m = model_of(vehicle(ref->m1, ref->m2, ref->k, ref->c, ref->kt));
+		double rms[QCAR_ROAD_METRIC_COUNT], res;
+		cr_assert_eq(qcar_road_lyapunov(&m, &r, rms, &res), QCAR_OK, "%s", ref->name);
+		cr_expect(res <= QCAR_ROAD_LYAPUNOV_RESIDUAL_MAX, "%s: residual %g", ref->name, res);
+		for (int k = 0; k < QCAR_ROAD_METRIC_COUNT; k++) {
+			const double tol = k == QCAR_ROAD_BODY_ACC_WK ? 2 * EPS : 8 * EPS;
+			cr_expect(tu_close_rel(rms[k], ref->rms[k], tol), "%s %s: %.17g against %.17g",
+			          ref->name, qcar_road_metric_name((qcar_road_metric)k), rms[k],
+			          ref->rms[k]);
+		}
+	}
+}
+
 /* The quadrature on every reference.  The locked damper of sweep_2847
  * has its mode at zeta = 1.3e-9 at sqrt(Kt / (m1 + m2)), where the
  * estimate of zeta to first order in C (0.5) saw nothing: the 1024

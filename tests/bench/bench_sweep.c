@@ -2,9 +2,10 @@
  * random designs in the ranges of issue 14 (m1 20-200 kg, m2 100-2000
  * kg, K 5e3-2e5 N/m, C 0-2e4 N s/m, Kt 5e4-1e6 N/m), split into its
  * parts (drawing the design, the quartic modes, the Lyapunov metrics)
- * beside dgeev's modes measured in the same run; two threads against
- * one; Pareto offers per second for two and three objectives.  Medians
- * of several runs.  Figures only. */
+ * beside dgeev's modes and the Schur route's metrics measured in the same
+ * run; issue 22's target of 10^6 designs a second per core; two threads
+ * against one; Pareto offers per second for two and three objectives.
+ * Medians of several runs.  Figures only. */
 #include "bench.h"
 #include <pthread.h>
 #include <stdint.h>
@@ -85,6 +86,7 @@ int main(void)
 			return 1;
 
 	double draw[RUNS], quartic[RUNS], dgeev[RUNS], lyap[RUNS], eval[RUNS], every[RUNS];
+	double schur[RUNS], ratio_schur[RUNS];
 	double two[RUNS], ratio2[RUNS];
 	for (int r = 0; r < RUNS; r++) {
 		double t0 = bench_now_s();
@@ -126,6 +128,20 @@ int main(void)
 		}
 		t1 = bench_now_s();
 		lyap[r] = DESIGNS / (t1 - t0);
+
+		/* the baseline of the metrics: Bartels-Stewart through LAPACK */
+		t0 = bench_now_s();
+		for (int i = 0; i < DESIGNS; i++) {
+			double rms[QCAR_ROAD_METRIC_COUNT];
+			qcar_model m;
+			qcar_model_init(&m, &v[i]);
+			if (v[i].damping_ns_m > 0.0 &&
+			    qcar_road_lyapunov_schur(&m, &sw.road, rms, NULL) == QCAR_OK)
+				sink += rms[0];
+		}
+		t1 = bench_now_s();
+		schur[r] = DESIGNS / (t1 - t0);
+		ratio_schur[r] = lyap[r] / schur[r];
 
 		qcar_sweep_check c = qcar_sweep_check_init();
 		sw.check_all = 0;
@@ -208,12 +224,16 @@ int main(void)
 	printf("    modes, quartic path:         %9.0f designs/s  (%.0f ns each)\n", q, 1e9 / q);
 	printf("    modes, dgeev (baseline):     %9.0f designs/s  (%.0f ns each; quartic %.1fx)\n",
 	       d, 1e9 / d, q / d);
-	const double l = median_of(lyap);
+	const double l = median_of(lyap), ls = median_of(schur);
 	printf("    ride metrics, Lyapunov:      %9.0f designs/s  (%.0f ns each)\n", l, 1e9 / l);
+	printf("    the same, Schur route (LAPACK, baseline): %.0f designs/s  (%.0f ns each; "
+	       "direct %.1fx, median ratio)\n", ls, 1e9 / ls, median_of(ratio_schur));
 	const double a = median_of(every);
 	printf("  with every design checked:     %9.0f designs/s  (%.0f ns each)\n", a, 1e9 / a);
 	printf("  two threads, half each:        %9.0f designs/s  (%.2fx one thread, median ratio)\n",
 	       median_of(two), median_of(ratio2));
+	printf("  target (issue 22): qcar_sweep_eval >= 1e6 designs/s on one thread: %s\n",
+	       e >= 1e6 ? "met" : "NOT MET");
 	printf("pareto, offers per second:\n");
 	printf("  2 objectives (body_acc_wk, tire_load_ratio), %d offers: %.3g/s, front %zu\n",
 	       OFFERS, median_of(p2), h2);

@@ -6,7 +6,7 @@
 # split between start-up (interpreter, imports, package) and compute.  A
 # peer that is not installed is reported "not measured", never estimated.
 # Then the road study against SciPy (road.py), and the sweep against a
-# vectorised NumPy script (sweep.py).
+# vectorised NumPy script computing the same columns (sweep.py).
 #   run.sh BENCH_STARTUP QCAR [ROUNDS]
 set -u
 bench=$1 qcar=$2 rounds=${3:-11}
@@ -53,20 +53,23 @@ else
 	echo "road study in SciPy: not measured (no python3 with numpy and scipy)"
 fi
 
-# The sweep: 10^5 random designs in the ranges, modes and every
-# ride metric (Wk included) written as CSV, against NumPy's stacked
-# eigenvalues of as many designs (modes only: the script's whole process),
-# then the script's own split and its per-design Lyapunov cost.
+# The sweep: 10^6 random designs in the ranges, the modes and every
+# ride metric (Wk included), qcar on one thread writing its CSV, against
+# the vectorised NumPy script computing the same columns (sweep.py, which
+# first checks its columns against qcar's CSV of 20,000 designs), whole
+# processes, then the script's own compute time.
 echo
 if [ -n "$python" ]; then
 	tmp=$(mktemp -d "${TMPDIR:-/tmp}/qcar-peers-XXXXXX") || exit 1
-	echo "the sweep, 10^5 designs, whole processes (x 2nd: against qcar sweep):"
-	"$bench" --rounds 5 -- /bin/true -- "$qcar" sweep --random 100000 --seed 1 \
-		--m1 20:200 --m2 100:2000 --k 5e3:2e5 --c 0:2e4 --kt 5e4:1e6 \
-		--format csv --quiet -o "$tmp/sweep.csv" -- "$python" "$here/sweep.py" 100000 0 || {
-		rm -rf "$tmp"; exit 1; }
+	ranges="--m1 20:200 --m2 100:2000 --k 5e3:2e5 --c 0:2e4 --kt 5e4:1e6"
+	"$qcar" sweep --random 20000 --seed 1 $ranges --format csv --quiet -o "$tmp/check.csv" &&
+		"$python" "$here/sweep.py" --check "$tmp/check.csv" || { rm -rf "$tmp"; exit 1; }
+	echo "the sweep, 10^6 designs, whole processes (x 2nd: against qcar sweep --threads 1):"
+	"$bench" --rounds 5 -- /bin/true -- "$qcar" sweep --random 1000000 --seed 1 $ranges \
+		--threads 1 --format csv --quiet -o "$tmp/sweep.csv" -- \
+		"$python" "$here/sweep.py" 1000000 || { rm -rf "$tmp"; exit 1; }
 	rm -rf "$tmp"
-	"$python" "$here/sweep.py"
+	for i in 1 2 3; do "$python" "$here/sweep.py" 1000000 2000; done
 else
 	echo "sweep in NumPy: not measured (no python3 with numpy and scipy)"
 fi

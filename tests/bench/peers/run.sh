@@ -57,7 +57,8 @@ fi
 # ride metric (Wk included), qcar on one thread writing its CSV, against
 # the vectorised NumPy script computing the same columns (sweep.py, which
 # first checks its columns against qcar's CSV of 20,000 designs), whole
-# processes, then the script's own compute time.
+# processes, the script without output and writing its CSV, then the
+# script's own compute time.
 echo
 if [ -n "$python" ]; then
 	tmp=$(mktemp -d "${TMPDIR:-/tmp}/qcar-peers-XXXXXX") || exit 1
@@ -67,7 +68,8 @@ if [ -n "$python" ]; then
 	echo "the sweep, 10^6 designs, whole processes (x 2nd: against qcar sweep --threads 1):"
 	"$bench" --rounds 5 -- /bin/true -- "$qcar" sweep --random 1000000 --seed 1 $ranges \
 		--threads 1 --format csv --quiet -o "$tmp/sweep.csv" -- \
-		"$python" "$here/sweep.py" 1000000 || { rm -rf "$tmp"; exit 1; }
+		"$python" "$here/sweep.py" 1000000 -- \
+		"$python" "$here/sweep.py" 1000000 --csv "$tmp/peer.csv" || { rm -rf "$tmp"; exit 1; }
 	rm -rf "$tmp"
 	for i in 1 2 3; do "$python" "$here/sweep.py" 1000000 2000; done
 else

@@ -20,7 +20,10 @@ Then, for scale, what SciPy offers for the weighted metric without the
 modal sum: solve_continuous_lyapunov of the 12 states (the car, Wk's
 sections in cascade), which has no stacked form, in a loop over
 N_LYAPUNOV designs, checked against the vectorised value.
-  usage: sweep.py [N [N_LYAPUNOV]] | sweep.py --check FILE
+--csv FILE writes the columns as qcar sweep's CSV does (numpy.savetxt,
+%.17g: NumPy has no shortest round-trip format), so that the whole
+process does what qcar sweep does.
+  usage: sweep.py [N [N_LYAPUNOV]] [--csv FILE] | sweep.py --check FILE
   (default N = 10^6, N_LYAPUNOV = 0)"""
 import sys
 import time
@@ -174,8 +177,14 @@ def check(path):
 def main():
     if len(sys.argv) > 2 and sys.argv[1] == "--check":
         sys.exit(0 if check(sys.argv[2]) else 1)
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else 1000000
-    n_lyap = int(sys.argv[2]) if len(sys.argv) > 2 else 0
+    args = sys.argv[1:]
+    csv = None
+    if "--csv" in args:
+        i = args.index("--csv")
+        csv = args[i + 1]
+        del args[i:i + 2]
+    n = int(args[0]) if len(args) > 0 else 1000000
+    n_lyap = int(args[1]) if len(args) > 1 else 0
     rng = np.random.default_rng(1)
     d = np.stack([rng.uniform(20, 200, n), rng.uniform(100, 2000, n),
                   rng.uniform(5e3, 2e5, n), rng.uniform(0, 2e4, n),
@@ -186,6 +195,13 @@ def main():
     print("NumPy, %d designs, modes and the six ride metrics (Wk included): %.0f ms, "
           "%.0f designs/s (%d with a body mode)"
           % (n, 1e3 * (t1 - t0), n / (t1 - t0), np.sum(~np.isnan(r[:, 0]))))
+    if csv:
+        t0 = time.perf_counter()
+        head = ("index,m1,m2,k,c,kt,body_fn_hz,body_zeta,wheel_fn_hz,wheel_zeta,body_acc,"
+                "body_acc_wk,travel,tire_load,tire_load_ratio,feasible")
+        np.savetxt(csv, np.hstack([np.arange(n)[:, None], d, r, np.ones((n, 1))]), fmt="%.17g",
+                   delimiter=",", header=head, comments="")
+        print("numpy.savetxt of the %d rows: %.0f ms" % (n, 1e3 * (time.perf_counter() - t0)))
     if n_lyap:
         t0 = time.perf_counter()
         wk = [wk_by_scipy(*d[i]) for i in range(n_lyap)]

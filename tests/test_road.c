@@ -8,6 +8,7 @@
 #include <complex.h>
 #include <float.h>
 #include <math.h>
+#include <string.h>
 
 #include "testutil.h"
 #include "qcar.h"
@@ -584,6 +585,31 @@ Test(road_lyapunov, direct_and_schur_routes_agree)
 			cr_assert(tu_close_rel(a[k], b[k], tol), "design %d metric %d: %.3g", i, k,
 			          a[k] / b[k] - 1.0);
 	}
+}
+
+/* m1 = 1e-300 kg under a 1e10 N/m tire: Kt / m1 overflows, so there is
+ * no state matrix (qcar_model_init refuses the vehicle, the model is made
+ * by hand), but the metrics, from the parameters, are finite: the direct
+ * route gives them, the same with or without the residual, which cannot
+ * be formed and is +INFINITY. */
+Test(road_lyapunov, metrics_without_a_state_matrix_and_an_infinite_residual)
+{
+	qcar_model m;
+	memset(&m, 0, sizeof m);
+	m.vehicle = vehicle(1e-300, 317.5, 22000.0, 1520.0, 1e10);
+	cr_assert_neq(qcar_model_init(&(qcar_model){ 0 }, &m.vehicle), QCAR_OK);
+	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	double a[QCAR_ROAD_METRIC_COUNT], b[QCAR_ROAD_METRIC_COUNT], res = 0.0, acc, travel, tire;
+	cr_assert_eq(qcar_road_lyapunov(&m, &r, a, NULL), QCAR_OK);
+	cr_assert_eq(qcar_road_lyapunov(&m, &r, b, &res), QCAR_OK);
+	cr_expect(isinf(res) && res > 0.0, "residual %g", res);
+	for (int k = 0; k < QCAR_ROAD_METRIC_COUNT; k++)
+		cr_expect_eq(a[k], b[k], "metric %d", k);
+	closed_form(&m.vehicle, qcar_road_psd_velocity(&r, 1.0), &acc, &travel, &tire);
+	cr_expect(tu_close_rel(a[QCAR_ROAD_BODY_ACC], acc, 8 * EPS), "%.17g %.17g", a[0], acc);
+	cr_expect(tu_close_rel(a[QCAR_ROAD_TRAVEL], travel, 8 * EPS));
+	cr_expect(tu_close_rel(a[QCAR_ROAD_TIRE], tire, 8 * EPS));
+	cr_expect(a[QCAR_ROAD_BODY_ACC_WK] > 0.0 && a[QCAR_ROAD_BODY_ACC_WK] < a[QCAR_ROAD_BODY_ACC]);
 }
 
 /* What both Lyapunov routes refuse, each with rms left untouched. */

@@ -315,7 +315,8 @@ QCAR_API double qcar_road_contact_loss_probability(double tire_load_ratio);
  * residual: ||A P + P A^T + B W B^T||_F / (2 ||A||_F ||P||_F +
  * ||B W B^T||_F) in the coordinates of the solve (Wk's 8 complex modal
  * states with unit inputs, then the car's); +INFINITY where the car's
- * block beyond the metrics' entries does not fit in a double.
+ * state matrix or its block beyond the metrics' entries does not fit in a
+ * double (the values are the same with or without the residual).
  *
  * qcar_road_lyapunov_schur, through LAPACK: Bartels-Stewart, the car's
  * block to real Schur form (dgees), Wk's already in it (qcar_wk), then

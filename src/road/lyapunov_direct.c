@@ -336,9 +336,8 @@ static double residual_of(const road_car *car, double w, double xcc[NC][NC], con
 qcar_status qcar_road_lyapunov(const qcar_model *model, const qcar_road *road,
                                double rms[QCAR_ROAD_METRIC_COUNT], double *residual)
 {
-	road_car car;   /* for the residual only */
 	double w;
-	qcar_status st = road_lyapunov_setup(model, road, rms, residual ? &car : NULL, &w);
+	qcar_status st = road_lyapunov_setup(model, road, rms, NULL, &w);
 	if (st != QCAR_OK)
 		return st;
 	double tire, travel, acc2;
@@ -358,11 +357,14 @@ qcar_status qcar_road_lyapunov(const qcar_model *model, const qcar_road *road,
 	/* rounded once, from the long double variance */
 	out[QCAR_ROAD_BODY_ACC_WK] = (double)sqrtl(wk2);
 	if (residual) {
-		/* the rest of X_cc may lie beyond a double where the metrics do
-		 * not: the residual cannot be formed, the values stand */
+		/* the car's state matrix and the rest of X_cc may lie beyond a
+		 * double where the metrics do not: the residual cannot be formed,
+		 * the values stand (the same with or without a residual) */
+		road_car car;
 		double xcc[NC][NC];
 		const car_ld a = car_of(&model->vehicle, w);
-		*residual = car_block(&model->vehicle, w, xcc) == QCAR_OK
+		*residual = road_car_build(model, &car) == QCAR_OK &&
+		                            car_block(&model->vehicle, w, xcc) == QCAR_OK
 		                    ? residual_of(&car, w, xcc, &a)
 		                    : INFINITY;
 	}

@@ -73,6 +73,16 @@ double road_weight_gain2(qcar_weighting w, double omega_rad_s);
 int road_weight_poles(qcar_weighting w, double complex *pole, double complex *residue);
 double road_wk_gain2(double omega_rad_s);
 
+/* The second-order sections of weighting w, H(s) = (n2 s^2 + n1 s + n0) /
+ * (s^2 + a1 s + a0), in the order the signal passes them, computed in long
+ * double from the constants of ISO 2631-1 (the double sections of the
+ * realisation and the gains, rounded in fewer places): returns their
+ * count, 0 for a w without sections (QCAR_WEIGHT_NONE, unknown). */
+typedef struct road_section_ld {
+	long double n2, n1, n0, a1, a0;
+} road_section_ld;
+int road_weight_sections_ld(qcar_weighting w, road_section_ld s[QCAR_WEIGHT_MAX_NSTATE / 2]);
+
 /* wk_step.c: Wk (or any weighting of qcar_weight_state_space) stepped
  * exactly for an input linear between samples, in the real modal basis of
  * its state matrix (states in pairs, one pair per complex pole pair):
@@ -118,8 +128,9 @@ qcar_status road_metrics_from_variances(const qcar_vehicle *v, const double var[
 
 /* What both Lyapunov routes check and build first: QCAR_EINVAL for NULL
  * model, road or rms or a road whose velocity is not white, QCAR_ERANGE
- * for a road qcar_road_check refuses, road_car_build's status; *w the
- * two-sided intensity of the white road velocity, m^2/s. */
+ * for a road qcar_road_check refuses, road_car_build's status (car NULL:
+ * no car built, QCAR_ENONFINITE for C = 0 alone); *w the two-sided
+ * intensity of the white road velocity, m^2/s. */
 qcar_status road_lyapunov_setup(const qcar_model *model, const qcar_road *road,
                                 const double *rms, road_car *car, double *w);
 

@@ -487,6 +487,17 @@ void cli_sweep_summary_add(cli_sweep_summary *s, const cli_sweep_args *a,
 void cli_sweep_write_table(FILE *f, const cli_sweep_args *a, const cli_sweep_summary *s,
                            const qcar_design *front, size_t n_front,
                            const qcar_sweep_check *check);
+/* The parts of the table a model's sweep shares (fmt_sweep_model.c):
+ * range r after its parameter's name and unit (random: the space is
+ * drawn, not a product), to the end of the line; the shard's line (none
+ * unless a->sharded); the counts of designs evaluated, feasible and
+ * unsolved; the front's title (n designs, the first CLI_SWEEP_TABLE_FRONT
+ * shown). */
+void cli_sweep_write_range(FILE *f, const qcar_range *r, int random);
+void cli_sweep_write_shard(FILE *f, const cli_sweep_args *a);
+void cli_sweep_write_counts(FILE *f, uint64_t evaluated, uint64_t feasible,
+                            const qcar_sweep_check *check);
+void cli_sweep_write_front_title(FILE *f, size_t n);
 /* fmt_sweep_plot.c: --plot, the designs on the plane of the first two
  * objectives: a sample of at most CLI_SWEEP_PLOT_POINTS (every stride-th
  * design), the whole front, the Table 1 vehicle (plots/sweep.gp). */

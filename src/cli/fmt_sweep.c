@@ -1,5 +1,6 @@
 /* fmt_sweep.c - the table format of `qcar sweep`: the space, the counts,
- * the best design per objective, the front and the check, for people. */
+ * the best design per objective, the front and the check, for people;
+ * the lines a model's table (fmt_sweep_model.c) writes alike. */
 #include "cli.h"
 
 #include <math.h>
@@ -32,7 +33,7 @@ void cli_sweep_summary_add(cli_sweep_summary *s, const cli_sweep_args *a,
 	}
 }
 
-static void write_range(FILE *f, const qcar_range *r, int random)
+void cli_sweep_write_range(FILE *f, const qcar_range *r, int random)
 {
 	switch (r->kind) {
 	case QCAR_RANGE_FIXED:
@@ -56,6 +57,36 @@ static void write_range(FILE *f, const qcar_range *r, int random)
 	}
 }
 
+void cli_sweep_write_shard(FILE *f, const cli_sweep_args *a)
+{
+	char designs[64];
+	if (a->sharded)
+		fprintf(f, "Shard %llu of %llu: %s%s\n", (unsigned long long)a->shard_i,
+		        (unsigned long long)a->shard_n,
+		        qcar_shard_designs_text(designs, sizeof designs, a->i0, a->i1),
+		        a->i0 == a->i1 ? " (more shards than designs: this one is empty)" : "");
+}
+
+void cli_sweep_write_counts(FILE *f, uint64_t evaluated, uint64_t feasible,
+                            const qcar_sweep_check *check)
+{
+	fprintf(f, "\nDesigns evaluated  %llu\n", (unsigned long long)evaluated);
+	fprintf(f, "Feasible           %llu\n", (unsigned long long)feasible);
+	if (check->unsolved)
+		fprintf(f, "Unsolved           %llu (first: design %llu; its columns empty, "
+		        "not feasible)\n", (unsigned long long)check->unsolved,
+		        (unsigned long long)check->first_unsolved_index);
+}
+
+void cli_sweep_write_front_title(FILE *f, size_t n)
+{
+	fprintf(f, "\nPareto front (feasible designs no other dominates): %zu designs", n);
+	if (n > CLI_SWEEP_TABLE_FRONT)
+		fprintf(f, ", the first %d shown (--format csv --pareto writes them all)",
+		        CLI_SWEEP_TABLE_FRONT);
+	fputc('\n', f);
+}
+
 static void write_space(FILE *f, const cli_sweep_args *a)
 {
 	const qcar_space *space = &a->sweep.space;
@@ -68,7 +99,7 @@ static void write_space(FILE *f, const cli_sweep_args *a)
 	for (int p = 0; p < QCAR_PARAM_COUNT; p++) {
 		const qcar_param_info *info = qcar_param_describe((qcar_param)p);
 		fprintf(f, "  %-3s %-6s ", info->name, info->unit);
-		write_range(f, &space->range[p], space->random_n != 0);
+		cli_sweep_write_range(f, &space->range[p], space->random_n != 0);
 	}
 	const qcar_road *road = &a->sweep.road;
 	qcar_road_class cls;
@@ -79,12 +110,7 @@ static void write_space(FILE *f, const cli_sweep_args *a)
 		if (a->max_text[v])
 			fprintf(f, "Constraint: %s <= %s\n", qcar_sweep_value_name((qcar_sweep_value)v),
 			        a->max_text[v]);
-	char designs[64];
-	if (a->sharded)
-		fprintf(f, "Shard %llu of %llu: %s%s\n", (unsigned long long)a->shard_i,
-		        (unsigned long long)a->shard_n,
-		        qcar_shard_designs_text(designs, sizeof designs, a->i0, a->i1),
-		        a->i0 == a->i1 ? " (more shards than designs: this one is empty)" : "");
+	cli_sweep_write_shard(f, a);
 }
 
 /* index, the five parameters, then the objectives. */
@@ -117,11 +143,7 @@ static void write_design(FILE *f, const cli_sweep_args *a, const char *first,
 
 static void write_front(FILE *f, const cli_sweep_args *a, const qcar_design *front, size_t n)
 {
-	fprintf(f, "\nPareto front (feasible designs no other dominates): %zu designs", n);
-	if (n > CLI_SWEEP_TABLE_FRONT)
-		fprintf(f, ", the first %d shown (--format csv --pareto writes them all)",
-		        CLI_SWEEP_TABLE_FRONT);
-	fputc('\n', f);
+	cli_sweep_write_front_title(f, n);
 	if (!n)
 		return;
 	write_design_header(f, a, "");
@@ -134,12 +156,7 @@ void cli_sweep_write_table(FILE *f, const cli_sweep_args *a, const cli_sweep_sum
                            const qcar_sweep_check *check)
 {
 	write_space(f, a);
-	fprintf(f, "\nDesigns evaluated  %llu\n", (unsigned long long)s->evaluated);
-	fprintf(f, "Feasible           %llu\n", (unsigned long long)s->feasible);
-	if (check->unsolved)
-		fprintf(f, "Unsolved           %llu (first: design %llu; its columns empty, "
-		        "not feasible)\n", (unsigned long long)check->unsolved,
-		        (unsigned long long)check->first_unsolved_index);
+	cli_sweep_write_counts(f, s->evaluated, s->feasible, check);
 	fprintf(f, "Overdamped         %llu (a mode not oscillatory)\n",
 	        (unsigned long long)s->overdamped);
 	fprintf(f, "\nBest feasible design per objective (minimised):\n");

@@ -59,30 +59,6 @@ void cli_sweep_model_summary_add(cli_sweep_model_summary *s, const cli_sweep_arg
 	}
 }
 
-static void write_range(FILE *f, const qcar_range *r, int random)
-{
-	switch (r->kind) {
-	case QCAR_RANGE_FIXED:
-		fprintf(f, "%-.8g (fixed)\n", r->lo);
-		break;
-	case QCAR_RANGE_LINEAR:
-	case QCAR_RANGE_LOG:
-		fprintf(f, "%.8g to %.8g", r->lo, r->hi);
-		if (random)
-			fprintf(f, ", %s\n", r->kind == QCAR_RANGE_LOG ? "log-uniform" : "uniform");
-		else
-			fprintf(f, ", %llu values%s\n", (unsigned long long)r->n,
-			        r->kind == QCAR_RANGE_LOG ? ", log-spaced" : "");
-		break;
-	case QCAR_RANGE_LIST:
-		for (uint64_t j = 0; j < r->n && j < 8; j++)
-			fprintf(f, "%s%.8g", j ? ", " : "", r->list[j]);
-		fprintf(f, "%s (%llu values%s)\n", r->n > 8 ? ", ..." : "", (unsigned long long)r->n,
-		        random ? ", uniform" : "");
-		break;
-	}
-}
-
 static void write_space(FILE *f, const cli_sweep_args *a)
 {
 	const qcar_ride *m = qcar_ride_sweep_model(a->ride);
@@ -105,7 +81,7 @@ static void write_space(FILE *f, const cli_sweep_args *a)
 			continue;
 		}
 		fprintf(f, "  %-8s %-8s ", m->param[p].name, m->param[p].unit);
-		write_range(f, r, random_n != 0);
+		cli_sweep_write_range(f, r, random_n != 0);
 	}
 	if (fixed) {
 		fprintf(f, "  fixed:");
@@ -129,12 +105,7 @@ static void write_space(FILE *f, const cli_sweep_args *a)
 	        one_track ? "one track" : "tracks ", one_track ? "" : qcar_coherence_name(coherence));
 	for (int k = 0; k < a->n_max; k++)
 		fprintf(f, "Constraint: %s <= %s\n", c->name[a->max_column[k]], a->max[k].text);
-	char designs[64];
-	if (a->sharded)
-		fprintf(f, "Shard %llu of %llu: %s%s\n", (unsigned long long)a->shard_i,
-		        (unsigned long long)a->shard_n,
-		        qcar_shard_designs_text(designs, sizeof designs, a->i0, a->i1),
-		        a->i0 == a->i1 ? " (more shards than designs: this one is empty)" : "");
+	cli_sweep_write_shard(f, a);
 }
 
 /* The width of a column: its name's, at least 12. */
@@ -188,12 +159,7 @@ void cli_sweep_model_write_table(FILE *f, const cli_sweep_args *a,
 {
 	const qcar_ride_sweep_columns *c = qcar_ride_sweep_columns_of(a->ride);
 	write_space(f, a);
-	fprintf(f, "\nDesigns evaluated  %llu\n", (unsigned long long)s->evaluated);
-	fprintf(f, "Feasible           %llu\n", (unsigned long long)s->feasible);
-	if (check->unsolved)
-		fprintf(f, "Unsolved           %llu (first: design %llu; its columns empty, "
-		        "not feasible)\n", (unsigned long long)check->unsolved,
-		        (unsigned long long)check->first_unsolved_index);
+	cli_sweep_write_counts(f, s->evaluated, s->feasible, check);
 	fprintf(f, "Road rows          %llu exact (Lyapunov), %llu by the quadrature\n",
 	        (unsigned long long)s->lyapunov, (unsigned long long)s->quadrature);
 	fprintf(f, "Modes empty        %llu (a mode of the base design no longer oscillatory, "
@@ -207,11 +173,7 @@ void cli_sweep_model_write_table(FILE *f, const cli_sweep_args *a,
 		else
 			fprintf(f, "  %-24s none feasible\n", name);
 	}
-	fprintf(f, "\nPareto front (feasible designs no other dominates): %zu designs", n_front);
-	if (n_front > CLI_SWEEP_TABLE_FRONT)
-		fprintf(f, ", the first %d shown (--format csv --pareto writes them all)",
-		        CLI_SWEEP_TABLE_FRONT);
-	fputc('\n', f);
+	cli_sweep_write_front_title(f, n_front);
 	if (n_front) {
 		write_design_header(f, a, "");
 		for (size_t i = 0; i < n_front && i < CLI_SWEEP_TABLE_FRONT; i++)

@@ -458,6 +458,31 @@ int cli_sweep_slurm_shard(cli_sweep_args *a, const char *(*env)(const char *name
 /* The one stderr line that says a shard came from SLURM_ARRAY_* (and how
  * to opt out), to f; nothing when it did not. */
 void cli_sweep_shard_notice(FILE *f, const cli_sweep_args *a);
+/* The cross-check's modes judged, for the quarter car's sweep and a
+ * model's (cmd_sweep.c, sweep_model.c): CLI_OK, or CLI_RUNTIME after
+ * cli_error "check" when fn or zeta differs from the reference by more
+ * than QCAR_SWEEP_CHECK_FN_RTOL or QCAR_SWEEP_CHECK_ZETA_RTOL. */
+static inline int cli_sweep_check_modes(const qcar_sweep_check *c)
+{
+	if (!(c->max_fn_rel <= QCAR_SWEEP_CHECK_FN_RTOL))
+		return cli_error(CLI_RUNTIME, "check", "design %llu: fn differs from dgeev's by %.3g "
+		                 "(relative), above %g", (unsigned long long)c->worst_fn_index,
+		                 c->max_fn_rel, QCAR_SWEEP_CHECK_FN_RTOL);
+	if (!(c->max_zeta_rel <= QCAR_SWEEP_CHECK_ZETA_RTOL))
+		return cli_error(CLI_RUNTIME, "check", "design %llu: zeta differs from dgeev's by "
+		                 "%.3g (relative), above %g", (unsigned long long)c->worst_zeta_index,
+		                 c->max_zeta_rel, QCAR_SWEEP_CHECK_ZETA_RTOL);
+	return CLI_OK;
+}
+/* After the CSV: the stderr line that names the designs the sweep could
+ * not evaluate, whatever --quiet; nothing when there are none. */
+static inline void cli_sweep_unsolved_notice(FILE *f, const qcar_sweep_check *c)
+{
+	if (c->unsolved)
+		fprintf(f, "qcar: %llu designs could not be evaluated (first: design %llu): "
+		        "their columns are empty, feasible 0\n", (unsigned long long)c->unsolved,
+		        (unsigned long long)c->first_unsolved_index);
+}
 /* sweep_progress.c: the progress line on a terminal. */
 typedef struct cli_progress {
 	int on;

@@ -93,15 +93,7 @@ static int check_failed(const qcar_sweep_check *c)
 	if (c->label_mismatches)
 		return cli_error(CLI_RUNTIME, "check", "%llu designs whose mode labels differ from "
 		                 "dgeev's", (unsigned long long)c->label_mismatches);
-	if (!(c->max_fn_rel <= QCAR_SWEEP_CHECK_FN_RTOL))
-		return cli_error(CLI_RUNTIME, "check", "design %llu: fn differs from dgeev's by %.3g "
-		                 "(relative), above %g", (unsigned long long)c->worst_fn_index,
-		                 c->max_fn_rel, QCAR_SWEEP_CHECK_FN_RTOL);
-	if (!(c->max_zeta_rel <= QCAR_SWEEP_CHECK_ZETA_RTOL))
-		return cli_error(CLI_RUNTIME, "check", "design %llu: zeta differs from dgeev's by "
-		                 "%.3g (relative), above %g", (unsigned long long)c->worst_zeta_index,
-		                 c->max_zeta_rel, QCAR_SWEEP_CHECK_ZETA_RTOL);
-	return CLI_OK;
+	return cli_sweep_check_modes(c);
 }
 
 /* What follows the rows: the plot, then the front (--pareto) and a
@@ -177,10 +169,8 @@ static int run(const cli_sweep_args *a, const cli_common *common, qcar_pareto *f
 	}
 	if ((rc = cli_out_close(&out)) != CLI_OK)
 		return rc;
-	if (csv && check.unsolved)
-		fprintf(stderr, "qcar: %llu designs could not be evaluated (first: design %llu): "
-		        "their columns are empty, feasible 0\n", (unsigned long long)check.unsolved,
-		        (unsigned long long)check.first_unsolved_index);
+	if (csv)
+		cli_sweep_unsolved_notice(stderr, &check);
 	if (csv && !a->quiet)
 		fprintf(stderr, "qcar: checked %llu designs against dgeev: fn %.2g, zeta %.2g, %llu "
 		        "fallbacks\n", (unsigned long long)check.checked, check.max_fn_rel,

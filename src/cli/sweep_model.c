@@ -55,14 +55,9 @@ static int check_failed(const qcar_sweep_check *c)
 	if (c->label_mismatches)
 		return cli_error(CLI_RUNTIME, "check", "%llu designs whose modes differ from "
 		                 "qcar_ride_modes_compute's", (unsigned long long)c->label_mismatches);
-	if (!(c->max_fn_rel <= QCAR_SWEEP_CHECK_FN_RTOL))
-		return cli_error(CLI_RUNTIME, "check", "design %llu: fn differs from dgeev's by %.3g "
-		                 "(relative), above %g", (unsigned long long)c->worst_fn_index,
-		                 c->max_fn_rel, QCAR_SWEEP_CHECK_FN_RTOL);
-	if (!(c->max_zeta_rel <= QCAR_SWEEP_CHECK_ZETA_RTOL))
-		return cli_error(CLI_RUNTIME, "check", "design %llu: zeta differs from dgeev's by "
-		                 "%.3g (relative), above %g", (unsigned long long)c->worst_zeta_index,
-		                 c->max_zeta_rel, QCAR_SWEEP_CHECK_ZETA_RTOL);
+	int rc = cli_sweep_check_modes(c);
+	if (rc != CLI_OK)
+		return rc;
 	if (!(c->max_rms_rel <= QCAR_RIDE_SWEEP_CHECK_RMS_RTOL))
 		return cli_error(CLI_RUNTIME, "check", "design %llu: a road row differs from "
 		                 "qcar_ride_road_lyapunov_rows' by %.3g (relative), above %g",
@@ -215,10 +210,8 @@ int cli_sweep_model_run(const cli_sweep_args *a, const cli_common *common)
 	}
 	if ((rc = cli_out_close(&out)) != CLI_OK)
 		return rc;
-	if (csv && check.unsolved)
-		fprintf(stderr, "qcar: %llu designs could not be evaluated (first: design %llu): "
-		        "their columns are empty, feasible 0\n", (unsigned long long)check.unsolved,
-		        (unsigned long long)check.first_unsolved_index);
+	if (csv)
+		cli_sweep_unsolved_notice(stderr, &check);
 	if (csv && !a->quiet)
 		fprintf(stderr, "qcar: checked %llu designs against qcar_ride_modes_compute and "
 		        "qcar_ride_road_lyapunov_rows: fn %.2g, zeta %.2g, rms %.2g%s\n",

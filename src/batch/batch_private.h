@@ -1,6 +1,7 @@
 /* batch_private.h - what the files of src/batch/ share, never installed:
  * a job the engine runs, whatever its rows are (the quarter car's
- * qcar_design, a ride model's qcar_ride_design). */
+ * qcar_design, a ride model's qcar_ride_design), and the pieces of a
+ * row's text. */
 #ifndef BATCH_PRIVATE_H
 #define BATCH_PRIVATE_H
 
@@ -30,5 +31,28 @@ typedef struct batch_job {
 qcar_status batch_run(const batch_job *job, uint64_t i0, uint64_t i1, long threads,
                       int want_text, qcar_batch_progress progress, long progress_ms, void *ctx,
                       qcar_sweep_check *check, qcar_error *err);
+
+/* The text of a row (row.c, ride.c): the decimal digits of v at o,
+ * returns their count; x by qcar_number_format at o (a zero of either
+ * sign as "0", +INFINITY as "inf"), nothing for NaN, returns the bytes. */
+static inline size_t batch_put_integer(char *o, uint64_t v)
+{
+	char tmp[24];
+	size_t n = 0;
+	do {
+		tmp[n++] = (char)('0' + v % 10);
+		v /= 10;
+	} while (v);
+	for (size_t k = 0; k < n; k++)
+		o[k] = tmp[n - 1 - k];
+	return n;
+}
+
+static inline size_t batch_put_number(char *o, double x)
+{
+	if (isnan(x))
+		return 0;
+	return (size_t)qcar_number_format(x + 0.0, o);
+}
 
 #endif

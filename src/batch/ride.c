@@ -50,42 +50,19 @@ size_t qcar_batch_ride_row_max(const qcar_ride_sweep *sweep)
 	return 24 + (size_t)(c->nparam + c->nvalue) * (QCAR_NUMBER_FORMAT_MAX + 1) + 16;
 }
 
-/* The decimal digits of v, returns their count. */
-static size_t put_integer(char *o, uint64_t v)
-{
-	char tmp[24];
-	size_t n = 0;
-	do {
-		tmp[n++] = (char)('0' + v % 10);
-		v /= 10;
-	} while (v);
-	for (size_t k = 0; k < n; k++)
-		o[k] = tmp[n - 1 - k];
-	return n;
-}
-
-/* x by qcar_number_format (a zero of either sign as "0", +INFINITY as
- * "inf"); NaN: nothing. */
-static size_t put_number(char *o, double x)
-{
-	if (isnan(x))
-		return 0;
-	return (size_t)qcar_number_format(x + 0.0, o);
-}
-
 size_t qcar_batch_ride_row_format(const qcar_ride_sweep *sweep, const qcar_ride_design *d,
                                   char *buf)
 {
 	const qcar_ride_sweep_columns *c = qcar_ride_sweep_columns_of(sweep);
 	char *o = buf;
-	o += put_integer(o, d->index);
+	o += batch_put_integer(o, d->index);
 	for (int p = 0; p < c->nparam; p++) {
 		*o++ = ',';
-		o += put_number(o, d->param[p]);
+		o += batch_put_number(o, d->param[p]);
 	}
 	for (int v = 0; v < c->nvalue; v++) {
 		*o++ = ',';
-		o += put_number(o, d->value[v]);
+		o += batch_put_number(o, d->value[v]);
 	}
 	*o++ = ',';
 	*o++ = d->feasible ? '1' : '0';

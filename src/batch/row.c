@@ -1,6 +1,6 @@
 /* row.c - the text of a sweep's CSV: its header and rows, and the lists of
  * objectives a command line or a shard's trailer names. */
-#include "core/core_private.h"
+#include "batch/batch_private.h"
 
 #include <string.h>
 
@@ -16,39 +16,17 @@ const char *qcar_batch_header(void)
 	return header;
 }
 
-/* The decimal digits of v, returns their count. */
-static size_t put_integer(char *o, uint64_t v)
-{
-	char tmp[24];
-	size_t n = 0;
-	do {
-		tmp[n++] = (char)('0' + v % 10);
-		v /= 10;
-	} while (v);
-	for (size_t k = 0; k < n; k++)
-		o[k] = tmp[n - 1 - k];
-	return n;
-}
-
-/* x by qcar_number_format (a zero of either sign as "0"); NaN: nothing. */
-static size_t put_number(char *o, double x)
-{
-	if (isnan(x))
-		return 0;
-	return (size_t)qcar_number_format(x + 0.0, o);
-}
-
 size_t qcar_batch_row_format(const qcar_design *d, char *buf)
 {
 	char *o = buf;
-	o += put_integer(o, d->index);
+	o += batch_put_integer(o, d->index);
 	for (int p = 0; p < QCAR_PARAM_COUNT; p++) {
 		*o++ = ',';
-		o += put_number(o, qcar_vehicle_get(&d->vehicle, (qcar_param)p));
+		o += batch_put_number(o, qcar_vehicle_get(&d->vehicle, (qcar_param)p));
 	}
 	for (int v = 0; v < QCAR_SWEEP_VALUE_COUNT; v++) {
 		*o++ = ',';
-		o += put_number(o, d->value[v]);
+		o += batch_put_number(o, d->value[v]);
 	}
 	*o++ = ',';
 	*o++ = d->feasible ? '1' : '0';

@@ -1,11 +1,13 @@
 /* batch_private.h - what the files of src/batch/ share, never installed:
  * a job the engine runs, whatever its rows are (the quarter car's
  * qcar_design, a ride model's qcar_ride_design), and the pieces of a
- * row's text. */
+ * row's text and of a sweep's hash. */
 #ifndef BATCH_PRIVATE_H
 #define BATCH_PRIVATE_H
 
 #include "core/core_private.h"
+
+#include <string.h>
 
 /* What the engine of run.c needs of a sweep: its rows' storage, per-thread
  * workspaces, the evaluation of a block, the text of a row (at most
@@ -53,6 +55,21 @@ static inline size_t batch_put_number(char *o, double x)
 	if (isnan(x))
 		return 0;
 	return (size_t)qcar_number_format(x + 0.0, o);
+}
+
+/* The hash of a sweep (shard.c, ride.c): text s into *h by
+ * qcar_batch_fnv1a; x by qcar_number_format, then a ';'. */
+static inline void batch_fnv(uint64_t *h, const char *s)
+{
+	qcar_batch_fnv1a(h, s, strlen(s));
+}
+
+static inline void batch_fnv_number(uint64_t *h, double x)
+{
+	char buf[QCAR_NUMBER_FORMAT_MAX];
+	qcar_number_format(x, buf);
+	batch_fnv(h, buf);
+	batch_fnv(h, ";");
 }
 
 #endif

@@ -124,23 +124,10 @@ int qcar_batch_ride_objectives_parse(const qcar_ride_sweep *sweep, const char *l
 
 /* ---- the hash ---- */
 
-static void fnv(uint64_t *h, const char *s)
-{
-	qcar_batch_fnv1a(h, s, strlen(s));
-}
-
-static void fnv_number(uint64_t *h, double x)
-{
-	char buf[QCAR_NUMBER_FORMAT_MAX];
-	qcar_number_format(x, buf);
-	fnv(h, buf);
-	fnv(h, ";");
-}
-
 static void fnv_numbers(uint64_t *h, const double *x, size_t n)
 {
 	for (size_t i = 0; i < n; i++)
-		fnv_number(h, x[i]);
+		batch_fnv_number(h, x[i]);
 }
 
 uint64_t qcar_batch_ride_hash(const qcar_ride_sweep *sweep, const int *objectives,
@@ -154,11 +141,11 @@ uint64_t qcar_batch_ride_hash(const qcar_ride_sweep *sweep, const int *objective
 		return h;
 	/* The model: its columns, its parameters' base values, and its
 	 * assembled numbers, so that two models of one name differ. */
-	fnv(&h, "model=");
-	fnv(&h, m->name);
+	batch_fnv(&h, "model=");
+	batch_fnv(&h, m->name);
 	for (int v = 0; v < c->nvalue; v++) {
-		fnv(&h, c->name[v]);
-		fnv(&h, ",");
+		batch_fnv(&h, c->name[v]);
+		batch_fnv(&h, ",");
 	}
 	const size_t n = (size_t)m->ndof, nc = (size_t)m->ncontact;
 	fnv_numbers(&h, m->m, n * n);
@@ -167,14 +154,14 @@ uint64_t qcar_batch_ride_hash(const qcar_ride_sweep *sweep, const int *objective
 	fnv_numbers(&h, m->kr, n * nc);
 	fnv_numbers(&h, m->cr, n * nc);
 	for (int i = 0; i < m->ncontact; i++) {
-		fnv_number(&h, m->contact[i].x.value);
-		fnv_number(&h, (double)m->contact[i].track);
+		batch_fnv_number(&h, m->contact[i].x.value);
+		batch_fnv_number(&h, (double)m->contact[i].track);
 	}
 	for (int o = 0; o < m->noutput; o++) {
 		fnv_numbers(&h, m->output[o].sc, (size_t)m->nstate);
 		fnv_numbers(&h, m->output[o].sd, nc);
 		fnv_numbers(&h, m->output[o].se, nc);
-		fnv_number(&h, m->output[o].factor.value);
+		batch_fnv_number(&h, m->output[o].factor.value);
 	}
 	uint64_t random_n, seed;
 	qcar_ride_sweep_random(sweep, &random_n, &seed);
@@ -182,21 +169,21 @@ uint64_t qcar_batch_ride_hash(const qcar_ride_sweep *sweep, const int *objective
 	for (int p = 0; p < m->nparam; p++) {
 		const qcar_range *r = qcar_ride_sweep_range(sweep, p);
 		snprintf(buf, sizeof buf, "%s=", m->param[p].name);
-		fnv(&h, buf);
+		batch_fnv(&h, buf);
 		if (!r) {
-			fnv_number(&h, m->param[p].value);
+			batch_fnv_number(&h, m->param[p].value);
 			continue;
 		}
-		fnv(&h, kind[r->kind]);
-		fnv(&h, ":");
+		batch_fnv(&h, kind[r->kind]);
+		batch_fnv(&h, ":");
 		if (r->kind == QCAR_RANGE_LIST) {
 			fnv_numbers(&h, r->list, (size_t)r->n);
 		} else {
-			fnv_number(&h, r->lo);
-			fnv_number(&h, r->hi);
+			batch_fnv_number(&h, r->lo);
+			batch_fnv_number(&h, r->hi);
 			if (!random_n) {   /* --random ignores N */
 				snprintf(buf, sizeof buf, "n%llu;", (unsigned long long)r->n);
-				fnv(&h, buf);
+				batch_fnv(&h, buf);
 			}
 		}
 	}
@@ -206,22 +193,22 @@ uint64_t qcar_batch_ride_hash(const qcar_ride_sweep *sweep, const int *objective
 	snprintf(buf, sizeof buf, "random=%llu;seed=%llu;coherence=%s;road=",
 	         (unsigned long long)random_n, random_n ? (unsigned long long)seed : 0ull,
 	         qcar_coherence_name(coherence));
-	fnv(&h, buf);
-	fnv_number(&h, road.gd0_m3);
-	fnv_number(&h, road.speed_m_s);
+	batch_fnv(&h, buf);
+	batch_fnv_number(&h, road.gd0_m3);
+	batch_fnv_number(&h, road.speed_m_s);
 	for (int v = 0; v < c->nvalue; v++) {
 		const double x = qcar_ride_sweep_max(sweep, v);
 		if (x != INFINITY) {
-			fnv(&h, "max ");
-			fnv(&h, c->name[v]);
-			fnv(&h, "=");
-			fnv_number(&h, x);
+			batch_fnv(&h, "max ");
+			batch_fnv(&h, c->name[v]);
+			batch_fnv(&h, "=");
+			batch_fnv_number(&h, x);
 		}
 	}
-	fnv(&h, "objectives=");
+	batch_fnv(&h, "objectives=");
 	for (int k = 0; k < n_objectives; k++) {
-		fnv(&h, c->name[objectives[k]]);
-		fnv(&h, ",");
+		batch_fnv(&h, c->name[objectives[k]]);
+		batch_fnv(&h, ",");
 	}
 	return h;
 }

@@ -1,6 +1,6 @@
 /* shard.c - what ties a shard to its sweep: the hash of the sweep and the
  * trailer line that carries it with the checksum of the shard's rows. */
-#include "core/core_private.h"
+#include "batch/batch_private.h"
 
 #include <inttypes.h>
 #include <stdio.h>
@@ -16,19 +16,6 @@ void qcar_batch_fnv1a(uint64_t *h, const void *p, size_t n)
 	*h = x;
 }
 
-static void fnv(uint64_t *h, const char *s)
-{
-	qcar_batch_fnv1a(h, s, strlen(s));
-}
-
-static void fnv_number(uint64_t *h, double x)
-{
-	char buf[QCAR_NUMBER_FORMAT_MAX];
-	qcar_number_format(x, buf);
-	fnv(h, buf);
-	fnv(h, ";");
-}
-
 uint64_t qcar_batch_hash(const qcar_sweep *sweep, const qcar_sweep_value *objectives,
                          int n_objectives)
 {
@@ -39,35 +26,35 @@ uint64_t qcar_batch_hash(const qcar_sweep *sweep, const qcar_sweep_value *object
 	for (int p = 0; p < QCAR_PARAM_COUNT; p++) {
 		const qcar_range *r = &space->range[p];
 		snprintf(buf, sizeof buf, "%s=%s:", qcar_param_name((qcar_param)p), kind[r->kind]);
-		fnv(&h, buf);
+		batch_fnv(&h, buf);
 		if (r->kind == QCAR_RANGE_LIST) {
 			for (uint64_t j = 0; j < r->n; j++)
-				fnv_number(&h, r->list[j]);
+				batch_fnv_number(&h, r->list[j]);
 		} else {
-			fnv_number(&h, r->lo);
-			fnv_number(&h, r->hi);
+			batch_fnv_number(&h, r->lo);
+			batch_fnv_number(&h, r->hi);
 			if (!space->random_n) {   /* --random ignores N */
 				snprintf(buf, sizeof buf, "n%llu;", (unsigned long long)r->n);
-				fnv(&h, buf);
+				batch_fnv(&h, buf);
 			}
 		}
 	}
 	snprintf(buf, sizeof buf, "random=%llu;seed=%llu;road=",
 	         (unsigned long long)space->random_n,
 	         space->random_n ? (unsigned long long)space->seed : 0ull);
-	fnv(&h, buf);
-	fnv_number(&h, sweep->road.gd0_m3);
-	fnv_number(&h, sweep->road.speed_m_s);
+	batch_fnv(&h, buf);
+	batch_fnv_number(&h, sweep->road.gd0_m3);
+	batch_fnv_number(&h, sweep->road.speed_m_s);
 	for (int v = 0; v < QCAR_SWEEP_VALUE_COUNT; v++)
 		if (sweep->max[v] != INFINITY) {
 			snprintf(buf, sizeof buf, "max %s=", qcar_sweep_value_name((qcar_sweep_value)v));
-			fnv(&h, buf);
-			fnv_number(&h, sweep->max[v]);
+			batch_fnv(&h, buf);
+			batch_fnv_number(&h, sweep->max[v]);
 		}
-	fnv(&h, "objectives=");
+	batch_fnv(&h, "objectives=");
 	for (int k = 0; k < n_objectives; k++) {
-		fnv(&h, qcar_sweep_value_name(objectives[k]));
-		fnv(&h, ",");
+		batch_fnv(&h, qcar_sweep_value_name(objectives[k]));
+		batch_fnv(&h, ",");
 	}
 	return h;
 }

@@ -115,6 +115,42 @@ static const unsigned char number_char[256] = {
 	['n'] = 1, ['f'] = 1, ['a'] = 1,
 };
 
+/* The index a row starts with, its digits line .. *digits_end, into *v;
+ * 1 with why (cap bytes) when it is not a whole number or passes
+ * UINT64_MAX, else 0. */
+static int bad_index(const char *line, const char **digits_end, uint64_t *v, char *why,
+                     size_t cap)
+{
+	const char *p = line;
+	uint64_t x = 0;
+	if (*p < '0' || *p > '9') {
+		snprintf(why, cap, "not a row: the index is not a whole number");
+		return 1;
+	}
+	for (; *p >= '0' && *p <= '9'; p++) {
+		if (x > (UINT64_MAX - 9) / 10) {
+			snprintf(why, cap, "index out of range");
+			return 1;
+		}
+		x = x * 10 + (uint64_t)(*p - '0');
+	}
+	*digits_end = p;
+	*v = x;
+	return 0;
+}
+
+/* 1 with why when the index's digits line .. digits_end have a leading
+ * zero, which qcar sweep never writes. */
+static int leading_zero(const char *line, const char *digits_end, char *why, size_t cap)
+{
+	if (line[0] == '0' && digits_end - line > 1) {
+		snprintf(why, cap, "index '%.*s' is not as qcar sweep writes it (a leading zero)",
+		         (int)(digits_end - line), line);
+		return 1;
+	}
+	return 0;
+}
+
 /* What is wrong with a row (len bytes, its newline included), into why
  * (cap bytes); 0 when nothing, its index then into *index.  The fields
  * one by one only with fields (a file read again is judged by its
@@ -122,19 +158,10 @@ static const unsigned char number_char[256] = {
 static int bad_row(const char *line, size_t len, int fields, uint64_t *index, char *why,
                    size_t cap)
 {
-	const char *p = line;
-	uint64_t v = 0;
-	if (*p < '0' || *p > '9') {
-		snprintf(why, cap, "not a row: the index is not a whole number");
+	const char *p;
+	uint64_t v;
+	if (bad_index(line, &p, &v, why, cap))
 		return 1;
-	}
-	for (; *p >= '0' && *p <= '9'; p++) {
-		if (v > (UINT64_MAX - 9) / 10) {
-			snprintf(why, cap, "index out of range");
-			return 1;
-		}
-		v = v * 10 + (uint64_t)(*p - '0');
-	}
 	int commas = 0;
 	for (const char *q = p; q < line + len - 1; q++) {
 		if (*q == ',') {
@@ -148,11 +175,8 @@ static int bad_row(const char *line, size_t len, int fields, uint64_t *index, ch
 		snprintf(why, cap, "not a row: expected %d fields", QCAR_BATCH_COLUMNS);
 		return 1;
 	}
-	if (line[0] == '0' && p - line > 1) {
-		snprintf(why, cap, "index '%.*s' is not as qcar sweep writes it (a leading zero)",
-		         (int)(p - line), line);
+	if (leading_zero(line, p, why, cap))
 		return 1;
-	}
 	const char *last = line + len - 2;   /* before the newline */
 	if (last[-1] != ',' || (*last != '0' && *last != '1')) {
 		snprintf(why, cap, "not a row: feasible is not 0 or 1");
@@ -210,19 +234,10 @@ int qcar_shard_header_kind(const char *line)
 static int bad_ride_row(const char *line, size_t len, int columns, int fields, uint64_t *index,
                         char *why, size_t cap)
 {
-	const char *p = line, *end = line + len - 1;
-	uint64_t v = 0;
-	if (*p < '0' || *p > '9') {
-		snprintf(why, cap, "not a row: the index is not a whole number");
+	const char *p, *end = line + len - 1;
+	uint64_t v;
+	if (bad_index(line, &p, &v, why, cap))
 		return 1;
-	}
-	for (; *p >= '0' && *p <= '9'; p++) {
-		if (v > (UINT64_MAX - 9) / 10) {
-			snprintf(why, cap, "index out of range");
-			return 1;
-		}
-		v = v * 10 + (uint64_t)(*p - '0');
-	}
 	int commas = 0;
 	for (const char *q = p; q < end; q++)
 		commas += *q == ',';
@@ -230,11 +245,8 @@ static int bad_ride_row(const char *line, size_t len, int columns, int fields, u
 		snprintf(why, cap, "not a row: expected %d fields", columns);
 		return 1;
 	}
-	if (line[0] == '0' && p - line > 1) {
-		snprintf(why, cap, "index '%.*s' is not as qcar sweep writes it (a leading zero)",
-		         (int)(p - line), line);
+	if (leading_zero(line, p, why, cap))
 		return 1;
-	}
 	const char *route = end;
 	while (route[-1] != ',')
 		route--;

@@ -134,6 +134,32 @@ static int weighted_row(const qcar_ride *m, const modal_model *mm, int o, qcar_w
 	return 1;
 }
 
+double road_ride_static_gains(const qcar_ride *m, const double *step, const double *tau,
+                              qcar_coherence coh, double scale)
+{
+	const int nc = m->ncontact;
+	const double zero = STATIC_GAIN_EPS * DBL_EPSILON * scale;
+	int uncancelled = 0, across_delays = 0;
+	for (int c = 0; c < nc; c++) {
+		/* The sum over the contacts coherent with c must vanish, or the
+		 * random walk of the road shows in y; over those that also meet
+		 * the road at c's instant it must vanish too, or y holds road
+		 * increments across a delay, which this route does not carry. */
+		double sum = 0.0, now = 0.0;
+		for (int d = 0; d < nc; d++)
+			if (coherent(m, c, d, coh)) {
+				sum += step[d];
+				if (tau[d] == tau[c])
+					now += step[d];
+			}
+		uncancelled |= fabs(sum) > zero;
+		across_delays |= fabs(now) > zero;
+	}
+	if (uncancelled)
+		return INFINITY;
+	return across_delays ? NAN : 0.0;
+}
+
 /* Var y = sum over coherent pairs i, j of
  *   sum_kl r_ki e^{mu_k (tau_j - tau_i)} r_lj (-W) / (mu_k + mu_l)
  * with i and j swapped when tau_i > tau_j (the pair's term is real and
@@ -144,27 +170,9 @@ static double row_rms(const qcar_ride *m, const modal_row *row, const double *ta
 	const int nc = m->ncontact, n = row->n;
 	if (row->feedthrough)
 		return INFINITY;
-	const double zero = STATIC_GAIN_EPS * DBL_EPSILON * row->scale;
-	int uncancelled = 0, across_delays = 0;
-	for (int c = 0; c < nc; c++) {
-		/* The sum over the contacts coherent with c must vanish, or the
-		 * random walk of the road shows in y; over those that also meet
-		 * the road at c's instant it must vanish too, or y holds road
-		 * increments across a delay, which this route does not carry. */
-		double sum = 0.0, now = 0.0;
-		for (int d = 0; d < nc; d++)
-			if (coherent(m, c, d, coh)) {
-				sum += row->step[d];
-				if (tau[d] == tau[c])
-					now += row->step[d];
-			}
-		uncancelled |= fabs(sum) > zero;
-		across_delays |= fabs(now) > zero;
-	}
-	if (uncancelled)
-		return INFINITY;
-	if (across_delays)
-		return NAN;
+	const double decided = road_ride_static_gains(m, row->step, tau, coh, row->scale);
+	if (decided != 0.0)
+		return decided;
 	double var = 0.0;
 	for (int i = 0; i < nc; i++)
 		for (int j = 0; j < nc; j++) {

@@ -1,7 +1,8 @@
 /* road_private.h - what the files of src/road/ share: the car written for
  * the road (relative states, road velocity in), its transfer functions,
  * and the step from the variances of the four base signals to the six
- * metrics. */
+ * metrics.  The sweep of a ride model, a later stage, uses one thing of
+ * it: the judgement of an output's static gains (road_ride_static_gains). */
 #ifndef ROAD_PRIVATE_H
 #define ROAD_PRIVATE_H
 
@@ -287,6 +288,19 @@ void road_coherence_iso(double nu, double a, double *rho, double *one_minus);
  * the quadrature meets it), by the asymptotic series of K_nu: within
  * about e^(-2 |a|) of itself, 1e-12 at a = 14. */
 double complex road_coherence_iso_large(double nu, double complex a);
+
+/* ride_road.c: what the static gains step[c] of an output leave of its
+ * exact RMS (step[c] the residue at s = 0 of its response to contact c's
+ * road velocity, tau[c] the contact's delay in s; a sum within 1e4 eps
+ * of scale, the output's own, is the zero the statics make it): INFINITY
+ * when the sum over the contacts coherent with some contact does not
+ * vanish (the random walk of the road's height shows), NaN when only the
+ * sum over those that also meet the road at its instant does not (road
+ * increments across a delay: not the Lyapunov route's), else 0 (the modal
+ * sums decide).  The sweep of a ride model judges by it too
+ * (src/sweep/ride_modal.c), as qcar_ride_road_lyapunov does. */
+double road_ride_static_gains(const qcar_ride *m, const double *step, const double *tau,
+                              qcar_coherence coh, double scale);
 
 /* ride_rows.c: the low-frequency expansion of a ride model's response to
  * each contact's road, H(s) = y0 + s y1 + ..., from the statics (no

@@ -5,6 +5,7 @@
  * appended in partial fractions (doc/theory-sweep.md, "Sweeps of any
  * model"). */
 #include "sweep/sweep_private.h"
+#include "road/road_private.h"
 
 #include <float.h>
 #include <stdlib.h>
@@ -16,9 +17,6 @@ enum {
 	MAXPAIR = MAXC * (MAXC + 1) / 2
 };
 
-/* A static gain below this many eps of the output's own scale is the
- * zero the model's statics make it, as qcar_ride_road_lyapunov judges. */
-#define STATIC_GAIN_EPS 1e4
 /* A variance below zero by at most this many eps of its bound (rms_of)
  * is a zero that rounding made negative. */
 #define ZERO_EPS 1e4
@@ -411,24 +409,9 @@ static double unweighted(const sweep_ride_kernel *k, const qcar_ride_sweep *s,
 	const int nc = m->ncontact;
 	if (any_se)
 		return INFINITY;
-	const double zero = STATIC_GAIN_EPS * DBL_EPSILON * scale;
-	int uncancelled = 0, across_delays = 0;
-	for (int c = 0; c < nc; c++) {
-		double sum = 0.0, now = 0.0;
-		for (int d = 0; d < nc; d++)
-			if (s->coherence_exact == QCAR_COHERENCE_IDENTICAL ||
-			    m->contact[c].track == m->contact[d].track) {
-				sum += gain[d];
-				if (tau[d] == tau[c])
-					now += gain[d];
-			}
-		uncancelled |= fabs(sum) > zero;
-		across_delays |= fabs(now) > zero;
-	}
-	if (uncancelled)
-		return INFINITY;
-	if (across_delays)
-		return NAN;
+	const double decided = road_ride_static_gains(m, gain, tau, s->coherence_exact, scale);
+	if (decided != 0.0)
+		return decided;
 	const int ns = m->nstate;
 	const double var = -w * quadratic(k, ns, cv);
 	if (var >= 0.0)

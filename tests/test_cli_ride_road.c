@@ -180,9 +180,7 @@ Test(cli_ride_road, full_car_plot, .timeout = 60)
 	char img[128];
 	snprintf(img, sizeof img, "%s/road.svg", dir);
 	run_result r = RUN("--model", "full", "--duration", "100", "--plot", img);
-	if (r.status == 1 && strstr(r.err, "gnuplot not found")) {
-		cr_log_warn("gnuplot missing: plot not tested");
-	} else {
+	if (!tu_gnuplot_missing(&r)) {
 		cr_assert_eq(r.status, 0, "%s", r.err);
 		size_t n;
 		char *data = tu_slurp(img, &n);

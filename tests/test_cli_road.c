@@ -10,15 +10,6 @@
 
 #define RUN(...) tu_run((const char *const[]){ "qcar", "road", __VA_ARGS__, NULL })
 
-static int gnuplot_missing(const run_result *r)
-{
-	if (r->status == 1 && strstr(r->err, "gnuplot not found")) {
-		cr_log_warn("gnuplot missing: plot not tested");
-		return 1;
-	}
-	return 0;
-}
-
 /* Each format by its signature; the SVG's text holds the panel titles with
  * the exact RMS of Table 1 on class C at 20 m/s (1.429 m/s^2, 824.4 N). */
 Test(cli_road, plot_in_every_format, .timeout = 60)
@@ -31,7 +22,7 @@ Test(cli_road, plot_in_every_format, .timeout = 60)
 		char img[128];
 		snprintf(img, sizeof img, "%s/road.%s", dir, ext[k]);
 		run_result r = RUN("--duration", "100", "--plot", img);
-		if (gnuplot_missing(&r)) {
+		if (tu_gnuplot_missing(&r)) {
 			tu_free(&r);
 			break;
 		}
@@ -58,7 +49,7 @@ Test(cli_road, plot_in_every_format, .timeout = 60)
 Test(cli_road, plot_into_a_missing_directory_fails_whole, .timeout = 60)
 {
 	run_result r = RUN("--duration", "100", "--plot", "/nonexistent-qcar-dir/road.png");
-	if (!gnuplot_missing(&r)) {
+	if (!tu_gnuplot_missing(&r)) {
 		cr_expect_eq(r.status, 1, "%s", r.err);
 		cr_expect_eq(r.out_len, 0);
 		cr_expect_eq(tu_lines(r.err), 1, "%s", r.err);
@@ -76,7 +67,7 @@ Test(cli_road, failed_plot_writes_no_data_file, .timeout = 60)
 	snprintf(csv, sizeof csv, "%s/out.csv", dir);
 	run_result r = RUN("--duration", "100", "--format", "csv", "-o", csv, "--plot",
 	                   "/nonexistent-qcar-dir/road.svg");
-	if (!gnuplot_missing(&r)) {
+	if (!tu_gnuplot_missing(&r)) {
 		cr_expect_eq(r.status, 1, "%s", r.err);
 		struct stat st;
 		cr_expect_neq(stat(csv, &st), 0, "no data file after a failed plot");

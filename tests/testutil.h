@@ -6,6 +6,7 @@
 #ifndef QCAR_TESTUTIL_H
 #define QCAR_TESTUTIL_H
 
+#include <criterion/logging.h>
 #include <errno.h>
 #include <fcntl.h>
 #include "core/core_private.h"
@@ -221,6 +222,17 @@ static inline const char *tu_usage_problem(const run_result *r, const char *wher
 	else
 		return NULL;
 	return why;
+}
+
+/* 1 when r is a --plot run that failed only for want of gnuplot (exit 1,
+ * "gnuplot not found"), after a warning that the plot goes untested. */
+static inline int tu_gnuplot_missing(const run_result *r)
+{
+	if (r->status == 1 && strstr(r->err, "gnuplot not found")) {
+		cr_log_warn("gnuplot missing: plot not tested");
+		return 1;
+	}
+	return 0;
 }
 
 /* Reference solvers for oracles that owe nothing to libqcar or LAPACK:

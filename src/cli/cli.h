@@ -458,6 +458,31 @@ int cli_sweep_slurm_shard(cli_sweep_args *a, const char *(*env)(const char *name
 /* The one stderr line that says a shard came from SLURM_ARRAY_* (and how
  * to opt out), to f; nothing when it did not. */
 void cli_sweep_shard_notice(FILE *f, const cli_sweep_args *a);
+/* The cross-check's modes judged, for the quarter car's sweep and a
+ * model's (cmd_sweep.c, sweep_model.c): CLI_OK, or CLI_RUNTIME after
+ * cli_error "check" when fn or zeta differs from the reference by more
+ * than QCAR_SWEEP_CHECK_FN_RTOL or QCAR_SWEEP_CHECK_ZETA_RTOL. */
+static inline int cli_sweep_check_modes(const qcar_sweep_check *c)
+{
+	if (!(c->max_fn_rel <= QCAR_SWEEP_CHECK_FN_RTOL))
+		return cli_error(CLI_RUNTIME, "check", "design %llu: fn differs from dgeev's by %.3g "
+		                 "(relative), above %g", (unsigned long long)c->worst_fn_index,
+		                 c->max_fn_rel, QCAR_SWEEP_CHECK_FN_RTOL);
+	if (!(c->max_zeta_rel <= QCAR_SWEEP_CHECK_ZETA_RTOL))
+		return cli_error(CLI_RUNTIME, "check", "design %llu: zeta differs from dgeev's by "
+		                 "%.3g (relative), above %g", (unsigned long long)c->worst_zeta_index,
+		                 c->max_zeta_rel, QCAR_SWEEP_CHECK_ZETA_RTOL);
+	return CLI_OK;
+}
+/* After the CSV: the stderr line that names the designs the sweep could
+ * not evaluate, whatever --quiet; nothing when there are none. */
+static inline void cli_sweep_unsolved_notice(FILE *f, const qcar_sweep_check *c)
+{
+	if (c->unsolved)
+		fprintf(f, "qcar: %llu designs could not be evaluated (first: design %llu): "
+		        "their columns are empty, feasible 0\n", (unsigned long long)c->unsolved,
+		        (unsigned long long)c->first_unsolved_index);
+}
 /* sweep_progress.c: the progress line on a terminal. */
 typedef struct cli_progress {
 	int on;
@@ -487,6 +512,17 @@ void cli_sweep_summary_add(cli_sweep_summary *s, const cli_sweep_args *a,
 void cli_sweep_write_table(FILE *f, const cli_sweep_args *a, const cli_sweep_summary *s,
                            const qcar_design *front, size_t n_front,
                            const qcar_sweep_check *check);
+/* The parts of the table a model's sweep shares (fmt_sweep_model.c):
+ * range r after its parameter's name and unit (random: the space is
+ * drawn, not a product), to the end of the line; the shard's line (none
+ * unless a->sharded); the counts of designs evaluated, feasible and
+ * unsolved; the front's title (n designs, the first CLI_SWEEP_TABLE_FRONT
+ * shown). */
+void cli_sweep_write_range(FILE *f, const qcar_range *r, int random);
+void cli_sweep_write_shard(FILE *f, const cli_sweep_args *a);
+void cli_sweep_write_counts(FILE *f, uint64_t evaluated, uint64_t feasible,
+                            const qcar_sweep_check *check);
+void cli_sweep_write_front_title(FILE *f, size_t n);
 /* fmt_sweep_plot.c: --plot, the designs on the plane of the first two
  * objectives: a sample of at most CLI_SWEEP_PLOT_POINTS (every stride-th
  * design), the whole front, the Table 1 vehicle (plots/sweep.gp). */

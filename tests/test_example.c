@@ -144,9 +144,47 @@ Test(example, sweep_prints_the_rows_of_qcar_sweep, .timeout = 120)
 	free(got);
 }
 
+/* Whether two CSV texts hold the same cells: equal text, or numbers
+ * within rel of each other (the example links the system's LAPACK, which
+ * may be OpenBLAS, whose dgeev rounds otherwise than the reference
+ * LAPACK the program carries). */
+static int same_cells(const char *a, size_t na, const char *b, size_t nb, double rel,
+                      char *where, size_t cap)
+{
+	size_t i = 0, j = 0;
+	int line = 1;
+	while (i < na && j < nb) {
+		size_t ei = i, ej = j;
+		while (ei < na && a[ei] != ',' && a[ei] != '\n')
+			ei++;
+		while (ej < nb && b[ej] != ',' && b[ej] != '\n')
+			ej++;
+		const int same_text = ei - i == ej - j && memcmp(a + i, b + j, ei - i) == 0;
+		if (!same_text) {
+			char x[64], y[64];
+			snprintf(x, sizeof x, "%.*s", (int)(ei - i), a + i);
+			snprintf(y, sizeof y, "%.*s", (int)(ej - j), b + j);
+			char *endx, *endy;
+			const double u = strtod(x, &endx), v = strtod(y, &endy);
+			if (!*x || !*y || *endx || *endy || !(fabs(u - v) <= rel * fmax(fabs(u), fabs(v)))) {
+				snprintf(where, cap, "line %d: '%s' against '%s'", line, x, y);
+				return 0;
+			}
+		}
+		if (ei < na && ej < nb && a[ei] != b[ej]) {
+			snprintf(where, cap, "line %d: the rows' shapes differ", line);
+			return 0;
+		}
+		line += ei < na && a[ei] == '\n';
+		i = ei + 1, j = ej + 1;
+	}
+	snprintf(where, cap, "line %d: one text ends first", line);
+	return i >= na && j >= nb;
+}
+
 /* examples/ride_sweep, the half car through the public engine in two
- * threads over two blocks: its CSV is qcar sweep --model half's, byte for
- * byte. */
+ * threads over two blocks: its CSV is qcar sweep --model half's, cell for
+ * cell (byte for byte where the system's LAPACK is the reference one). */
 Test(example, ride_sweep_prints_the_rows_of_qcar_sweep, .timeout = 120)
 {
 	const char *exe = QCAR_BUILD_DIR "/examples/ride_sweep";
@@ -163,8 +201,9 @@ Test(example, ride_sweep_prints_the_rows_of_qcar_sweep, .timeout = 120)
 	                                                "1", "--set", "cr=800:2000:50", "--set",
 	                                                "kf=12000:24000:90", NULL });
 	cr_assert_eq(want.status, 0);
-	cr_assert_eq(len, want.out_len);
-	cr_assert(memcmp(got, want.out, len) == 0, "the example's CSV differs from qcar sweep's");
+	char where[256];
+	cr_assert(same_cells(got, len, want.out, want.out_len, 1e-12, where, sizeof where),
+	          "the example's CSV differs from qcar sweep's: %s", where);
 	tu_free(&want);
 	free(got);
 }

@@ -8,10 +8,12 @@
 #include <complex.h>
 #include <float.h>
 #include <math.h>
+#include <string.h>
 
 #include "testutil.h"
 #include "qcar.h"
 #include "reference/road_reference.h"
+#include "road/road_private.h"
 
 #define EPS DBL_EPSILON
 #define TWO_PI (2.0 * M_PI)
@@ -219,6 +221,59 @@ Test(road_wk, eval_is_the_product_of_the_iso_sections)
 	}
 	cr_assert_eq(qcar_wk_eval(0.0), 0.0);
 	cr_assert(isnan(creal(qcar_wk_eval(-1.0))));
+}
+
+/* wk_iso in long double: the oracle of the sections the Lyapunov route's
+ * fixed basis is made from. */
+static long double complex wk_iso_ld(long double f)
+{
+	const long double two_pi = 6.283185307179586476925286766559005768L;
+	const long double complex p = CMPLXL(0.0L, two_pi * f);
+	const long double w1 = two_pi * 0.4, w2 = two_pi * 100.0, w3 = two_pi * 12.5;
+	const long double w4 = two_pi * 12.5, w5 = two_pi * 2.37, w6 = two_pi * 3.35;
+	const long double sqrt2 = sqrtl(2.0L);
+	const long double complex hh = 1.0L / (1.0L + sqrt2 * w1 / p + (w1 / p) * (w1 / p));
+	const long double complex hl = 1.0L / (1.0L + sqrt2 * p / w2 + (p / w2) * (p / w2));
+	const long double complex ht =
+		(1.0L + p / w3) / (1.0L + p / (0.63 * w4) + (p / w4) * (p / w4));
+	const long double complex hs = (1.0L + p / (0.91 * w5) + (p / w5) * (p / w5)) /
+	                               (1.0L + p / (0.91 * w6) + (p / w6) * (p / w6)) *
+	                               (w5 / w6) * (w5 / w6);
+	return hh * hl * ht * hs;
+}
+
+/* The long double sections are Wk to long double precision (the double
+ * ones, rounded in more places, are 1e-16 off; the test holds them to
+ * 64 eps above), and the other weightings' agree with their double
+ * evaluation. */
+Test(road_wk, long_double_sections_are_wk_to_long_double_precision)
+{
+	road_section_ld s[QCAR_WEIGHT_MAX_NSTATE / 2];
+	cr_assert_eq(road_weight_sections_ld(QCAR_WEIGHT_WK, s), 4);
+	cr_assert_eq(road_weight_sections_ld(QCAR_WEIGHT_NONE, s), 0);
+	cr_assert_eq(road_weight_sections_ld((qcar_weighting)99, s), 0);
+	for (long double f = 0.01L; f < 2000.0L; f *= 1.37L) {
+		const long double complex p = CMPLXL(0.0L, 6.283185307179586476925286766559005768L * f);
+		long double complex h = 1.0L;
+		for (int k = 0; k < 4; k++)
+			h *= ((s[k].n2 * p + s[k].n1) * p + s[k].n0) / ((p + s[k].a1) * p + s[k].a0);
+		const long double complex want = wk_iso_ld(f);
+		cr_assert(cabsl(h - want) <= 64 * LDBL_EPSILON * cabsl(want), "%Lg Hz: %Lg", f,
+		          cabsl(h / want - 1.0L));
+	}
+	for (int w = QCAR_WEIGHT_WK; w <= QCAR_WEIGHT_WF; w++) {
+		const int n = road_weight_sections_ld((qcar_weighting)w, s);
+		cr_assert_eq(2 * n, qcar_weight_nstate((qcar_weighting)w), "weighting %d", w);
+		for (double f = 0.01; f < 2000.0; f *= 1.9) {
+			const long double complex p = CMPLXL(0.0L, TWO_PI * f);
+			long double complex h = 1.0L;
+			for (int k = 0; k < n; k++)
+				h *= ((s[k].n2 * p + s[k].n1) * p + s[k].n0) / ((p + s[k].a1) * p + s[k].a0);
+			const double complex want = qcar_weight_eval((qcar_weighting)w, f);
+			cr_assert(cabs((double complex)h - want) <= 64 * EPS * cabs(want), "%d at %g Hz",
+			          w, f);
+		}
+	}
 }
 
 Test(road_wk, state_space_realises_wk_in_schur_form)
@@ -532,6 +587,31 @@ Test(road_lyapunov, direct_and_schur_routes_agree)
 	}
 }
 
+/* m1 = 1e-300 kg under a 1e10 N/m tire: Kt / m1 overflows, so there is
+ * no state matrix (qcar_model_init refuses the vehicle, the model is made
+ * by hand), but the metrics, from the parameters, are finite: the direct
+ * route gives them, the same with or without the residual, which cannot
+ * be formed and is +INFINITY. */
+Test(road_lyapunov, metrics_without_a_state_matrix_and_an_infinite_residual)
+{
+	qcar_model m;
+	memset(&m, 0, sizeof m);
+	m.vehicle = vehicle(1e-300, 317.5, 22000.0, 1520.0, 1e10);
+	cr_assert_neq(qcar_model_init(&(qcar_model){ 0 }, &m.vehicle), QCAR_OK);
+	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	double a[QCAR_ROAD_METRIC_COUNT], b[QCAR_ROAD_METRIC_COUNT], res = 0.0, acc, travel, tire;
+	cr_assert_eq(qcar_road_lyapunov(&m, &r, a, NULL), QCAR_OK);
+	cr_assert_eq(qcar_road_lyapunov(&m, &r, b, &res), QCAR_OK);
+	cr_expect(isinf(res) && res > 0.0, "residual %g", res);
+	for (int k = 0; k < QCAR_ROAD_METRIC_COUNT; k++)
+		cr_expect_eq(a[k], b[k], "metric %d", k);
+	closed_form(&m.vehicle, qcar_road_psd_velocity(&r, 1.0), &acc, &travel, &tire);
+	cr_expect(tu_close_rel(a[QCAR_ROAD_BODY_ACC], acc, 8 * EPS), "%.17g %.17g", a[0], acc);
+	cr_expect(tu_close_rel(a[QCAR_ROAD_TRAVEL], travel, 8 * EPS));
+	cr_expect(tu_close_rel(a[QCAR_ROAD_TIRE], tire, 8 * EPS));
+	cr_expect(a[QCAR_ROAD_BODY_ACC_WK] > 0.0 && a[QCAR_ROAD_BODY_ACC_WK] < a[QCAR_ROAD_BODY_ACC]);
+}
+
 /* What both Lyapunov routes refuse, each with rms left untouched. */
 typedef qcar_status (*lyapunov_route)(const qcar_model *, const qcar_road *, double *, double *);
 
@@ -568,17 +648,20 @@ Test(road_lyapunov, refusals)
 /* ---- quadrature ---- */
 
 /* ---- 60-digit references (tests/reference/road_reference.py) ----
- * The route's own figures, measured: the unweighted metrics within 1.5
- * eps of every reference; body_acc_wk within 29 eps where Wk passes a
- * fair part of body_acc, 190 eps on a 1e9 N/m tire (Wk passes 1/81 of
- * it), 2.1e4 eps and 3.1e6 eps (7e-10) where it passes 1/500 and 1/5000
- * of it at damping ratios of 1e-11 and below.  Before the car's block
- * was taken in closed form, sweep_2847 failed ("result is not finite")
- * and heavy_wheel_locked was 7e-9 off in body_acc_wk. */
+ * The route's own figures, measured: the unweighted metrics within 1.7
+ * eps of every reference; body_acc_wk within 0.7 eps wherever Wk passes
+ * more than 1/100 of body_acc (the sum over Wk's poles in long double),
+ * 84 eps (1.9e-14) and 1.2e-12 where it passes 1/500 and 1/5000 of it at
+ * damping ratios of 1e-11 and below: the cancellation of the sum, a
+ * body's acceleration far below Wk's high-pass.  The route in Wk's real
+ * Schur form was 0.6 to 190 eps off where Wk passes more than 1/100,
+ * 2.1e4 eps and 6.8e-10 at 1/500 and 1/5000; before the car's block was
+ * taken in closed form, sweep_2847 failed ("result is not finite") and
+ * heavy_wheel_locked was 7e-9 off in body_acc_wk. */
 static double weighted_tolerance(const struct road_ref *ref)
 {
 	const double passed = ref->rms[QCAR_ROAD_BODY_ACC_WK] / ref->rms[QCAR_ROAD_BODY_ACC];
-	return passed > 1e-2 ? 256 * EPS : passed > 1e-3 ? 1e-11 : 1e-9;
+	return passed > 1e-2 ? 4 * EPS : passed > 1e-3 ? 512 * EPS : 1e-11;
 }
 
 Test(road_lyapunov, direct_route_equals_the_60_digit_references)
@@ -592,6 +675,29 @@ Test(road_lyapunov, direct_route_equals_the_60_digit_references)
 		cr_expect(res <= QCAR_ROAD_LYAPUNOV_RESIDUAL_MAX, "%s: residual %g", ref->name, res);
 		for (int k = 0; k < QCAR_ROAD_METRIC_COUNT; k++) {
 			const double tol = k == QCAR_ROAD_BODY_ACC_WK ? weighted_tolerance(ref) : 8 * EPS;
+			cr_expect(tu_close_rel(rms[k], ref->rms[k], tol), "%s %s: %.17g against %.17g",
+			          ref->name, qcar_road_metric_name((qcar_road_metric)k), rms[k],
+			          ref->rms[k]);
+		}
+	}
+}
+
+/* Designs of the sweep's ranges, among them those of the golden cases and
+ * the six of 10^6 where the route in Wk's real Schur form was furthest
+ * off (17 to 32 eps): body_acc_wk within 2 eps of the 60-digit solution
+ * (measured 0.8; the rounding of the road's intensity W, the same for
+ * every metric, beside a correctly rounded result). */
+Test(road_lyapunov, weighted_acceleration_within_2_eps_over_the_sweep_references)
+{
+	const qcar_road r = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	for (int i = 0; i < ROAD_REF_SWEEP_COUNT; i++) {
+		const struct road_ref *ref = &road_ref_sweep[i];
+		const qcar_model m = model_of(vehicle(ref->m1, ref->m2, ref->k, ref->c, ref->kt));
+		double rms[QCAR_ROAD_METRIC_COUNT], res;
+		cr_assert_eq(qcar_road_lyapunov(&m, &r, rms, &res), QCAR_OK, "%s", ref->name);
+		cr_expect(res <= QCAR_ROAD_LYAPUNOV_RESIDUAL_MAX, "%s: residual %g", ref->name, res);
+		for (int k = 0; k < QCAR_ROAD_METRIC_COUNT; k++) {
+			const double tol = k == QCAR_ROAD_BODY_ACC_WK ? 2 * EPS : 8 * EPS;
 			cr_expect(tu_close_rel(rms[k], ref->rms[k], tol), "%s %s: %.17g against %.17g",
 			          ref->name, qcar_road_metric_name((qcar_road_metric)k), rms[k],
 			          ref->rms[k]);

@@ -1,6 +1,6 @@
 /* shard.c - what ties a shard to its sweep: the hash of the sweep and the
  * trailer line that carries it with the checksum of the shard's rows. */
-#include "core/core_private.h"
+#include "batch/batch_private.h"
 
 #include <inttypes.h>
 #include <stdio.h>
@@ -16,19 +16,6 @@ void qcar_batch_fnv1a(uint64_t *h, const void *p, size_t n)
 	*h = x;
 }
 
-static void fnv(uint64_t *h, const char *s)
-{
-	qcar_batch_fnv1a(h, s, strlen(s));
-}
-
-static void fnv_number(uint64_t *h, double x)
-{
-	char buf[QCAR_NUMBER_FORMAT_MAX];
-	qcar_number_format(x, buf);
-	fnv(h, buf);
-	fnv(h, ";");
-}
-
 uint64_t qcar_batch_hash(const qcar_sweep *sweep, const qcar_sweep_value *objectives,
                          int n_objectives)
 {
@@ -39,35 +26,35 @@ uint64_t qcar_batch_hash(const qcar_sweep *sweep, const qcar_sweep_value *object
 	for (int p = 0; p < QCAR_PARAM_COUNT; p++) {
 		const qcar_range *r = &space->range[p];
 		snprintf(buf, sizeof buf, "%s=%s:", qcar_param_name((qcar_param)p), kind[r->kind]);
-		fnv(&h, buf);
+		batch_fnv(&h, buf);
 		if (r->kind == QCAR_RANGE_LIST) {
 			for (uint64_t j = 0; j < r->n; j++)
-				fnv_number(&h, r->list[j]);
+				batch_fnv_number(&h, r->list[j]);
 		} else {
-			fnv_number(&h, r->lo);
-			fnv_number(&h, r->hi);
+			batch_fnv_number(&h, r->lo);
+			batch_fnv_number(&h, r->hi);
 			if (!space->random_n) {   /* --random ignores N */
 				snprintf(buf, sizeof buf, "n%llu;", (unsigned long long)r->n);
-				fnv(&h, buf);
+				batch_fnv(&h, buf);
 			}
 		}
 	}
 	snprintf(buf, sizeof buf, "random=%llu;seed=%llu;road=",
 	         (unsigned long long)space->random_n,
 	         space->random_n ? (unsigned long long)space->seed : 0ull);
-	fnv(&h, buf);
-	fnv_number(&h, sweep->road.gd0_m3);
-	fnv_number(&h, sweep->road.speed_m_s);
+	batch_fnv(&h, buf);
+	batch_fnv_number(&h, sweep->road.gd0_m3);
+	batch_fnv_number(&h, sweep->road.speed_m_s);
 	for (int v = 0; v < QCAR_SWEEP_VALUE_COUNT; v++)
 		if (sweep->max[v] != INFINITY) {
 			snprintf(buf, sizeof buf, "max %s=", qcar_sweep_value_name((qcar_sweep_value)v));
-			fnv(&h, buf);
-			fnv_number(&h, sweep->max[v]);
+			batch_fnv(&h, buf);
+			batch_fnv_number(&h, sweep->max[v]);
 		}
-	fnv(&h, "objectives=");
+	batch_fnv(&h, "objectives=");
 	for (int k = 0; k < n_objectives; k++) {
-		fnv(&h, qcar_sweep_value_name(objectives[k]));
-		fnv(&h, ",");
+		batch_fnv(&h, qcar_sweep_value_name(objectives[k]));
+		batch_fnv(&h, ",");
 	}
 	return h;
 }
@@ -80,7 +67,10 @@ size_t qcar_shard_trailer_format(const qcar_shard_trailer *t, char *buf)
 	                 PRIu64 " designs, sweep %016" PRIx64 ", checksum %016" PRIx64, t->i, t->n,
 	                 t->total, t->hash, t->checksum);
 	size_t len = (size_t)n;
-	if (t->pareto) {
+	if (t->pareto && t->objective_names[0]) {
+		len += (size_t)snprintf(buf + len, QCAR_SHARD_TRAILER_MAX - len, ", pareto %s",
+		                        t->objective_names);
+	} else if (t->pareto) {
 		len += (size_t)snprintf(buf + len, QCAR_SHARD_TRAILER_MAX - len, ", pareto ");
 		for (int k = 0; k < t->n_objectives; k++)
 			len += (size_t)snprintf(buf + len, QCAR_SHARD_TRAILER_MAX - len, "%s%s",
@@ -134,6 +124,30 @@ static int get_hex(const char **p, uint64_t *out)
 	return 1;
 }
 
+/* A list of at most QCAR_PARETO_MAX_OBJECTIVES distinct names (words of
+ * letters, digits, '-', '_', '.') separated by commas: their count, else 0. */
+static int name_list(const char *s)
+{
+	int n = 0;
+	const char *tok[QCAR_PARETO_MAX_OBJECTIVES];
+	size_t len[QCAR_PARETO_MAX_OBJECTIVES];
+	for (;;) {
+		size_t k = strspn(s, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_.");
+		if (k == 0 || n == QCAR_PARETO_MAX_OBJECTIVES)
+			return 0;
+		for (int i = 0; i < n; i++)
+			if (len[i] == k && memcmp(tok[i], s, k) == 0)
+				return 0;
+		tok[n] = s;
+		len[n++] = k;
+		if (s[k] == '\0')
+			return n;
+		if (s[k] != ',')
+			return 0;
+		s += k + 1;
+	}
+}
+
 int qcar_shard_trailer_parse(const char *line, qcar_shard_trailer *t)
 {
 	const char *p = line;
@@ -152,9 +166,12 @@ int qcar_shard_trailer_parse(const char *line, qcar_shard_trailer *t)
 	if (get_literal(&p, ", pareto ")) {
 		const char *bad;
 		t->pareto = 1;
-		t->n_objectives = qcar_batch_objectives_parse(p, t->objectives, &bad);
-		if (!t->n_objectives)
+		if (strlen(p) >= sizeof t->objective_names)
 			return 0;
+		t->n_objectives = qcar_batch_objectives_parse(p, t->objectives, &bad);
+		if (!t->n_objectives && !(t->n_objectives = name_list(p)))
+			return 0;
+		memcpy(t->objective_names, p, strlen(p) + 1);
 		p += strlen(p);
 	}
 	return *p == '\0' && t->n >= 1 && t->i < t->n;

@@ -170,6 +170,9 @@ void cli_csv_number(FILE *f, double x);
 /* cli_csv_number of x, or nothing (an empty field) when x is not finite
  * (tau on the imaginary axis). */
 void cli_csv_finite(FILE *f, double x);
+/* ",x" for a plot's data, or "," alone (an empty cell, which gnuplot
+ * skips) for what a log axis cannot show: x not finite and > 0. */
+void cli_plot_cell(FILE *f, double x);
 
 /* x as %.DIGITSg in buf, with fewer digits where that is wider than width
  * characters, so that a table column keeps its width (a tiny zeta prints
@@ -216,6 +219,12 @@ void cli_ride_modes_write_table(FILE *f, const qcar_ride *m, const qcar_ride_mod
 /* The mode shapes drawn (plots/ride_modes.gp): the bodies and wheels
  * displaced in each mode, side view (pitch) and rear view (roll). */
 int cli_ride_modes_plot(const char *path, const qcar_ride *m, const qcar_ride_modes *md);
+/* The panels of a plot, one per unit: "1 2|3|4 5" into groups lists the
+ * records (1-based) of each panel, "m/m|1/s^2|N/m" into units their y
+ * labels, in the order the units first appear among unit[0 .. n-1]; a
+ * record whose unit is NULL is left out. */
+void cli_plot_panels(const char *const *unit, size_t n, char *groups, size_t cap, char *units,
+                     size_t ucap);
 /* fmt_ride_signals.c: what `qcar bode`, `pulse` and `fft` write of a
  * model's study, in format to output (NULL: stdout), then the plot
  * (plots/ride_bode.gp, ride_pulse.gp: one panel per unit); the bode
@@ -354,6 +363,10 @@ void cli_road_write_csv(FILE *f, const qcar_road_result *r);
 /* The road, the three routes and their differences, the comfort reading
  * and the tire-contact probability (and warning). */
 void cli_road_write_table(FILE *f, const qcar_road_result *r);
+/* The table's "road: ..." line, and the legend of its simulation columns:
+ * the quarter car's and the models' alike. */
+void cli_road_write_line(FILE *f, const qcar_road *road, qcar_road_class cls);
+void cli_road_write_sim_legend(FILE *f);
 /* f_hz,q_psd, then X_psd,X_psd_sim for the n metrics out, one row per
  * Welch bin; aligned columns when csv is 0. */
 void cli_road_write_psd(FILE *f, const qcar_road_result *r, const qcar_road_metric *out, int n,
@@ -362,6 +375,19 @@ void cli_road_write_psd(FILE *f, const qcar_road_result *r, const qcar_road_metr
  * travel and tire_load, analytic and Welch, and a stretch of the road and
  * the body.  r must hold the simulation with Welch. */
 int cli_road_plot(const char *path, const qcar_road_result *r);
+/* fmt_ride_road.c: the same for a model other than the quarter car, its
+ * rows by name (cli_ride_road_psd_rows: --outputs among all[0 .. nall-1],
+ * NULL for every row with a PSD, into rows[0 .. *n - 1]). */
+void cli_ride_road_write_csv(FILE *f, const qcar_ride_road_result *r);
+void cli_ride_road_write_table(FILE *f, const qcar_ride *m, const qcar_ride_road_result *r);
+int cli_ride_road_psd_rows(const qcar_ride_row *all, int nall, const char *list, int *rows,
+                           int *n);
+void cli_ride_road_write_psd(FILE *f, const qcar_ride_road_result *r, const int *rows, int n,
+                             int csv);
+/* plots/ride_road.gp: a panel of PSDs per unit (analytic lines, Welch
+ * points), the tracks' coherence, a stretch of the road at the front and
+ * rear contacts with the body's heave and pitch. */
+int cli_ride_road_plot(const char *path, const qcar_ride *m, const qcar_ride_road_result *r);
 /* ---- end road ---- */
 
 /* ---- sweep ---- */
@@ -370,6 +396,7 @@ int cli_road_plot(const char *path, const qcar_road_result *r);
 typedef struct cli_sweep_args {
 	qcar_sweep sweep;       /* space, road, constraints, check_all */
 	const char *range_text[QCAR_PARAM_COUNT];   /* as typed; NULL: the vehicle's value */
+	char range_where[QCAR_PARAM_COUNT][80];     /* the option that gave it: "--k", "--set k" */
 	const char *max_text[QCAR_SWEEP_VALUE_COUNT];   /* X of --max METRIC=X as typed */
 	qcar_sweep_value objectives[QCAR_PARETO_MAX_OBJECTIVES];
 	int n_objectives;
@@ -382,18 +409,45 @@ typedef struct cli_sweep_args {
 	long slurm_id, slurm_min;   /* with slurm_shard: SLURM_ARRAY_TASK_ID and _MIN */
 	uint64_t total;         /* designs of the whole space */
 	uint64_t i0, i1;        /* this run's designs, the shard's */
+	/* With --model other than the quarter car: the ranges as typed, by
+	 * --set NAME=RANGE (or --NAME RANGE for a parameter of that name),
+	 * the constraints and objectives by column name, the coherence; and
+	 * once resolved the library's plan (owned: cli_sweep_args_free). */
+	int n_sets;
+	struct {
+		int param;          /* the model's parameter */
+		const char *text;   /* RANGE */
+		char shown[80];     /* the option as an error names it: "--set kf" */
+	} set[QCAR_RIDE_MAX_PARAM];
+	int n_max;
+	struct {
+		const char *name;   /* points into the option's value: NAME=X */
+		size_t len;
+		double x;
+		const char *text;   /* X as typed */
+	} max[QCAR_RIDE_SWEEP_MAX_VALUES];
+	const char *objectives_text;
+	int has_coherence;
+	qcar_coherence coherence;
+	qcar_ride_sweep *ride;
+	int ride_objectives[QCAR_PARETO_MAX_OBJECTIVES];
+	int max_column[QCAR_RIDE_SWEEP_MAX_VALUES];   /* of max[k], resolved */
 } cli_sweep_args;
 
 /* The option table of `qcar sweep` (the five vehicle options among them,
  * taken over for ranges) and its handler. */
 extern const cli_option cli_sweep_options[];
 int cli_sweep_on_option(void *ctx, const cli_option *opt, const char *value);
-/* Defaults before parsing. */
+/* Defaults before parsing; what resolving made is freed by
+ * cli_sweep_args_free. */
 void cli_sweep_args_init(cli_sweep_args *a);
+void cli_sweep_args_free(cli_sweep_args *a);
 /* After parsing: the ranges (a vehicle option not given is fixed at the
- * vehicle's value), the space's size, the shard (--shard, else the
- * SLURM_ARRAY_* variables of env, a getenv-like function), the threads.
- * CLI_OK or CLI_USAGE after cli_error naming the option or variable. */
+ * vehicle's value; on another model, a->ride: the plan of the model with
+ * its ranges, constraints and objectives), the space's size, the shard
+ * (--shard, else the SLURM_ARRAY_* variables of env, a getenv-like
+ * function), the threads.  CLI_OK or CLI_USAGE after cli_error naming
+ * the option or variable. */
 int cli_sweep_resolve(cli_sweep_args *a, const cli_common *common,
                       const char *(*env)(const char *name));
 /* sweep_shard.c.  Without --shard: the shard of a Slurm job array, from
@@ -404,6 +458,31 @@ int cli_sweep_slurm_shard(cli_sweep_args *a, const char *(*env)(const char *name
 /* The one stderr line that says a shard came from SLURM_ARRAY_* (and how
  * to opt out), to f; nothing when it did not. */
 void cli_sweep_shard_notice(FILE *f, const cli_sweep_args *a);
+/* The cross-check's modes judged, for the quarter car's sweep and a
+ * model's (cmd_sweep.c, sweep_model.c): CLI_OK, or CLI_RUNTIME after
+ * cli_error "check" when fn or zeta differs from the reference by more
+ * than QCAR_SWEEP_CHECK_FN_RTOL or QCAR_SWEEP_CHECK_ZETA_RTOL. */
+static inline int cli_sweep_check_modes(const qcar_sweep_check *c)
+{
+	if (!(c->max_fn_rel <= QCAR_SWEEP_CHECK_FN_RTOL))
+		return cli_error(CLI_RUNTIME, "check", "design %llu: fn differs from dgeev's by %.3g "
+		                 "(relative), above %g", (unsigned long long)c->worst_fn_index,
+		                 c->max_fn_rel, QCAR_SWEEP_CHECK_FN_RTOL);
+	if (!(c->max_zeta_rel <= QCAR_SWEEP_CHECK_ZETA_RTOL))
+		return cli_error(CLI_RUNTIME, "check", "design %llu: zeta differs from dgeev's by "
+		                 "%.3g (relative), above %g", (unsigned long long)c->worst_zeta_index,
+		                 c->max_zeta_rel, QCAR_SWEEP_CHECK_ZETA_RTOL);
+	return CLI_OK;
+}
+/* After the CSV: the stderr line that names the designs the sweep could
+ * not evaluate, whatever --quiet; nothing when there are none. */
+static inline void cli_sweep_unsolved_notice(FILE *f, const qcar_sweep_check *c)
+{
+	if (c->unsolved)
+		fprintf(f, "qcar: %llu designs could not be evaluated (first: design %llu): "
+		        "their columns are empty, feasible 0\n", (unsigned long long)c->unsolved,
+		        (unsigned long long)c->first_unsolved_index);
+}
 /* sweep_progress.c: the progress line on a terminal. */
 typedef struct cli_progress {
 	int on;
@@ -433,6 +512,17 @@ void cli_sweep_summary_add(cli_sweep_summary *s, const cli_sweep_args *a,
 void cli_sweep_write_table(FILE *f, const cli_sweep_args *a, const cli_sweep_summary *s,
                            const qcar_design *front, size_t n_front,
                            const qcar_sweep_check *check);
+/* The parts of the table a model's sweep shares (fmt_sweep_model.c):
+ * range r after its parameter's name and unit (random: the space is
+ * drawn, not a product), to the end of the line; the shard's line (none
+ * unless a->sharded); the counts of designs evaluated, feasible and
+ * unsolved; the front's title (n designs, the first CLI_SWEEP_TABLE_FRONT
+ * shown). */
+void cli_sweep_write_range(FILE *f, const qcar_range *r, int random);
+void cli_sweep_write_shard(FILE *f, const cli_sweep_args *a);
+void cli_sweep_write_counts(FILE *f, uint64_t evaluated, uint64_t feasible,
+                            const qcar_sweep_check *check);
+void cli_sweep_write_front_title(FILE *f, size_t n);
 /* fmt_sweep_plot.c: --plot, the designs on the plane of the first two
  * objectives: a sample of at most CLI_SWEEP_PLOT_POINTS (every stride-th
  * design), the whole front, the Table 1 vehicle (plots/sweep.gp). */
@@ -453,6 +543,25 @@ void cli_sweep_plot_add(cli_sweep_plot *p, const cli_sweep_args *a, const qcar_d
 int cli_sweep_plot_draw(const cli_sweep_plot *p, const cli_sweep_args *a, const char *path,
                         const qcar_design *front, size_t n_front);
 void cli_sweep_plot_free(cli_sweep_plot *p);
+/* sweep_model.c: the sweep of a model other than the quarter car (a->ride
+ * resolved): rows, front, trailer or table as for the quarter car.
+ * CLI_OK or the code of the first failure (after cli_error). */
+int cli_sweep_model_run(const cli_sweep_args *a, const cli_common *common);
+/* fmt_sweep_model.c: its table's summary. */
+typedef struct cli_sweep_model_summary {
+	uint64_t evaluated, feasible, lyapunov, quadrature;
+	uint64_t empty_modes;   /* designs with a mode column empty */
+	int has_best[QCAR_PARETO_MAX_OBJECTIVES];
+	qcar_ride_design *best; /* per objective of the args (qcar_ride_designs_alloc) */
+} cli_sweep_model_summary;
+/* CLI_OK or CLI_RUNTIME (out of memory) after cli_error. */
+int cli_sweep_model_summary_init(cli_sweep_model_summary *s, const cli_sweep_args *a);
+void cli_sweep_model_summary_free(cli_sweep_model_summary *s);
+void cli_sweep_model_summary_add(cli_sweep_model_summary *s, const cli_sweep_args *a,
+                                 const qcar_ride_design *rows, size_t n);
+void cli_sweep_model_write_table(FILE *f, const cli_sweep_args *a,
+                                 const cli_sweep_model_summary *s, const qcar_ride_design *front,
+                                 size_t n_front, const qcar_sweep_check *check);
 /* ---- end sweep ---- */
 
 /* ---- merge ---- */
@@ -461,6 +570,12 @@ void cli_sweep_plot_free(cli_sweep_plot *p);
  * qcar_shard_scan_end (qcar/batch.h says what they check). */
 typedef struct cli_merge_file {
 	const char *path;
+	/* The header learnt by the first reading (owned: cli_merge_file_free),
+	 * and the one it must equal (another file's, NULL for the first). */
+	char *header;
+	const char *expect_header;
+	int ride;               /* the header is a ride model's sweep's */
+	int fields;             /* of its rows */
 	qcar_shard_trailer trailer;
 	uint64_t i0, i1;        /* the shard's designs */
 	uint64_t rows, first, last;
@@ -475,16 +590,24 @@ typedef int (*cli_merge_row)(void *ctx, const cli_merge_file *f, uint64_t index,
  * changed meanwhile.  CLI_OK, CLI_USAGE after cli_error naming FILE or
  * FILE:LINE, CLI_RUNTIME (cannot read), or the code of row. */
 int cli_merge_scan(cli_merge_file *f, cli_merge_row row, void *ctx);
+void cli_merge_file_free(cli_merge_file *f);
 /* merge_front.c.  The objectives of --pareto: those the shards' trailers
  * name, else text (--objectives, may be NULL), else the default; CLI_OK or
  * CLI_USAGE naming --objectives when text is bad or differs from them. */
 int cli_merge_objectives(const cli_merge_file *files, const char *text, qcar_sweep_value *obj,
                          int *n);
+/* The same for the shards of a ride model's sweep: the fields of the
+ * header (field[0 .. *n)) named by the trailers' objectives, else by text;
+ * without either, CLI_USAGE naming --objectives (the default objectives
+ * of a model are the sweep's, which a merge does not know). */
+int cli_merge_model_objectives(const cli_merge_file *files, const char *text, int *field,
+                               int *n);
 /* Writes the rows of files[0 .. n_files) (learnt and in shard order) that
- * are on the front over obj[0 .. n_obj), in index order, to out (named
+ * are on the front over obj[0 .. n_obj) (field NULL), or over the fields
+ * field[0 .. n_obj) of a ride model's rows, in index order, to out (named
  * where in a write error). */
 int cli_merge_write_front(cli_merge_file *files, int n_files, const qcar_sweep_value *obj,
-                          int n_obj, FILE *out, const char *where);
+                          const int *field, int n_obj, FILE *out, const char *where);
 /* ---- end merge ---- */
 
 /* Commands: each runs with argv[0] its name; each is described once, by

@@ -15,8 +15,13 @@ const cli_command cli_sweep_command = {
 	"(w = 2, no band, as qcar road's lyapunov column).  CSV: one row per design in\n"
 	"index order, numbers in their shortest exact form; --pareto keeps the feasible\n"
 	"designs no other dominates.  The table is a summary.  --shard I/N (or a Slurm\n"
-	"job array) evaluates one part; qcar merge joins the parts.",
-	cli_sweep_options, cli_sweep_on_option, CLI_MODELS_QUARTER,
+	"job array) evaluates one part; qcar merge joins the parts.\n\n"
+	"With --model M (quarter-seat, half, full or a model file), --set NAME=RANGE\n"
+	"gives any of its parameters a range (the last parameter of the model varies\n"
+	"fastest) and each design has the model's parameters, its modes by label and\n"
+	"every row of qcar road --model, exact by the Lyapunov route or else by\n"
+	"quadrature (the CSV's last column, route, says which).",
+	cli_sweep_options, cli_sweep_on_option, CLI_MODELS_ANY,
 };
 
 typedef struct sink_ctx {
@@ -88,15 +93,7 @@ static int check_failed(const qcar_sweep_check *c)
 	if (c->label_mismatches)
 		return cli_error(CLI_RUNTIME, "check", "%llu designs whose mode labels differ from "
 		                 "dgeev's", (unsigned long long)c->label_mismatches);
-	if (!(c->max_fn_rel <= QCAR_SWEEP_CHECK_FN_RTOL))
-		return cli_error(CLI_RUNTIME, "check", "design %llu: fn differs from dgeev's by %.3g "
-		                 "(relative), above %g", (unsigned long long)c->worst_fn_index,
-		                 c->max_fn_rel, QCAR_SWEEP_CHECK_FN_RTOL);
-	if (!(c->max_zeta_rel <= QCAR_SWEEP_CHECK_ZETA_RTOL))
-		return cli_error(CLI_RUNTIME, "check", "design %llu: zeta differs from dgeev's by "
-		                 "%.3g (relative), above %g", (unsigned long long)c->worst_zeta_index,
-		                 c->max_zeta_rel, QCAR_SWEEP_CHECK_ZETA_RTOL);
-	return CLI_OK;
+	return cli_sweep_check_modes(c);
 }
 
 /* What follows the rows: the plot, then the front (--pareto) and a
@@ -125,7 +122,7 @@ static int finish(const cli_sweep_args *a, int csv, sink_ctx *s, const qcar_swee
 	if (a->sharded) {
 		qcar_shard_trailer t = { a->shard_i, a->shard_n, a->total,
 		                         qcar_batch_hash(&a->sweep, a->objectives, a->n_objectives), 1,
-		                         s->checksum, a->pareto, { 0 }, a->n_objectives };
+		                         s->checksum, a->pareto, { 0 }, a->n_objectives, "" };
 		for (int k = 0; k < a->n_objectives; k++)
 			t.objectives[k] = a->objectives[k];
 		char line[QCAR_SHARD_TRAILER_MAX];
@@ -172,10 +169,8 @@ static int run(const cli_sweep_args *a, const cli_common *common, qcar_pareto *f
 	}
 	if ((rc = cli_out_close(&out)) != CLI_OK)
 		return rc;
-	if (csv && check.unsolved)
-		fprintf(stderr, "qcar: %llu designs could not be evaluated (first: design %llu): "
-		        "their columns are empty, feasible 0\n", (unsigned long long)check.unsolved,
-		        (unsigned long long)check.first_unsolved_index);
+	if (csv)
+		cli_sweep_unsolved_notice(stderr, &check);
 	if (csv && !a->quiet)
 		fprintf(stderr, "qcar: checked %llu designs against dgeev: fn %.2g, zeta %.2g, %llu "
 		        "fallbacks\n", (unsigned long long)check.checked, check.max_fn_rel,
@@ -191,11 +186,18 @@ int cmd_sweep(int argc, char **argv)
 	int rc = cli_parse(argc, argv, &cli_sweep_command, &a, &common);
 	if (rc)
 		return rc;
-	if ((rc = cli_sweep_resolve(&a, &common, environment)) != CLI_OK)
+	if ((rc = cli_sweep_resolve(&a, &common, environment)) != CLI_OK) {
+		cli_sweep_args_free(&a);
 		return rc;
+	}
 	/* A shard taken from the environment is not what the command line
 	 * says: tell, whatever --quiet (a cluster's log keeps it). */
 	cli_sweep_shard_notice(stderr, &a);
+	if (a.ride) {
+		rc = cli_sweep_model_run(&a, &common);
+		cli_sweep_args_free(&a);
+		return rc;
+	}
 	/* The table's summary shows the front too. */
 	qcar_pareto *front = NULL;
 	const int want_front = a.pareto || common.plot || common.format != CLI_CSV;

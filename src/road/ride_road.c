@@ -61,10 +61,12 @@ typedef struct modal_model {
 	int ns, nc;
 	const double complex *lambda, *cv, *wb;
 	double complex *beta;
+	double q0[QCAR_RIDE_MAX_DOF * MAXC], q1[QCAR_RIDE_MAX_DOF * MAXC];   /* road_ride_taylor */
 } modal_model;
 
-/* Output o unweighted: residues cv_k beta_kc at lambda_k, the step
- * sd - sc A^-1 B. */
+/* Output o unweighted: residues cv_k beta_kc at lambda_k, and the step,
+ * the static gain H(0) (sd - sc A^-1 B in the state space, taken from the
+ * statics, where a stiff mode cannot blur a zero). */
 static void output_row(const qcar_ride *m, const modal_model *mm, int o, modal_row *row)
 {
 	const qcar_ride_output *out = &m->output[o];
@@ -74,18 +76,12 @@ static void output_row(const qcar_ride *m, const modal_model *mm, int o, modal_r
 	row->feedthrough = 0;
 	for (int k = 0; k < ns; k++)
 		row->mu[k] = mm->lambda[k];
+	double y1[MAXC], s0[MAXC];
+	road_ride_output_taylor(m, mm->q0, mm->q1, o, row->step, y1, s0, NULL);
 	for (int c = 0; c < nc; c++) {
-		double complex s = 0.0;
-		double mag = fabs(out->sd[c]);
-		for (int k = 0; k < ns; k++) {
-			double complex t = core_cmul(mm->cv[o * ns + k], mm->beta[k + c * ns]);
-			row->r[k + c * row->n] = t;
-			s += t;
-			mag += cabs(t);
-		}
-		/* x = xi - A^-1 B r, so A^-1 B enters with a minus. */
-		row->step[c] = out->sd[c] - creal(s);
-		row->scale = fmax(row->scale, mag);
+		for (int k = 0; k < ns; k++)
+			row->r[k + c * row->n] = core_cmul(mm->cv[o * ns + k], mm->beta[k + c * ns]);
+		row->scale = fmax(row->scale, s0[c]);
 		row->feedthrough |= out->se[c] != 0.0;
 	}
 }
@@ -138,6 +134,32 @@ static int weighted_row(const qcar_ride *m, const modal_model *mm, int o, qcar_w
 	return 1;
 }
 
+double road_ride_static_gains(const qcar_ride *m, const double *step, const double *tau,
+                              qcar_coherence coh, double scale)
+{
+	const int nc = m->ncontact;
+	const double zero = STATIC_GAIN_EPS * DBL_EPSILON * scale;
+	int uncancelled = 0, across_delays = 0;
+	for (int c = 0; c < nc; c++) {
+		/* The sum over the contacts coherent with c must vanish, or the
+		 * random walk of the road shows in y; over those that also meet
+		 * the road at c's instant it must vanish too, or y holds road
+		 * increments across a delay, which this route does not carry. */
+		double sum = 0.0, now = 0.0;
+		for (int d = 0; d < nc; d++)
+			if (coherent(m, c, d, coh)) {
+				sum += step[d];
+				if (tau[d] == tau[c])
+					now += step[d];
+			}
+		uncancelled |= fabs(sum) > zero;
+		across_delays |= fabs(now) > zero;
+	}
+	if (uncancelled)
+		return INFINITY;
+	return across_delays ? NAN : 0.0;
+}
+
 /* Var y = sum over coherent pairs i, j of
  *   sum_kl r_ki e^{mu_k (tau_j - tau_i)} r_lj (-W) / (mu_k + mu_l)
  * with i and j swapped when tau_i > tau_j (the pair's term is real and
@@ -148,27 +170,9 @@ static double row_rms(const qcar_ride *m, const modal_row *row, const double *ta
 	const int nc = m->ncontact, n = row->n;
 	if (row->feedthrough)
 		return INFINITY;
-	const double zero = STATIC_GAIN_EPS * DBL_EPSILON * row->scale;
-	int uncancelled = 0, across_delays = 0;
-	for (int c = 0; c < nc; c++) {
-		/* The sum over the contacts coherent with c must vanish, or the
-		 * random walk of the road shows in y; over those that also meet
-		 * the road at c's instant it must vanish too, or y holds road
-		 * increments across a delay, which this route does not carry. */
-		double sum = 0.0, now = 0.0;
-		for (int d = 0; d < nc; d++)
-			if (coherent(m, c, d, coh)) {
-				sum += row->step[d];
-				if (tau[d] == tau[c])
-					now += row->step[d];
-			}
-		uncancelled |= fabs(sum) > zero;
-		across_delays |= fabs(now) > zero;
-	}
-	if (uncancelled)
-		return INFINITY;
-	if (across_delays)
-		return NAN;
+	const double decided = road_ride_static_gains(m, row->step, tau, coh, row->scale);
+	if (decided != 0.0)
+		return decided;
 	double var = 0.0;
 	for (int i = 0; i < nc; i++)
 		for (int j = 0; j < nc; j++) {
@@ -204,8 +208,11 @@ static qcar_status lyapunov(const qcar_ride *m, const qcar_road *road, qcar_cohe
 	const int n = rows ? nrows : m->noutput;
 	for (int r = 0; r < n; r++)
 		rms[r] = NAN;
-	if (coh == QCAR_COHERENCE_ISOTROPIC)
-		return QCAR_OK;
+	/* The isotropic surface's cross-spectrum is not rational in f: only
+	 * a model on one track is this route's then. */
+	for (int c = 1; c < nc; c++)
+		if (coh == QCAR_COHERENCE_ISOTROPIC && m->contact[c].track != m->contact[0].track)
+			return QCAR_OK;
 	double tau[MAXC];
 	qcar_status st = qcar_ride_delays(m, road->speed_m_s, tau);
 	if (st != QCAR_OK)
@@ -216,20 +223,23 @@ static qcar_status lyapunov(const qcar_ride *m, const qcar_road *road, qcar_cohe
 	qcar_ride_freq *fr;
 	if ((st = qcar_ride_freq_alloc(m, &fr)) != QCAR_OK)
 		return st;
-	modal_model mm = { .ns = ns, .nc = nc };
-	qcar_ride_freq_modal(fr, &mm.lambda, &mm.cv, &mm.wb);
-	/* V^-1 A^-1 B = Lambda^-1 V^-1 B */
-	mm.beta = malloc(sizeof(double complex) * (size_t)(ns * nc));
+	modal_model *mm = malloc(sizeof *mm);
 	modal_row *row = malloc(sizeof *row);
-	if (!mm.beta || !row) {
-		free(mm.beta);
+	double complex *beta = malloc(sizeof(double complex) * (size_t)(ns * nc));
+	if (!mm || !row || !beta) {
+		free(mm);
 		free(row);
+		free(beta);
 		qcar_ride_freq_free(fr);
 		return QCAR_ENOMEM;
 	}
+	mm->ns = ns, mm->nc = nc, mm->beta = beta;
+	qcar_ride_freq_modal(fr, &mm->lambda, &mm->cv, &mm->wb);
+	road_ride_taylor(m, mm->q0, mm->q1);   /* K is regular: assemble refuses a floating DOF */
+	/* V^-1 A^-1 B = Lambda^-1 V^-1 B */
 	for (int c = 0; c < nc; c++)
 		for (int k = 0; k < ns; k++)
-			mm.beta[k + c * ns] = core_cmul(mm.wb[k + c * ns], core_cinv(mm.lambda[k]));
+			mm->beta[k + c * ns] = core_cmul(mm->wb[k + c * ns], core_cinv(mm->lambda[k]));
 
 	for (int r = 0; r < n; r++) {
 		const int o = rows ? rows[r].output : r;
@@ -237,17 +247,18 @@ static qcar_status lyapunov(const qcar_ride *m, const qcar_road *road, qcar_cohe
 		if (kind == QCAR_RIDE_ROW_COMFORT || (!rows && m->output[o].weight != QCAR_WEIGHT_NONE))
 			continue;
 		if (kind == QCAR_RIDE_ROW_WEIGHTED) {
-			if (weighted_row(m, &mm, o, rows[r].weight, row))
+			if (weighted_row(m, mm, o, rows[r].weight, row))
 				rms[r] = row_rms(m, row, tau, coh, w);
 		} else {
-			output_row(m, &mm, o, row);
+			output_row(m, mm, o, row);
 			rms[r] = row_rms(m, row, tau, coh, w);
 		}
 	}
 	if (rows)
 		qcar_ride_road_comfort(m, rows, nrows, rms);
 	free(row);
-	free(mm.beta);
+	free(beta);
+	free(mm);
 	qcar_ride_freq_free(fr);
 	return QCAR_OK;
 }

@@ -630,6 +630,37 @@ Test(ride_road, quarter_wk_row_against_the_quarter_car)
 	qcar_ride_free(m);
 }
 
+/* A seat of a gram (poles at -50 and -9e5 1/s) leaves the modal form's
+ * eigenvectors less exact than its sums' rounding: the quadrature's
+ * bound must still cover its distance from a quadrature of the closed
+ * form, which takes no eigenvectors (seat_acc falls as f^-3 above the
+ * seat's 8 Hz, so 3 kHz leaves nothing at this level). */
+Test(ride_road, a_stiff_seat_stays_within_the_quadrature_bound, .timeout = 120)
+{
+	qcar_ride *m = builtin("quarter-seat");
+	set(m, "ms", 1e-3);
+	assemble(m);
+	qcar_road road = qcar_road_iso(QCAR_ROAD_CLASS_C, 20.0);
+	qcar_ride_road_quad q;
+	cr_assert_eq(qcar_ride_road_quadrature(m, &road, QCAR_COHERENCE_IDENTICAL, &q), QCAR_OK);
+	qcar_ride_row rows[QCAR_RIDE_ROAD_MAX_ROWS];
+	const int n = qcar_ride_road_rows(m, rows);
+	int checked = 0;
+	for (int r = 0; r < n; r++) {
+		if (rows[r].kind == QCAR_RIDE_ROW_COMFORT || strncmp(rows[r].name, "seat_acc", 8) != 0)
+			continue;
+		const double ref = sqrt(quad_variance_w(m, &road, rows[r].output, 0, 3000.0,
+		                                        rows[r].weight));
+		cr_expect(fabs(q.rms[r] - ref) <= q.rms_err[r], "%s: %.17g against %.17g, bound %g",
+		          rows[r].name, q.rms[r], ref, q.rms_err[r]);
+		cr_expect(q.rms_err[r] < 1e-5 * ref, "%s: a bound of %g says little", rows[r].name,
+		          q.rms_err[r]);
+		checked++;
+	}
+	cr_expect_eq(checked, 2);
+	qcar_ride_free(m);
+}
+
 /* Ignoring the delay is wrong, most for the body's accelerations: the
  * built-in half car with its heave and pitch accelerations unweighted
  * (appended as outputs of its own file), the route against the

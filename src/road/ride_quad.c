@@ -48,6 +48,9 @@ enum {
  * variance each contact alone would give, summed) is judged against that
  * fraction: a roll on identical tracks is zero to rounding. */
 #define RIDE_QUAD_SCALE_FLOOR 1e-3
+/* Frequencies a decade at which the modal form is held against the
+ * closed form (modal_error). */
+#define RIDE_QUAD_MODAL_PER_DECADE 16
 /* The most intervals the adaptive rule may hold. */
 #define RIDE_QUAD_MAX_INTERVALS 16384
 
@@ -332,6 +335,7 @@ typedef struct rq {
 	qcar_weighting lw[MAXR];
 	int nused, used[MAXO];    /* outputs read, each once */
 	int evaluations;
+	const double complex *h_given;   /* psd_at's H instead of the modal form's (modal_error) */
 } rq;
 
 static void rq_free(rq *q)
@@ -417,8 +421,12 @@ static void psd_at(rq *q, double f, int mode, double g, double *y, double *sc, d
 {
 	const qcar_ride *m = q->m;
 	const int nc = q->nc;
-	double complex h[MAXO * MAXC];
-	qcar_ride_freq_eval(q->fr, f, h);
+	double complex hm[MAXO * MAXC];
+	const double complex *h = hm;
+	if (q->h_given)
+		h = q->h_given;
+	else
+		qcar_ride_freq_eval(q->fr, f, hm);
 	q->evaluations++;
 	const double om = CORE_TWO_PI * f;
 	double er[MAXC], ei[MAXC];
@@ -908,6 +916,44 @@ static void rms_of(double var, double e, double *rms, double *rms_err)
 		*rms_err = fmax(sqrt(var) - sqrt(fmax(var - e, 0.0)), sqrt(var + e) - sqrt(var));
 }
 
+/* What the modal form's own error adds to each live row's variance: the
+ * integrand takes H from the modal form, whose eigenvectors a stiff mode
+ * (a seat of a gram) leaves less exact than the rounding of its sums
+ * (psd_at's nz) says.  The row's PSD with H from the closed form (M s^2 +
+ * C s + K)^-1 (K_r + C_r s) instead (one complex LU, no eigenvectors), on
+ * RIDE_QUAD_MODAL_PER_DECADE log-spaced frequencies a decade from lo to
+ * hi: twice the trapezoid rule in ln f of |PSD_modal - PSD_closed|.  At
+ * rounding for a model whose two forms agree; INFINITY when the closed
+ * form fails. */
+static void modal_error(rq *q, double lo, double hi, double *err)
+{
+	const int nl = q->nlive;
+	for (int l = 0; l < nl; l++)
+		err[l] = 0.0;
+	if (!(lo > 0.0) || !(hi > lo) || !isfinite(hi))
+		return;
+	const int n = 1 + (int)ceil(RIDE_QUAD_MODAL_PER_DECADE * log10(hi / lo));
+	const double du = log(hi / lo) / (n - 1);
+	double complex hc[MAXO * MAXC];
+	double ym[MAXR], yc[MAXR];
+	for (int i = 0; i < n; i++) {
+		const double f = lo * exp(du * i);
+		const double wt = (i == 0 || i == n - 1 ? 0.5 : 1.0) * du * f;
+		if (qcar_ride_freq_closed(q->m, f, hc) != QCAR_OK) {
+			for (int l = 0; l < nl; l++)
+				err[l] = INFINITY;
+			return;
+		}
+		const double g = road_g(q, f);
+		psd_at(q, f, PSD_FULL, g, ym, NULL, NULL);
+		q->h_given = hc;
+		psd_at(q, f, PSD_FULL, g, yc, NULL, NULL);
+		q->h_given = NULL;
+		for (int l = 0; l < nl; l++)
+			err[l] += 2.0 * wt * fabs(ym[l] - yc[l]);
+	}
+}
+
 qcar_status qcar_ride_road_quadrature(const qcar_ride *m, const qcar_road *road,
                                       qcar_coherence coh, qcar_ride_road_quad *out)
 {
@@ -1216,6 +1262,8 @@ qcar_status qcar_ride_road_quadrature(const qcar_ride *m, const qcar_road *road,
 	}
 	free(bad);
 	if (st == QCAR_OK || st == QCAR_ENOCONVERGE) {
+		double modal[MAXR];
+		modal_error(&q, main_lo, fmin(f_hi, f_b), modal);
 		for (int l = 0; l < nl; l++) {
 			kt[l] = et[l] = 0.0;
 			for (int i = 0; i < r.n; i++) {
@@ -1227,6 +1275,7 @@ qcar_status qcar_ride_road_quadrature(const qcar_ride *m, const qcar_road *road,
 			double e = et[l] + tail_err[l];
 			if (rounding > QCAR_ROAD_QUAD_REL_TOL)
 				e += rounding * fabs(var);
+			e += modal[l];
 			const int row = q.live[l];
 			rms_of(var, e, &res.rms[row], &res.rms_err[row]);
 		}

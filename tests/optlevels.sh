@@ -51,6 +51,9 @@ bode --model half --format csv
 pulse --model half --format csv --dt 0.01
 fft --model full --format csv
 model --model full
+road --model full --format csv --duration 60
+road --model half --coherence identical --no-simulation --format csv
+sweep --model half --set kf=15000,20000 --set cr=900:1500:3 --format csv --quiet
 ROWS
 [ "$failed" = 0 ] && echo "optlevels: $runs command lines identical at -O0 and -O2" ||
 	echo "optlevels: differences found"

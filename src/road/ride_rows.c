@@ -96,31 +96,64 @@ const char *qcar_ride_infinite_reason(qcar_ride_infinite why)
 	return (int)why >= 0 && why <= QCAR_RIDE_INF_STATIC ? infinite_reasons[why] : NULL;
 }
 
+int road_ride_cholesky(const qcar_ride *m, double *l)
+{
+	const int n = m->ndof;
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j <= i; j++) {
+			double t = m->k[i * n + j];
+			for (int p = 0; p < j; p++)
+				t -= l[i * n + p] * l[j * n + p];
+			if (i == j) {
+				if (!(t > 0.0))
+					return 0;
+				l[i * n + i] = sqrt(t);
+			} else {
+				l[i * n + j] = t / l[j * n + j];
+			}
+		}
+	return 1;
+}
+
+void road_ride_cholesky_solve(int n, const double *l, double *x)
+{
+	for (int i = 0; i < n; i++) {
+		double t = x[i];
+		for (int p = 0; p < i; p++)
+			t -= l[i * n + p] * x[p];
+		x[i] = t / l[i * n + i];
+	}
+	for (int i = n - 1; i >= 0; i--) {
+		double t = x[i];
+		for (int p = i + 1; p < n; p++)
+			t -= l[p * n + i] * x[p];
+		x[i] = t / l[i * n + i];
+	}
+}
+
 /* q0 = K^-1 K_r and q1 = K^-1 (C_r - C q0): the DOFs' response to the road
  * at contact c to first order in s, q(s) = q0 + s q1 + ..., column c of
  * each (ndof x ncontact, column-major).  From the statics alone, with no
- * eigenvectors: exact to rounding however stiff a mode is. */
+ * eigenvectors: exact to rounding however stiff a mode is.  K factored
+ * once for the 2 ncontact solves. */
 int road_ride_taylor(const qcar_ride *m, double *q0, double *q1)
 {
-	enum { MAXD = QCAR_RIDE_MAX_DOF };
 	const int n = m->ndof, nc = m->ncontact;
-	double a[MAXD * MAXD];
+	double l[QCAR_RIDE_MAX_DOF * QCAR_RIDE_MAX_DOF];
+	if (!road_ride_cholesky(m, l))
+		return 0;
 	for (int c = 0; c < nc; c++) {
 		double *x0 = q0 + c * n, *x1 = q1 + c * n;
-		memcpy(a, m->k, sizeof(double) * (size_t)(n * n));
 		for (int i = 0; i < n; i++)
 			x0[i] = m->kr[i * nc + c];
-		if (!core_dsolve_inline(n, a, x0))
-			return 0;
-		memcpy(a, m->k, sizeof(double) * (size_t)(n * n));
+		road_ride_cholesky_solve(n, l, x0);
 		for (int i = 0; i < n; i++) {
 			double s = m->cr[i * nc + c];
 			for (int j = 0; j < n; j++)
 				s -= m->c[i * n + j] * x0[j];
 			x1[i] = s;
 		}
-		if (!core_dsolve_inline(n, a, x1))
-			return 0;
+		road_ride_cholesky_solve(n, l, x1);
 	}
 	return 1;
 }

@@ -321,6 +321,12 @@ double road_ride_static_gains(const qcar_ride *m, const double *step, const doub
  * gives output o's y0[c], y1[c] and (when not NULL) the sums of the
  * magnitudes of their terms, the scale a zero is judged against. */
 int road_ride_taylor(const qcar_ride *model, double *q0, double *q1);
+/* K = L L^T (K is positive definite: the assembly solved with it), L
+ * lower, row-major ndof x ndof; 0 when a pivot is not positive.
+ * road_ride_cholesky_solve: x <- K^-1 x with those factors.  The sweep's
+ * statics take them too. */
+int road_ride_cholesky(const qcar_ride *model, double *l);
+void road_ride_cholesky_solve(int n, const double *l, double *x);
 void road_ride_output_taylor(const qcar_ride *model, const double *q0, const double *q1, int o,
                              double *y0, double *y1, double *s0, double *s1);
 

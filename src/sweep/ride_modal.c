@@ -322,33 +322,13 @@ static int statics(sweep_ride_kernel *k, const qcar_ride *m)
 {
 	const int n = m->ndof, ns = m->nstate, nc = m->ncontact;
 	double l[QCAR_RIDE_MAX_DOF * QCAR_RIDE_MAX_DOF];
-	for (int i = 0; i < n; i++)
-		for (int j = 0; j <= i; j++) {
-			double t = m->k[i * n + j];
-			for (int p = 0; p < j; p++)
-				t -= l[i * n + p] * l[j * n + p];
-			if (i == j) {
-				if (!(t > 0.0))
-					return 0;
-				l[i * n + i] = sqrt(t);
-			} else {
-				l[i * n + j] = t / l[j * n + j];
-			}
-		}
+	if (!road_ride_cholesky(m, l))
+		return 0;
 	for (int c = 0; c < nc; c++) {
 		double *x = &k->xs[c * ns];
-		for (int i = 0; i < n; i++) {
-			double t = m->kr[i * nc + c];
-			for (int p = 0; p < i; p++)
-				t -= l[i * n + p] * x[p];
-			x[i] = t / l[i * n + i];
-		}
-		for (int i = n - 1; i >= 0; i--) {
-			double t = x[i];
-			for (int p = i + 1; p < n; p++)
-				t -= l[p * n + i] * x[p];
-			x[i] = t / l[i * n + i];
-		}
+		for (int i = 0; i < n; i++)
+			x[i] = m->kr[i * nc + c];
+		road_ride_cholesky_solve(n, l, x);
 		for (int i = 0; i < n; i++)
 			x[n + i] = (0.0 - m->cr[i * nc + c]) / m->m[i * n + i];
 	}

@@ -107,24 +107,26 @@ qcar_status qcar_ride_road_study(const qcar_ride *m, const qcar_ride_road_option
 	qcar_road_class_of(road->gd0_m3, &r->road_class);
 	r->velocity_psd = qcar_road_psd_velocity(road, QCAR_ROAD_N0_CYC_M * road->speed_m_s);
 	r->nrows = qcar_ride_road_rows(m, r->rows);
-	if ((st = qcar_ride_road_classify(m, road, options->coherence, r->why)) != QCAR_OK)
-		return core_error_set(err, st, "modes", "%s", st == QCAR_ELAPACK
-		            ? "A has no modal form (defective, or so nearly that it would keep "
-		              "fewer than 6 digits: a critically damped mode)"
-		            : qcar_strerror(st));
+	/* The quadrature first: it judges every row (qcar_ride_road_classify)
+	 * on the modal form it builds, and a defective A fails it there. */
+	st = qcar_ride_road_quadrature(m, road, options->coherence, &r->quadrature);
+	if (st != QCAR_OK)
+		return core_error_set(err, st, st == QCAR_ELAPACK ? "modes" : "quadrature", "%s",
+		                      st == QCAR_ELAPACK
+		                      ? "A has no modal form (defective, or so nearly that it would "
+		                        "keep fewer than 6 digits: a critically damped mode)"
+		                      : qcar_strerror(st));
+	memcpy(r->why, r->quadrature.why, sizeof r->why);
 
 	for (int i = 0; i < r->nrows; i++)
 		r->lyapunov[i] = NAN;
 	if (qcar_road_velocity_is_white(road) &&
-	    (options->coherence != QCAR_COHERENCE_ISOTROPIC || count_tracks(m) == 1)) {
+	    (options->coherence != QCAR_COHERENCE_ISOTROPIC || r->tracks == 1)) {
 		if ((st = qcar_ride_road_lyapunov_rows(m, road, options->coherence, r->lyapunov)) !=
 		    QCAR_OK)
 			return core_error_set(err, st, "lyapunov", "%s", qcar_strerror(st));
 		r->has_lyapunov = 1;
 	}
-	st = qcar_ride_road_quadrature(m, road, options->coherence, &r->quadrature);
-	if (st != QCAR_OK)
-		return core_error_set(err, st, "quadrature", "%s", qcar_strerror(st));
 	if (options->simulate) {
 		if ((st = qcar_ride_road_simulate(m, road, options->coherence, &options->sim,
 		                                  &r->simulation, err)) != QCAR_OK)
